@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit
 
 from . import compiled as _c
-from .errors import ScaraValueError, SingularJacobianError
+from .errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from .smallmat import solve4, solve_spd3, solve_spd4
 
 __all__ = [
@@ -44,15 +44,6 @@ DIVERGENCE_LIMIT = 10.0
 """A task error above this (m or rad) counts as divergence."""
 
 _jit = njit(cache=True, error_model="numpy")
-
-
-class SimulationDiverged(ScaraValueError):
-    """The integration diverged; ``time`` says when and ``result`` holds the run up to then."""
-
-    def __init__(self, message, time, result):
-        super().__init__(message)
-        self.time = time
-        self.result = result
 
 
 @_jit

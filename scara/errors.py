@@ -4,7 +4,7 @@ Every error that is caused by bad input derives from :class:`ScaraValueError`, i
 :class:`ValueError`, and its message names the offending field and value.
 """
 
-__all__ = ["ScaraValueError", "UnreachableError", "SingularJacobianError"]
+__all__ = ["ScaraValueError", "UnreachableError", "SingularJacobianError", "SimulationDiverged"]
 
 
 class ScaraValueError(ValueError):
@@ -40,3 +40,20 @@ class SingularJacobianError(ScaraValueError):
 
     Damped least squares (``damping > 0``) solves the same problem robustly.
     """
+
+
+class SimulationDiverged(ScaraValueError):
+    """A simulation diverged (non-finite state, or an error or speed beyond its bound).
+
+    Attributes
+    ----------
+    time : float
+        When the divergence was detected, s.
+    result : object
+        The run up to then (a result of the same type a finished run returns).
+    """
+
+    def __init__(self, message, time, result):
+        super().__init__(message)
+        self.time = time
+        self.result = result

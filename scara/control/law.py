@@ -1,0 +1,88 @@
+"""The one interface between the simulation engine and every controller.
+
+A control law is a module-level numba function compiled with the explicit signature
+:data:`LAW_SIG` (and ``cache=True``), so that the engine can take it as a first-class function
+argument without recompiling in every process::
+
+    @njit(LAW_SIG, cache=True)
+    def law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+        ...
+
+=========  =========  ==========================================================================
+argument   shape      meaning
+=========  =========  ==========================================================================
+``t``      scalar     sample time, s
+``dt``     scalar     controller sample period, s (to integrate internal state)
+``q``      (4,)       measured joint positions, rad and m
+``qd``     (4,)       measured joint velocities, rad/s and m/s
+``ref``    (24,)      reference at this sample, laid out by the ``REF_*`` offsets below
+``h``      (6,)       measured wrench on the end-effector, base frame ``[f, mu]``, N and N m
+``gains``  (G,)       the controller's flat gains (layout defined by its module)
+``model``  (27,)      the parameters the controller believes (:meth:`ScaraParameters.as_array`)
+``state``  (S,)       the controller's internal state, updated in place (may be empty)
+``work``   (W,)       scratch space; a law allocates nothing
+``tau``    (4,)       output: joint torques and force, N m and N
+=========  =========  ==========================================================================
+
+Every array is float64, one-dimensional and C-contiguous.
+"""
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from numba import types
+
+__all__ = [
+    "LAW_SIG", "Controller", "REF_Q", "REF_QD", "REF_QDD", "REF_X", "REF_XD", "REF_XDD", "REF_SIZE",
+    "WRENCH_SIZE",
+]
+
+_vec = types.float64[::1]
+LAW_SIG = types.void(types.float64, types.float64, _vec, _vec, _vec, _vec, _vec, _vec, _vec, _vec, _vec)
+"""numba signature of every control law: ``(t, dt, q, qd, ref, h, gains, model, state, work, tau)``."""
+
+REF_Q, REF_QD, REF_QDD = 0, 4, 8
+"""Offsets of ``q_d``, ``qd_d``, ``qdd_d`` (4 each, joint space) in a reference row."""
+REF_X, REF_XD, REF_XDD = 12, 16, 20
+"""Offsets of ``x_d``, ``xd_d``, ``xdd_d`` (4 each, task space ``[x, y, z, phi]``) in a reference row."""
+REF_SIZE = 24
+"""Length of one reference row."""
+WRENCH_SIZE = 6
+"""Length of the wrench ``h = [f_x, f_y, f_z, mu_x, mu_y, mu_z]``."""
+
+
+def _no_extras(state_log):
+    return {}
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A control law with its data, ready for :func:`scara.sim.simulate`.
+
+    Parameters
+    ----------
+    name : str
+        Short name of the controller family (``"robust"``, ``"adaptive"``...).
+    law : numba dispatcher
+        The compiled law, signature :data:`LAW_SIG`.
+    gains : (G,) float array
+        Flat gains in the layout the law reads.
+    model : (27,) float array
+        Parameters the controller believes, in :meth:`scara.ScaraParameters.as_array` order.
+    state0 : (S,) float array
+        Initial internal state (S may be 0).
+    work_size : int
+        Length W of the scratch buffer the law needs.
+    extras : callable
+        ``extras(state_log) -> dict`` turning the logged state ``(N, S)`` into named arrays of the
+        result (e.g. ``{"pi_hat": ...}``).
+    """
+
+    name: str
+    law: object
+    gains: np.ndarray
+    model: np.ndarray
+    state0: np.ndarray
+    work_size: int
+    extras: Callable = _no_extras
