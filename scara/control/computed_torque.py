@@ -1,0 +1,126 @@
+"""Computed torque (inverse dynamics control) in joint space.
+
+``tau = B(q) (qdd_d + K_D (qd_d - qd) + K_P (q_d - q)) + C(q, qd) qd + g(q)``
+
+with ``B, C, g`` from the model the controller believes. With an exact model, the plant's dynamics
+``B qdd + C qd + g = tau`` become ``qdd = qdd_d + K_D ed + K_P e``: the error ``e = q_d - q`` obeys
+``ed' + K_D ed + K_P e = 0`` per joint, decoupled and linear, whatever the configuration.
+
+Default gains (:class:`Gains`): ``K_P = 400 1/s^2``, ``K_D = 40 1/s`` on every joint, i.e. the
+characteristic polynomial ``s^2 + 40 s + 400 = (s + 20)^2``: a double closed-loop pole at
+``-20 rad/s`` (critically damped, settling in about ``4.7 / 20 = 0.24 s`` to 1 %). At the 1 kHz
+sample rate, ``20 rad/s * 1 ms = 0.02``: the zero-order hold's delay (``dt / 2``) barely shifts these
+poles.
+
+With a wrong model, e.g. an unknown payload ``m_p`` on the end-effector, the prismatic joint 3 (whose
+inertia ``B_33`` is constant and whose gravity term is ``(m_3 + m_p) g0``) obeys
+``(B_33 + m_p) ed' + B_33 (K_D ed + K_P e) = m_p (qdd_d,3 + g0)``: at rest the height error settles at
+``e_3 = m_p g0 / (B_33 K_P)`` (about 11.6 mm for 4 kg with the defaults), the offset the robust and
+adaptive controllers remove.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .. import compiled as _c
+from ..errors import ScaraValueError
+from ..params import ScaraParameters
+from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
+
+__all__ = ["Gains", "controller", "computed_torque_law", "closed_loop_poles", "WORK_SIZE"]
+
+WORK_SIZE = 40
+"""Scratch the law needs: ``B`` (16), ``C`` (16), ``g`` (4), the commanded acceleration (4)."""
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Gains of computed torque, the book's defaults.
+
+    Parameters
+    ----------
+    KP : float or 4-tuple
+        Proportional gains on ``e = q_d - q``, 1/s^2 (the error dynamics' stiffness), > 0.
+    KD : float or 4-tuple
+        Derivative gains on ``ed = qd_d - qd``, 1/s, > 0.
+    """
+
+    KP: object = 400.0
+    KD: object = 40.0
+
+    def as_array(self):
+        """Flat gains ``[KP (4), KD (4)]`` (8,), validated."""
+        out = []
+        for name in ("KP", "KD"):
+            value = getattr(self, name)
+            try:
+                a = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                raise ScaraValueError(f"{name} must be a number or 4 numbers, got {value!r}") from None
+            a = np.full(4, float(a)) if a.ndim == 0 else a
+            if a.shape != (4,):
+                raise ScaraValueError(f"{name} must be a number or 4 numbers (one per joint), got {value!r}")
+            if not (np.all(np.isfinite(a)) and np.all(a > 0)):
+                raise ScaraValueError(f"{name} must be finite and > 0, got {value!r}")
+            out.append(a)
+        return np.concatenate(out)
+
+
+@njit(LAW_SIG, cache=True, error_model="numpy")
+def computed_torque_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """``tau = B (qdd_d + KD ed + KP e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``)."""
+    B = work[0:16].reshape((4, 4))
+    C = work[16:32].reshape((4, 4))
+    g = work[32:36]
+    a = work[36:40]
+    for i in range(4):
+        e = ref[REF_Q + i] - q[i]
+        ed = ref[REF_QD + i] - qd[i]
+        a[i] = ref[REF_QDD + i] + gains[4 + i] * ed + gains[i] * e
+    _c.inverse_dynamics_into(q, qd, a, model, B, C, g, tau)
+
+
+def closed_loop_poles(gains=None):
+    """Poles of ``s^2 + K_D s + K_P`` per joint, (4, 2) complex array, rad/s.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+        Default :class:`Gains`.
+    """
+    g = (gains or Gains()).as_array()
+    return np.array([np.roots([1.0, g[4 + i], g[i]]) for i in range(4)])
+
+
+def controller(gains=None, model=None):
+    """Computed torque ready for :func:`scara.sim.simulate`.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+        Default :class:`Gains` (the book's).
+    model : ScaraParameters, optional
+        The parameters the controller believes (default the book's robot without payload).
+
+    Returns
+    -------
+    scara.control.law.Controller
+
+    Examples
+    --------
+    >>> c = controller(Gains(KP=900.0, KD=60.0))
+    >>> c.gains.tolist()
+    [900.0, 900.0, 900.0, 900.0, 60.0, 60.0, 60.0, 60.0]
+    """
+    gains = Gains() if gains is None else gains
+    if not isinstance(gains, Gains):
+        raise ScaraValueError(f"gains must be a computed_torque.Gains, got {type(gains).__name__}")
+    model = ScaraParameters() if model is None else model
+    if not isinstance(model, ScaraParameters):
+        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    return Controller(
+        name="computed_torque", law=computed_torque_law, gains=gains.as_array(),
+        model=np.array(model.as_array()), state0=np.zeros(0), work_size=WORK_SIZE,
+    )  # fmt: skip

@@ -1,0 +1,288 @@
+"""The one simulation engine of the dynamic chapters.
+
+The controller runs at its sample period ``dt`` and its torque is held (zero-order hold) while the
+plant is integrated by classical RK4 with ``substeps`` steps per sample. The whole loop is one numba
+kernel, compiled once with an explicit signature and cached: the control law and the environment
+come in as first-class functions (``types.FunctionType(LAW_SIG)``, ``types.FunctionType(ENV_SIG)``),
+so every controller and environment runs in the same compiled engine, and gains, masses and the
+reference come in as arrays, so changing them never recompiles.
+
+One sample ``k`` (time ``t_k = k dt``):
+
+1. measure ``q, qd``; stop if they are not finite or ``|qd_i|`` exceeds the speed limit;
+2. the environment's wrench ``h`` at the measured state, the law ``tau = law(t_k, q, qd, ref_k, h)``;
+3. saturate ``tau`` at the plant's torque limits and log the sample;
+4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
+from ..errors import ScaraValueError, SimulationDiverged
+from .environment import ENV_SIG, accepts_signature
+from .plant import Plant
+from .reference import joint_reference
+from .result import SimResult
+from .step import pose_into, rk4_sample
+
+__all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]
+
+SUBSTEPS = 1
+"""Default RK4 steps per controller sample (see ``benchmarks/bench_sim.py`` for the convergence study)."""
+
+SPEED_LIMIT = (50.0, 50.0, 10.0, 50.0)
+"""Default joint speeds (rad/s, rad/s, m/s, rad/s) beyond which a run counts as diverged: some 50 times
+the report path's peak joint speeds, and beyond what the motors can turn."""
+
+_OK, _NOT_FINITE, _TOO_FAST, _BAD_TORQUE, _SINGULAR = 0, 1, 2, 3, 4
+_REASONS = {
+    _NOT_FINITE: "the state became non-finite (NaN or inf)",
+    _TOO_FAST: "a joint speed exceeded the speed limit",
+    _BAD_TORQUE: "the control law returned a non-finite torque",
+    _SINGULAR: "the plant's inertia matrix lost positive definiteness",
+}
+
+_v = types.float64[::1]
+_m = types.float64[:, ::1]
+_f = types.float64
+_i = types.int64
+LAW_TYPE = types.FunctionType(LAW_SIG)
+ENV_TYPE = types.FunctionType(ENV_SIG)
+ENGINE_SIG = types.UniTuple(_i, 2)(
+    LAW_TYPE, ENV_TYPE, types.boolean, _m, _f, _i, _v, _v, _v, _v, _v, _v, _v, _v, _v, _f, _v, _v, _v,
+    _m, _m, _m, _m, _m, _m,
+)  # fmt: skip
+"""Signature of the engine kernel (see :func:`_engine`)."""
+
+
+@njit(ENGINE_SIG, cache=True, error_model="numpy")
+def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
+            tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):  # fmt: skip
+    """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
+    n = ref.shape[0]
+    n_state = state.shape[0]
+    mats = np.zeros((3, 4, 4))
+    J = np.zeros((6, 4))
+    vecs = np.zeros((15, 4))
+    hs = np.zeros(6)
+    q = q0.copy()
+    qd = qd0.copy()
+    qm = np.zeros(4)
+    qdm = np.zeros(4)
+    x = np.zeros(4)
+    xd = np.zeros(4)
+    h = np.zeros(6)
+    tau = np.zeros(4)
+    for k in range(n):
+        t = k * dt
+        for i in range(4):
+            if not (math.isfinite(q[i]) and math.isfinite(qd[i])):
+                return 1, k
+            if abs(qd[i]) > speed_limit[i]:
+                return 2, k
+            qm[i] = q[i]
+            qdm[i] = qd[i]
+        pose_into(q, qd, P, mats[0], J, x, xd)
+        if with_env:
+            env(t, qm, qdm, x, xd, env_params, h)
+        law(t, dt, qm, qdm, ref[k], h, gains, model, state, work, tau)
+        for i in range(4):
+            if not math.isfinite(tau[i]):
+                return 3, k
+            if tau[i] > tau_max[i]:
+                tau[i] = tau_max[i]
+            elif tau[i] < -tau_max[i]:
+                tau[i] = -tau_max[i]
+            q_out[k, i] = q[i]
+            qd_out[k, i] = qd[i]
+            tau_out[k, i] = tau[i]
+            x_out[k, i] = x[i]
+        for i in range(6):
+            h_out[k, i] = h[i]
+        for i in range(n_state):
+            state_out[k, i] = state[i]
+        if k == n - 1:
+            break
+        if not rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, mats, J,
+                          vecs, hs):  # fmt: skip
+            return 4, k + 1
+    return 0, n
+
+
+def _vector(value, name, size=None, finite=True):
+    try:
+        a = np.array(value, dtype=float, ndmin=1)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"{name} must be an array of numbers, got {value!r}") from None
+    if a.ndim != 1 or (size is not None and a.shape != (size,)):
+        want = f"shape ({size},)" if size is not None else "a 1-D array"
+        raise ScaraValueError(f"{name} must have {want}, got shape {a.shape}: {value!r}")
+    if finite and not np.all(np.isfinite(a)):
+        raise ScaraValueError(f"{name} must be finite, got {value!r}")
+    return np.ascontiguousarray(a)
+
+
+def _check_controller(controller):
+    if not isinstance(controller, Controller):
+        raise ScaraValueError(f"controller must be a scara.control.law.Controller, got {type(controller).__name__}")
+    if not accepts_signature(controller.law, LAW_SIG):
+        raise ScaraValueError(
+            f"controller.law of {controller.name!r} must be compiled with scara.control.law.LAW_SIG, "
+            f"got {controller.law!r}"
+        )
+    gains = _vector(controller.gains, f"controller.gains of {controller.name!r}")
+    model = _vector(controller.model, f"controller.model of {controller.name!r}", 27)
+    state = _vector(controller.state0, f"controller.state0 of {controller.name!r}")
+    w = controller.work_size
+    if isinstance(w, bool) or not isinstance(w, (int, np.integer)) or w < 0:
+        raise ScaraValueError(f"controller.work_size of {controller.name!r} must be an int >= 0, got {w!r}")
+    return gains, model, state, np.zeros(int(w))
+
+
+def _check_reference(reference, dt, duration):
+    if reference is None:
+        return joint_reference(dt=dt, duration=duration)
+    try:
+        t, ref = reference
+    except (TypeError, ValueError):
+        raise ScaraValueError("reference must be a pair (t (N,), ref (N, 24)) as joint_reference returns") from None
+    t = np.asarray(t, dtype=float)
+    ref = np.asarray(ref, dtype=float)
+    if t.ndim != 1 or ref.shape != (len(t), REF_SIZE) or len(t) < 2:
+        raise ScaraValueError(
+            f"reference must be (t (N,), ref (N, {REF_SIZE})) with N >= 2, got shapes {t.shape}, {ref.shape}"
+        )
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(ref))):
+        raise ScaraValueError("reference must be finite")
+    steps = np.diff(t)
+    if abs(t[0]) > 1e-12 or np.max(np.abs(steps - dt)) > 1e-9 * max(dt, 1.0):
+        raise ScaraValueError(
+            f"reference times must be k * dt from 0 with dt = {dt!r} s, got t[0] = {t[0]!r}, steps in "
+            f"[{steps.min()!r}, {steps.max()!r}] s"
+        )
+    if duration > t[-1] + 1e-9 * dt:
+        raise ScaraValueError(f"duration = {duration!r} s is beyond the reference, which ends at {t[-1]!r} s")
+    return t, ref
+
+
+def _check_stiffness(plant, P, q0, h):
+    """The friction's rate ``(b + f_c / v_eps) / B_ii`` times the RK4 step must stay in RK4's stability region."""
+    if not (np.any(plant.viscous) or np.any(plant.coulomb)):
+        return
+    from .. import compiled
+
+    B = np.empty((4, 4))
+    compiled.inertia(q0, P, B)
+    rate = (plant.viscous + plant.coulomb / plant.coulomb_speed) / np.diag(B)
+    i = int(np.argmax(rate))
+    if rate[i] * h > 2.5:
+        raise ScaraValueError(
+            f"friction of joint {i + 1} is too stiff for the RK4 step {h:.3g} s: (viscous + coulomb / coulomb_speed)"
+            f" / B_ii = {rate[i]:.4g} 1/s, so step * rate = {rate[i] * h:.3g} > 2.5 (RK4 is stable below about 2.8);"
+            f" raise coulomb_speed = {plant.coulomb_speed!r} or substeps"
+        )
+
+
+def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS, duration=30.0, q0=None, qd0=None,
+             speed_limit=SPEED_LIMIT):  # fmt: skip
+    """Run a controller on the plant along a reference.
+
+    Parameters
+    ----------
+    controller : scara.control.law.Controller
+        The law, its gains, the model it believes and its initial state (a controller module's
+        ``controller()`` factory builds one).
+    plant : Plant, optional
+        The robot that moves (default ``Plant()``: the book's robot, no payload, no friction).
+    reference : (t (N,), ref (N, 24)), optional
+        Times ``k dt`` and reference rows (:func:`joint_reference`); default the report's path
+        sampled at ``dt``.
+    dt : float
+        Controller sample period, s (> 0); the torque is held over it.
+    substeps : int
+        RK4 steps of the plant per sample (>= 1), default :data:`SUBSTEPS`.
+    duration : float
+        Simulated time, s (> 0, within the reference); ``N = round(duration / dt) + 1`` samples.
+    q0, qd0 : (4,) arrays, optional
+        Initial joint positions (rad, m) and velocities (rad/s, m/s); default the reference's
+        ``q_d(0)`` and ``qd_d(0)``.
+    speed_limit : float or (4,) array
+        Joint speeds beyond which the run counts as diverged (rad/s, m/s); default :data:`SPEED_LIMIT`.
+
+    Returns
+    -------
+    SimResult
+
+    Raises
+    ------
+    SimulationDiverged
+        When the state becomes non-finite, a joint speed exceeds ``speed_limit``, the law returns a
+        non-finite torque or the plant's inertia loses positive definiteness; it carries ``time`` and the
+        partial ``result`` (the samples before).
+    ScaraValueError
+        For invalid arguments, before running.
+    """
+    gains, model, state, work = _check_controller(controller)
+    if plant is None:
+        plant = Plant()
+    if not isinstance(plant, Plant):
+        raise ScaraValueError(f"plant must be a scara.sim.Plant, got {type(plant).__name__}")
+    try:
+        dt = float(dt)
+        duration = float(duration)
+    except (TypeError, ValueError):
+        raise ScaraValueError(
+            f"dt and duration must be numbers in s, got dt = {dt!r}, duration = {duration!r}"
+        ) from None
+    if not (math.isfinite(dt) and dt > 0):
+        raise ScaraValueError(f"dt must be a positive sample period in s, got {dt!r}")
+    if not (math.isfinite(duration) and duration >= dt):
+        raise ScaraValueError(f"duration must be finite and at least one sample dt = {dt!r} s, got {duration!r}")
+    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
+        raise ScaraValueError(f"substeps must be a positive int, got {substeps!r}")
+    t, ref = _check_reference(reference, dt, duration)
+    n = int(round(duration / dt)) + 1
+    t = np.array(t[:n])
+    ref = np.array(ref[:n], dtype=float, order="C")  # a writable copy: the law's row argument is writable
+    q0 = ref[0, REF_Q : REF_Q + 4].copy() if q0 is None else _vector(q0, "q0", 4)
+    qd0 = ref[0, REF_QD : REF_QD + 4].copy() if qd0 is None else _vector(qd0, "qd0", 4)
+    limit = np.asarray(speed_limit, dtype=float)
+    limit = np.full(4, float(limit)) if limit.ndim == 0 else limit
+    if limit.shape != (4,) or np.any(np.isnan(limit)) or np.any(limit <= 0):
+        raise ScaraValueError(f"speed_limit must be a positive number or 4 positive numbers, got {speed_limit!r}")
+    P = np.array(plant.true_params.as_array(), dtype=float)
+    _check_stiffness(plant, P, q0, dt / substeps)
+
+    S = len(state)
+    q_out = np.zeros((n, 4))
+    qd_out = np.zeros((n, 4))
+    tau_out = np.zeros((n, 4))
+    x_out = np.zeros((n, 4))
+    h_out = np.zeros((n, WRENCH_SIZE))
+    state_out = np.zeros((n, S))
+    status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, int(substeps), q0, qd0,
+                        gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
+                        plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
+                        q_out, qd_out, tau_out, x_out, h_out, state_out)  # fmt: skip
+    m = n if status == _OK else k
+    result = SimResult(
+        t=t[:m], q=q_out[:m], qd=qd_out[:m], tau=tau_out[:m], x=x_out[:m],
+        x_d=ref[:m, REF_X : REF_X + 4].copy(), q_d=ref[:m, REF_Q : REF_Q + 4].copy(), h=h_out[:m],
+        extras=controller.extras(state_out[:m]), controller=controller.name,
+        status="ok" if status == _OK else f"diverged at t = {t[min(k, n - 1)]:.4f} s: {_REASONS[status]}", dt=dt,
+    )  # fmt: skip
+    if status != _OK:
+        raise SimulationDiverged(f"{controller.name} simulation {result.status}", float(t[min(k, n - 1)]), result)
+    return result
+
+
+def warm_up():
+    """Compile, or load from numba's cache, the engine and the controllers of the book with a tiny run."""
+    from ..control import computed_torque, pd_gravity
+
+    reference = joint_reference(dt=1e-3, duration=0.01)
+    for module in (computed_torque, pd_gravity):
+        simulate(module.controller(), reference=reference, duration=0.002)

@@ -1,0 +1,126 @@
+"""Numbers that summarise a simulation: tracking errors, torque effort, chattering.
+
+Every function takes a :class:`~scara.sim.SimResult` (or anything with ``t``, ``e`` and ``tau``).
+
+Chattering is measured two ways:
+
+* the torque's total variation per second, ``sum_k |tau_{k+1} - tau_k| / T`` (N m/s): a smooth torque
+  of amplitude A and frequency f gives about ``4 A f``; a switching one, ``2 A`` per switch;
+* the fraction of the torque's power (its variance, the mean removed) above a cut-off frequency,
+  from the FFT of the sampled torque. The default cut-off :data:`CHATTER_CUTOFF` = 50 Hz lies more
+  than ten times above the closed-loop bandwidths of the book's controllers (poles at 20 rad/s, about
+  3 Hz) and the content of the report's path (segments of seconds): torque there is no longer tracking,
+  it is switching the actuators cannot follow.
+"""
+
+import numpy as np
+
+from ..errors import ScaraValueError
+
+__all__ = [
+    "CHATTER_CUTOFF", "position_error", "error_stats", "torque_rms", "torque_total_variation",
+    "chattering_power_fraction",
+]  # fmt: skip
+
+CHATTER_CUTOFF = 50.0
+"""Default cut-off frequency of :func:`chattering_power_fraction`, Hz."""
+
+
+def _after(result, settle):
+    t = np.asarray(result.t)
+    try:
+        settle = float(settle)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"settle must be a time in s, got {settle!r}") from None
+    if not np.isfinite(settle) or settle < 0:
+        raise ScaraValueError(f"settle must be finite and >= 0 s, got {settle!r}")
+    mask = t >= t[0] + settle - 1e-12
+    if not np.any(mask):
+        raise ScaraValueError(f"settle = {settle!r} s leaves no sample (the run lasts {t[-1] - t[0]!r} s)")
+    return mask
+
+
+def position_error(result):
+    """Norm of the position error ``|p_d - p|`` over time, m, (N,)."""
+    return np.linalg.norm(np.asarray(result.e)[:, :3], axis=1)
+
+
+def error_stats(result, settle=0.0):
+    """RMS and maximum of the position and orientation errors after a settling time.
+
+    Parameters
+    ----------
+    result : SimResult
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out, >= 0.
+
+    Returns
+    -------
+    dict
+        ``position_rms``, ``position_max`` (m), ``orientation_rms``, ``orientation_max`` (rad, of
+        ``|phi_d - phi|``), ``z_max`` (m, of ``|z_d - z|``).
+    """
+    mask = _after(result, settle)
+    p = position_error(result)[mask]
+    o = np.abs(np.asarray(result.e)[mask, 3])
+    z = np.abs(np.asarray(result.e)[mask, 2])
+    return {
+        "position_rms": float(np.sqrt(np.mean(p**2))), "position_max": float(p.max()),
+        "orientation_rms": float(np.sqrt(np.mean(o**2))), "orientation_max": float(o.max()),
+        "z_max": float(z.max()),
+    }  # fmt: skip
+
+
+def torque_rms(result, settle=0.0):
+    """RMS of each joint's torque after ``settle`` s, (4,) (N m, N for joint 3)."""
+    mask = _after(result, settle)
+    return np.sqrt(np.mean(np.asarray(result.tau)[mask] ** 2, axis=0))
+
+
+def torque_total_variation(result, settle=0.0):
+    """Total variation of each joint's torque per second, ``sum |tau_{k+1} - tau_k| / T``, (4,) (N m/s, N/s)."""
+    mask = _after(result, settle)
+    tau = np.asarray(result.tau)[mask]
+    t = np.asarray(result.t)[mask]
+    if len(t) < 2:
+        raise ScaraValueError("the torque's total variation needs at least two samples")
+    return np.sum(np.abs(np.diff(tau, axis=0)), axis=0) / (t[-1] - t[0])
+
+
+def chattering_power_fraction(result, cutoff=CHATTER_CUTOFF, settle=0.0):
+    """Fraction of each joint's torque power (mean removed) above ``cutoff`` Hz, (4,) in [0, 1].
+
+    Parameters
+    ----------
+    result : SimResult
+    cutoff : float
+        Cut-off frequency, Hz, in ``(0, 1 / (2 dt))`` (below the Nyquist frequency).
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out.
+
+    Returns
+    -------
+    (4,) array
+        ``sum_{f > cutoff} |X(f)|^2 / sum_{f > 0} |X(f)|^2`` of the real FFT ``X`` of the torque
+        minus its mean; 0 for a constant torque.
+    """
+    mask = _after(result, settle)
+    tau = np.asarray(result.tau)[mask]
+    t = np.asarray(result.t)[mask]
+    if len(t) < 4:
+        raise ScaraValueError("the torque spectrum needs at least four samples")
+    dt = float(t[1] - t[0])
+    nyquist = 0.5 / dt
+    try:
+        cutoff = float(cutoff)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"cutoff must be a frequency in Hz, got {cutoff!r}") from None
+    if not (0 < cutoff < nyquist):
+        raise ScaraValueError(f"cutoff must be in (0, {nyquist:g}) Hz (the Nyquist frequency), got {cutoff!r}")
+    X = np.fft.rfft(tau - tau.mean(axis=0), axis=0)
+    f = np.fft.rfftfreq(len(t), dt)
+    power = np.abs(X) ** 2
+    total = power[f > 0].sum(axis=0)
+    high = power[f > cutoff].sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, high / np.where(total > 0, total, 1.0), 0.0)
