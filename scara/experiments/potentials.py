@@ -1,0 +1,368 @@
+"""Motion planning with artificial potentials (section 9): the robot pushed and pulled by a field.
+
+The dynamic experiment, :func:`potential_field`: the plant of :mod:`scara.sim` with the field as its
+environment (:mod:`scara.sim.fields`, force ``-grad U - D pd`` through ``J^T``) and a controller
+that only compensates gravity (:mod:`scara.control.gravity_compensation`). Gravity is compensated
+because the field is horizontal and nothing else would hold the vertical axis: the quill would fall
+freely (``gravity="felt"`` shows it). With the exact model the compensation's work cancels gravity's,
+so without damping the conserved energy is ``E = T + U`` (kinetic plus field); with gravity felt it
+is ``T + U + m g z``.
+
+The run goes in chunks of :data:`CHUNK` s and stops (``stop=True``) at the first sample where
+
+* the goal is reached: distance below ``tolerance`` (default :data:`GOAL_TOLERANCE`) and speed
+  below :data:`SPEED_TOLERANCE`; or
+* a local minimum holds the robot (:class:`LocalMinimumRule`): for ``hold`` s on end, the gradient's
+  norm stays below ``gradient`` times the goal's peak pull, the speed below ``speed`` and the
+  distance to the goal above ``tolerance``.
+
+The result's ``status`` then says which (``extras["outcome"]`` is ``"goal"``, ``"local_minimum"``
+or, when ``duration`` ran out first, ``"timeout"``); a run that was not asked to stop has
+``status == "ok"`` and outcome ``"timeout"``.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..control import gravity_compensation
+from ..errors import ScaraValueError, SimulationDiverged
+from ..potentials import (
+    DLS_DAMPING, GOAL_TOLERANCE, KINEMATIC_GAIN, Field, Goal, Obstacle, check_reachable, run_kinematic,
+)  # fmt: skip
+from ..robot import Scara
+from ..sim import SUBSTEPS, SimResult, simulate
+from ..sim.fields import field_plant
+
+__all__ = [
+    "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
+    "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift", "obstacle_clearance", "START_Z",
+]  # fmt: skip
+
+DAMPING = 30.0
+"""Default damping ``D`` on the end-effector's horizontal velocity, N s/m."""
+
+START = (0.8, -0.4)
+"""Default start of the end-effector ``(x, y)``, m."""
+
+START_Z = 0.5
+"""Height of the end-effector at the start, m (the field does not move it)."""
+
+CHUNK = 0.25
+"""Length of the pieces a stoppable run is simulated in, s."""
+
+SPEED_TOLERANCE = 0.01
+"""Speed below which the end-effector counts as at rest, m/s."""
+
+
+@dataclass(frozen=True)
+class LocalMinimumRule:
+    """When a run counts as trapped by a local minimum of the field.
+
+    Parameters
+    ----------
+    gradient : float
+        Largest gradient norm, as a fraction of the goal's peak pull ``height / (spread sqrt(e))``.
+    speed : float
+        Largest end-effector speed, m/s.
+    hold : float
+        How long both must hold with the goal farther than the tolerance, s.
+    """
+
+    gradient: float = 0.01
+    speed: float = SPEED_TOLERANCE
+    hold: float = 0.5
+
+    def __post_init__(self):
+        for name in ("gradient", "speed", "hold"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ScaraValueError(f"LocalMinimumRule.{name} must be a positive number, got {v!r}")
+
+
+# The report's three videos (configurations of obstacles) and a trap: start, goal and obstacles (x, y[, spread,
+# height]) with the goal's default spread and height.
+SLALOMS = (
+    {"start": (0.8, -0.4), "goal": (-0.5, 0.55), "obstacles": ((0.45, 0.05, 0.15, 15.0), (0.05, 0.4, 0.12, 15.0))},
+    {"start": (-0.3, -0.8), "goal": (0.7, 0.5), "obstacles": ((0.3, -0.45, 0.15, 15.0), (0.35, 0.05, 0.12, 15.0))},
+    {"start": (0.65, 0.6), "goal": (0.5, -0.75),
+     "obstacles": ((0.85, 0.1, 0.12, 15.0), (0.3, 0.15, 0.15, 15.0), (0.7, -0.4, 0.1, 10.0))},
+)
+"""Three configurations of obstacles in which the robot slaloms to the goal (the report's three videos)."""
+
+LOCAL_MINIMUM = {"start": (0.8, -0.4), "goal": (-0.6, 0.4),
+                 "obstacles": ((0.45, 0.15, 0.12, 15.0), (0.2, 0.0, 0.12, 15.0), (0.2, -0.3, 0.12, 15.0))}
+"""A configuration with a local minimum of the field between the start and the goal."""
+
+
+def _obstacle(i, spec):
+    if isinstance(spec, Obstacle):
+        return spec
+    bad = f"obstacles[{i}] must be an Obstacle or (x, y[, spread[, height]]) in m, m, m, J, got {spec!r}"
+    try:
+        values = tuple(float(v) for v in spec)
+    except (TypeError, ValueError):
+        raise ScaraValueError(bad) from None
+    if not 2 <= len(values) <= 4:
+        raise ScaraValueError(bad)
+    kw = dict(zip(("spread", "height"), values[2:]))
+    try:
+        return Obstacle(values[:2], **kw)
+    except ScaraValueError as err:
+        raise ScaraValueError(f"obstacles[{i}]: {err}") from None
+
+
+def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
+    """A :class:`~scara.potentials.Field` from a goal point and obstacle specifications.
+
+    Parameters
+    ----------
+    goal : (x, y) or Goal
+        The goal, m (a :class:`Goal` keeps its own spread and height).
+    obstacles : sequence
+        Each an :class:`Obstacle` or ``(x, y[, spread[, height]])`` (m, m, J).
+    goal_spread, goal_height : float, optional
+        The goal's spread (m) and depth (J); defaults :class:`Goal`'s.
+    """
+    if not isinstance(goal, Goal):
+        kw = {}
+        if goal_spread is not None:
+            kw["spread"] = goal_spread
+        if goal_height is not None:
+            kw["height"] = goal_height
+        goal = Goal(goal, **kw)
+    if obstacles is None:
+        obstacles = ()
+    try:
+        specs = list(obstacles)
+    except TypeError:
+        raise ScaraValueError(f"obstacles must be a sequence, got {obstacles!r}") from None
+    return Field(goal, tuple(_obstacle(i, o) for i, o in enumerate(specs)))
+
+
+def _start(robot, start, elbow, q0):
+    if q0 is not None:
+        q0 = np.array(q0, dtype=float)
+        if q0.shape != (4,) or not np.all(np.isfinite(q0)):
+            raise ScaraValueError(f"q0 must be 4 finite numbers (rad, rad, m, rad), got {q0!r}")
+        return q0
+    check_reachable(start, robot.reach, "start")
+    return robot.ikine([start[0], start[1], START_Z, 0.0], elbow=elbow)
+
+
+def _run_length(flag):
+    """For each sample, how many consecutive samples up to it have ``flag`` true."""
+    run = np.zeros(len(flag), dtype=int)
+    c = 0
+    for i, f in enumerate(flag):
+        c = c + 1 if f else 0
+        run[i] = c
+    return run
+
+
+def _derived(robot, fld, q, qd, x):
+    pd = np.einsum("nij,nj->ni", robot.jacobian(q)[:, :2, :], qd)
+    return {
+        "goal_distance": np.hypot(*(x[:, :2] - fld.goal.position).T),
+        "speed": np.hypot(pd[:, 0], pd[:, 1]),
+        "gradient_norm": np.linalg.norm(fld.gradient(x[:, :2]), axis=1),
+    }
+
+
+def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], damping=DAMPING, goal_spread=None,
+                    goal_height=None, start=START, elbow=1, q0=None, qd0=None, duration=20.0, dt=1e-3,
+                    substeps=SUBSTEPS, gravity="compensated", stop=True, tolerance=GOAL_TOLERANCE,
+                    local_minimum=None, payload=0.0, robot=None):  # fmt: skip
+    """The robot in a potential field: gravity compensated, pushed by ``-grad U - D pd`` through ``J^T``.
+
+    Parameters
+    ----------
+    goal : (x, y) or Goal
+        The goal, m, inside the workspace.
+    obstacles : sequence
+        :class:`Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, J); default the first slalom.
+    damping : float
+        ``D``, N s/m (>= 0); 0 makes the robot a nonlinear mass-spring system.
+    goal_spread, goal_height : float, optional
+        The goal's spread (m) and depth (J), default :class:`Goal`'s.
+    start : (x, y)
+        Start of the end-effector, m (at height :data:`START_Z`, yaw 0), ignored when ``q0`` is given.
+    elbow : {1, -1}
+        Arm configuration at the start.
+    q0, qd0 : (4,) arrays, optional
+        Initial joints and joint velocities (default at rest).
+    duration : float
+        Longest simulated time, s.
+    dt : float
+        Sample period, s; the plant is integrated by RK4 with ``substeps`` steps per sample.
+    substeps : int
+        RK4 steps per sample.
+    gravity : {"compensated", "felt"}
+        Whether the controller cancels gravity (the field then moves the arm alone) or commands nothing.
+    stop : bool
+        Stop at the goal or at a local minimum (module docstring); False runs the whole ``duration``.
+    tolerance : float
+        Distance to the goal that counts as reached, m.
+    local_minimum : LocalMinimumRule, optional
+        The trap-detection rule (default ``LocalMinimumRule()``).
+    payload : float
+        Mass at the end-effector, kg (the compensation then uses the model with the payload).
+    robot : Scara, optional
+        Default ``Scara()``.
+
+    Returns
+    -------
+    SimResult
+        ``x_d`` holds the goal (with the start's height and yaw), so ``e[:, :2]`` is the way left;
+        ``extras``: ``goal_distance``, ``speed`` (m/s), ``gradient_norm`` (N), ``potential``,
+        ``kinetic``, ``gravity_energy``, ``energy`` (J), ``obstacle_distance`` (N, n_obstacles) in m,
+        ``field`` (the flat field), ``outcome`` (str).
+
+    Raises
+    ------
+    UnreachableError
+        When the goal or the start lies outside the workspace.
+    ScaraValueError
+        For a non-positive spread or height, an obstacle on the goal, other bad arguments.
+    SimulationDiverged
+        If the run diverges (with the partial result).
+    """
+    robot = Scara() if robot is None else robot
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a scara.Scara, got {robot!r}")
+    fld = make_field(goal, obstacles, goal_spread, goal_height)
+    check_reachable(fld.goal.position, robot.reach, "goal")
+    if gravity not in ("compensated", "felt"):
+        raise ScaraValueError(f"gravity must be 'compensated' or 'felt', got {gravity!r}")
+    tolerance = float(tolerance)
+    if not (math.isfinite(tolerance) and tolerance > 0):
+        raise ScaraValueError(f"tolerance must be a positive distance in m, got {tolerance!r}")
+    rule = LocalMinimumRule() if local_minimum is None else local_minimum
+    if not isinstance(rule, LocalMinimumRule):
+        raise ScaraValueError(f"local_minimum must be a LocalMinimumRule, got {rule!r}")
+    q = _start(robot, start, elbow, q0)
+    qd = np.zeros(4) if qd0 is None else np.array(qd0, dtype=float)
+    if qd.shape != (4,) or not np.all(np.isfinite(qd)):
+        raise ScaraValueError(f"qd0 must be 4 finite numbers, got {qd0!r}")
+    duration = float(duration)
+    if not (math.isfinite(duration) and duration > 0):
+        raise ScaraValueError(f"duration must be a positive time in s, got {duration!r}")
+    plant = field_plant(fld, damping, params=robot.params, payload=payload)
+    model = plant.true_params if gravity == "compensated" else robot.params.replace(g0=0.0)
+    ctrl = gravity_compensation.controller(model)
+    x0 = robot.pose(q)
+    q_start = q.copy()
+    x_goal = np.array([*fld.goal.position, x0[2], x0[3]])
+
+    chunk = min(CHUNK, duration) if stop else duration
+    parts, t0, outcome, status, stop_k = [], 0.0, "timeout", "ok", None
+    steps_hold = int(round(rule.hold / dt))
+    gtol = rule.gradient * fld.goal.peak_force
+    while t0 < duration - 0.5 * dt:
+        length = min(chunk, duration - t0)
+        n = int(round(length / dt)) + 1
+        ref = np.zeros((n, 24))
+        ref[:, 0:4] = q_start
+        ref[:, 12:16] = x_goal
+        try:
+            r = simulate(ctrl, plant, (np.arange(n) * dt, ref), dt=dt, substeps=substeps, duration=length, q0=q,
+                         qd0=qd)  # fmt: skip
+        except SimulationDiverged as err:
+            parts.append((t0, err.result))
+            status = f"diverged at t = {t0 + err.time:.4f} s" + err.result.status.partition(":")[2]
+            break
+        parts.append((t0, r))
+        q, qd, t0 = r.q[-1].copy(), r.qd[-1].copy(), t0 + r.t[-1]
+        if not stop:
+            continue
+        # every sample so far (the last sample of a chunk is the first of the next)
+        qs = np.concatenate([p.q[:-1] for _, p in parts[:-1]] + [parts[-1][1].q])
+        qds = np.concatenate([p.qd[:-1] for _, p in parts[:-1]] + [parts[-1][1].qd])
+        xs = np.concatenate([p.x[:-1] for _, p in parts[:-1]] + [parts[-1][1].x])
+        d = _derived(robot, fld, qs, qds, xs)
+        at_goal = (d["goal_distance"] < tolerance) & (d["speed"] < SPEED_TOLERANCE)
+        trapped = (d["gradient_norm"] < gtol) & (d["speed"] < rule.speed) & (d["goal_distance"] > tolerance)
+        held = _run_length(trapped) >= steps_hold
+        hits = [(int(np.argmax(f)), name) for f, name in ((at_goal, "goal"), (held, "local_minimum")) if f.any()]
+        if hits:
+            stop_k, outcome = min(hits)
+            tk = stop_k * dt
+            p = xs[stop_k, :2]
+            if outcome == "goal":
+                status = f"stopped at t = {tk:.3f} s: goal reached (within {tolerance:g} m, at rest)"
+            else:
+                status = (f"stopped at t = {tk:.3f} s: local minimum at ({p[0]:.3f}, {p[1]:.3f}) m, "
+                          f"{d['goal_distance'][stop_k]:.3f} m from the goal; the gradient's norm "
+                          f"({d['gradient_norm'][stop_k]:.3g} N) and the speed stayed below "
+                          f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")  # fmt: skip
+            break
+    result = _assemble(robot, fld, parts, plant, gravity, ctrl.name, status, outcome, stop_k, dt)
+    if status.startswith("diverged"):
+        raise SimulationDiverged(f"potential field simulation {status}", float(result.t[-1]), result)
+    return result
+
+
+def _assemble(robot, fld, parts, plant, gravity, name, status, outcome, stop_k, dt):
+    cat = {}
+    for key in ("q", "qd", "tau", "x", "x_d", "q_d", "h"):
+        arrays = [getattr(p, key)[:-1] for _, p in parts[:-1]] + [getattr(parts[-1][1], key)]
+        cat[key] = np.concatenate(arrays)
+    m = len(cat["q"]) if stop_k is None else stop_k + 1
+    cat = {k: v[:m] for k, v in cat.items()}
+    t = np.arange(m) * dt
+    heavy = Scara(plant.true_params)
+    extras = _derived(robot, fld, cat["q"], cat["qd"], cat["x"])
+    extras["potential"] = fld.potential(cat["x"][:, :2])
+    extras["kinetic"] = np.reshape(heavy.kinetic_energy(cat["q"], cat["qd"]), m)
+    extras["gravity_energy"] = (np.reshape(heavy.potential_energy(cat["q"]), m) if gravity == "felt"
+                                else np.zeros(m))  # fmt: skip
+    extras["energy"] = extras["kinetic"] + extras["potential"] + extras["gravity_energy"]
+    c = np.array([o.position for o in fld.obstacles]).reshape(-1, 2)
+    extras["obstacle_distance"] = np.linalg.norm(cat["x"][:, None, :2] - c[None], axis=2)
+    extras["field"] = np.array(fld.as_array())
+    extras["damping"] = float(plant.environment_params[0])
+    extras["outcome"] = outcome
+    return SimResult(t=t, **cat, extras=extras, controller=name, status=status, dt=dt)
+
+
+def energy_drift(result):
+    """Largest change of the total energy over the run relative to its largest kinetic energy, ``max|E - E0| / max T``.
+
+    Parameters
+    ----------
+    result : SimResult
+        From :func:`potential_field` (its ``extras["energy"]`` and ``extras["kinetic"]``).
+    """
+    E = result.extras["energy"]
+    T = result.extras["kinetic"]
+    if not np.max(T) > 0:
+        raise ScaraValueError("energy_drift needs a run that moves (its kinetic energy stayed 0)")
+    return float(np.max(np.abs(E - E[0])) / np.max(T))
+
+
+def obstacle_clearance(result):
+    """Smallest distance from the end-effector to each obstacle's centre over the run, m, (n_obstacles,)."""
+    return result.extras["obstacle_distance"].min(axis=0)
+
+
+def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], method="dls", order=1,
+                        goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, duration=10.0, dt=1e-3,
+                        gain=KINEMATIC_GAIN, mass=1.0, damping=0.0, dls_damping=DLS_DAMPING, switch=0.0,
+                        robot=None):  # fmt: skip
+    """The kinematic variant: joints moved by ``J^#`` of the field's velocity (or acceleration) command.
+
+    Parameters as :func:`potential_field` and :func:`scara.potentials.run_kinematic` (``method``
+    ``"inverse"`` or ``"dls"``, ``order`` 1 or 2, ``gain`` (m/s)/N, ``mass`` kg, ``damping`` N s/m,
+    ``dls_damping`` m, ``switch`` m^2).
+
+    Returns
+    -------
+    scara.potentials.KinematicResult
+    """
+    robot = Scara() if robot is None else robot
+    fld = make_field(goal, obstacles, goal_spread, goal_height)
+    check_reachable(fld.goal.position, robot.reach, "goal")
+    q = _start(robot, start, elbow, q0)
+    return run_kinematic(fld, q, robot.P, method=method, order=order, dt=dt, duration=duration, gain=gain,
+                         mass=mass, damping=damping, dls_damping=dls_damping, switch=switch)  # fmt: skip

@@ -1,0 +1,554 @@
+"""Artificial potentials in the plane of the arm: Gaussian goals and obstacles, their gradients, a kinematic planner.
+
+The SCARA's arm (joints 1 and 2) sets the end-effector's horizontal position ``p = (x, y)``; the
+potentials live in that plane. A field is a sum of Gaussians
+
+``U(p) = sum_i a_i exp(-|p - c_i|^2 / (2 s_i^2))``,   ``grad U(p) = -sum_i a_i exp(...) (p - c_i) / s_i^2``
+
+with centre ``c_i`` (m), spread ``s_i`` (m) and signed height ``a_i`` (J): the goal is a well
+(``a = -height``, :class:`Goal`), each obstacle a hill (``a = +height``, :class:`Obstacle`). The
+force on the end-effector is ``f = -grad U(p)`` (N), horizontal: the field exerts no vertical force
+and no moment, so it leaves the height ``z`` and the yaw ``phi`` alone (in the dynamic model they
+keep their initial values unless something else moves them; the kinematic planner below commands
+zero rate for both).
+
+Far from its centre a Gaussian well pulls with a force that fades as ``exp(-r^2 / 2 s^2)``: the
+goal's spread must be of the size of the workspace for the pull to reach across it.
+
+The flat layout of a field, :meth:`Field.as_array`, is ``[n, c_x, c_y, s, a, ...]`` (``1 + 4 n``
+numbers, the goal first); the compiled :func:`field_potential` and :func:`field_gradient` read it,
+inside the simulation engine's environment (:mod:`scara.sim.fields`) and in the kinematic kernel
+(:func:`run_kinematic`).
+
+The kinematic planner moves the joints without dynamics, like closed-loop inverse kinematics with
+the field in place of a reference, task ``[x, y, z, phi]`` (analytic Jacobian ``J``, square):
+
+* ``order=1``, a gradient flow: ``qd = J^# v`` with ``v = [-k grad U(p), 0, 0]``;
+* ``order=2``, a unit point mass in the field: ``qdd = J^# (a - Jd qd)`` with
+  ``a = [(-grad U(p) - D pd) / m, 0, 0]``,
+
+where ``J^#`` is the plain inverse ``J^-1`` or damped least squares
+``J^T (J J^T + lambda^2 I)^-1``. With ``switch = w0 > 0`` the damping turns on only near a
+singularity: ``lambda^2 = lambda_0^2 (1 - (w / w0)^2)`` when the arm's manipulability
+``w = |det J_xy| = a1 a2 |sin theta2|`` falls below ``w0``, else 0 (the plain inverse).
+Euler steps as in CLIK (``order=1``) and semi-implicit Euler (``order=2``: velocity first, then
+position), step ``dt``.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from . import compiled as _c
+from .errors import ScaraValueError, UnreachableError
+from .smallmat import solve4, solve_spd4
+
+__all__ = [
+    "Goal", "Obstacle", "Field", "GOAL_TOLERANCE", "field_potential", "field_gradient", "check_reachable",
+    "stationary_point", "KinematicResult", "run_kinematic", "KINEMATIC_METHODS", "KINEMATIC_GAIN",
+    "DLS_DAMPING",
+]  # fmt: skip
+
+GOAL_TOLERANCE = 0.01
+"""Distance from the goal within which it counts as reached, m."""
+
+KINEMATIC_GAIN = 0.01
+"""Default gain ``k`` of the kinematic gradient flow, (m/s)/N."""
+
+DLS_DAMPING = 0.05
+"""Default damping ``lambda_0`` of damped least squares in the kinematic planner, m."""
+
+KINEMATIC_METHODS = ("inverse", "dls")
+
+_jit = njit(cache=True, error_model="numpy")
+
+
+def _number(name, value, positive=True):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ScaraValueError(f"{name} must be finite, got {value!r}")
+    if positive and v <= 0:
+        raise ScaraValueError(f"{name} must be > 0, got {value!r}")
+    return v
+
+
+def _point(name, value):
+    try:
+        p = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"{name} must be a point (x, y) in m, got {value!r}") from None
+    if len(p) != 2 or not all(math.isfinite(v) for v in p):
+        raise ScaraValueError(f"{name} must be a finite point (x, y) in m, got {value!r}")
+    return p
+
+
+@dataclass(frozen=True)
+class _Gaussian:
+    position: tuple = (0.0, 0.0)
+    spread: float = 0.1
+    height: float = 1.0
+    sign = 1.0
+
+    def __post_init__(self):
+        kind = type(self).__name__
+        object.__setattr__(self, "position", _point(f"{kind}.position", self.position))
+        object.__setattr__(self, "spread", _number(f"{kind}.spread", self.spread))
+        object.__setattr__(self, "height", _number(f"{kind}.height", self.height))
+
+    @property
+    def amplitude(self):
+        """Signed height ``a`` of ``a exp(-r^2 / 2 s^2)``, J (negative for the goal's well)."""
+        return self.sign * self.height
+
+    @property
+    def peak_force(self):
+        """Largest pull or push of this Gaussian alone, ``height / (spread sqrt(e))`` N, at ``r = spread``."""
+        return self.height / (self.spread * math.sqrt(math.e))
+
+
+@dataclass(frozen=True)
+class Goal(_Gaussian):
+    """The attractive potential: a Gaussian well ``-height exp(-|p - position|^2 / (2 spread^2))``.
+
+    Parameters
+    ----------
+    position : (x, y)
+        Centre, m.
+    spread : float
+        Standard deviation ``s``, m (> 0). Near the goal the field is a spring of stiffness
+        ``height / spread^2`` N/m; its pull is largest (:attr:`peak_force`) at ``spread`` from it.
+    height : float
+        Depth of the well, J (> 0).
+    """
+
+    position: tuple = (0.0, 0.0)
+    spread: float = 0.6
+    height: float = 40.0
+    sign = -1.0
+
+
+@dataclass(frozen=True)
+class Obstacle(_Gaussian):
+    """A repulsive potential: a Gaussian hill ``height exp(-|p - position|^2 / (2 spread^2))``.
+
+    Parameters
+    ----------
+    position : (x, y)
+        Centre, m.
+    spread : float
+        Standard deviation ``s``, m (> 0).
+    height : float
+        Height of the hill, J (> 0).
+    """
+
+    position: tuple = (0.0, 0.0)
+    spread: float = 0.1
+    height: float = 4.0
+    sign = 1.0
+
+
+def _arrays(field_array):
+    F = np.asarray(field_array, dtype=float)
+    n = int(F[0])
+    g = F[1 : 1 + 4 * n].reshape(n, 4)
+    return g[:, 0:2], g[:, 2], g[:, 3]
+
+
+@dataclass(frozen=True)
+class Field:
+    """A goal and obstacles: the potential ``U`` (J), its gradient (N) and Hessian (N/m) in the plane.
+
+    Parameters
+    ----------
+    goal : Goal
+    obstacles : sequence of Obstacle
+        May be empty.
+
+    Raises
+    ------
+    ScaraValueError
+        When an obstacle sits on the goal: with the obstacles, the field's minimum nearest the goal
+        (Newton's method started at the goal, :func:`stationary_point`) must be a minimum and lie
+        within ``GOAL_TOLERANCE / 2`` of the goal, so that a robot settling there has reached it.
+
+    Examples
+    --------
+    >>> f = Field(Goal((0.5, 0.5)), [Obstacle((0.0, 0.7))])
+    >>> round(float(f.potential([0.5, 0.5])), 4)
+    -40.0
+    >>> f.gradient([0.5, 0.5]).round(6).tolist()
+    [-0.0, 0.0]
+    """
+
+    goal: Goal
+    obstacles: tuple = ()
+    _array: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        if not isinstance(self.goal, Goal):
+            raise ScaraValueError(f"goal must be a scara.potentials.Goal, got {self.goal!r}")
+        try:
+            obstacles = tuple(self.obstacles)
+        except TypeError:
+            raise ScaraValueError(f"obstacles must be a sequence of Obstacle, got {self.obstacles!r}") from None
+        for i, o in enumerate(obstacles):
+            if not isinstance(o, Obstacle):
+                raise ScaraValueError(f"obstacles[{i}] must be a scara.potentials.Obstacle, got {o!r}")
+        object.__setattr__(self, "obstacles", obstacles)
+        rows = [(*g.position, g.spread, g.amplitude) for g in (self.goal, *obstacles)]
+        a = np.concatenate([[float(len(rows))], np.ravel(rows)])
+        a.setflags(write=False)
+        object.__setattr__(self, "_array", a)
+        self._check_goal()
+
+    def _check_goal(self):
+        if not self.obstacles:
+            return
+        goal = np.array(self.goal.position)
+        p, ok = stationary_point(self, goal)
+        shift = float(np.linalg.norm(p - goal))
+        if ok and shift <= GOAL_TOLERANCE / 2:
+            return
+        c = np.array([o.position for o in self.obstacles])
+        s = np.array([o.spread for o in self.obstacles])
+        h = np.array([o.height for o in self.obstacles])
+        d = np.linalg.norm(c - goal, axis=1)
+        i = int(np.argmax(h / s**2 * np.exp(-(d**2) / (2 * s**2))))  # the largest curvature at the goal
+        why = "the goal is no longer a minimum of the field" if not ok else (
+            f"the field's minimum moves {shift:.3g} m from the goal (more than GOAL_TOLERANCE / 2 = "
+            f"{GOAL_TOLERANCE / 2:g} m)"
+        )  # fmt: skip
+        raise ScaraValueError(
+            f"obstacles[{i}] = {self.obstacles[i]!r} sits on the goal {self.goal.position}: at {d[i]:.3g} m from it, "
+            f"{why}; move it away or make it narrower"
+        )
+
+    def as_array(self):
+        """Flat layout ``[n, c_x, c_y, s, a, ...]`` (1 + 4 n,), the goal first, read-only."""
+        return self._array
+
+    @property
+    def gaussians(self):
+        """The goal then the obstacles."""
+        return (self.goal, *self.obstacles)
+
+    def potential(self, p):
+        """``U(p)``, J, shape ``(...)`` for points ``p`` of shape ``(..., 2)`` (m)."""
+        p = np.asarray(p, dtype=float)
+        c, s, a = _arrays(self._array)
+        d = p[..., None, :] - c
+        return np.sum(a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)), axis=-1)
+
+    def gradient(self, p):
+        """``grad U(p)``, N, shape ``(..., 2)``; the force on the end-effector is its negative."""
+        p = np.asarray(p, dtype=float)
+        c, s, a = _arrays(self._array)
+        d = p[..., None, :] - c
+        e = a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)) / s**2
+        return -np.sum(e[..., None] * d, axis=-2)
+
+    def hessian(self, p):
+        """Hessian of ``U``, N/m, shape ``(..., 2, 2)``."""
+        p = np.asarray(p, dtype=float)
+        c, s, a = _arrays(self._array)
+        d = p[..., None, :] - c
+        e = a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)) / s**2
+        outer = d[..., :, None] * d[..., None, :] / (s**2)[..., None, None]
+        return np.sum(e[..., None, None] * (outer - np.eye(2)), axis=-3)
+
+    def force(self, p, pd=None, damping=0.0):
+        """Force on the end-effector ``f = -grad U(p) - damping pd``, N, shape ``(..., 2)``.
+
+        Parameters
+        ----------
+        p, pd : (..., 2) arrays
+            Position (m) and velocity (m/s) in the plane.
+        damping : float
+            ``D``, N s/m (>= 0).
+        """
+        f = -self.gradient(p)
+        return f if pd is None else f - float(damping) * np.asarray(pd, dtype=float)
+
+
+@_jit
+def field_potential(x, y, F):
+    """``U(x, y)`` (J) of the flat field ``F`` (:meth:`Field.as_array`); compiled, allocation-free."""
+    u = 0.0
+    for i in range(int(F[0])):
+        b = 1 + 4 * i
+        dx = x - F[b]
+        dy = y - F[b + 1]
+        s2 = F[b + 2] * F[b + 2]
+        u += F[b + 3] * math.exp(-(dx * dx + dy * dy) / (2.0 * s2))
+    return u
+
+
+@_jit
+def field_gradient(x, y, F):
+    """``grad U(x, y)`` (N) of the flat field ``F`` as a tuple ``(g_x, g_y)``; compiled, allocation-free."""
+    gx = 0.0
+    gy = 0.0
+    for i in range(int(F[0])):
+        b = 1 + 4 * i
+        dx = x - F[b]
+        dy = y - F[b + 1]
+        s2 = F[b + 2] * F[b + 2]
+        e = F[b + 3] * math.exp(-(dx * dx + dy * dy) / (2.0 * s2)) / s2
+        gx -= e * dx
+        gy -= e * dy
+    return gx, gy
+
+
+def check_reachable(point, reach, name="goal"):
+    """Raise :class:`UnreachableError` if a point ``(x, y)`` lies outside the annulus ``reach = (r_min, r_max)``."""
+    x, y = _point(name, point)
+    r = math.hypot(x, y)
+    if not (reach[0] - 1e-12 <= r <= reach[1] + 1e-12):
+        raise UnreachableError((x, y), r, reach)
+
+
+def stationary_point(fld, p0, iterations=50, tol=1e-12):
+    """Newton's method on ``grad U = 0`` from ``p0``: the stationary point there, and whether it is a minimum.
+
+    Parameters
+    ----------
+    fld : Field
+    p0 : (2,) array
+        Start, m.
+    iterations : int
+        Most Newton steps.
+    tol : float
+        Stop when the step is shorter, m.
+
+    Returns
+    -------
+    p : (2,) array
+        The point reached, m.
+    is_minimum : bool
+        Whether Newton converged there with a positive-definite Hessian (a strict local minimum).
+    """
+    p = np.array(p0, dtype=float)
+    for _ in range(iterations):
+        H = fld.hessian(p)
+        if np.any(np.linalg.eigvalsh(H) <= 0):
+            return p, False
+        step = np.linalg.solve(H, fld.gradient(p))
+        p = p - step
+        if np.linalg.norm(step) < tol:
+            return p, bool(np.all(np.linalg.eigvalsh(fld.hessian(p)) > 0))
+    return p, False
+
+
+# --------------------------------------------------------------------------- kinematic planner
+@_jit
+def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q_out, qd_out, x_out,
+                      g_out, w_out):  # fmt: skip
+    """The planner's loop; returns ``(status, k)``: 0 done, 1 singular inverse, 2 non-finite, at sample ``k``."""
+    n = q_out.shape[0]
+    T = np.empty((4, 4))
+    J = np.empty((4, 4))
+    Jd = np.empty((4, 4))
+    A = np.empty((4, 4))
+    work = np.empty((4, 5))
+    r = np.zeros(4)
+    y = np.zeros(4)
+    u = np.zeros(4)
+    q = q0.copy()
+    qd = qd0.copy()
+    for k in range(n):
+        _c.fkine(q, P, T)
+        _c.analytic_jacobian(q, P, J)
+        px = T[0, 3]
+        py = T[1, 3]
+        gx, gy = field_gradient(px, py, F)
+        w = abs(J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+        for i in range(4):
+            if not (math.isfinite(q[i]) and math.isfinite(qd[i])):
+                return 2, k
+            q_out[k, i] = q[i]
+        x_out[k, 0] = px
+        x_out[k, 1] = py
+        x_out[k, 2] = T[2, 3]
+        x_out[k, 3] = q[0] + q[1] + q[3]
+        g_out[k, 0] = gx
+        g_out[k, 1] = gy
+        w_out[k] = w
+        if order == 1:
+            r[0] = -gain * gx
+            r[1] = -gain * gy
+            r[2] = 0.0
+            r[3] = 0.0
+        else:
+            _c.analytic_jacobian_dot(q, qd, P, Jd)
+            vx = 0.0
+            vy = 0.0
+            for j in range(4):
+                vx += J[0, j] * qd[j]
+                vy += J[1, j] * qd[j]
+            r[0] = (-gx - damping * vx) / mass
+            r[1] = (-gy - damping * vy) / mass
+            r[2] = 0.0
+            r[3] = 0.0
+            for i in range(4):
+                s = 0.0
+                for j in range(4):
+                    s += Jd[i, j] * qd[j]
+                r[i] -= s
+        lam2 = lam0 * lam0
+        if w0 > 0.0:
+            lam2 = lam2 * (1.0 - (w / w0) ** 2) if w < w0 else 0.0
+        if lam2 == 0.0:
+            if not solve4(J, r, u, work, 1e-12):
+                return 1, k
+        else:
+            for i in range(4):
+                for j in range(4):
+                    s = lam2 if i == j else 0.0
+                    for m in range(4):
+                        s += J[i, m] * J[j, m]
+                    A[i, j] = s
+            if not solve_spd4(A, r, y):
+                return 1, k
+            for j in range(4):
+                s = 0.0
+                for i in range(4):
+                    s += J[i, j] * y[i]
+                u[j] = s
+        if order == 1:
+            for i in range(4):
+                qd[i] = u[i]
+                qd_out[k, i] = u[i]
+                q[i] += dt * u[i]
+        else:
+            for i in range(4):
+                qd_out[k, i] = qd[i]
+                qd[i] += dt * u[i]
+                q[i] += dt * qd[i]
+    return 0, n
+
+
+@dataclass(frozen=True, eq=False)
+class KinematicResult:
+    """One run of :func:`run_kinematic`, with the CLIK result's field names.
+
+    Attributes
+    ----------
+    t : (N,) array, s
+    q, qd : (N, 4) arrays
+        Joint positions and velocities (the commanded ones for ``order=1``).
+    x : (N, 4) array
+        End-effector ``[x, y, z, phi]``, m and rad.
+    x_d : (N, 4) array
+        The goal (and the initial height and yaw) at every sample.
+    gradient : (N, 2) array
+        ``grad U`` at the end-effector, N.
+    manipulability : (N,) array
+        ``a1 a2 |sin theta2|``, m^2.
+    method : str
+    order : int
+    status : str
+        ``"ok"`` or why the run stopped early (the arrays then hold the samples before).
+    dt : float
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    x: np.ndarray
+    x_d: np.ndarray
+    gradient: np.ndarray
+    manipulability: np.ndarray
+    method: str
+    order: int
+    status: str = "ok"
+    dt: float = 1e-3
+
+    @property
+    def e(self):
+        """``x_d - x``, (N, 4)."""
+        return self.x_d - self.x
+
+    @property
+    def goal_distance(self):
+        """Horizontal distance to the goal, m, (N,)."""
+        return np.hypot(self.e[:, 0], self.e[:, 1])
+
+
+def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gain=KINEMATIC_GAIN, mass=1.0,
+                  damping=0.0, dls_damping=DLS_DAMPING, switch=0.0, qd0=None):  # fmt: skip
+    """Move the joints along the field without dynamics (module docstring: gradient flow or point mass).
+
+    Parameters
+    ----------
+    fld : Field
+    q0 : (4,) array
+        Initial joints (rad, m).
+    P : (27,) array
+        Robot parameters (:meth:`scara.ScaraParameters.as_array`).
+    method : {"inverse", "dls"}
+        Plain inverse of the analytic Jacobian, or damped least squares.
+    order : {1, 2}
+        Gradient flow (1) or unit point mass (2).
+    dt, duration : float
+        Step and length, s.
+    gain : float
+        ``k`` of the gradient flow, (m/s)/N (> 0).
+    mass : float
+        ``m`` of the point mass, kg (> 0).
+    damping : float
+        ``D`` of the point mass, N s/m (>= 0).
+    dls_damping : float
+        ``lambda_0``, m (> 0; ``method="dls"`` only).
+    switch : float
+        ``w0`` m^2: with ``dls``, damp only where the manipulability is below ``w0`` (0: always).
+    qd0 : (4,) array, optional
+        Initial joint velocities for ``order=2`` (default zero).
+
+    Returns
+    -------
+    KinematicResult
+        With ``status`` saying where the plain inverse met a singular Jacobian, if it did.
+    """
+    if not isinstance(fld, Field):
+        raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
+    if method not in KINEMATIC_METHODS:
+        raise ScaraValueError(f"method must be one of {KINEMATIC_METHODS}, got {method!r}")
+    if order not in (1, 2):
+        raise ScaraValueError(f"order must be 1 (gradient flow) or 2 (point mass), got {order!r}")
+    dt = _number("dt", dt)
+    duration = _number("duration", duration)
+    gain = _number("gain", gain)
+    mass = _number("mass", mass)
+    damping = _number("damping", damping, positive=False)
+    if damping < 0:
+        raise ScaraValueError(f"damping must be >= 0 N s/m, got {damping!r}")
+    lam = _number("dls_damping", dls_damping) if method == "dls" else 0.0
+    switch = _number("switch", switch, positive=False)
+    if switch < 0:
+        raise ScaraValueError(f"switch must be >= 0 m^2, got {switch!r}")
+    q0 = np.array(q0, dtype=float)
+    qd0 = np.zeros(4) if qd0 is None else np.array(qd0, dtype=float)
+    for name, v in (("q0", q0), ("qd0", qd0)):
+        if v.shape != (4,) or not np.all(np.isfinite(v)):
+            raise ScaraValueError(f"{name} must be 4 finite numbers, got {v!r}")
+    n = int(round(duration / dt)) + 1
+    q, qd, x = np.zeros((n, 4)), np.zeros((n, 4)), np.zeros((n, 4))
+    g, w = np.zeros((n, 2)), np.zeros(n)
+    P = np.ascontiguousarray(P, dtype=float)
+    status, k = _kinematic_kernel(order, np.array(fld.as_array()), q0, qd0, P, dt, gain, mass, damping, lam,
+                                  switch if method == "dls" else 0.0, q, qd, x, g, w)  # fmt: skip
+    m = n if status == 0 else k
+    t = np.arange(m) * dt
+    msg = "ok"
+    if status == 1:
+        msg = f"stopped at t = {t[-1] if m else 0.0:.4f} s: the Jacobian is singular (use method='dls')"
+    elif status == 2:
+        msg = f"diverged at t = {k * dt:.4f} s: the state became non-finite"
+    x_d = np.tile([*fld.goal.position, x[0, 2], x[0, 3]], (m, 1))
+    return KinematicResult(t=t, q=q[:m], qd=qd[:m], x=x[:m], x_d=x_d, gradient=g[:m], manipulability=w[:m],
+                           method=method, order=order, status=msg, dt=dt)  # fmt: skip

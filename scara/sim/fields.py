@@ -1,0 +1,59 @@
+"""Potential fields as an environment of the plant: the force ``-grad U(p) - D pd`` on the end-effector.
+
+The field itself (goal, obstacles, their compiled gradient) lives in :mod:`scara.potentials`; this
+module is the thin adapter to the engine's environment interface (:data:`scara.sim.ENV_SIG`). Its
+parameters are ``[D, *field.as_array()]``: the damping ``D`` (N s/m) on the horizontal velocity,
+then the flat field. The wrench is ``h = [f_x, f_y, 0, 0, 0, 0]`` with
+
+``f = -grad U(x, y) - D (xd, yd)``,
+
+horizontal and without moment, so the plant receives ``J(q)^T h``: joint torques from the field
+through the transpose of the Jacobian, no inverse, which is why the dynamic robot crosses its
+singularities without trouble.
+"""
+
+import numpy as np
+from numba import njit
+
+from ..errors import ScaraValueError
+from ..potentials import Field, field_gradient
+from .environment import ENV_SIG
+from .plant import Plant
+
+__all__ = ["potential_environment", "environment_params", "field_plant"]
+
+
+@njit(ENV_SIG, cache=True, error_model="numpy")
+def potential_environment(t, q, qd, x, xd, params, h):
+    """``h = [-grad U(x, y) - D (xd, yd), 0, 0, 0, 0]`` with ``params = [D, *field]`` (signature ``ENV_SIG``)."""
+    gx, gy = field_gradient(x[0], x[1], params[1:])
+    h[0] = -gx - params[0] * xd[0]
+    h[1] = -gy - params[0] * xd[1]
+    for i in range(2, 6):
+        h[i] = 0.0
+
+
+def environment_params(fld, damping=0.0):
+    """``[D, *fld.as_array()]``, the parameters of :func:`potential_environment`.
+
+    Parameters
+    ----------
+    fld : scara.potentials.Field
+    damping : float
+        ``D``, N s/m (>= 0).
+    """
+    if not isinstance(fld, Field):
+        raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
+    try:
+        D = float(damping)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"damping must be a number in N s/m, got {damping!r}") from None
+    if not (np.isfinite(D) and D >= 0):
+        raise ScaraValueError(f"damping must be finite and >= 0 N s/m, got {damping!r}")
+    return np.concatenate([[D], fld.as_array()])
+
+
+def field_plant(fld, damping=0.0, **plant_args):
+    """A :class:`Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``."""
+    return Plant(environment=potential_environment, environment_params=environment_params(fld, damping),
+                 **plant_args)  # fmt: skip

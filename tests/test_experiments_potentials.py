@@ -1,0 +1,143 @@
+"""The potential-field experiments as numbers: slaloms reach the goal, a trap is detected, energy is
+conserved without damping and dissipated with it, and bad input is refused."""
+
+import numpy as np
+import pytest
+
+from scara import Scara, ScaraValueError, UnreachableError
+from scara.experiments.potentials import (
+    LOCAL_MINIMUM, SLALOMS, SPEED_TOLERANCE, LocalMinimumRule, energy_drift, make_field, obstacle_clearance,
+    potential_field,
+)  # fmt: skip
+from scara.potentials import GOAL_TOLERANCE, stationary_point
+
+
+@pytest.fixture(scope="module")
+def slaloms():
+    return [potential_field(**c) for c in SLALOMS]
+
+
+@pytest.mark.parametrize("i", range(3))
+def test_slalom_reaches_the_goal_and_clears_the_obstacles(slaloms, i):
+    r = slaloms[i]
+    assert r.extras["outcome"] == "goal" and "goal reached" in r.status
+    assert r.extras["goal_distance"][-1] < GOAL_TOLERANCE and r.extras["speed"][-1] < SPEED_TOLERANCE
+    assert r.t[-1] < 15.0
+    # always farther from each obstacle's centre than its spread
+    spreads = np.array([o[2] for o in SLALOMS[i]["obstacles"]])
+    assert np.all(obstacle_clearance(r) > spreads)
+    # it was not a straight line: the path is longer than the straight segment by a margin
+    length = np.sum(np.hypot(*np.diff(r.x[:, :2], axis=0).T))
+    assert length > 1.15 * np.hypot(*np.subtract(SLALOMS[i]["goal"], SLALOMS[i]["start"]))
+
+
+def test_slaloms_cross_the_arm_singularities(slaloms):
+    """Each run passes within 3 mm of the base axis (folded arm) or within 1 mm of full reach (stretched)."""
+    for r in slaloms:
+        radius = np.hypot(r.x[:, 0], r.x[:, 1])
+        assert radius.min() < 3e-3 or radius.max() > 1.0 - 1e-3
+        assert np.abs(np.sin(r.q[:, 1])).min() < 0.05
+    assert np.hypot(slaloms[0].x[:, 0], slaloms[0].x[:, 1]).min() < 1e-4  # the first goes through the base axis
+
+
+def test_local_minimum_detected_and_is_a_true_minimum():
+    r = potential_field(**LOCAL_MINIMUM, duration=30.0)
+    assert r.extras["outcome"] == "local_minimum" and "local minimum" in r.status
+    assert r.t[-1] < 15.0  # stopped, not run to the 30 s
+    fld = make_field(LOCAL_MINIMUM["goal"], LOCAL_MINIMUM["obstacles"])
+    p_stop = r.x[-1, :2]
+    p, is_min = stationary_point(fld, p_stop)
+    assert is_min  # a strict local minimum of U (positive-definite Hessian), not a saddle
+    assert np.linalg.norm(p - p_stop) < 0.01
+    assert np.linalg.norm(p - LOCAL_MINIMUM["goal"]) > 1.0
+    assert fld.potential(p) > fld.potential(LOCAL_MINIMUM["goal"]) + 30.0  # far above the goal's well
+
+
+def test_local_minimum_rule_validated():
+    with pytest.raises(ScaraValueError, match="LocalMinimumRule.hold"):
+        LocalMinimumRule(hold=0.0)
+    with pytest.raises(ScaraValueError, match="local_minimum"):
+        potential_field(local_minimum=0.5)
+
+
+def test_stopping_does_not_change_the_motion(slaloms):
+    """The chunked run equals one uninterrupted run of the same length (the same compiled steps)."""
+    r = slaloms[0]
+    whole = potential_field(**SLALOMS[0], stop=False, duration=r.t[-1])
+    assert whole.status == "ok" and whole.extras["outcome"] == "timeout"
+    assert len(whole.t) == len(r.t)
+    np.testing.assert_allclose(whole.q, r.q, rtol=0, atol=1e-12)
+
+
+def test_undamped_energy_is_conserved_to_fourth_order():
+    """Without damping T + U is constant; RK4's drift falls 16 times per halved step."""
+    r1 = potential_field(damping=0.0, stop=False, duration=10.0)
+    r2 = potential_field(damping=0.0, stop=False, duration=10.0, substeps=2)
+    d1, d2 = energy_drift(r1), energy_drift(r2)
+    assert d1 < 1e-6  # measured 3.2e-11 at dt = 1 ms
+    assert 10 < d1 / d2 < 24  # measured 16.0
+    assert r1.extras["kinetic"].max() > 10.0  # it does swing: tens of joules change hands
+    assert np.ptp(r1.extras["potential"]) > 10.0
+
+
+def test_damping_dissipates_exactly_the_damper_power():
+    """E(0) - E(t) = integral of D |pd|^2 dt (the damper's power), to the trapezoid rule's error."""
+    D = 30.0
+    r = potential_field(damping=D, stop=False, duration=6.0, dt=5e-4)
+    E = r.extras["energy"]
+    power = D * r.extras["speed"] ** 2
+    dissipated = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * r.dt)])
+    assert E[0] - E[-1] > 5.0
+    assert np.abs(E[0] - E - dissipated).max() < 1e-4 * (E[0] - E[-1])
+    assert np.all(np.diff(E) < 1e-9)
+
+
+def test_felt_gravity_drops_the_quill_and_keeps_energy_with_m_g_z(robot):
+    """With gravity felt, nothing holds joint 3: it falls with acceleration m g0 / B_33 (the rotor of motor 3
+    adds inertia, not weight); T + U + m g z stays constant."""
+    r = potential_field(damping=0.0, stop=False, duration=0.5, gravity="felt")
+    drop = r.x[0, 2] - r.x[-1, 2]
+    B33 = robot.inertia(r.q[0])[2, 2]
+    a = robot.gravity(r.q[0])[2] / B33
+    assert drop == pytest.approx(0.5 * a * 0.5**2, rel=0.02)  # the arm's rotation couples a little through B_31
+    assert energy_drift(r) < 1e-6
+    assert np.ptp(r.extras["gravity_energy"]) > 20.0
+
+
+def test_compensated_gravity_keeps_the_height():
+    r = potential_field(stop=False, duration=4.0)
+    assert np.ptp(r.x[:, 2]) < 2e-3  # only the rotor coupling B_31 moves the quill
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"goal": (1.2, 0.3)}, UnreachableError, "unreachable"),
+    ({"start": (0.0, 1.01)}, UnreachableError, "unreachable"),
+    ({"obstacles": [(0.2, 0.1), (0.3, 0.1, 0.0)]}, ScaraValueError, r"obstacles\[1\].*spread.*0\.0"),
+    ({"obstacles": [(0.2, 0.1, -0.1)]}, ScaraValueError, r"obstacles\[0\].*spread"),
+    ({"obstacles": [(0.2, 0.1, 0.1, 0.0)]}, ScaraValueError, r"obstacles\[0\].*height"),
+    ({"goal_spread": 0.0}, ScaraValueError, "Goal.spread"),
+    ({"goal_height": -3.0}, ScaraValueError, "Goal.height"),
+    ({"obstacles": [(-0.5, 0.52)]}, ScaraValueError, r"obstacles\[0\].*sits on the goal"),
+    ({"obstacles": [(0.2,)]}, ScaraValueError, r"obstacles\[0\]"),
+    ({"damping": -1.0}, ScaraValueError, "damping"),
+    ({"gravity": "off"}, ScaraValueError, "gravity"),
+    ({"tolerance": 0.0}, ScaraValueError, "tolerance"),
+    ({"duration": -1.0}, ScaraValueError, "duration"),
+    ({"q0": [0.0, 1.0]}, ScaraValueError, "q0"),
+])  # fmt: skip
+def test_bad_input_refused(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        potential_field(**kwargs)
+
+
+def test_result_layout(slaloms):
+    r = slaloms[1]
+    n = len(r.t)
+    assert r.q.shape == r.x.shape == r.x_d.shape == (n, 4) and r.h.shape == (n, 6)
+    np.testing.assert_allclose(r.x_d[:, :2], np.broadcast_to(SLALOMS[1]["goal"], (n, 2)))
+    np.testing.assert_allclose(r.extras["goal_distance"], np.hypot(r.e[:, 0], r.e[:, 1]), atol=1e-12)
+    assert r.extras["obstacle_distance"].shape == (n, 2)
+    # the wrench the plant felt is the field's force at the measured state
+    fld = make_field(SLALOMS[1]["goal"], SLALOMS[1]["obstacles"])
+    pd = np.einsum("nij,nj->ni", Scara().jacobian(r.q)[:, :2], r.qd)
+    np.testing.assert_allclose(r.h[:, :2], fld.force(r.x[:, :2], pd, r.extras["damping"]), atol=1e-9)
