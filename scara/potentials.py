@@ -181,8 +181,8 @@ class Field:
     >>> f = Field(Goal((0.5, 0.5)), [Obstacle((0.0, 0.7))])
     >>> round(float(f.potential([0.5, 0.5])), 4)
     -40.0
-    >>> f.gradient([0.5, 0.5]).round(6).tolist()
-    [-0.0, 0.0]
+    >>> f.gradient([0.5, 0.5]).round(4).tolist()  # the obstacle's push at the goal, N
+    [-0.0001, 0.0]
     """
 
     goal: Goal

@@ -6,7 +6,7 @@ import pytest
 
 from scara import Scara, ScaraValueError, UnreachableError
 from scara.experiments.potentials import (
-    LOCAL_MINIMUM, SLALOMS, SPEED_TOLERANCE, LocalMinimumRule, energy_drift, make_field, obstacle_clearance,
+    LOCAL_MINIMUM, SLALOMS, SPEED_TOLERANCE, Chase, LocalMinimumRule, energy_drift, make_field, obstacle_clearance,
     potential_field,
 )  # fmt: skip
 from scara.potentials import GOAL_TOLERANCE, stationary_point
@@ -141,3 +141,41 @@ def test_result_layout(slaloms):
     fld = make_field(SLALOMS[1]["goal"], SLALOMS[1]["obstacles"])
     pd = np.einsum("nij,nj->ni", Scara().jacobian(r.q)[:, :2], r.qd)
     np.testing.assert_allclose(r.h[:, :2], fld.force(r.x[:, :2], pd, r.extras["damping"]), atol=1e-9)
+
+
+@pytest.mark.parametrize("model", ["kinematic", "dynamic"])
+def test_chase_follows_a_moved_goal(model):
+    """Damped, the chaser settles on the new goal; undamped, its energy keeps it inside the level of its start:
+    it never gets farther from the goal than where it started (1 % slack for the kinematic Euler steps)."""
+    d0 = np.hypot(0.3, 0.3)
+    damped = Chase((0.5, 0.3), start=(0.5, 0.3), model=model, damping=40.0)
+    x = np.concatenate([damped.step((0.2, 0.6), 0.1) for _ in range(80)])
+    d = np.hypot(x[:, 0] - 0.2, x[:, 1] - 0.6)
+    assert d[0] == pytest.approx(d0, abs=1e-3) and d[-1] < GOAL_TOLERANCE and damped.t == pytest.approx(8.0)
+    free = Chase((0.5, 0.3), start=(0.5, 0.3), model=model)
+    x = np.concatenate([free.step((0.2, 0.6), 0.1) for _ in range(80)])
+    d = np.hypot(x[:, 0] - 0.2, x[:, 1] - 0.6)
+    assert d.max() < 1.01 * d0 and d.min() < 0.1  # it swings through the goal's neighbourhood
+
+
+def test_chase_dls_switch_near_the_workspace_boundary():
+    """A goal dragged beyond reach is projected inside; the point mass runs into the stretched arm. The plain
+    inverse then blows up (the piece stops, a message says so); the DLS switch keeps the joint speeds bounded."""
+    runs = {}
+    for dls in (False, True):
+        c = Chase((0.5, 0.3), start=(0.5, 0.3), dls=dls)
+        peak, messages = 0.0, []
+        for _ in range(150):
+            c.step((1.3, 0.8), 0.033)
+            peak = max(peak, np.abs(c.qd).max())
+            messages += [c.message] if c.message else []
+        assert np.hypot(*c.goal) == pytest.approx(0.999)
+        runs[dls] = peak, messages
+    assert runs[False][1] and "diverged" in runs[False][1][0]
+    assert not runs[True][1]
+    assert runs[True][0] < 40.0 < runs[False][0]  # rad/s; measured 22 against 394
+
+
+def test_chase_bad_model():
+    with pytest.raises(ScaraValueError, match="model"):
+        Chase(model="spring")

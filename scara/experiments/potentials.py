@@ -36,7 +36,7 @@ from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
 
 __all__ = [
-    "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
+    "Chase", "CHASE_MASS", "CHASE_SWITCH", "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
     "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift", "obstacle_clearance", "START_Z",
 ]  # fmt: skip
 
@@ -366,3 +366,123 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     q = _start(robot, start, elbow, q0)
     return run_kinematic(fld, q, robot.P, method=method, order=order, dt=dt, duration=duration, gain=gain,
                          mass=mass, damping=damping, dls_damping=dls_damping, switch=switch)  # fmt: skip
+
+
+CHASE_MASS = 10.0
+"""Mass of the point the kinematic chase moves, kg (of the order of the arm's mass at the end-effector)."""
+
+CHASE_SWITCH = 0.05
+"""Manipulability ``a1 a2 |sin theta2|`` below which the chase's DLS switch damps the inverse, m^2."""
+
+CHASE_MODELS = ("kinematic", "dynamic")
+
+
+class Chase:
+    """The robot chasing a goal that moves (the report's phone-driven goal), simulated piece by piece.
+
+    Undamped by default, as in the report: the end-effector behaves as a nonlinear mass-spring system
+    and swings around the goal. Each :meth:`step` holds the goal still over a short piece and carries
+    the state on to the next.
+
+    Parameters
+    ----------
+    goal : (x, y)
+        First goal, m.
+    obstacles : sequence
+        As in :func:`potential_field`.
+    model : {"kinematic", "dynamic"}
+        ``"kinematic"``: a point of mass ``mass`` in the field, resolved into joint accelerations by
+        the inverse Jacobian or, with ``dls=True``, damped least squares switched on where the
+        manipulability falls below ``switch`` (:func:`scara.potentials.run_kinematic`, ``order=2``).
+        ``"dynamic"``: the robot itself, pushed through ``J^T`` (:func:`potential_field`'s plant);
+        it needs no inverse and ignores ``dls``.
+    damping : float
+        ``D``, N s/m (default 0).
+    dls : bool
+        Use the DLS switch (kinematic model).
+    mass : float
+        Point mass of the kinematic model, kg.
+    switch : float
+        Manipulability threshold of the DLS switch, m^2.
+    goal_spread, goal_height : float, optional
+        The goal's Gaussian, default :class:`Goal`'s.
+    start, elbow : as in :func:`potential_field`.
+    dt : float
+        Step, s.
+
+    Attributes
+    ----------
+    q, qd : (4,) arrays
+        The current state.
+    t : float
+        Simulated time so far, s.
+    message : str
+        ``""`` or why the last piece stopped early (a singular or diverging inverse); the state then
+        restarts at rest where it stopped.
+
+    Examples
+    --------
+    >>> c = Chase((0.3, 0.6))
+    >>> x = c.step((0.3, 0.6), 0.5)
+    >>> x.shape
+    (500, 4)
+    """
+
+    def __init__(self, goal=(0.3, 0.6), obstacles=(), model="kinematic", damping=0.0, dls=True, mass=CHASE_MASS,
+                 switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, dt=1e-3,
+                 robot=None):  # fmt: skip
+        if model not in CHASE_MODELS:
+            raise ScaraValueError(f"model must be one of {CHASE_MODELS}, got {model!r}")
+        self.robot = Scara() if robot is None else robot
+        self.model, self.damping, self.dls, self.mass, self.switch = model, damping, bool(dls), mass, switch
+        self.obstacles, self.goal_spread, self.goal_height = obstacles, goal_spread, goal_height
+        self.dt = float(dt)
+        self.field = self._field(goal)
+        self.q = _start(self.robot, start, elbow, None)
+        self.qd = np.zeros(4)
+        self.t = 0.0
+        self.message = ""
+        self.ctrl = gravity_compensation.controller(self.robot.params)
+
+    def _field(self, goal):
+        x, y = float(goal[0]), float(goal[1])
+        r_min, r_max = self.robot.reach
+        r = math.hypot(x, y)
+        if r > r_max - 1e-3 or r < r_min:  # keep the goal inside the workspace: project it on the annulus
+            s = (r_max - 1e-3) / r if r > r_min else 1.0
+            x, y = x * s, y * s
+        return make_field((x, y), self.obstacles, self.goal_spread, self.goal_height)
+
+    @property
+    def goal(self):
+        """The goal in use (projected into the workspace), (x, y) m."""
+        return self.field.goal.position
+
+    def step(self, goal, duration):
+        """Advance ``duration`` s with the goal at ``goal`` (projected into the workspace); returns ``x`` (n, 4).
+
+        ``n = round(duration / dt)`` samples, the first one after the current state; fewer when the
+        piece stopped early (see :attr:`message`).
+        """
+        self.field = self._field(goal)
+        n = max(1, int(round(float(duration) / self.dt)))
+        self.message = ""
+        if self.model == "dynamic":
+            plant = field_plant(self.field, self.damping, params=self.robot.params)
+            ref = np.zeros((n + 1, 24))
+            r = simulate(self.ctrl, plant, (np.arange(n + 1) * self.dt, ref), dt=self.dt, duration=n * self.dt,
+                         q0=self.q, qd0=self.qd)  # fmt: skip
+            q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
+        else:
+            r = run_kinematic(self.field, self.q, self.robot.P, method="dls" if self.dls else "inverse", order=2,
+                              dt=self.dt, duration=n * self.dt, mass=self.mass, damping=self.damping,
+                              switch=self.switch, qd0=self.qd)  # fmt: skip
+            q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
+            if r.status != "ok":
+                self.message = r.status
+                if len(q) == 0 or not np.all(np.isfinite(q[-1])):
+                    q, qd, x = r.q[-1:], np.zeros((1, 4)), r.x[-1:]
+                qd = np.vstack([qd[:-1], np.zeros((1, 4))])
+        self.q, self.qd = q[-1].copy(), qd[-1].copy()
+        self.t += len(x) * self.dt
+        return x
