@@ -151,14 +151,11 @@ def _start(robot, start, elbow, q0):
     return robot.ikine([start[0], start[1], START_Z, 0.0], elbow=elbow)
 
 
-def _run_length(flag):
-    """For each sample, how many consecutive samples up to it have ``flag`` true."""
-    run = np.zeros(len(flag), dtype=int)
-    c = 0
-    for i, f in enumerate(flag):
-        c = c + 1 if f else 0
-        run[i] = c
-    return run
+def _run_length(flag, carry=0):
+    """For each sample, how many consecutive samples up to it have ``flag`` true (``carry`` more before the first)."""
+    pos = np.arange(len(flag))
+    last_false = np.maximum.accumulate(np.where(flag, -1, pos))
+    return np.where(last_false < 0, pos + 1 + carry, pos - last_false)
 
 
 def _derived(robot, fld, q, qd, x):
@@ -257,11 +254,12 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
 
     chunk = min(CHUNK, duration) if stop else duration
     parts, t0, outcome, status, stop_k = [], 0.0, "timeout", "ok", None
-    steps_hold = int(round(rule.hold / dt))
+    steps_hold = round(rule.hold / dt)
     gtol = rule.gradient * fld.goal.peak_force
+    first, carry = 0, 0  # global index of the chunk's first sample; trapped samples in a row before it
     while t0 < duration - 0.5 * dt:
         length = min(chunk, duration - t0)
-        n = int(round(length / dt)) + 1
+        n = round(length / dt) + 1
         ref = np.zeros((n, 24))
         ref[:, 0:4] = q_start
         ref[:, 12:16] = x_goal
@@ -276,27 +274,27 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
         q, qd, t0 = r.q[-1].copy(), r.qd[-1].copy(), t0 + r.t[-1]
         if not stop:
             continue
-        # every sample so far (the last sample of a chunk is the first of the next)
-        qs = np.concatenate([p.q[:-1] for _, p in parts[:-1]] + [parts[-1][1].q])
-        qds = np.concatenate([p.qd[:-1] for _, p in parts[:-1]] + [parts[-1][1].qd])
-        xs = np.concatenate([p.x[:-1] for _, p in parts[:-1]] + [parts[-1][1].x])
-        d = _derived(robot, fld, qs, qds, xs)
+        # the chunk's samples (its first one is the previous chunk's last: checked again, harmlessly)
+        d = _derived(robot, fld, r.q, r.qd, r.x)
         at_goal = (d["goal_distance"] < tolerance) & (d["speed"] < SPEED_TOLERANCE)
         trapped = (d["gradient_norm"] < gtol) & (d["speed"] < rule.speed) & (d["goal_distance"] > tolerance)
-        held = _run_length(trapped) >= steps_hold
+        run = _run_length(trapped, carry)
+        held = run >= steps_hold
         hits = [(int(np.argmax(f)), name) for f, name in ((at_goal, "goal"), (held, "local_minimum")) if f.any()]
         if hits:
-            stop_k, outcome = min(hits)
-            tk = stop_k * dt
-            p = xs[stop_k, :2]
+            i, outcome = min(hits)
+            stop_k = first + i
+            p = r.x[i, :2]
             if outcome == "goal":
-                status = f"stopped at t = {tk:.3f} s: goal reached (within {tolerance:g} m, at rest)"
+                status = f"stopped at t = {stop_k * dt:.3f} s: goal reached (within {tolerance:g} m, at rest)"
             else:
-                status = (f"stopped at t = {tk:.3f} s: local minimum at ({p[0]:.3f}, {p[1]:.3f}) m, "
-                          f"{d['goal_distance'][stop_k]:.3f} m from the goal; the gradient's norm "
-                          f"({d['gradient_norm'][stop_k]:.3g} N) and the speed stayed below "
+                status = (f"stopped at t = {stop_k * dt:.3f} s: local minimum at ({p[0]:.3f}, {p[1]:.3f}) m, "
+                          f"{d['goal_distance'][i]:.3f} m from the goal; the gradient's norm "
+                          f"({d['gradient_norm'][i]:.3g} N) and the speed stayed below "
                           f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")  # fmt: skip
             break
+        carry = run[-1] - 1 if trapped[-1] else 0  # the last sample is the next chunk's first
+        first += n - 1
     result = _assemble(robot, fld, parts, plant, gravity, ctrl.name, status, outcome, stop_k, dt)
     if status.startswith("diverged"):
         raise SimulationDiverged(f"potential field simulation {status}", float(result.t[-1]), result)
