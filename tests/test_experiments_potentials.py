@@ -7,7 +7,7 @@ import pytest
 from scara import Scara, ScaraValueError, UnreachableError
 from scara.experiments.potentials import (
     LOCAL_MINIMUM, SLALOMS, SPEED_TOLERANCE, Chase, LocalMinimumRule, energy_drift, make_field, obstacle_clearance,
-    potential_field,
+    potential_field, potential_kinematic,
 )  # fmt: skip
 from scara.potentials import GOAL_TOLERANCE, stationary_point
 
@@ -179,3 +179,13 @@ def test_chase_dls_switch_near_the_workspace_boundary():
 def test_chase_bad_model():
     with pytest.raises(ScaraValueError, match="model"):
         Chase(model="spring")
+
+
+def test_the_field_leaves_the_yaw_alone(slaloms):
+    """No moment and no torque on the wrist in the dynamic model; zero yaw rate commanded in the kinematic one."""
+    r = slaloms[0]
+    J = Scara().jacobian(r.q)
+    torques = np.einsum("nji,nj->ni", J, r.h)
+    assert np.abs(torques[:, 3]).max() < 1e-12 < np.abs(torques[:, :2]).max()
+    k = potential_kinematic(**SLALOMS[0], method="inverse")
+    assert np.ptp(k.x[:, 3]) < 1e-10 and k.goal_distance[-1] < GOAL_TOLERANCE

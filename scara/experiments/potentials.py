@@ -36,7 +36,7 @@ from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
 
 __all__ = [
-    "Chase", "CHASE_MASS", "CHASE_SWITCH", "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
+    "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
     "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift", "obstacle_clearance", "START_Z",
 ]  # fmt: skip
 
@@ -484,3 +484,10 @@ class Chase:
         self.q, self.qd = q[-1].copy(), qd[-1].copy()
         self.t += len(x) * self.dt
         return x
+
+
+def warm_up():
+    """Compile, or load from numba's cache, the field's kernels, its environment and the kinematic planner."""
+    potential_field(duration=0.01, stop=False)
+    potential_kinematic(duration=0.01)
+    potential_kinematic(duration=0.01, order=2, method="inverse")
