@@ -187,5 +187,5 @@ def test_the_field_leaves_the_yaw_alone(slaloms):
     J = Scara().jacobian(r.q)
     torques = np.einsum("nji,nj->ni", J, r.h)
     assert np.abs(torques[:, 3]).max() < 1e-12 < np.abs(torques[:, :2]).max()
-    k = potential_kinematic(**SLALOMS[0], method="inverse")
+    k = potential_kinematic(**SLALOMS[0], method="inverse", duration=20.0)
     assert np.ptp(k.x[:, 3]) < 1e-10 and k.goal_distance[-1] < GOAL_TOLERANCE
