@@ -189,3 +189,11 @@ def test_the_field_leaves_the_yaw_alone(slaloms):
     assert np.abs(torques[:, 3]).max() < 1e-12 < np.abs(torques[:, :2]).max()
     k = potential_kinematic(**SLALOMS[0], method="inverse", duration=20.0)
     assert np.ptp(k.x[:, 3]) < 1e-10 and k.goal_distance[-1] < GOAL_TOLERANCE
+
+
+def test_a_flat_field_is_not_called_a_local_minimum():
+    """A goal of 0.3 m spread 1.6 m away pulls with e^-14 of its peak: the robot stalls where it starts,
+    and Newton's method finds no minimum there."""
+    r = potential_field(**SLALOMS[0], goal_spread=0.3, duration=20.0)
+    assert r.extras["outcome"] == "flat" and "flat field" in r.status
+    assert r.t[-1] < 1.0 and r.extras["goal_distance"][-1] > 1.5

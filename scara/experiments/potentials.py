@@ -12,12 +12,14 @@ The run goes in chunks of :data:`CHUNK` s and stops (``stop=True``) at the first
 
 * the goal is reached: distance below ``tolerance`` (default :data:`GOAL_TOLERANCE`) and speed
   below :data:`SPEED_TOLERANCE`; or
-* a local minimum holds the robot (:class:`LocalMinimumRule`): for ``hold`` s on end, the gradient's
-  norm stays below ``gradient`` times the goal's peak pull, the speed below ``speed`` and the
-  distance to the goal above ``tolerance``.
+* the field holds the robot away from the goal (:class:`LocalMinimumRule`): for ``hold`` s on end,
+  the gradient's norm stays below ``gradient`` times the goal's peak pull, the speed below ``speed``
+  and the distance to the goal above ``tolerance``. Newton's method on the gradient from there
+  (:func:`scara.potentials.stationary_point`) tells a local minimum (a positive-definite Hessian
+  within ``tolerance``) from a flat field that the goal's pull does not reach.
 
-The result's ``status`` then says which (``extras["outcome"]`` is ``"goal"``, ``"local_minimum"``
-or, when ``duration`` ran out first, ``"timeout"``); a run that was not asked to stop has
+The result's ``status`` then says which (``extras["outcome"]`` is ``"goal"``, ``"local_minimum"``,
+``"flat"`` or, when ``duration`` ran out first, ``"timeout"``); a run that was not asked to stop has
 ``status == "ok"`` and outcome ``"timeout"``.
 """
 
@@ -30,6 +32,7 @@ from ..control import gravity_compensation
 from ..errors import ScaraValueError, SimulationDiverged
 from ..potentials import (
     DLS_DAMPING, GOAL_TOLERANCE, KINEMATIC_GAIN, Field, Goal, Obstacle, check_reachable, run_kinematic,
+    stationary_point,
 )  # fmt: skip
 from ..robot import Scara
 from ..sim import SUBSTEPS, SimResult, simulate
@@ -288,7 +291,11 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
             if outcome == "goal":
                 status = f"stopped at t = {stop_k * dt:.3f} s: goal reached (within {tolerance:g} m, at rest)"
             else:
-                status = (f"stopped at t = {stop_k * dt:.3f} s: local minimum at ({p[0]:.3f}, {p[1]:.3f}) m, "
+                p_min, is_min = stationary_point(fld, p)
+                if not (is_min and np.linalg.norm(p_min - p) < tolerance):
+                    outcome = "flat"
+                what = "local minimum" if outcome == "local_minimum" else "flat field (no minimum nearby)"
+                status = (f"stopped at t = {stop_k * dt:.3f} s: {what} at ({p[0]:.3f}, {p[1]:.3f}) m, "
                           f"{d['goal_distance'][i]:.3f} m from the goal; the gradient's norm "
                           f"({d['gradient_norm'][i]:.3g} N) and the speed stayed below "
                           f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")  # fmt: skip
@@ -404,7 +411,7 @@ class Chase:
         Manipulability threshold of the DLS switch, m^2.
     goal_spread, goal_height : float, optional
         The goal's Gaussian, default :class:`Goal`'s.
-    start, elbow : as in :func:`potential_field`.
+    start, elbow, q0 : as in :func:`potential_field`.
     dt : float
         Step, s.
 
@@ -427,7 +434,7 @@ class Chase:
     """
 
     def __init__(self, goal=(0.3, 0.6), obstacles=(), model="kinematic", damping=0.0, dls=True, mass=CHASE_MASS,
-                 switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, dt=1e-3,
+                 switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, dt=1e-3,
                  robot=None):  # fmt: skip
         if model not in CHASE_MODELS:
             raise ScaraValueError(f"model must be one of {CHASE_MODELS}, got {model!r}")
@@ -436,7 +443,7 @@ class Chase:
         self.obstacles, self.goal_spread, self.goal_height = obstacles, goal_spread, goal_height
         self.dt = float(dt)
         self.field = self._field(goal)
-        self.q = _start(self.robot, start, elbow, None)
+        self.q = _start(self.robot, start, elbow, q0)
         self.qd = np.zeros(4)
         self.t = 0.0
         self.message = ""
