@@ -11,9 +11,10 @@ Default gains (:class:`Gains`): ``K_P = B_ii omega^2`` and ``K_D = 2 B_ii omega`
 ``omega = 20 rad/s`` and ``B_ii`` the inertia diagonal at the report path's start
 (14.06, 2.727, 8.474, 0.006 in kg m^2 and kg), rounded: ``K_P = (5600, 1100, 3400, 2.4)`` N m/rad
 (N/m), ``K_D = (560, 110, 340, 0.24)`` N m s/rad (N s/m). Treating each joint alone,
-``B_ii s^2 + K_D s + K_P``: at the start configuration a double pole near ``-20 rad/s`` on every
-joint; joint 1's inertia falls to 4.10 kg m^2 when the elbow folds along the path, which moves its
-poles to about ``-11.8`` and ``-125 rad/s`` (over-damped); the fastest pole times the 1 ms sample
+``B_ii s^2 + K_D s + K_P``: at the start configuration the poles lie within 10 % of ``-20 rad/s`` on
+every joint (the rounding moves the double pole: -22.0 and -18.3 rad/s on joint 2, -19.9 +- 1.3j on
+joint 1). Joint 1's inertia falls to 4.10 kg m^2 when the elbow folds along the path, which moves its
+poles to about ``-10.9`` and ``-126 rad/s`` (over-damped); the fastest pole times the 1 ms sample
 stays far below the discrete stability limit.
 """
 

@@ -1,0 +1,63 @@
+"""Metrics of a run on signals whose answers are known in closed form."""
+
+import numpy as np
+import pytest
+
+from scara import ScaraValueError
+from scara.sim import SimResult, chattering_power_fraction, error_stats, position_error, torque_rms
+from scara.sim import torque_total_variation
+from scara.sim.metrics import CHATTER_CUTOFF
+
+DT = 1e-3
+
+
+def make(tau=None, e=None, T=10.0):
+    t = np.arange(round(T / DT)) * DT
+    n = len(t)
+    x_d = np.zeros((n, 4))
+    x = x_d - (np.zeros((n, 4)) if e is None else e)
+    z = np.zeros((n, 4))
+    return SimResult(t=t, q=z, qd=z, tau=np.zeros((n, 4)) if tau is None else tau, x=x, x_d=x_d, q_d=z,
+                     h=np.zeros((n, 6)), dt=DT)  # fmt: skip
+
+
+def test_error_norm_and_stats():
+    t = np.arange(10000) * DT
+    e = np.zeros((len(t), 4))
+    e[:, 0] = 3e-3
+    e[:, 1] = 4e-3
+    e[:, 3] = np.where(t < 1.0, 1.0, 0.01)
+    r = make(e=e)
+    np.testing.assert_allclose(position_error(r), 5e-3)
+    s = error_stats(r, settle=1.0)
+    assert s["position_rms"] == pytest.approx(5e-3) and s["position_max"] == pytest.approx(5e-3)
+    assert s["orientation_max"] == pytest.approx(0.01) and s["z_max"] == 0.0
+    assert error_stats(r)["orientation_max"] == pytest.approx(1.0)
+
+
+def test_torque_rms_and_total_variation_of_a_sine():
+    """A sine of amplitude A and frequency f: RMS A / sqrt(2), total variation 4 A f per second."""
+    t = np.arange(10000) * DT
+    A, f = 3.0, 2.0
+    tau = np.outer(np.sin(2 * np.pi * f * t), [1.0, 2.0, 0.0, 0.5]) * A
+    r = make(tau=tau)
+    np.testing.assert_allclose(torque_rms(r), A * np.array([1.0, 2.0, 0.0, 0.5]) / np.sqrt(2), rtol=1e-3)
+    np.testing.assert_allclose(torque_total_variation(r), 4 * A * f * np.array([1.0, 2.0, 0.0, 0.5]), rtol=1e-3)
+
+
+def test_power_fraction_above_the_cutoff():
+    """Two sines on FFT bins, 2 Hz of amplitude 1 and 100 Hz of amplitude a: fraction a^2 / (1 + a^2)."""
+    t = np.arange(10000) * DT
+    a = 0.3
+    slow, fast = np.sin(2 * np.pi * 2.0 * t), a * np.sin(2 * np.pi * 100.0 * t)
+    tau = np.stack([slow + fast, slow, fast + 5.0, np.zeros_like(t)], axis=1)
+    frac = chattering_power_fraction(make(tau=tau))
+    np.testing.assert_allclose(frac, [a**2 / (1 + a**2), 0.0, 1.0, 0.0], atol=1e-12)
+    assert CHATTER_CUTOFF == 50.0
+
+
+@pytest.mark.parametrize("kwargs, word", [({"cutoff": 0.0}, "cutoff"), ({"cutoff": 600.0}, "cutoff"),
+                                          ({"settle": -1.0}, "settle"), ({"settle": 20.0}, "settle")])  # fmt: skip
+def test_bad_metric_arguments(kwargs, word):
+    with pytest.raises(ScaraValueError, match=word):
+        chattering_power_fraction(make(), **kwargs)
