@@ -64,10 +64,21 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
     """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
     n = ref.shape[0]
     n_state = state.shape[0]
-    mats = np.zeros((3, 4, 4))
+    T = np.zeros((4, 4))
     J = np.zeros((6, 4))
-    vecs = np.zeros((15, 4))
+    B = np.zeros((4, 4))
+    C = np.zeros((4, 4))
+    g = np.zeros(4)
+    rhs = np.zeros(4)
+    net = np.zeros(4)
+    xs = np.zeros(4)
+    xds = np.zeros(4)
     hs = np.zeros(6)
+    q1 = np.zeros(4)
+    qd1 = np.zeros(4)
+    qdd = np.zeros(4)
+    kq = np.zeros((4, 4))
+    kv = np.zeros((4, 4))
     q = q0.copy()
     qd = qd0.copy()
     qm = np.zeros(4)
@@ -85,7 +96,7 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
                 return 2, k
             qm[i] = q[i]
             qdm[i] = qd[i]
-        pose_into(q, qd, P, mats[0], J, x, xd)
+        pose_into(q, qd, P, T, J, x, xd)
         if with_env:
             env(t, qm, qdm, x, xd, env_params, h)
         law(t, dt, qm, qdm, ref[k], h, gains, model, state, work, tau)
@@ -106,8 +117,8 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
             state_out[k, i] = state[i]
         if k == n - 1:
             break
-        if not rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, mats, J,
-                          vecs, hs):  # fmt: skip
+        if not rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B,
+                          C, g, rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):  # fmt: skip
             return 4, k + 1
     return 0, n
 

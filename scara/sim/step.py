@@ -1,12 +1,13 @@
-"""The compiled plant step shared by every simulation: rates of the plant and one RK4 sample.
+"""The compiled plant step shared by every simulation: the plant's rates and one RK4 sample.
 
-All functions are numba kernels that allocate nothing; their buffers come from :class:`Buffers`
-(:func:`new_buffers`) allocated once per run. The plant's rates are
+All functions are numba kernels that allocate nothing and slice nothing: every buffer is its own
+array, made once per run by :func:`new_workspace` (a view of a larger array would cost a reference
+count per use, which at four stages per step is as dear as the arithmetic). The plant's rates are
 
 ``qdd = B(q)^-1 (tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h)``
 
 with ``h = env(t, q, qd, x, xd, env_params)`` evaluated only when ``with_env`` is true (free space
-costs nothing).
+costs nothing), and the Coulomb term only on joints where ``f_c != 0``.
 """
 
 import numpy as np
@@ -14,19 +15,18 @@ from numba import njit
 
 from .. import compiled as _c
 
-__all__ = ["new_buffers", "pose_into", "wrench_into", "plant_rates", "rk4_sample"]
+__all__ = ["new_workspace", "plant_rates", "pose_into", "rk4_sample", "wrench_into"]
 
 _jit = njit(cache=True, error_model="numpy")
 
-# rows of the (N_VEC, 4) vector buffer
-_X, _XD, _TAU, _G, _RHS, _Q1, _QD1 = 0, 1, 2, 3, 4, 5, 6
-_KQ, _KV = 7, 11  # the 4 stage slopes of q (rows 7..10) and of qd (rows 11..14)
-N_VEC = 15
 
-
-def new_buffers():
-    """Work buffers of one run: ``mats`` (3, 4, 4), ``J`` (6, 4), ``vecs`` (15, 4), ``h`` (6,)."""
-    return np.zeros((3, 4, 4)), np.zeros((6, 4)), np.zeros((N_VEC, 4)), np.zeros(6)
+def new_workspace():
+    """Buffers of one run, in the order :func:`rk4_sample` takes them after ``env_params``:
+    ``T`` (4, 4), ``J`` (6, 4), ``B``, ``C`` (4, 4), ``g``, ``rhs``, ``net``, ``x``, ``xd`` (4,), ``h`` (6,),
+    ``q1``, ``qd1``, ``qdd`` (4,), ``kq``, ``kv`` (4, 4)."""
+    m = lambda *s: np.zeros(s)  # noqa: E731
+    return (m(4, 4), m(6, 4), m(4, 4), m(4, 4), m(4), m(4), m(4), m(4), m(4), m(6), m(4), m(4), m(4), m(4, 4),
+            m(4, 4))  # fmt: skip
 
 
 @_jit
@@ -54,56 +54,57 @@ def wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h):
 
 
 @_jit
-def plant_rates(env, with_env, t, q, qd, tau, P, viscous, coulomb, v_eps, env_params, mats, J, vecs, h, qdd):
+def plant_rates(env, with_env, t, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B, C, g, rhs, net, x, xd,
+                h, qdd):  # fmt: skip
     """Accelerations ``qdd`` (4,) of the plant under the held torque ``tau``; False if ``B`` is singular.
 
-    ``h`` (6,) receives the environment's wrench (left untouched in free space).
+    ``h`` (6,) receives the environment's wrench (left untouched in free space); the other arrays after
+    ``env_params`` are work buffers.
     """
-    rhs = vecs[_TAU]
     for i in range(4):
-        rhs[i] = tau[i] - viscous[i] * qd[i] - coulomb[i] * np.tanh(qd[i] / v_eps)
+        r = tau[i] - viscous[i] * qd[i]
+        if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
+            r -= coulomb[i] * np.tanh(qd[i] / v_eps)
+        net[i] = r
     if with_env:
-        wrench_into(env, t, q, qd, P, env_params, mats[0], J, vecs[_X], vecs[_XD], h)
+        wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h)
         for j in range(4):
             s = 0.0
             for r in range(6):
                 s += J[r, j] * h[r]
-            rhs[j] += s
-    return _c.forward_dynamics_into(q, qd, rhs, P, mats[1], mats[2], vecs[_G], vecs[_RHS], qdd)
+            net[j] += s
+    return _c.forward_dynamics_into(q, qd, net, P, B, C, g, rhs, qdd)
 
 
 @_jit
-def rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, mats, J, vecs, h):
+def rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B, C, g, rhs,
+               net, x, xd, h, q1, qd1, qdd, kq, kv):  # fmt: skip
     """Advance ``(q, qd)`` in place over one sample ``dt`` by ``substeps`` classical RK4 steps, ``tau`` held.
 
-    Returns False (state then undefined) if ``B`` lost positive definiteness on the way.
+    The arrays after ``env_params`` are the work buffers of :func:`new_workspace`. Returns False (the
+    state then undefined) if ``B`` lost positive definiteness on the way.
     """
     step = dt / substeps
-    q1 = vecs[_Q1]
-    qd1 = vecs[_QD1]
     for s in range(substeps):
         ts = t + s * step
         for stage in range(4):
-            if stage == 0:
-                c = 0.0
-                for i in range(4):
+            c = 0.0 if stage == 0 else (0.5 * step if stage < 3 else step)
+            for i in range(4):
+                if stage == 0:
                     q1[i] = q[i]
                     qd1[i] = qd[i]
-            else:
-                c = 0.5 * step if stage < 3 else step
-                kq = vecs[_KQ + stage - 1]
-                kv = vecs[_KV + stage - 1]
-                for i in range(4):
-                    q1[i] = q[i] + c * kq[i]
-                    qd1[i] = qd[i] + c * kv[i]
-            kq = vecs[_KQ + stage]
-            for i in range(4):
-                kq[i] = qd1[i]
-            if not plant_rates(env, with_env, ts + c, q1, qd1, tau, P, viscous, coulomb, v_eps, env_params, mats, J,
-                               vecs, h, vecs[_KV + stage]):  # fmt: skip
+                else:
+                    q1[i] = q[i] + c * kq[stage - 1, i]
+                    qd1[i] = qd[i] + c * kv[stage - 1, i]
+                kq[stage, i] = qd1[i]
+            ok = plant_rates(env, with_env, ts + c, q1, qd1, tau, P, viscous, coulomb, v_eps, env_params, T, J, B, C,
+                             g, rhs, net, x, xd, h, qdd)  # fmt: skip
+            if not ok:
                 return False
+            for i in range(4):
+                kv[stage, i] = qdd[i]
         w = step / 6.0
         for i in range(4):
-            q[i] += w * (vecs[_KQ, i] + 2.0 * vecs[_KQ + 1, i] + 2.0 * vecs[_KQ + 2, i] + vecs[_KQ + 3, i])
-            qd[i] += w * (vecs[_KV, i] + 2.0 * vecs[_KV + 1, i] + 2.0 * vecs[_KV + 2, i] + vecs[_KV + 3, i])
+            q[i] += w * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+            qd[i] += w * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
     return True
