@@ -26,7 +26,8 @@ from .environment import ENV_SIG, accepts_signature
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
-from .step import pose_into, rk4_sample
+from .. import compiled as _c
+from .step import add_wrench, pose_into
 
 __all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]
 
@@ -87,6 +88,9 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
     xd = np.zeros(4)
     h = np.zeros(6)
     tau = np.zeros(4)
+    step = dt / substeps
+    half = 0.5 * step
+    sixth = step / 6.0
     for k in range(n):
         t = k * dt
         for i in range(4):
@@ -117,9 +121,33 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
             state_out[k, i] = state[i]
         if k == n - 1:
             break
-        if not rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B,
-                          C, g, rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):  # fmt: skip
-            return 4, k + 1
+        # RK4 over [t, t + dt] with tau held, written out here: as a called function with two dozen array
+        # arguments it cost a third more (measured, benchmarks/bench_sim.py)
+        for s in range(substeps):
+            ts = t + s * step
+            for stage in range(4):
+                c = 0.0 if stage == 0 else (half if stage < 3 else step)
+                for i in range(4):
+                    if stage == 0:
+                        q1[i] = q[i]
+                        qd1[i] = qd[i]
+                    else:
+                        q1[i] = q[i] + c * kq[stage - 1, i]
+                        qd1[i] = qd[i] + c * kv[stage - 1, i]
+                    kq[stage, i] = qd1[i]
+                    r = tau[i] - viscous[i] * qd1[i]
+                    if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
+                        r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
+                    net[i] = r
+                if with_env:
+                    add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
+                if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
+                    return 4, k + 1
+                for i in range(4):
+                    kv[stage, i] = qdd[i]
+            for i in range(4):
+                q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+                qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
     return 0, n
 
 

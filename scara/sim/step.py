@@ -15,7 +15,7 @@ from numba import njit
 
 from .. import compiled as _c
 
-__all__ = ["new_workspace", "plant_rates", "pose_into", "rk4_sample", "wrench_into"]
+__all__ = ["add_wrench", "new_workspace", "plant_rates", "pose_into", "rk4_sample", "wrench_into"]
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -51,6 +51,17 @@ def wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h):
     """The environment's wrench ``h`` (6,) at a state (also leaves ``J`` (6, 4) and ``x``, ``xd`` set)."""
     pose_into(q, qd, P, T, J, x, xd)
     env(t, q, qd, x, xd, env_params, h)
+
+
+@_jit
+def add_wrench(env, t, q, qd, P, env_params, T, J, x, xd, h, net):
+    """``net += J(q)^T h`` with ``h`` (6,) the environment's wrench at the state (``T``, ``J``, ``x``, ``xd``: work)."""
+    wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h)
+    for j in range(4):
+        s = 0.0
+        for r in range(6):
+            s += J[r, j] * h[r]
+        net[j] += s
 
 
 @_jit

@@ -1,0 +1,279 @@
+"""Timings of the simulation engine against Python loops doing the same work, measured in one run.
+
+Run ``python benchmarks/bench_sim.py`` (one to two minutes). For a 30 s run at 1 kHz (30 001
+samples, RK4 with the default substeps) it prints:
+
+* every controller found in ``scara/control/`` whose module has a ``controller()`` factory, built with
+  its defaults and run warm by :func:`scara.sim.simulate`: ms per run (median of repeats);
+* the arithmetic bound: one ``@njit`` loop doing computed torque's run with direct calls only (pose
+  and Jacobian, the law's inverse dynamics, ``4 * substeps`` forward dynamics of RK4), with no function
+  pointer, no logging and no checks; and the throughput bound, the same evaluations at independent
+  states the processor can overlap (no integrator can: each RK4 stage needs the previous one);
+* two peers stepping computed torque and the same RK4 plant from a Python loop: over our numpy model
+  (``Scara.inverse_dynamics``, ``Scara.forward_dynamics``) and over pinocchio (``crba`` plus the rotor
+  coupling, ``nonLinearEffects``, ``np.linalg.solve``; ``benchmarks/_pin_scara.py``), each timed on
+  the first 3 s and scaled, with their largest joint difference from the engine;
+* the ratios, all measured in this run;
+* the substeps convergence study (computed torque, 30 s at 1 kHz: state difference to 32 substeps);
+* numba's first compile (fresh interpreter, empty ``NUMBA_CACHE_DIR``) and the cached load in a new
+  interpreter, with the engine's cache hits (the law comes in as a first-class function, so the
+  engine compiled once serves every controller and every process).
+
+Kernel timings are CPU time of the thread, smallest of repeats; nothing is asserted.
+"""
+
+import importlib
+import os
+import pathlib
+import pkgutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from numba import njit  # noqa: E402
+
+import scara.control as control_package  # noqa: E402
+from scara import Scara, ScaraParameters  # noqa: E402
+from scara import compiled as _c  # noqa: E402
+from scara.control import computed_torque  # noqa: E402
+from scara.sim import SUBSTEPS, joint_reference, simulate  # noqa: E402
+from scara.sim.step import pose_into  # noqa: E402
+
+REPEAT = 7
+PEER_SECONDS = 3.0
+DT = 1e-3
+
+
+def timed(fn, repeat):
+    """Smallest CPU time of this thread over ``repeat`` calls (s) and the last result.
+
+    CPU time (``time.thread_time``) rather than wall time: on a shared machine the wall clock also counts
+    the time other processes held the core; the minimum drops the repeats slowed by cache evictions."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.thread_time()
+        result = fn()
+        times.append(time.thread_time() - t0)
+    return min(times), result
+
+
+def controllers():
+    """``(name, Controller)`` for every module of ``scara.control`` with a ``controller()`` factory."""
+    found = []
+    for info in pkgutil.iter_modules(control_package.__path__):
+        module = importlib.import_module(f"scara.control.{info.name}")
+        factory = getattr(module, "controller", None)
+        if callable(factory):
+            found.append((info.name, factory()))
+    return found
+
+
+@njit(cache=True)
+def arithmetic_bound(ref, P, gains, dt, substeps):
+    """The arithmetic of computed torque's run and nothing else: per sample the pose and Jacobian, the law
+    (inverse dynamics) and ``4 * substeps`` forward dynamics of RK4, all direct calls, with no function
+    pointer, no logging and no checks. Serial, as any integrator is: each stage needs the one before."""
+    n = ref.shape[0]
+    T = np.empty((4, 4))
+    J = np.empty((6, 4))
+    B = np.empty((4, 4))
+    C = np.empty((4, 4))
+    g = np.empty(4)
+    rhs = np.empty(4)
+    x = np.empty(4)
+    xd = np.empty(4)
+    a = np.empty(4)
+    tau = np.empty(4)
+    qdd = np.zeros(4)
+    q1 = np.empty(4)
+    qd1 = np.empty(4)
+    kq = np.zeros((4, 4))
+    kv = np.zeros((4, 4))
+    q = ref[0, 0:4].copy()
+    qd = ref[0, 4:8].copy()
+    h = dt / substeps
+    s = 0.0
+    for k in range(n):
+        pose_into(q, qd, P, T, J, x, xd)
+        for i in range(4):
+            a[i] = ref[k, 8 + i] + gains[4 + i] * (ref[k, 4 + i] - qd[i]) + gains[i] * (ref[k, i] - q[i])
+        _c.inverse_dynamics_into(q, qd, a, P, B, C, g, tau)
+        s += x[0]
+        if k == n - 1:
+            break
+        for _ in range(substeps):
+            for stage in range(4):
+                c = 0.0 if stage == 0 else (0.5 * h if stage < 3 else h)
+                for i in range(4):
+                    q1[i] = q[i] + c * kq[stage - 1, i] if stage > 0 else q[i]
+                    qd1[i] = qd[i] + c * kv[stage - 1, i] if stage > 0 else qd[i]
+                    kq[stage, i] = qd1[i]
+                _c.forward_dynamics_into(q1, qd1, tau, P, B, C, g, rhs, qdd)
+                for i in range(4):
+                    kv[stage, i] = qdd[i]
+            for i in range(4):
+                q[i] += h / 6 * (kq[0, i] + 2 * kq[1, i] + 2 * kq[2, i] + kq[3, i])
+                qd[i] += h / 6 * (kv[0, i] + 2 * kv[1, i] + 2 * kv[2, i] + kv[3, i])
+    return s, q
+
+
+@njit(cache=True)
+def throughput_bound(ref, P, substeps):
+    """The same model evaluations at states read from the reference, independent of each other (the CPU
+    overlaps them): what the arithmetic costs without the integrator's chain of dependencies."""
+    n = ref.shape[0]
+    T = np.empty((4, 4))
+    J = np.empty((6, 4))
+    B = np.empty((4, 4))
+    C = np.empty((4, 4))
+    g = np.empty(4)
+    rhs = np.empty(4)
+    x = np.empty(4)
+    xd = np.empty(4)
+    tau = np.empty(4)
+    qdd = np.zeros(4)
+    qs = np.empty(4)
+    s = 0.0
+    for k in range(n):
+        q = ref[k, 0:4]
+        qd = ref[k, 4:8]
+        pose_into(q, qd, P, T, J, x, xd)
+        _c.inverse_dynamics_into(q, qd, ref[k, 8:12], P, B, C, g, tau)
+        for j in range(4 * substeps):
+            for i in range(4):
+                qs[i] = q[i] + 1e-4 * j * qd[i]
+            _c.forward_dynamics_into(qs, qd, tau, P, B, C, g, rhs, qdd)
+            s += qdd[0]
+        s += x[0]
+    return s
+
+
+def _rk4(f, q, qd, h):
+    k1q, k1v = qd, f(q, qd)
+    k2q, k2v = qd + h / 2 * k1v, f(q + h / 2 * k1q, qd + h / 2 * k1v)
+    k3q, k3v = qd + h / 2 * k2v, f(q + h / 2 * k2q, qd + h / 2 * k2v)
+    k4q, k4v = qd + h * k3v, f(q + h * k3q, qd + h * k3v)
+    return q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q), qd + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+
+
+def numpy_loop(robot, ref, n, gains):
+    """Computed torque and the RK4 plant (one substep) stepped from Python over ``Scara``'s numpy model."""
+    kp, kd = gains[:4], gains[4:]
+    q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
+    out = np.empty((n, 4))
+    for k in range(n):
+        out[k] = q
+        r = ref[k]
+        a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
+        tau = robot.inverse_dynamics(q, qd, a)
+        q, qd = _rk4(lambda q, qd: robot.forward_dynamics(q, qd, tau), q, qd, DT)
+    return out
+
+
+def pinocchio_loop(ref, n, gains):
+    """The same loop over pinocchio: ``B = crba + K`` (rotor coupling), ``C qd + g = nonLinearEffects``."""
+    import pinocchio as pin
+    from _pin_scara import build_pinocchio_model, rotor_coupling
+
+    params = ScaraParameters()
+    model = build_pinocchio_model(params)
+    data = model.createData()
+    K = rotor_coupling(params)
+    kp, kd = gains[:4], gains[4:]
+
+    def fd(q, qd, tau):
+        M = pin.crba(model, data, q) + K
+        return np.linalg.solve(M, tau - pin.nonLinearEffects(model, data, q, qd))
+
+    q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
+    out = np.empty((n, 4))
+    for k in range(n):
+        out[k] = q
+        r = ref[k]
+        a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
+        tau = (pin.crba(model, data, q) + K) @ a + pin.nonLinearEffects(model, data, q, qd)
+        q, qd = _rk4(lambda q, qd: fd(q, qd, tau), q, qd, DT)
+    return out
+
+
+def compile_times():
+    code = (
+        "import time; t0 = time.perf_counter(); from scara.sim import simulate, joint_reference, engine; "
+        "from scara.control import computed_torque; t1 = time.perf_counter(); "
+        "simulate(computed_torque.controller(), reference=joint_reference(duration=0.01), duration=0.01); "
+        "t2 = time.perf_counter(); s = engine._engine.stats; "
+        "print(t1 - t0, t2 - t1, sum(s.cache_hits.values()), sum(s.cache_misses.values()))"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+
+        def run():
+            out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True,
+                                 cwd=ROOT).stdout.split()  # fmt: skip
+            return float(out[0]), float(out[1]), int(out[2]), int(out[3])
+
+        return run(), run()
+
+
+def main():
+    t, ref = joint_reference(dt=DT, duration=30.0)
+    ref = np.array(ref)
+    P = np.array(ScaraParameters().as_array())
+    found = controllers()
+    for _, c in found:
+        simulate(c, reference=(t, ref), duration=0.01)  # compile or load once
+    rows = []
+    for name, c in found:
+        seconds, _ = timed(lambda c=c: simulate(c, reference=(t, ref)), REPEAT)
+        rows.append((name, seconds))
+    ct = computed_torque.controller()
+    arithmetic_bound(ref[:10], P, ct.gains, DT, SUBSTEPS)
+    throughput_bound(ref[:10], P, SUBSTEPS)
+    bound_s, (_, q_bound) = timed(lambda: arithmetic_bound(ref, P, ct.gains, DT, SUBSTEPS), REPEAT)
+    through_s, _ = timed(lambda: throughput_bound(ref, P, SUBSTEPS), REPEAT)
+    ct_s, ct_run = timed(lambda: simulate(ct, reference=(t, ref)), REPEAT)
+
+    n_peer = int(PEER_SECONDS / DT) + 1
+    numpy_s, q_numpy = timed(lambda: numpy_loop(Scara(), ref, n_peer, ct.gains), 3)
+    scale = (len(t) - 1) / (n_peer - 1)
+    peers = [("numpy model, Python loop", numpy_s * scale, np.abs(q_numpy - ct_run.q[:n_peer]).max())]
+    try:
+        pin_s, q_pin = timed(lambda: pinocchio_loop(ref, n_peer, ct.gains), 3)
+        peers.append(("pinocchio, Python loop", pin_s * scale, np.abs(q_pin - ct_run.q[:n_peer]).max()))
+    except ImportError:
+        print("(pinocchio not installed: its peer is skipped)")
+
+    study = {s: simulate(ct, reference=(t, ref), substeps=s) for s in (1, 2, 4, 32)}
+    (imp0, run0, hits0, miss0), (imp1, run1, hits1, miss1) = compile_times()
+
+    print(f"Simulation engine: report path 30 s at 1 kHz ({len(t)} samples), RK4 with {SUBSTEPS} substep(s)")
+    for name, seconds in rows:
+        print(f"  {name:28s} {seconds * 1e3:9.2f} ms per run  ({seconds / len(t) * 1e6:.3f} µs per sample)")
+    print(f"  {'arithmetic bound':28s} {bound_s * 1e3:9.2f} ms per run  (computed torque's arithmetic, direct calls;"
+          f" final |q - q_engine| = {np.abs(q_bound - ct_run.q[-1]).max():.1e})")  # fmt: skip
+    print(f"  {'throughput bound':28s} {through_s * 1e3:9.2f} ms per run  (the same evaluations, independent states)")
+    print(f"  computed torque / arithmetic bound {ct_s / bound_s:6.2f} x; / throughput bound {ct_s / through_s:6.2f} x")
+    for name, seconds, diff in peers:
+        print(f"  {name:28s} {seconds * 1e3:9.1f} ms per run  (timed on {PEER_SECONDS:.0f} s, scaled)"
+              f"  peer / engine {seconds / ct_s:7.1f} x;  max |q_peer - q_engine| = {diff:.1e}")  # fmt: skip
+    ref_q = study[32].q
+    zoh = np.abs(study[1].joint_error).max()
+    print("  substeps study (computed torque, 30 s, 1 kHz): max |q - q(32 substeps)|, against the ZOH tracking"
+          f" error {zoh:.2e}")  # fmt: skip
+    for s in (1, 2, 4):
+        print(f"    substeps = {s}: {np.abs(study[s].q - ref_q).max():.2e}")
+    print(f"  numba, empty cache: import scara.sim {imp0:.2f} s + first simulate {run0:.2f} s (compile;"
+          f" engine cache hits {hits0}, misses {miss0})")  # fmt: skip
+    print(f"  numba, cache filled: import scara.sim {imp1:.2f} s + first simulate {run1:.2f} s (load;"
+          f" engine cache hits {hits1}, misses {miss1})")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
