@@ -5,14 +5,23 @@ plant is integrated by classical RK4 with ``substeps`` steps per sample. The who
 kernel, compiled once with an explicit signature and cached: the control law and the environment
 come in as first-class functions (``types.FunctionType(LAW_SIG)``, ``types.FunctionType(ENV_SIG)``),
 so every controller and environment runs in the same compiled engine, and gains, masses and the
-reference come in as arrays, so changing them never recompiles.
+reference come in as arrays, so changing them never recompiles. Measured (``benchmarks/bench_sim.py``):
+the engine compiles once per machine and later processes load it from numba's cache (no recompilation
+per process or per controller); a 30 s run at 1 kHz takes about 1.5 times the bare arithmetic of the
+same computation written with direct calls.
 
 One sample ``k`` (time ``t_k = k dt``):
 
 1. measure ``q, qd``; stop if they are not finite or ``|qd_i|`` exceeds the speed limit;
 2. the environment's wrench ``h`` at the measured state, the law ``tau = law(t_k, q, qd, ref_k, h)``;
 3. saturate ``tau`` at the plant's torque limits and log the sample;
-4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held.
+4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held:
+   ``B(q) qdd = tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h(t, q, qd)``
+   (:class:`~scara.sim.Plant`), by ``substeps`` classical RK4 steps.
+
+:data:`SUBSTEPS` = 1: at 1 kHz one RK4 step per sample already agrees with 32 to about 1e-13 rad along
+the report's path with computed torque, eight orders below the zero-order hold's tracking error
+(2e-5 rad); the benchmark prints this convergence study.
 """
 
 import math
@@ -32,7 +41,7 @@ from .step import add_wrench, pose_into
 __all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]
 
 SUBSTEPS = 1
-"""Default RK4 steps per controller sample (see ``benchmarks/bench_sim.py`` for the convergence study)."""
+"""Default RK4 steps per controller sample (the convergence study: module docstring, ``benchmarks/bench_sim.py``)."""
 
 SPEED_LIMIT = (50.0, 50.0, 10.0, 50.0)
 """Default joint speeds (rad/s, rad/s, m/s, rad/s) beyond which a run counts as diverged: some 50 times
