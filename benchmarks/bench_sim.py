@@ -7,8 +7,7 @@ samples, RK4 with the default substeps) it prints:
   its defaults and run warm by :func:`scara.sim.simulate`: ms per run (median of repeats);
 * the arithmetic bound: one ``@njit`` loop doing computed torque's run with direct calls only (pose
   and Jacobian, the law's inverse dynamics, ``4 * substeps`` forward dynamics of RK4), with no function
-  pointer, no logging and no checks; and the throughput bound, the same evaluations at independent
-  states the processor can overlap (no integrator can: each RK4 stage needs the previous one);
+  pointer, no logging and no checks;
 * two peers stepping computed torque and the same RK4 plant from a Python loop: over our numpy model
   (``Scara.inverse_dynamics``, ``Scara.forward_dynamics``) and over pinocchio (``crba`` plus the rotor
   coupling, ``nonLinearEffects``, ``np.linalg.solve``; ``benchmarks/_pin_scara.py``), each timed on
@@ -16,7 +15,8 @@ samples, RK4 with the default substeps) it prints:
 * the ratios, all measured in this run;
 * the substeps convergence study (computed torque, 30 s at 1 kHz: state difference to 32 substeps);
 * numba's first compile (fresh interpreter, empty ``NUMBA_CACHE_DIR``) and the cached load in a new
-  interpreter, with the engine's cache hits (the law comes in as a first-class function, so the
+  interpreter, as wall time and as the process's CPU time (less sensitive to a loaded machine), with
+  the engine's cache hits (the law comes in as a first-class function, so the
   engine compiled once serves every controller and every process).
 
 Kernel timings are CPU time of the thread, smallest of repeats; nothing is asserted.
@@ -26,6 +26,7 @@ import importlib
 import os
 import pathlib
 import pkgutil
+import resource
 import subprocess
 import sys
 import tempfile
@@ -124,37 +125,6 @@ def arithmetic_bound(ref, P, gains, dt, substeps):
     return s, q
 
 
-@njit(cache=True)
-def throughput_bound(ref, P, substeps):
-    """The same model evaluations at states read from the reference, independent of each other (the CPU
-    overlaps them): what the arithmetic costs without the integrator's chain of dependencies."""
-    n = ref.shape[0]
-    T = np.empty((4, 4))
-    J = np.empty((6, 4))
-    B = np.empty((4, 4))
-    C = np.empty((4, 4))
-    g = np.empty(4)
-    rhs = np.empty(4)
-    x = np.empty(4)
-    xd = np.empty(4)
-    tau = np.empty(4)
-    qdd = np.zeros(4)
-    qs = np.empty(4)
-    s = 0.0
-    for k in range(n):
-        q = ref[k, 0:4]
-        qd = ref[k, 4:8]
-        pose_into(q, qd, P, T, J, x, xd)
-        _c.inverse_dynamics_into(q, qd, ref[k, 8:12], P, B, C, g, tau)
-        for j in range(4 * substeps):
-            for i in range(4):
-                qs[i] = q[i] + 1e-4 * j * qd[i]
-            _c.forward_dynamics_into(qs, qd, tau, P, B, C, g, rhs, qdd)
-            s += qdd[0]
-        s += x[0]
-    return s
-
-
 def _rk4(f, q, qd, h):
     k1q, k1v = qd, f(q, qd)
     k2q, k2v = qd + h / 2 * k1v, f(q + h / 2 * k1q, qd + h / 2 * k1v)
@@ -168,13 +138,15 @@ def numpy_loop(robot, ref, n, gains):
     kp, kd = gains[:4], gains[4:]
     q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
     out = np.empty((n, 4))
+    taus = np.empty((n, 4))
     for k in range(n):
         out[k] = q
         r = ref[k]
         a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
         tau = robot.inverse_dynamics(q, qd, a)
+        taus[k] = tau
         q, qd = _rk4(lambda q, qd: robot.forward_dynamics(q, qd, tau), q, qd, DT)
-    return out
+    return out, taus
 
 
 def pinocchio_loop(ref, n, gains):
@@ -188,19 +160,24 @@ def pinocchio_loop(ref, n, gains):
     K = rotor_coupling(params)
     kp, kd = gains[:4], gains[4:]
 
+    def inertia(q):
+        M = pin.crba(model, data, q)  # pinocchio fills the upper triangle only
+        return np.triu(M) + np.triu(M, 1).T + K
+
     def fd(q, qd, tau):
-        M = pin.crba(model, data, q) + K
-        return np.linalg.solve(M, tau - pin.nonLinearEffects(model, data, q, qd))
+        return np.linalg.solve(inertia(q), tau - pin.nonLinearEffects(model, data, q, qd))
 
     q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
     out = np.empty((n, 4))
+    taus = np.empty((n, 4))
     for k in range(n):
         out[k] = q
         r = ref[k]
         a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
-        tau = (pin.crba(model, data, q) + K) @ a + pin.nonLinearEffects(model, data, q, qd)
+        tau = inertia(q) @ a + pin.nonLinearEffects(model, data, q, qd)
+        taus[k] = tau
         q, qd = _rk4(lambda q, qd: fd(q, qd, tau), q, qd, DT)
-    return out
+    return out, taus
 
 
 def compile_times():
@@ -215,9 +192,14 @@ def compile_times():
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
 
         def run():
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
             out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True,
                                  cwd=ROOT).stdout.split()  # fmt: skip
-            return float(out[0]), float(out[1]), int(out[2]), int(out[3])
+            wall = time.perf_counter() - t0
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            return float(out[0]), float(out[1]), int(out[2]), int(out[3]), wall, cpu
 
         return run(), run()
 
@@ -235,44 +217,46 @@ def main():
         rows.append((name, seconds))
     ct = computed_torque.controller()
     arithmetic_bound(ref[:10], P, ct.gains, DT, SUBSTEPS)
-    throughput_bound(ref[:10], P, SUBSTEPS)
     bound_s, (_, q_bound) = timed(lambda: arithmetic_bound(ref, P, ct.gains, DT, SUBSTEPS), REPEAT)
-    through_s, _ = timed(lambda: throughput_bound(ref, P, SUBSTEPS), REPEAT)
     ct_s, ct_run = timed(lambda: simulate(ct, reference=(t, ref)), REPEAT)
 
     n_peer = int(PEER_SECONDS / DT) + 1
-    numpy_s, q_numpy = timed(lambda: numpy_loop(Scara(), ref, n_peer, ct.gains), 3)
+    numpy_s, (q_numpy, tau_numpy) = timed(lambda: numpy_loop(Scara(), ref, n_peer, ct.gains), 3)
     scale = (len(t) - 1) / (n_peer - 1)
-    peers = [("numpy model, Python loop", numpy_s * scale, np.abs(q_numpy - ct_run.q[:n_peer]).max())]
+
+    def differences(q, tau):
+        return np.abs(q - ct_run.q[:n_peer]).max(), np.abs(tau - ct_run.tau[:n_peer]).max()
+
+    peers = [("numpy model, Python loop", numpy_s * scale, *differences(q_numpy, tau_numpy))]
     try:
-        pin_s, q_pin = timed(lambda: pinocchio_loop(ref, n_peer, ct.gains), 3)
-        peers.append(("pinocchio, Python loop", pin_s * scale, np.abs(q_pin - ct_run.q[:n_peer]).max()))
+        pin_s, (q_pin, tau_pin) = timed(lambda: pinocchio_loop(ref, n_peer, ct.gains), 3)
+        peers.append(("pinocchio, Python loop", pin_s * scale, *differences(q_pin, tau_pin)))
     except ImportError:
         print("(pinocchio not installed: its peer is skipped)")
 
     study = {s: simulate(ct, reference=(t, ref), substeps=s) for s in (1, 2, 4, 32)}
-    (imp0, run0, hits0, miss0), (imp1, run1, hits1, miss1) = compile_times()
+    cold, warm = compile_times()
 
     print(f"Simulation engine: report path 30 s at 1 kHz ({len(t)} samples), RK4 with {SUBSTEPS} substep(s)")
     for name, seconds in rows:
         print(f"  {name:28s} {seconds * 1e3:9.2f} ms per run  ({seconds / len(t) * 1e6:.3f} µs per sample)")
     print(f"  {'arithmetic bound':28s} {bound_s * 1e3:9.2f} ms per run  (computed torque's arithmetic, direct calls;"
           f" final |q - q_engine| = {np.abs(q_bound - ct_run.q[-1]).max():.1e})")  # fmt: skip
-    print(f"  {'throughput bound':28s} {through_s * 1e3:9.2f} ms per run  (the same evaluations, independent states)")
-    print(f"  computed torque / arithmetic bound {ct_s / bound_s:6.2f} x; / throughput bound {ct_s / through_s:6.2f} x")
-    for name, seconds, diff in peers:
+    print(f"  computed torque / arithmetic bound {ct_s / bound_s:6.2f} x")
+    for name, seconds, dq, dtau in peers:
         print(f"  {name:28s} {seconds * 1e3:9.1f} ms per run  (timed on {PEER_SECONDS:.0f} s, scaled)"
-              f"  peer / engine {seconds / ct_s:7.1f} x;  max |q_peer - q_engine| = {diff:.1e}")  # fmt: skip
+              f"  peer / engine {seconds / ct_s:7.1f} x")  # fmt: skip
+        print(f"  {'':28s} same run: max |q_peer - q_engine| = {dq:.1e} rad, max |tau_peer - tau_engine| = {dtau:.1e}")
     ref_q = study[32].q
     zoh = np.abs(study[1].joint_error).max()
     print("  substeps study (computed torque, 30 s, 1 kHz): max |q - q(32 substeps)|, against the ZOH tracking"
           f" error {zoh:.2e}")  # fmt: skip
     for s in (1, 2, 4):
         print(f"    substeps = {s}: {np.abs(study[s].q - ref_q).max():.2e}")
-    print(f"  numba, empty cache: import scara.sim {imp0:.2f} s + first simulate {run0:.2f} s (compile;"
-          f" engine cache hits {hits0}, misses {miss0})")  # fmt: skip
-    print(f"  numba, cache filled: import scara.sim {imp1:.2f} s + first simulate {run1:.2f} s (load;"
-          f" engine cache hits {hits1}, misses {miss1})")  # fmt: skip
+    print("  fresh interpreter: import scara.sim + first simulate (wall s); whole process (wall s, CPU s)")
+    for label, (imp, run, hits, miss, wall, cpu) in (("empty cache (compile)", cold), ("cache filled (load)", warm)):
+        print(f"    {label:22s} {imp:6.2f} + {run:5.2f} s;  process {wall:6.2f} s wall, {cpu:6.2f} s CPU;"
+              f"  engine cache hits {hits}, misses {miss}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -224,3 +224,12 @@ def test_changing_gains_never_recompiles():
     simulate(law(zero_law), Plant(payload=3.0, viscous=1.0), reference=ref, duration=0.05)
     assert len(_engine_module._engine.signatures) == 1
     assert len(computed_torque.computed_torque_law.signatures) == 1
+
+
+def test_warm_up_leaves_every_kernel_compiled():
+    from scara.control import pd_gravity
+    from scara.sim import warm_up
+
+    warm_up()
+    assert len(_engine_module._engine.signatures) == 1
+    assert computed_torque.computed_torque_law.signatures and pd_gravity.pd_gravity_law.signatures
