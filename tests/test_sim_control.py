@@ -133,3 +133,28 @@ def test_bad_model_or_gains_type(module):
         module.controller(model=Scara())
     with pytest.raises(ScaraValueError, match="gains"):
         module.controller(gains={"KP": 1.0})
+
+
+def test_a_constant_downward_push_sags_computed_torque_like_a_payload():
+    """The environment's wrench enters as J^T h: a constant push -F along z0 on the end-effector (joint 3's
+    column of J is z0) settles the quill at e_3 = F / (B33 K_P) where it rests, and the law measures h."""
+    from numba import njit
+
+    from scara.sim import ENV_SIG
+
+    @njit(ENV_SIG)
+    def push_down(t, q, qd, x, xd, params, h):
+        for i in range(6):
+            h[i] = 0.0
+        h[2] = -params[0]
+
+    F = 20.0
+    plant = Plant(environment=push_down, environment_params=[F])
+    r = simulate(computed_torque.controller(), plant, duration=10.0)
+    B33 = Scara().inertia(np.zeros(4))[2, 2]
+    predicted = F / (B33 * computed_torque.Gains().as_array()[2])
+    t = r.t
+    rest = (t > 6.0) & (t <= 8.0)  # z_d = 0.5 m from 5 s to 8 s (report points 1 and 2); 1 s to settle
+    np.testing.assert_allclose(r.e[rest, 2], predicted, rtol=0.01)
+    np.testing.assert_array_equal(r.h[:, 2], -F)
+    assert not r.h[:, [0, 1, 3, 4, 5]].any()
