@@ -1,0 +1,274 @@
+"""Adaptive control of Slotine and Li (report section 7).
+
+``u = Y(q, qd, qd_r, qdd_r) pi_hat + K_D sigma`` with ``qd_r = qd_d + Lambda e``, ``qdd_r = qdd_d + Lambda ed``,
+``sigma = qd_r - qd = ed + Lambda e`` and the adaptation ``pi_hat_dot = K_pi^-1 Y^T sigma``
+(Siciliano et al., *Robotics*, section 8.5.4). ``pi_hat`` is the law's state, started from the model
+without payload and integrated at the controller's sample rate by explicit Euler: the torque at
+sample k uses ``pi_hat_k``, then ``pi_hat_{k+1} = pi_hat_k + dt K_pi^-1 Y_k^T sigma_k``. That is the
+discrete gradient algorithm a digital controller runs; it needs no future sample, and it is stable as
+long as the adaptation is slow against the sample rate (:func:`adaptation_gain_limit`).
+
+Two parameter sets: the 8 identifiable base parameters (``regressor_base``, names
+``scara._generated.BASE_NAMES``) or the report's 20-vector of Eq. 23 (``regressor``), whose
+non-identifiable directions the adaptation cannot tell apart.
+"""
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+from numba import njit
+
+from .. import _generated as _g
+from ..compiled import regressor, regressor_base
+from ..errors import ScaraValueError
+from ._checks import check_model, positive_vector
+from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
+
+__all__ = [
+    "Gains", "PARAMETERS", "PAYLOAD_INDEX", "controller", "adaptive_law_base", "adaptive_law_full",
+    "initial_estimate", "excitation", "adaptation_gain_limit",
+]  # fmt: skip
+
+PARAMETERS = {"base": len(_g.BASE_NAMES), "full": len(_g.PI_NAMES)}
+"""Number of adapted parameters of each parameter set."""
+PAYLOAD_INDEX = {"base": _g.BASE_NAMES.index("m_l3 + m_l4 + m_m3 + m_m4"), "full": _g.PI_NAMES.index("m_l4")}
+"""Index of the parameter a payload on the wrist changes: the vertical-stage mass (base), ``m_l4`` (full)."""
+G_KD, G_LAMBDA, G_KPI_INV = 0, 4, 8
+"""Offsets in the flat gains: ``K_D`` (4), ``Lambda`` (4), ``diag(K_pi)^-1`` (n)."""
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Gains of the adaptive controller (the book's defaults).
+
+    Parameters
+    ----------
+    KD : float or 4 floats
+        ``K_D`` on ``sigma``, N m s/rad (N s/m for joint 3). Roughly 40 1/s times each joint's inertia
+        (joint 4 moves 0.006 kg m^2: its gain must stay small for the 1 ms sample).
+    Lambda : float or 4 floats
+        ``Lambda``, 1/s: ``e`` decays like ``exp(-Lambda t)`` once ``sigma = 0``.
+    K_pi : float or n floats
+        Diagonal of ``K_pi`` (units of parameter^-2 times N m s): a scalar gives equal eigenvalues on
+        every parameter; ``inf`` freezes a parameter at its initial estimate.
+
+    The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
+    :meth:`payload_only`.
+    """
+
+    KD: object = (400.0, 100.0, 400.0, 0.25)
+    Lambda: object = 10.0
+    K_pi: object = 0.01
+    K_PI_PAYLOAD: ClassVar[float] = 0.05
+    """``K_pi`` entry of the payload parameter in :meth:`payload_only`."""
+
+    def __post_init__(self):
+        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+        object.__setattr__(self, "Lambda", positive_vector("Lambda", self.Lambda))
+        k = np.asarray(self.K_pi, dtype=object)
+        size = 1 if k.ndim == 0 else len(k)
+        v = positive_vector("K_pi", self.K_pi, size=size, allow_inf=True)
+        object.__setattr__(self, "K_pi", v[0] if k.ndim == 0 else v)
+
+    @classmethod
+    def payload_only(cls, parameters="base", K_pi=None, **changes):
+        """Gains whose ``K_pi`` lets only the payload parameter (:data:`PAYLOAD_INDEX`) adapt."""
+        n = _n_parameters(parameters)
+        k = np.full(n, np.inf)
+        k[PAYLOAD_INDEX[parameters]] = cls.K_PI_PAYLOAD if K_pi is None else K_pi
+        return cls(K_pi=tuple(k), **changes)
+
+
+def _n_parameters(parameters):
+    if parameters not in PARAMETERS:
+        raise ScaraValueError(f"parameters must be one of {tuple(PARAMETERS)}, got {parameters!r}")
+    return PARAMETERS[parameters]
+
+
+def initial_estimate(model=None, parameters="base"):
+    """The parameter vector of ``model`` (default: the robot without payload), (n,)."""
+    _, P = check_model(model)
+    n = _n_parameters(parameters)
+    return (_g.base_parameters_v(P) if parameters == "base" else _g.dynamic_parameters_v(P)).reshape(n)
+
+
+def _kpi_inverse(gains, n):
+    k = np.asarray(gains.K_pi, dtype=float)
+    if k.ndim == 0:
+        k = np.full(n, float(k))
+    if k.shape != (n,):
+        raise ScaraValueError(f"K_pi must be a number or have {n} entries for these parameters, got {gains.K_pi!r}")
+    return 1.0 / k
+
+
+def controller(gains=None, model=None, parameters="base", pi0=None):
+    """The Slotine-Li adaptive controller as a :class:`~scara.control.law.Controller`.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+    model : ScaraParameters, optional
+        Geometry and gear ratios for the regressor, and the initial estimate (default: no payload).
+    parameters : {"base", "full"}
+        Adapt the 8 base parameters or the report's 20.
+    pi0 : (n,) array, optional
+        Initial estimate (default :func:`initial_estimate` of ``model``).
+
+    The result's ``extras`` hold ``pi_hat`` (N, n).
+    """
+    gains = Gains() if gains is None else gains
+    if not isinstance(gains, Gains):
+        raise ScaraValueError(f"gains must be an adaptive.Gains, got {type(gains).__name__}")
+    n = _n_parameters(parameters)
+    model, P = check_model(model)
+    if pi0 is None:
+        pi0 = initial_estimate(model, parameters)
+    pi0 = np.array(pi0, dtype=float)
+    if pi0.shape != (n,) or not np.all(np.isfinite(pi0)):
+        raise ScaraValueError(f"pi0 must be {n} finite numbers, got {pi0!r}")
+    flat = np.concatenate([gains.KD, gains.Lambda, _kpi_inverse(gains, n)])
+    law = adaptive_law_base if parameters == "base" else adaptive_law_full
+    return Controller(f"adaptive_{parameters}", law, flat, P, pi0, 4 * n + 12, _pi_hat_extras)
+
+
+def _pi_hat_extras(state_log):
+    return {"pi_hat": np.asarray(state_log)}
+
+
+@njit(cache=True)
+def _references(q, qd, ref, gains, qd_r, qdd_r, sigma):
+    for i in range(4):
+        lam = gains[G_LAMBDA + i]
+        e = ref[REF_Q + i] - q[i]
+        ed = ref[REF_QD + i] - qd[i]
+        qd_r[i] = ref[REF_QD + i] + lam * e
+        qdd_r[i] = ref[REF_QDD + i] + lam * ed
+        sigma[i] = ed + lam * e
+
+
+@njit(cache=True)
+def _apply(dt, Y, gains, sigma, state, tau):
+    n = state.shape[0]
+    for i in range(4):
+        s = gains[G_KD + i] * sigma[i]
+        for j in range(n):
+            s += Y[i, j] * state[j]
+        tau[i] = s
+    for j in range(n):  # explicit Euler of pi_hat_dot = K_pi^-1 Y^T sigma, after the torque
+        s = 0.0
+        for i in range(4):
+            s += Y[i, j] * sigma[i]
+        state[j] += dt * gains[G_KPI_INV + j] * s
+
+
+@njit(LAW_SIG, cache=True)
+def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,)."""
+    n = state.shape[0]
+    qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
+    Y = work[12:12 + 4 * n].reshape((4, n))
+    _references(q, qd, ref, gains, qd_r, qdd_r, sigma)
+    regressor_base(q, qd, qd_r, qdd_r, model, Y)
+    _apply(dt, Y, gains, sigma, state, tau)
+
+
+@njit(LAW_SIG, cache=True)
+def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,)."""
+    n = state.shape[0]
+    qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
+    Y = work[12:12 + 4 * n].reshape((4, n))
+    _references(q, qd, ref, gains, qd_r, qdd_r, sigma)
+    regressor(q, qd, qd_r, qdd_r, model, Y)
+    _apply(dt, Y, gains, sigma, state, tau)
+
+
+def _regressor_on_path(reference, P, parameters):
+    ref = np.asarray(reference, dtype=float)
+    if ref.ndim != 2 or ref.shape[1] != 24 or not np.all(np.isfinite(ref)):
+        raise ScaraValueError(f"reference must be a finite (N, 24) array, got shape {ref.shape}")
+    q, qd, qdd = ref[:, REF_Q:REF_Q + 4], ref[:, REF_QD:REF_QD + 4], ref[:, REF_QDD:REF_QDD + 4]
+    f = _g.regressor_base_v if parameters == "base" else _g.regressor_v
+    return f(q, qd, qd, qdd, P)
+
+
+def excitation(reference, dt, model=None, parameters="base"):
+    """Persistency of excitation along a path: eigenvalues of ``int Y^T Y dt`` (ascending), (n,).
+
+    ``Y = Y(q_d, qd_d, qd_d, qdd_d)`` on the reference (the regressor the law sees at zero error); a zero
+    eigenvalue is a parameter direction the path never excites.
+
+    Parameters
+    ----------
+    reference : (N, 24) array
+        Joint reference rows sampled every ``dt`` s.
+    dt : float
+        Sample period, s.
+    """
+    _, P = check_model(model)
+    _n_parameters(parameters)
+    Y = _regressor_on_path(reference, P, parameters)
+    return np.linalg.eigvalsh(np.einsum("nij,nik->jk", Y, Y) * dt)
+
+
+def _spectral_radius(c, Y, Binv, gains, kinv, dt):
+    """Frozen-regressor discrete closed loop of ``[e, ed, pi_tilde]`` at the sample rate, adaptation scaled by ``c``."""
+    n = kinv.size
+    lam, kd = np.asarray(gains.Lambda), np.asarray(gains.KD)
+    radius = 0.0
+    for Yk, Bi in zip(Y, Binv):
+        # ë held over a sample: a = -Lambda ed - B^-1 (K_D (ed + Lambda e) + Y pi_tilde)
+        Ae = -Bi @ (kd * lam * np.eye(4))
+        Aed = -np.diag(lam) - Bi * kd[None, :]
+        Ap = -Bi @ Yk
+        a = np.hstack([Ae, Aed, Ap])
+        M = np.zeros((8 + n, 8 + n))
+        M[:4, :4] = np.eye(4)
+        M[:4, 4:8] = dt * np.eye(4)
+        M[4:8, 4:8] = np.eye(4)
+        M[:4] += 0.5 * dt**2 * a
+        M[4:8] += dt * a
+        M[8:, 8:] = np.eye(n)
+        S = np.hstack([np.diag(lam), np.eye(4)])  # sigma = Lambda e + ed
+        M[8:, :8] += dt * c * (kinv[:, None] * Yk.T) @ S
+        radius = max(radius, float(np.abs(np.linalg.eigvals(M)).max()))
+    return radius
+
+
+def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, parameters="base", samples=60,
+                          c_max=1e8):  # fmt: skip
+    """Largest factor ``c`` on the adaptation (``K_pi -> K_pi / c``) keeping the sampled loop stable.
+
+    A discrete-time bound: at ``samples`` points of the path the loop is linearised with the
+    regressor and ``B`` frozen, ``C`` neglected and the torque held over the sample (``ë`` constant),
+    and with the Euler update of ``pi_hat``; the state ``[e, ed, pi_tilde]`` then maps linearly from one
+    sample to the next. ``c`` is bisected (on a log scale) for the spectral radius to reach 1.
+
+    Returns
+    -------
+    c : float
+        Largest stable factor (``c_max`` if none up to it destabilises; 0 if ``c -> 0`` is already unstable,
+        i.e. ``K_D`` or ``Lambda`` are too large for ``dt``).
+    """
+    from ..params import ScaraParameters
+
+    gains = Gains() if gains is None else gains
+    n = _n_parameters(parameters)
+    _, P = check_model(model)
+    plant = ScaraParameters() if plant is None else plant
+    ref = np.asarray(reference, dtype=float)
+    rows = np.linspace(0, len(ref) - 1, samples).astype(int)
+    Y = _regressor_on_path(ref[rows], P, parameters)
+    Binv = np.linalg.inv(_g.inertia_v(ref[rows, REF_Q:REF_Q + 4], np.asarray(plant.as_array())))
+    kinv = _kpi_inverse(gains, n)
+    stable = lambda c: _spectral_radius(c, Y, Binv, gains, kinv, dt) < 1.0 + 1e-9  # noqa: E731
+    if not stable(1e-12):
+        return 0.0
+    if stable(c_max):
+        return float(c_max)
+    lo, hi = 1e-12, c_max
+    for _ in range(60):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return float(lo)
