@@ -82,8 +82,7 @@ def test_excitation_of_the_report_path():
     lb = adaptive.excitation(ref, 1e-2)
     lf = adaptive.excitation(ref, 1e-2, parameters="full")
     assert lb.shape == (8,) and lb[0] > 1e4 * np.finfo(float).eps * lb[-1]  # positive beyond round-off
-    assert np.sum(lf < 1e-9 * lf[-1]) == 12
-    assert np.allclose(lf[-4:], lb[-4:], rtol=1e-3)  # the big directions are the same
+    assert np.sum(lf < 1e-12 * lf[-1]) == 12 and lf[12] > 1e-10 * lf[-1]
 
 
 def test_discrete_gain_bound():

@@ -64,11 +64,13 @@ def test_per_joint_closed_form():
     """With diagonal gains each joint has its own 2x2 Lyapunov equation: q12 = p/(2 kp), q22 = (p + 2 q12)/(2 kd)."""
     _, _, Q = robust.lyapunov(robust.Gains(KP=100.0, KD=20.0, P=1.0))
     assert np.allclose(np.diag(Q[:4, 4:]), 1 / 200) and np.allclose(np.diag(Q[4:, 4:]), (1 + 2 / 200) / 40)
+    _, _, Q = robust.lyapunov(robust.Gains())  # the default P: 100 on e, 1 on ed
+    assert np.allclose(np.diag(Q[:4, 4:]), 0.5) and np.allclose(np.diag(Q[4:, 4:]), 0.05)
 
 
 def test_error_bound_formula():
     g = robust.Gains()
-    _, P, Q = robust.lyapunov(g)
+    _, _, Q = robust.lyapunov(g)
     lq = np.linalg.eigvalsh(Q)
     eps = np.array([1e-4, 1e-2])
     assert np.allclose(robust.error_bound(eps, g), np.sqrt(lq[-1] / lq[0] * g.rho * eps / 2.0))
@@ -90,7 +92,7 @@ def test_rho_bound_of_the_diagonal_model():
 
 
 def test_epsilon_min_formula():
-    g = robust.Gains(rho=10.0, KD=20.0, KP=100.0)
+    g = robust.Gains(rho=10.0, KD=20.0, KP=100.0, P=1.0)
     q22 = (1 + 2 / 200) / 40
     assert robust.epsilon_min(g, 1e-3) == pytest.approx(10.0 * q22 * 1e-3 / (2 - 20e-3))
     assert robust.epsilon_min(robust.Gains(KD=3000.0), 1e-3) == np.inf

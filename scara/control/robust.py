@@ -49,16 +49,22 @@ class Gains:
         Amplitude of the unit-vector term, rad/s^2 (m/s^2 for joint 3); must exceed ``||eta||``
         (see :func:`rho_bound`).
     epsilon : float
-        Width of the boundary layer on ``||z||`` (units of ``z = D^T Q xi``); > 0.
+        Width of the boundary layer on ``||z||`` (units of ``z = D^T Q xi``); > 0. Default 3e-3, twice the
+        smallest width the 1 ms sample keeps smooth (:func:`epsilon_min` with the model's largest
+        inertia overestimate, 5.9).
     P : float or 8 floats
-        ``P = diag(P)`` of the Lyapunov equation (a scalar means ``P I``; its scale trades with ``epsilon``).
+        ``P = diag(P)`` of the Lyapunov equation (a scalar means ``P I``; its scale trades with
+        ``epsilon``). Default 100 on the position errors and 1 on the velocity errors: then per joint
+        ``z = 0.5 e + 0.05 ed``, the sliding surface ``ed + 10 e``, so that inside the layer ``w`` adds
+        stiffness rather than damping (with ``P = I``, ``z = 0.005 e + 0.025 ed`` and the sampled law
+        chatters long before ``w`` stiffens the position loop).
     """
 
     KP: object = 100.0
     KD: object = 20.0
     rho: float = 10.0
-    epsilon: float = 1e-3
-    P: object = 1.0
+    epsilon: float = 3e-3
+    P: object = (100.0, 100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 1.0)
 
     def __post_init__(self):
         object.__setattr__(self, "KP", positive_vector("KP", self.KP))

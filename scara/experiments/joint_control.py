@@ -1,0 +1,271 @@
+"""Joint-space control with an unknown payload: robust (report section 6) and adaptive (section 7) control,
+and their comparison with PD plus gravity and computed torque.
+
+Every gain is a keyword whose default (``None``) is the controller's ``Gains`` default. Runs return a
+:class:`scara.sim.SimResult`; sweeps and the comparison return rows (lists of dicts).
+"""
+
+import numpy as np
+
+from ..control import adaptive as _adaptive
+from ..control import computed_torque as _computed_torque
+from ..control import pd_gravity as _pd_gravity
+from ..control import robust as _robust
+from ..errors import ScaraValueError, SimulationDiverged
+from ..params import ScaraParameters
+from ..sim import Plant, chattering_power_fraction, error_stats, joint_reference, simulate, torque_rms
+from ..sim import torque_total_variation
+
+__all__ = [
+    "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
+    "robust_epsilon_sweep", "robust_rho_sweep", "adaptive_payload_sweep", "adaptation_gain_bisection",
+]  # fmt: skip
+
+FRICTION = {"viscous": (2.0, 1.0, 5.0, 0.01), "coulomb": (1.0, 0.5, 5.0, 0.005)}
+"""Joint friction of the runs with ``friction=True``: viscous N m s/rad (N s/m), Coulomb N m (N)."""
+SETTLE = 1.0
+"""Time left out of the error statistics (the start-up transient), s."""
+
+
+def _plant(payload, friction):
+    if friction not in (False, True):
+        raise ScaraValueError(f"friction must be True or False, got {friction!r}")
+    return Plant(payload=payload, **(FRICTION if friction else {}))
+
+
+def _changes(**values):
+    return {k: v for k, v in values.items() if v is not None}
+
+
+def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0, duration=30.0, dt=1e-3,
+                   friction=False, model=None):  # fmt: skip
+    """The report's robust control (Fig. 11-12): diagonal model without payload, unit-vector term.
+
+    Parameters
+    ----------
+    epsilon, rho, KP, KD, P
+        Gains (:class:`scara.control.robust.Gains`; ``None``: its default).
+    payload : float
+        Mass at the end-effector the controller does not know, kg.
+    duration, dt : float
+        Simulated time and controller period, s.
+    friction : bool
+        Add the joint friction :data:`FRICTION` to the plant.
+    model : ScaraParameters, optional
+        The controller's model (default: the robot without payload).
+
+    Returns
+    -------
+    scara.sim.SimResult
+    """
+    gains = _robust.Gains(**_changes(epsilon=epsilon, rho=rho, KP=KP, KD=KD, P=P))
+    _, ref = joint_reference(dt, duration)
+    return simulate(_robust.controller(gains, model), _plant(payload, friction), dt=dt, duration=duration,
+                    reference=(np.arange(len(ref)) * dt, ref))  # fmt: skip
+
+
+def _adaptive_gains(K_pi, KD, Lambda, parameters):
+    changes = _changes(KD=KD, Lambda=Lambda)
+    if isinstance(K_pi, str):
+        if K_pi != "payload":
+            raise ScaraValueError(f"K_pi must be a number, n numbers or 'payload', got {K_pi!r}")
+        return _adaptive.Gains.payload_only(parameters, **changes)
+    return _adaptive.Gains(**_changes(K_pi=K_pi), **changes)
+
+
+def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0, dt=1e-3, parameters="base",
+                     friction=False, model=None):  # fmt: skip
+    """The report's adaptive control (Fig. 13-14): Slotine-Li, estimate started from the model without payload.
+
+    Parameters
+    ----------
+    K_pi : float, n floats or "payload"
+        Adaptation gains; ``None``: equal eigenvalues (``Gains().K_pi``); ``"payload"``: only the
+        payload-carrying parameter adapts (:meth:`scara.control.adaptive.Gains.payload_only`).
+    KD, Lambda
+        Gains (``None``: the :class:`scara.control.adaptive.Gains` default).
+    payload : float
+        Mass at the end-effector, kg.
+    duration, dt : float
+        s.
+    parameters : {"base", "full"}
+        The 8 base parameters or the report's 20.
+    friction : bool
+        Add :data:`FRICTION` to the plant.
+    model : ScaraParameters, optional
+
+    Returns
+    -------
+    scara.sim.SimResult
+        ``extras["pi_hat"]`` (N, n): the estimate over time.
+    """
+    gains = _adaptive_gains(K_pi, KD, Lambda, parameters)
+    ctrl = _adaptive.controller(gains, model, parameters)
+    _, ref = joint_reference(dt, duration)
+    return simulate(ctrl, _plant(payload, friction), dt=dt, duration=duration, reference=(np.arange(len(ref)) * dt, ref))
+
+
+def tracking_error_norm(result):
+    """``||xi|| = ||[q_d - q; qd_d - qd]||`` of a run on the report's path, (N,) (mixed rad, m, rad/s, m/s)."""
+    _, ref = joint_reference(result.dt, float(result.t[-1]))
+    n = len(result.t)
+    return np.linalg.norm(np.hstack([ref[:n, 0:4] - result.q, ref[:n, 4:8] - result.qd]), axis=1)
+
+
+def _summary(result, settle=SETTLE):
+    s = error_stats(result, settle)
+    return {
+        "position_rms": s["position_rms"], "position_max": s["position_max"],
+        "orientation_max": s["orientation_max"],
+        "torque_rms": tuple(float(v) for v in torque_rms(result, settle)),
+        "chattering": float(np.max(chattering_power_fraction(result, settle=settle))),
+        "total_variation": tuple(float(v) for v in torque_total_variation(result, settle)),
+    }  # fmt: skip
+
+
+def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, dt=1e-3):
+    """PD plus gravity, computed torque (exact model, payload included), robust and adaptive, side by side.
+
+    PD plus gravity, robust and adaptive believe the model without payload; computed torque knows it.
+    Every controller runs with its book defaults (adaptive: payload-only ``K_pi``).
+
+    Parameters
+    ----------
+    payload : float
+        kg.
+    friction : tuple of bool
+        Plants to run: without and/or with :data:`FRICTION`.
+    duration, dt : float
+        s.
+
+    Returns
+    -------
+    list of dict
+        One row per controller and friction setting: ``controller``, ``friction``, ``position_rms``,
+        ``position_max`` (m, after :data:`SETTLE`), ``orientation_max`` (rad), ``torque_rms`` (4,),
+        ``chattering`` (largest fraction of torque power above 50 Hz over the joints),
+        ``total_variation`` (4,) per second.
+    """
+    _, ref = joint_reference(dt, duration)
+    reference = (np.arange(len(ref)) * dt, ref)
+    truth = ScaraParameters().with_payload(payload)
+    controllers = {
+        "PD + gravity": _pd_gravity.controller(),
+        "computed torque (exact)": _computed_torque.controller(model=truth),
+        "robust": _robust.controller(),
+        "adaptive": _adaptive.controller(_adaptive.Gains.payload_only()),
+    }
+    rows = []
+    for fr in friction:
+        plant = _plant(payload, fr)
+        for name, ctrl in controllers.items():
+            r = simulate(ctrl, plant, dt=dt, duration=duration, reference=reference)
+            rows.append({"controller": name, "friction": bool(fr), **_summary(r)})
+    return rows
+
+
+def _robust_rows(settings, payload, duration, dt, gains):
+    rows = []
+    plant = ScaraParameters().with_payload(payload)
+    for setting in settings:
+        kw = {**_changes(**gains), **setting}
+        r = robust_control(payload=payload, duration=duration, dt=dt, **kw)
+        xi = tracking_error_norm(r)
+        late = r.t >= SETTLE
+        s = _summary(r)
+        g = _robust.Gains(**kw)
+        rows.append({
+            **{k: float(v) for k, v in setting.items()},
+            "xi_rms": float(np.sqrt(np.mean(xi[late] ** 2))), "xi_max": float(xi[late].max()),
+            "xi_max_all": float(xi.max()), "xi_bound": _robust.error_bound(g.epsilon, g),
+            "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, plant).max()),
+            "chattering": s["chattering"], "total_variation": float(np.sum(s["total_variation"])),
+            "position_rms": s["position_rms"],
+        })  # fmt: skip
+    return rows
+
+
+def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duration=30.0, dt=1e-3, **gains):
+    """The boundary-layer trade-off: tracking error against chattering for several ``epsilon``.
+
+    Parameters
+    ----------
+    epsilons : sequence of float
+    payload, duration, dt
+        As for :func:`robust_control`.
+    **gains
+        Other robust gains (``rho``, ``KP``, ``KD``, ``P``).
+
+    Returns
+    -------
+    list of dict
+        Per value: ``epsilon``, ``xi_rms``, ``xi_max`` (of ``||[e; ed]||`` after :data:`SETTLE`), ``xi_max_all``
+        (whole run), ``xi_bound`` (:func:`scara.control.robust.error_bound`), ``eta_max`` (largest ``||eta||``
+        of the run), ``chattering`` (largest fraction of torque power above 50 Hz), ``total_variation`` (sum
+        over joints, per second), ``position_rms`` (m).
+    """
+    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, gains)
+
+
+def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duration=30.0, dt=1e-3, **gains):
+    """The same rows as :func:`robust_epsilon_sweep`, over ``rho`` (key ``rho``): which rho works."""
+    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, gains)
+
+
+def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30.0, dt=1e-3, parameters="base",
+                           **gains):  # fmt: skip
+    """Final estimate of the payload-carrying parameter against its true value, per payload.
+
+    Returns
+    -------
+    list of dict
+        ``payload``, ``estimate`` (final), ``truth``, ``relative_error``, ``position_rms`` (m, after :data:`SETTLE`).
+    """
+    i = _adaptive.PAYLOAD_INDEX[parameters]
+    rows = []
+    for m in payloads:
+        r = adaptive_control(K_pi=K_pi, payload=m, duration=duration, dt=dt, parameters=parameters, **gains)
+        truth = _adaptive.initial_estimate(ScaraParameters().with_payload(m), parameters)[i]
+        est = float(r.extras["pi_hat"][-1, i])
+        rows.append({"payload": float(m), "estimate": est, "truth": float(truth),
+                     "relative_error": abs(est - truth) / truth, "position_rms": _summary(r)["position_rms"]})  # fmt: skip
+    return rows
+
+
+def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, **gains):
+    """Largest stable adaptation found by simulation: bisect the factor ``c`` (``K_pi -> K_pi / c``).
+
+    A run counts as stable when it finishes without :class:`SimulationDiverged`. The bracket starts from the
+    frozen-regressor bound :func:`scara.control.adaptive.adaptation_gain_limit` (``c_lin``), widened by
+    factors of 10 until it holds a stable and an unstable factor.
+
+    Returns
+    -------
+    dict
+        ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
+    """
+    g = _adaptive_gains(K_pi, gains.get("KD"), gains.get("Lambda"), parameters)
+    _, ref = joint_reference(dt, duration)
+    c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=ScaraParameters().with_payload(payload),
+                                            parameters=parameters)  # fmt: skip
+    base = np.asarray(g.K_pi, dtype=float)
+
+    def stable(c):
+        k = base / c
+        try:
+            adaptive_control(K_pi=float(k) if k.ndim == 0 else tuple(k), KD=g.KD, Lambda=g.Lambda, payload=payload,
+                             duration=duration, dt=dt, parameters=parameters)  # fmt: skip
+        except SimulationDiverged:
+            return False
+        return True
+
+    lo = hi = c_lin if c_lin > 0 else 1.0
+    while not stable(lo):
+        lo /= 10.0
+    hi = lo * 10.0
+    while stable(hi):
+        lo, hi = hi, hi * 10.0
+    for _ in range(steps):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return {"c_sim": float(lo), "c_unstable": float(hi), "c_lin": float(c_lin)}
