@@ -3,10 +3,10 @@ design helpers, bad gains."""
 
 import numpy as np
 import pytest
+from states import random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import adaptive
-from states import random_states
 
 
 def _rows(n, seed):

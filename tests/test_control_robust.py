@@ -3,10 +3,10 @@ solution, the design helpers, bad gains."""
 
 import numpy as np
 import pytest
+from states import random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import robust
-from states import random_states
 
 
 def _lyapunov_kron(KP, KD, P):

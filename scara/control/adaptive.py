@@ -26,8 +26,15 @@ from ._checks import check_model, positive_vector
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = [
-    "Gains", "PARAMETERS", "PAYLOAD_INDEX", "controller", "adaptive_law_base", "adaptive_law_full",
-    "initial_estimate", "excitation", "adaptation_gain_limit",
+    "PARAMETERS",
+    "PAYLOAD_INDEX",
+    "Gains",
+    "adaptation_gain_limit",
+    "adaptive_law_base",
+    "adaptive_law_full",
+    "controller",
+    "excitation",
+    "initial_estimate",
 ]  # fmt: skip
 
 PARAMETERS = {"base": len(_g.BASE_NAMES), "full": len(_g.PI_NAMES)}
@@ -265,7 +272,7 @@ def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, par
     Y = _regressor_on_path(ref[rows], P, parameters)
     Binv = np.linalg.inv(_g.inertia_v(ref[rows, REF_Q:REF_Q + 4], np.asarray(plant.as_array())))
     kinv = _kpi_inverse(gains, n)
-    stable = lambda c: _spectral_radius(c, Y, Binv, gains, kinv, dt) < 1.0 + 1e-9  # noqa: E731
+    stable = lambda c: _spectral_radius(c, Y, Binv, gains, kinv, dt) < 1.0 + 1e-9
     if not stable(1e-12):
         return 0.0
     if stable(c_max):
