@@ -60,7 +60,7 @@ class Gains:
         Diagonal of ``K_pi`` (units of parameter^-2 times N m s): a scalar gives equal eigenvalues on
         every parameter; ``inf`` freezes a parameter at its initial estimate. Default 1e5, equal: the
         rotor-inertia columns of the regressor carry ``k_r^2`` (about 1e5 for the ball screw), and with
-        equal gains below about 2e4 the sampled loop diverges on the report's path.
+        equal gains below about 2.5e4 the sampled loop diverges on the report's path.
 
     The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
     :meth:`payload_only`.
@@ -254,6 +254,12 @@ def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, par
     regressor and ``B`` frozen, ``C`` neglected and the torque held over the sample (``ë`` constant),
     and with the Euler update of ``pi_hat``; the state ``[e, ed, pi_tilde]`` then maps linearly from one
     sample to the next. ``c`` is bisected (on a log scale) for the spectral radius to reach 1.
+
+    The bound is necessary, not sufficient: it leaves out that the estimate itself sets the loop gain
+    (``Y pi_hat`` holds ``B_hat(pi_hat) Lambda ed``). With only the payload mass adapting it matches a
+    bisection on simulation (:func:`scara.experiments.joint_control.adaptation_gain_bisection`) within
+    1 %; with equal gains the rotor-inertia estimates grow and the simulated limit is about 90 times
+    lower.
 
     Returns
     -------

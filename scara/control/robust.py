@@ -11,6 +11,8 @@ unit-vector term (Siciliano et al., *Robotics*, section 8.5.3)
 counteracts ``eta = (I - B^-1 B_hat) y - B^-1 (n_hat - n)``, the acceleration error of the model, as long
 as ``||eta|| <= rho``; then ``||xi||`` is ultimately bounded by :func:`error_bound`, which grows like
 ``sqrt(rho epsilon)``: the wider the boundary layer, the smoother the torque and the larger the error.
+As ``epsilon -> 0`` the law tends to the discontinuous ``rho z / ||z||``; sampled at ``dt`` it switches at
+the sample rate (chatters) once ``epsilon`` falls below :func:`epsilon_min`.
 """
 
 import math
