@@ -259,12 +259,20 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
             return False
         return True
 
-    lo = hi = c_lin if c_lin > 0 else 1.0
-    while not stable(lo):
+    lo = c_lin if 0 < c_lin < 1e8 else 1.0
+    for _ in range(12):
+        if stable(lo):
+            break
         lo /= 10.0
+    else:
+        raise ScaraValueError(f"no stable adaptation found down to c = {lo:.3g}: K_D or Lambda are too large for dt = {dt!r}")
     hi = lo * 10.0
-    while stable(hi):
+    for _ in range(12):
+        if not stable(hi):
+            break
         lo, hi = hi, hi * 10.0
+    else:
+        return {"c_sim": float(lo), "c_unstable": np.inf, "c_lin": float(c_lin)}
     for _ in range(steps):
         mid = np.sqrt(lo * hi)
         lo, hi = (mid, hi) if stable(mid) else (lo, mid)
