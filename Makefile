@@ -66,8 +66,15 @@ test: venv npm chromium book
 	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests notebooks
 	$(PYTHON) -m pytest -p no:randomly tests/browser
 
+# JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
+# listing); the kernels import this checkout's scara. --allow-root when run as root.
 lab: venv
-	$(VENV)/bin/jupyter lab notebooks/
+	@echo "JupyterLab listens on 127.0.0.1 only. Open the http://127.0.0.1:PORT/lab/tree/notebooks?token=..."
+	@echo "URL printed below in a browser on this machine (from elsewhere: ssh -L PORT:127.0.0.1:PORT this-host)."
+	@echo "Stop it with Ctrl-C twice."
+	@JUPYTER_CONFIG_DIR=$(CURDIR)/.jupyter PYTHONPATH=$(CURDIR) $(VENV)/bin/jupyter lab \
+		--ServerApp.root_dir=$(CURDIR) --LabApp.default_url=/lab/tree/notebooks \
+		$$(if [ "$$(id -u)" = 0 ]; then echo --allow-root; fi)
 
 clean:
 	rm -rf _build book/_vendor .jupyter_cache .pytest_cache .hypothesis
