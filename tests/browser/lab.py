@@ -146,6 +146,9 @@ class LabServer:
         # every cell attached to the page, so widgets far down a notebook render and repaint as they would
         # once scrolled to
         tracker.write_text(json.dumps({"windowingMode": "none"}))
+        docmanager = settings / "@jupyterlab" / "docmanager-extension" / "plugin.jupyterlab-settings"
+        docmanager.parent.mkdir(parents=True, exist_ok=True)
+        docmanager.write_text(json.dumps({"autosave": False}))  # the notebooks on disk stay without outputs
         env = dict(os.environ)
         env.update(
             JUPYTER_CONFIG_DIR=str(CONFIG_DIR),
