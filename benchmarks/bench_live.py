@@ -46,6 +46,7 @@ def bench_notebook(browser: lab.LabBrowser, path: str, moves: int) -> list[dict]
     run_s = browser.open_and_run(path)
     rows = []
     widgets = browser.live_widgets()
+    browser.wait_for_figures()
     print(f"{path}: ran all cells in {run_s:.1f} s, {len(widgets)} live widget(s)", flush=True)
     for w in widgets:
         for j, s in enumerate(w["sliders"]):

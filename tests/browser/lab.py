@@ -459,9 +459,7 @@ class LabBrowser:
             if time.monotonic() - t0 > timeout:
                 raise TimeoutError(f"{path}: cells still running after {timeout:g} s ({state})")
             time.sleep(0.25)
-        elapsed = time.monotonic() - t0
-        self.wait_for_figures()
-        return elapsed
+        return time.monotonic() - t0
 
     def shutdown_kernel(self) -> None:
         """Shut down the kernel of the open notebook and close it unsaved (frees the CPU for the next one)."""
@@ -489,7 +487,10 @@ class LabBrowser:
                 return
             if time.monotonic() > deadline:
                 missing = [w["index"] for w, s in zip(widgets, shown, strict=True) if not s]
-                raise TimeoutError(f"live widgets {missing} show no figure after {timeout:g} s")
+                raise TimeoutError(
+                    f"live widgets {missing} show no figure after {timeout:g} s; last console errors: "
+                    f"{self.console_errors[-3:]}"
+                )
             time.sleep(0.5)
 
     # -- moves -----------------------------------------------------------------------------------------------

@@ -42,6 +42,7 @@ def test_live_widgets_repaint(lab_browser: LabBrowser, path: str):
             pytest.skip(f"{path} has no live widget")
         legacy = [w["cell"] for w in widgets if w["kind"] != "contract"]
         assert not legacy, f"{path}: live widgets in cells {legacy} are not `scara-live` containers"
+        lab_browser.wait_for_figures()  # raises when a live figure stays empty
         failures = []
         for w in widgets:
             enabled = [j for j, s in enumerate(w["sliders"]) if not s["disabled"]]
