@@ -35,11 +35,18 @@ from .smallmat import solve4, solve_spd3, solve_spd4
 __all__ = [
     "METHODS", "ClikResult", "Stability", "SimulationDiverged", "run_clik", "stability", "error_dynamics",
     "error_system", "damping_ratio", "predicted_overshoot", "transpose_gain_eigenvalue",
+    "STATUS_OK", "STATUS_SINGULAR", "STATUS_DIVERGED", "channel_models", "error_responses", "overshoot_comparison",
 ]
 
 METHODS = ("inverse", "transpose", "pseudoinverse", "dls", "second_order")
 TASK_SIZE = {"xyz": 3, "xyzphi": 4}
-_STATUS_OK, _STATUS_SINGULAR, _STATUS_DIVERGED = 0, 1, 2
+STATUS_OK = 0
+"""Kernel status: the run reached the end of the reference."""
+STATUS_SINGULAR = 1
+"""Kernel status: the Jacobian could not be inverted (``SingularJacobianError``)."""
+STATUS_DIVERGED = 2
+"""Kernel status: the task error left :data:`DIVERGENCE_LIMIT` (``SimulationDiverged``)."""
+_STATUS_OK, _STATUS_SINGULAR, _STATUS_DIVERGED = STATUS_OK, STATUS_SINGULAR, STATUS_DIVERGED
 DIVERGENCE_LIMIT = 10.0
 """A task error above this (m or rad) counts as divergence."""
 
@@ -513,3 +520,106 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
     C = np.zeros((1, n))
     C[0, 0] = 1.0
     return control.ss(A, np.zeros((n, 1)), C, np.zeros((1, 1)), *(() if dt is None else (dt,)))
+
+
+def channel_models(result, axis):
+    """Continuous and discrete python-control models of one task coordinate's error, and the state it starts from.
+
+    Parameters
+    ----------
+    result : ClikResult
+        A run of ``"second_order"``, ``"inverse"``, ``"pseudoinverse"`` or ``"dls"`` (the transpose's
+        channels are coupled by ``J J^T`` and have no per-coordinate model).
+    axis : int
+        Task coordinate, 0..3 for ``x, y, z, phi``.
+
+    Returns
+    -------
+    continuous, discrete : control.StateSpace
+        :func:`error_system` without and with the run's step.
+    x0 : list of float
+        Initial state: ``[e(0)]``, or ``[e(0), ed(0)]`` for the second order (``ed(0)`` from the Euler
+        map's own first step).
+    """
+    if not (isinstance(axis, (int, np.integer)) and 0 <= axis < 4):
+        raise ScaraValueError(f"axis must be a task coordinate 0..3, got {axis!r}")
+    g = result.gains
+    e = result.e[:, axis]
+    if result.method == "second_order":
+        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        x0 = [e[0], (e[1] - e[0]) / result.dt]
+        return error_system("second_order", KP=kp, KD=kd), error_system("second_order", KP=kp, KD=kd, dt=result.dt), x0
+    if result.method in ("inverse", "pseudoinverse", "dls"):
+        k = float(g["K"][axis])
+        return error_system(result.method, K=k), error_system(result.method, K=k, dt=result.dt), [e[0]]
+    raise ScaraValueError(f"no per-coordinate error model for method {result.method!r} (its channels are coupled by J J^T)")
+
+
+def error_responses(result, axis, tmax):
+    """One coordinate's simulated error and its models' responses from the same initial state.
+
+    Parameters
+    ----------
+    result : ClikResult
+        As for :func:`channel_models`.
+    axis : int
+        Task coordinate, 0..3.
+    tmax : float
+        Window, s (at most the run's length).
+
+    Returns
+    -------
+    t : (n,) array, s
+    simulated, continuous, discrete : (n,) arrays
+        ``result.e[:, axis]`` and ``control.initial_response`` of the two models, m or rad.
+    """
+    import control
+
+    if not (np.isfinite(tmax) and 0 < tmax <= result.t[-1] - result.t[0] + 0.5 * result.dt):
+        raise ScaraValueError(f"tmax must be in (0, {result.t[-1] - result.t[0]:g}] s (the run's length), got {tmax!r}")
+    cont, disc, x0 = channel_models(result, axis)
+    n = int(round(tmax / result.dt)) + 1
+    t = np.arange(n) * result.dt
+    yc = control.initial_response(cont, T=t, X0=x0).outputs
+    yd = control.initial_response(disc, T=t, X0=x0).outputs
+    return t, result.e[:n, axis], yc, yd
+
+
+def overshoot_comparison(result, axis=0, tmax=0.6):
+    """Overshoot of one coordinate's error: prediction, Euler model and simulation, as numbers.
+
+    The overshoot is how far the error swings past zero, as a fraction of its initial value
+    ``e0``: ``-min(e) / e0`` for ``e0 > 0`` (``-max(e) / e0`` for ``e0 < 0``), over ``[0, tmax]``;
+    0 when the error never changes sign.
+
+    Parameters
+    ----------
+    result : ClikResult
+        A ``"second_order"`` run.
+    axis : int
+        Task coordinate.
+    tmax : float
+        Window, s (long enough for the first swing, short enough to stay in the transient).
+
+    Returns
+    -------
+    dict
+        ``zeta``, ``predicted`` (``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``),
+        ``discrete`` (the Euler model's), ``simulated``, ``relative_difference``
+        (``(simulated - predicted) / predicted``, ``nan`` when nothing is predicted).
+    """
+    if result.method != "second_order":
+        raise ScaraValueError(f"result must be a 'second_order' run, got method {result.method!r}")
+    t, e, yc, yd = error_responses(result, axis, tmax)
+    e0 = e[0]
+
+    def swing(y):
+        return max(0.0, float(-(y.min() if e0 > 0 else y.max()) / e0))
+
+    kp, kd = float(result.gains["KP"][axis]), float(result.gains["KD"][axis])
+    pred = float(predicted_overshoot(kp, kd))
+    sim = swing(e)
+    return {
+        "zeta": float(damping_ratio(kp, kd)), "predicted": pred, "discrete": swing(yd), "simulated": sim,
+        "relative_difference": (sim - pred) / pred if pred > 0 else float("nan"),
+    }

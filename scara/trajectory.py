@@ -1,5 +1,9 @@
 """The report's 30 s trajectory (Tables 1-3) and the planner's public names.
 
+This is the planner's public import path: ``from scara.trajectory import plan, PathPoint, PathSegment,
+Trajectory, PlanningError``. :mod:`scara.planning` is the implementation package behind it (timing
+laws, curves, the planner).
+
 The trip starts in Gragnano, climbs Vesuvio and Monte Somma, comes down to Castel dell'Ovo and ends in
 Marechiaro. The report's speed-profile column (Table 3) was lost; the book uses the same trapezoid for
 every segment, accelerating for the first quarter of the segment's time and decelerating for the last
@@ -15,7 +19,7 @@ from .planning import PathPoint, PathSegment, PlanningError, Trajectory, Traject
 __all__ = [
     "report_points", "report_segments", "report_trajectory", "PLACES",
     "PathPoint", "PathSegment", "PlanningError", "Trajectory", "TrajectorySample", "Trapezoid", "plan",
-]  # fmt: skip
+]
 
 PLACES = {0: "Gragnano", 3: "Vesuvio", 4: "Monte Somma", 7: "Castel dell'Ovo", 9: "Marechiaro"}
 """The book's labels of the trip's places, by point index (the report names them, not their points)."""
@@ -41,7 +45,7 @@ _TABLE1 = (
 _TABLE3 = (
     (-1, None), (-1, None), (0, None), (1 / 0.08, (0.0, 0.0, 1.0)), (0, None),
     (-1, None), (-1, None), (1 / 0.18, (0.0, 0.0, 1.0)), (1 / 0.12, (0.0, 0.0, 1.0)),
-)  # fmt: skip
+)
 
 
 def report_points(advances=None):

@@ -10,6 +10,7 @@ import pytest  # noqa: E402
 
 from scara import Scara, clik, experiments  # noqa: E402
 from scara.viz import clik as vc  # noqa: E402
+from scara.viz import timeseries as vts  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +19,7 @@ def runs():
 
 
 def test_position_error_line_is_the_results_error(runs):
-    fig = vc.plot_errors(list(runs), log=True)
+    fig = vts.plot_errors(list(runs), log=True)
     lines = fig.axes[0].get_lines()
     for line, r in zip(lines, runs):
         np.testing.assert_array_equal(line.get_xdata(), r.t)
@@ -28,17 +29,17 @@ def test_position_error_line_is_the_results_error(runs):
 
 
 def test_orientation_and_per_axis_errors(runs):
-    fig = vc.plot_errors(list(runs), kind="orientation", log=False)
+    fig = vts.plot_errors(list(runs), kind="orientation", log=False)
     np.testing.assert_array_equal(fig.axes[0].get_lines()[1].get_ydata(), runs[1].orientation_error)
     plt.close(fig)
-    fig = vc.plot_errors(list(runs), per_axis=True, log=False)
+    fig = vts.plot_errors(list(runs), per_axis=True, log=False)
     assert len(fig.axes) == 3
     np.testing.assert_array_equal(fig.axes[2].get_lines()[0].get_ydata(), runs[0].e[:, 2])
     plt.close(fig)
 
 
 def test_path_overlay_draws_desired_then_actual(runs):
-    fig = vc.plot_path(runs[1])
+    fig = vts.plot_path(runs[1])
     top, height = fig.axes
     np.testing.assert_array_equal(top.get_lines()[0].get_xdata(), runs[1].x_d[:, 0])
     np.testing.assert_array_equal(top.get_lines()[1].get_ydata(), runs[1].x[:, 1])
@@ -49,7 +50,7 @@ def test_path_overlay_draws_desired_then_actual(runs):
 def test_pole_plot_points_are_the_systems_poles():
     cont = clik.error_system("second_order", KP=2500.0, KD=20.0)
     disc = clik.error_system("second_order", KP=2500.0, KD=20.0, dt=1e-3)
-    fig = vc.plot_poles([cont, disc], labels=["c", "d"])
+    fig = vts.plot_poles([cont, disc], labels=["c", "d"])
     s_ax, z_ax = fig.axes
     pts = [ln for ln in s_ax.get_lines() if ln.get_label() == "c"][0]
     np.testing.assert_allclose(pts.get_xdata() + 1j * pts.get_ydata(), cont.poles())
@@ -68,7 +69,7 @@ def test_error_prediction_and_overshoot():
     assert abs(cont.get_ydata()[0] - r.e[0, 0]) < 1e-15
     np.testing.assert_allclose(disc.get_ydata(), r.e[:601, 0], atol=2e-5)  # the Euler map is the simulation, linearised
     plt.close(fig)
-    o = vc.overshoot_comparison(r)
+    o = clik.overshoot_comparison(r)
     assert o["predicted"] == pytest.approx(np.exp(-0.2 * np.pi / np.sqrt(1 - 0.04)))
     assert abs(o["relative_difference"]) < 0.1
     assert o["discrete"] == pytest.approx(o["simulated"], rel=1e-3)
@@ -80,7 +81,7 @@ def test_singular_value_ratio_and_joints():
     np.testing.assert_array_equal(fig.axes[0].get_lines()[0].get_ydata(), Scara().singular_value_ratio(r.q, "xyz"))
     plt.close(fig)
     w = experiments.redundancy(kc=1.0, theta4_pref=0.5, duration=1.0)
-    fig = vc.plot_joints([r, w])
+    fig = vts.plot_joints([r, w])
     assert len(fig.axes) == 4
     np.testing.assert_array_equal(fig.axes[3].get_lines()[1].get_ydata(), w.q[:, 3])
     plt.close(fig)
@@ -89,17 +90,17 @@ def test_singular_value_ratio_and_joints():
 def test_diverged_partial_result_is_marked():
     with pytest.raises(clik.SimulationDiverged) as info:
         experiments.clik("transpose", K=700.0, duration=1.0, check=False)
-    fig = vc.plot_errors(info.value.result)
+    fig = vts.plot_errors(info.value.result)
     assert fig.axes[0].get_lines()[-1].get_xdata()[0] == pytest.approx(info.value.time)
     plt.close(fig)
 
 
 def test_verdict_before_the_run():
-    assert vc.clik_verdict("transpose", K=500.0).stable
-    assert not vc.clik_verdict("transpose", K=700.0).stable
-    assert not vc.clik_verdict("inverse", K=2100.0).stable
+    assert experiments.clik_verdict("transpose", K=500.0).stable
+    assert not experiments.clik_verdict("transpose", K=700.0).stable
+    assert not experiments.clik_verdict("inverse", K=2100.0).stable
     lam = clik.transpose_gain_eigenvalue(Scara(), experiments.reference()[1], np.ones(4), 4)
-    assert vc.transpose_gain_bound() == pytest.approx(2.0 / (1e-3 * lam))
+    assert experiments.transpose_gain_bound() == pytest.approx(2.0 / (1e-3 * lam))
 
 
 def test_static_slider_has_one_image_per_value_and_a_jslink(monkeypatch):
@@ -116,7 +117,27 @@ def test_static_slider_has_one_image_per_value_and_a_jslink(monkeypatch):
     assert calls == [((slider, "index"), (stack, "selected_index"))]
 
 
-def test_live_widgets_build():
-    for make in (vc.clik_widget, vc.redundancy_widget):
-        box = make()
-        assert len(box.children) == 2
+def test_clik_live_disables_the_gains_of_other_methods_and_draws_the_run():
+    box = vc.clik_live(duration=1.0)
+    c = box.controls
+    assert c["K"].disabled is False and c["zeta"].disabled and c["omega_n"].disabled
+    c["method"].value = "second_order"
+    assert c["K"].disabled and not c["zeta"].disabled
+    c["zeta"].value = 0.5
+    run = experiments.clik("second_order", KP=2500.0, KD=50.0, duration=1.0)
+    arts = box.live.artists
+    np.testing.assert_allclose(arts["pos"].get_ydata(), np.maximum(run.position_error, 1e-12))
+    assert "stable" in box.message.value
+    c["method"].value = "transpose"
+    c["K"].value = 1000.0  # beyond the bound: the partial run and the time it diverged
+    assert "diverged at t" in box.message.value and "unstable" in box.message.value
+    assert arts["end"][0].get_visible()
+
+
+def test_redundancy_live_updates_the_wrist_angle():
+    box = vc.redundancy_live(k0=0.0, kc=0.0, duration=1.0)
+    assert box.controls["theta4_pref"].disabled  # kc = 0: the preferred angle does not matter
+    box.controls["kc"].value = 2.0
+    assert not box.controls["theta4_pref"].disabled
+    run = experiments.redundancy(kc=2.0, theta4_pref=0.5, duration=1.0)
+    np.testing.assert_allclose(box.live.artists["q4"].get_ydata(), run.q[:, 3])

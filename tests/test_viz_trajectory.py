@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from scara.planning import PathPoint, PathSegment  # noqa: E402
+from scara.trajectory import PathPoint, PathSegment  # noqa: E402
 from scara.trajectory import PLACES, report_trajectory  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
@@ -133,7 +133,7 @@ def test_circle_substitution_draws_the_planned_circle():
            PathPoint(6, (0.0, 0.6, 0.4))]  # fmt: skip
     fig = vt.plot_circle_substitution(pts, [0, PathSegment(1 / 0.2), 0], n=100)
     ax = fig.axes[0]
-    from scara.planning import plan
+    from scara.trajectory import plan
 
     c = plan(pts, [0, PathSegment(1 / 0.2), 0]).curves[1]
     x, y, z = _line(ax, label="circle replacing the spline").get_data_3d()
@@ -177,23 +177,23 @@ def test_advance_static_slider_is_linked_in_the_browser():
     assert any(ln.source == (slider, "index") and ln.target == (stack, "selected_index") for ln in links)
 
 
-def test_replan_widget_shows_the_message_for_invalid_values(capsys):
-    import ipywidgets as widgets
-
-    box = vt.replan_widget()
-    controls, out = box.children
-    sliders = {s.description: s for s in controls.children}
+def test_replan_live_shows_the_message_for_invalid_values():
+    box = vt.replan_live()
+    sliders = {s.description: s for s in box.controls.values()}
     assert {"accel fraction", "decel fraction"} <= set(sliders)
     assert {f"advance {i} [%]" for i in vt.VIA_POINTS} <= set(sliders)
-    assert isinstance(out, widgets.Output)
-    # accel + decel > 1 is refused by the planner; the redraw prints its message instead of raising
-    from scara.planning import PlanningError
+    # accel + decel > 1 is refused by the planner; the message shows, the figure keeps its lines
+    from scara.trajectory import PlanningError
 
     with pytest.raises(PlanningError, match="must not exceed 1"):
         vt.replan_figure(0.6, 0.6)
-    sliders["accel fraction"].value = 0.6
-    sliders["decel fraction"].value = 0.6  # triggers a redraw; must not raise
-    assert "Cannot plan with these values" in capsys.readouterr().out
+    speed_axis = box.live.artists["axes"][1]
+    sliders["accel fraction"].value = 0.6  # 0.6 + 0.25: plans
+    assert box.message.value == ""
+    before = speed_axis.get_lines()[0].get_ydata().copy()
+    sliders["decel fraction"].value = 0.6  # 0.6 + 0.6: refused
+    assert "must not exceed 1" in box.message.value
+    np.testing.assert_array_equal(speed_axis.get_lines()[0].get_ydata(), before)
     fig = vt.replan_figure(0.3, 0.3, {3: 10.0})
     t, speed = fig.axes[1].get_lines()[0].get_data()
     assert np.allclose(speed, np.linalg.norm(report_trajectory(0.3, 0.3, {3: 10.0}).sample(t).v, axis=-1))

@@ -1,4 +1,10 @@
-"""The book's experiments, one function each, every gain a keyword with the book's default.
+"""The book's experiments, one module per part of the course, one function per experiment.
+
+Every gain is a keyword whose default comes from one table (:data:`BOOK_GAINS` for the kinematic
+algorithms); the functions return results and never draw.
+
+* :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
+* :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
 
 >>> from scara import experiments
 >>> r = experiments.clik(method="inverse", duration=2.0)
@@ -6,6 +12,12 @@
 ((2001, 4), (2001, 4))
 """
 
-from .kinematics import BOOK_GAINS, INITIAL_ERROR, clik, reference, redundancy
+from .inverse_kinematics import (
+    BOOK_GAINS, INITIAL_ERROR, clik, clik_verdict, redundancy, reference, run_or_partial, transpose_gain_bound,
+)
+from .warmup import warm_up
 
-__all__ = ["BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy"]
+__all__ = [
+    "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
+    "transpose_gain_bound", "warm_up",
+]

@@ -5,10 +5,12 @@ Modules:
 * :mod:`scara.viz.tables`: Markdown tables of the model (parameters, errata of the report's
   Appendix A, identifiable parameters) and LaTeX in the book's notation;
 * :mod:`scara.viz.robot`: the SCARA drawn in 3-D and from above, updatable for animations;
-* :mod:`scara.viz.ellipsoids`: manipulability ellipsoids on the robot (section 2);
+* :mod:`scara.viz.style`: colours, sizes, fonts and slider settings, shared by every module;
+* :mod:`scara.viz.timeseries`: the time plots of every chapter (errors, joints, torques, path, poles);
+* :mod:`scara.viz.manipulability`: manipulability ellipsoids on the robot (section 2);
 * :mod:`scara.viz.trajectory`: the planned path, speed profiles, the circle substitution (section 3);
 * :mod:`scara.viz.clik`: tracking errors, error dynamics and poles of the CLIK algorithms (sections 4, 5);
-* :mod:`scara.viz.widgets`: live tuning in Jupyter and precomputed sliders for the static book;
+* :mod:`scara.viz.widgets`: the live-figure helper (Jupyter) and precomputed sliders for the static book;
 * :mod:`scara.viz.animation`: animations as inline videos.
 
 Importing this package imports neither sympy nor matplotlib; each helper imports what it needs.

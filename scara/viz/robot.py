@@ -12,6 +12,8 @@ same artists to a new configuration (one call per animation frame).
 
 import numpy as np
 
+from . import style
+
 __all__ = ["robot_geometry", "draw_robot", "draw_robot_top", "update_robot", "workspace_circle"]
 
 
@@ -77,8 +79,8 @@ def _segments_top(g):
     }
 
 
-def draw_robot(ax, robot, q, arm_height=0.8, floor=0.0, color="tab:blue", quill_color="0.35", base_color="0.25",
-               frame_color="tab:red", ee_color="k", frame_length=0.1, linewidth=4.0, alpha=1.0, zorder=5):  # fmt: skip
+def draw_robot(ax, robot, q, arm_height=0.8, floor=0.0, color=style.ROBOT_COLOR, quill_color="0.35", base_color="0.25",
+               frame_color=style.OKABE_ITO["vermillion"], ee_color="k", frame_length=0.1, linewidth=4.0, alpha=1.0, zorder=5):
     """Draw the robot on a 3D axis.
 
     Parameters
@@ -124,8 +126,8 @@ def draw_robot(ax, robot, q, arm_height=0.8, floor=0.0, color="tab:blue", quill_
     return artists
 
 
-def draw_robot_top(ax, robot, q, color="tab:blue", frame_color="tab:red", ee_color="k", frame_length=0.1,
-                   linewidth=4.0, alpha=1.0, zorder=5):  # fmt: skip
+def draw_robot_top(ax, robot, q, color=style.ROBOT_COLOR, frame_color=style.OKABE_ITO["vermillion"], ee_color="k", frame_length=0.1,
+                   linewidth=4.0, alpha=1.0, zorder=5):
     """Draw the robot seen from above (x-y plane) on a 2D axis.
 
     Parameters

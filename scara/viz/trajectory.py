@@ -9,21 +9,24 @@ import math
 
 import numpy as np
 
-from ..planning import Trapezoid
+from ..trajectory import Trapezoid
+from . import style
 from .tables import markdown_table
+
+style.apply()
 
 __all__ = [
     "point_table", "segment_table", "plot_path_3d", "plot_path_top", "plot_speed_profiles", "plot_kinematics",
-    "plot_circle_substitution", "animate_trip", "replan_figure", "replan_widget", "advance_static_slider", "VIA_POINTS",
-]  # fmt: skip
+    "plot_circle_substitution", "animate_trip", "replan_figure", "replan_live", "advance_static_slider", "VIA_POINTS",
+]
 
 VIA_POINTS = (3, 4, 6, 8)
 """Indices of the via points of the report's table."""
 
 _KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
-               "via": dict(marker="D", ms=5, mfc="tab:orange", mec="k", mew=0.8)}  # fmt: skip
-_PATH_COLOR = "tab:blue"
-_ADVANCE_COLOR = "tab:red"
+               "via": dict(marker="D", ms=5, mfc=style.OKABE_ITO["orange"], mec="k", mew=0.8)}
+_PATH_COLOR = style.OKABE_ITO["blue"]
+_ADVANCE_COLOR = style.OKABE_ITO["vermillion"]
 
 
 def _times(traj, n):
@@ -72,7 +75,7 @@ def point_table(traj):
         x, y, z = p["position"]
         adv = f"{p['advance']:g} %" if p["kind"] == "via" else "—"
         rows.append((i, f"{p['time']:g}", f"{x:.4f}", f"{y:.4f}", f"{z:.4f}", p["kind"], adv, f"{p['phi']:.4f}",
-                     f"{math.degrees(p['phi']):g}", p["name"] or "—"))  # fmt: skip
+                     f"{math.degrees(p['phi']):g}", p["name"] or "—"))
     return markdown_table(header, rows)
 
 
@@ -91,19 +94,19 @@ def segment_table(traj):
         speed ``L * peak_speed`` (m/s).
     """
     header = ("#", "points", "curvature", "kind", "plane", "length [m]", "accel", "decel", "start [s]", "end [s]",
-              "top speed [m/s]")  # fmt: skip
+              "top speed [m/s]")
     rows = []
     for j, (seg, curve, law) in enumerate(zip(traj.segments, traj.curves, traj.laws)):
         k = seg["curvature"]
         code = "-1" if k == -1 else "0" if k == 0 else f"1/{1 / k:g}"
         plane = "—" if seg["plane"] is None else "[" + ", ".join(_fmt_number(v) for v in seg["plane"]) + "]"
         rows.append((j + 1, f"{j} → {j + 1}", code, seg["kind"], plane, f"{curve.length:.4f}", f"{seg['accel']:g}",
-                     f"{seg['decel']:g}", f"{law.start:g}", f"{law.end:g}", f"{curve.length * law.peak_speed:.4f}"))  # fmt: skip
+                     f"{seg['decel']:g}", f"{law.start:g}", f"{law.end:g}", f"{curve.length * law.peak_speed:.4f}"))
     return markdown_table(header, rows)
 
 
 # ----------------------------------------------------------------------------- path figures
-def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=8, offset=(4, 4)):
+def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMALL_FONT, offset=(4, 4)):
     P = traj.positions
     for kind, style in _KIND_STYLE.items():
         idx = [i for i, p in enumerate(traj.points) if p["kind"] == kind]
@@ -128,7 +131,7 @@ def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=8, offset
     for g, idx in enumerate(groups):
         off = (offset[0], -offset[1] - fontsize) if below[g] else offset
         ax.annotate(_group_label(traj, idx), xy[g], xytext=off, textcoords="offset points", fontsize=fontsize,
-                    zorder=10, bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))  # fmt: skip
+                    zorder=10, bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))
 
 
 def _centres(traj):
@@ -170,8 +173,8 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     ax.plot(*p.T, color=_PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=True, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
-        ax.plot(*c, ls="none", marker="x", color="tab:green", ms=6, label="circle centre" if k == 0 else None)
-        ax.text(*c, f" C{j + 1}", fontsize=7, color="tab:green")
+        ax.plot(*c, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=6, label="circle centre" if k == 0 else None)
+        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=style.OKABE_ITO["bluish_green"])
     if robot is not None and q is not None:
         draw_args = dict(arm_height=max(0.8, p[:, 2].max() + 0.1))
         from .robot import draw_robot
@@ -190,12 +193,12 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.view_init(elev=elev, azim=azim)
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(loc="upper left", fontsize=style.SMALL_FONT)
     return fig
 
 
 def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, ylim=None, figsize=(6, 6),
-                  labels=True, ax=None):  # fmt: skip
+                  labels=True, ax=None):
     """The path seen from above (x-y), with the reach outline, the points and their labels.
 
     Parameters
@@ -231,7 +234,7 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     ax.plot(p[:, 0], p[:, 1], color=_PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=False, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
-        ax.plot(c[0], c[1], ls="none", marker="x", color="tab:green", ms=6, label="circle centre" if k == 0 else None)
+        ax.plot(c[0], c[1], ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=6, label="circle centre" if k == 0 else None)
     if robot is None and (workspace or q is not None):
         from .. import Scara
 
@@ -255,7 +258,7 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="best", fontsize=style.SMALL_FONT)
     return fig
 
 
@@ -294,7 +297,7 @@ def plot_speed_profiles(traj, n=3000, ncols=3, figsize=None):
 
     m = len(traj.segments)
     nrows = math.ceil(m / ncols)
-    figsize = figsize or (3.2 * ncols, 1.9 * nrows + 2.4)
+    figsize = figsize or style.figsize((1.9 * nrows + 2.4) / (3.2 * ncols))
     fig = plt.figure(figsize=figsize, layout="constrained")
     grid = fig.add_gridspec(nrows + 1, ncols, height_ratios=[1] * nrows + [1.3])
     times = traj.times
@@ -309,17 +312,17 @@ def plot_speed_profiles(traj, n=3000, ncols=3, figsize=None):
             tn, vn = _trapezoid_vertices(nominal, curve.length)
             ax.plot(tn, vn, color="0.5", lw=1.0, label="without advance")
             ax.plot(t, v, color=_ADVANCE_COLOR, ls=":", lw=2.0, label="planned")
-            ax.legend(fontsize=6, loc="lower center")
+            ax.legend(fontsize=style.SMALL_FONT, loc="lower center")
             top = max(v.max(), vn.max())
         else:
             top = v.max()
             ax.plot(t, v, color=_PATH_COLOR, lw=1.8, label="planned")
-        ax.set_title(f"segment {j + 1} ({seg['kind']}, L = {curve.length:.3f} m)", fontsize=8)
+        ax.set_title(f"segment {j + 1} ({seg['kind']}, L = {curve.length:.3f} m)", fontsize=style.SMALL_FONT)
         ax.set_xlim(min(law.start, t0) - 0.3, t1 + 0.3)
         ax.set_ylim(0, 1.15 * top)
-        ax.tick_params(labelsize=7)
+        ax.tick_params(labelsize=style.TICK_FONT)
         if j % ncols == 0:
-            ax.set_ylabel("m/s", fontsize=7)
+            ax.set_ylabel("m/s", fontsize=style.SMALL_FONT)
     ax = fig.add_subplot(grid[nrows, :])
     t = _times(traj, n)
     speed = np.linalg.norm(traj.sample(t).v, axis=-1)
@@ -328,13 +331,13 @@ def plot_speed_profiles(traj, n=3000, ncols=3, figsize=None):
     ax.plot(t, speed, color="k", lw=1.5, label="|v(t)|")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|v| [m/s]")
-    ax.set_title("end-effector speed |v(t)|: near a via point the two segments' velocities add as vectors", fontsize=9)
+    ax.set_title("end-effector speed |v(t)|: near a via point the two segments' velocities add as vectors", fontsize=style.FONT)
     ax.set_xlim(traj.start, traj.duration)
     ax.set_ylim(bottom=0)
     return fig
 
 
-def plot_kinematics(traj, n=3000, figsize=(10, 7)):
+def plot_kinematics(traj, n=3000, figsize=style.figsize(0.7)):
     """Position, velocity and acceleration against time, and the angle ``phi`` with its derivatives.
 
     Parameters
@@ -358,12 +361,12 @@ def plot_kinematics(traj, n=3000, figsize=(10, 7)):
     left = ((s.p, "p [m]"), (s.v, "v [m/s]"), (s.a, "a [m/s²]"))
     right = ((s.phi, "φ [rad]"), (s.phid, "φ' [rad/s]"), (s.phidd, "φ'' [rad/s²]"))
     for (data, name), ax in zip(left, axes[:, 0]):
-        for k, (c, axis) in enumerate(zip(("tab:blue", "tab:orange", "tab:green"), "xyz")):
+        for k, (c, axis) in enumerate(zip((style.OKABE_ITO["blue"], style.OKABE_ITO["orange"], style.OKABE_ITO["bluish_green"]), "xyz")):
             ax.plot(t, data[:, k], color=c, lw=1.3, label=axis)
         ax.set_ylabel(name)
-    axes[0, 0].legend(ncols=3, fontsize=8, loc="upper right")
+    axes[0, 0].legend(ncols=3, fontsize=style.SMALL_FONT, loc="upper right")
     for (data, name), ax in zip(right, axes[:, 1]):
-        ax.plot(t, data, color="tab:purple", lw=1.3)
+        ax.plot(t, data, color=style.OKABE_ITO["reddish_purple"], lw=1.3)
         ax.set_ylabel(name)
     for ax in axes.ravel():
         for tp in traj.times:
@@ -376,7 +379,7 @@ def plot_kinematics(traj, n=3000, figsize=(10, 7)):
 
 
 # ----------------------------------------------------------------------------- Appendix B
-def plot_circle_substitution(points, segments, segment=None, n=400, figsize=(10, 4.8), title=None):
+def plot_circle_substitution(points, segments, segment=None, n=400, figsize=style.figsize(0.48), title=None):
     """How a circle without a plane vector is placed (report Appendix B, Fig. 20).
 
     The planner fits a cubic spline through all the points (parameterised by time), takes its
@@ -430,22 +433,22 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=(10,
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     ax.plot(*sp.T, color="0.45", ls="--", lw=1.2, label="spline through all points")
     ax.plot(*path.T, color=_PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
-    ax.plot(*full.T, color="tab:green", ls=":", lw=1.0)
-    ax.plot(*arc.T, color="tab:green", lw=2.5, label="circle replacing the spline")
-    ax.plot(*mid, ls="none", marker="*", color="tab:red", ms=11, label="spline midpoint")
-    ax.plot(*c.centre, ls="none", marker="x", color="tab:green", ms=7, label="centre")
+    ax.plot(*full.T, color=style.OKABE_ITO["bluish_green"], ls=":", lw=1.0)
+    ax.plot(*arc.T, color=style.OKABE_ITO["bluish_green"], lw=2.5, label="circle replacing the spline")
+    ax.plot(*mid, ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=11, label="spline midpoint")
+    ax.plot(*c.centre, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=7, label="centre")
     tip = c.centre + 0.6 * c.radius * c.normal
-    ax.plot(*np.array([c.centre, tip]).T, color="tab:purple", lw=2, label="plane normal")
+    ax.plot(*np.array([c.centre, tip]).T, color=style.OKABE_ITO["reddish_purple"], lw=2, label="plane normal")
     P = traj.positions
     ax.plot(*P.T, ls="none", marker="o", mfc="w", mec="k", ms=5)
     for i, pt in enumerate(P):
-        ax.text(*pt, f" {i}", fontsize=8)
+        ax.text(*pt, f" {i}", fontsize=style.SMALL_FONT)
     span = np.ptp(np.vstack([sp, full]), axis=0)
     ax.set_box_aspect(np.maximum(span, 0.25 * span.max()))
-    ax.set_xlabel("x [m]", fontsize=8)
-    ax.set_ylabel("y [m]", fontsize=8)
-    ax.set_zlabel("z [m]", fontsize=8)
-    ax.tick_params(labelsize=7)
+    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
+    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
+    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
+    ax.tick_params(labelsize=style.TICK_FONT)
 
     def plane(xyz):
         r = np.asarray(xyz) - c.centre
@@ -453,36 +456,36 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=(10,
 
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.plot(*plane(sp), color="0.45", ls="--", lw=1.2)
-    ax2.plot(*plane(full), color="tab:green", ls=":", lw=1.0)
-    ax2.plot(*plane(arc), color="tab:green", lw=2.5)
+    ax2.plot(*plane(full), color=style.OKABE_ITO["bluish_green"], ls=":", lw=1.0)
+    ax2.plot(*plane(arc), color=style.OKABE_ITO["bluish_green"], lw=2.5)
     ax2.plot(*plane(np.array([c.p0, c.p1])), color="0.3", lw=0.8, label="chord")
-    ax2.plot(*plane(mid), ls="none", marker="*", color="tab:red", ms=12)
-    ax2.plot(0, 0, ls="none", marker="x", color="tab:green", ms=8)
-    ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color="tab:green", lw=1)
+    ax2.plot(*plane(mid), ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=12)
+    ax2.plot(0, 0, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=8)
+    ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color=style.OKABE_ITO["bluish_green"], lw=1)
     ax2.annotate(f"ρ = {c.radius:g} m", (0.3 * np.cos(c.angle / 2) * c.radius, 0.3 * np.sin(c.angle / 2) * c.radius),
-                 xytext=(-6, 0), textcoords="offset points", fontsize=8, color="tab:green", ha="right")  # fmt: skip
+                 xytext=(-6, 0), textcoords="offset points", fontsize=style.SMALL_FONT, color=style.OKABE_ITO["bluish_green"], ha="right")
     for i in (segment, segment + 1):
         ax2.plot(*plane(P[i]), ls="none", marker="o", mfc="w", mec="k", ms=6)
-        ax2.annotate(f"{i}", plane(P[i]), xytext=(4, 4), textcoords="offset points", fontsize=8)
+        ax2.annotate(f"{i}", plane(P[i]), xytext=(4, 4), textcoords="offset points", fontsize=style.SMALL_FONT)
     ax2.set_aspect("equal")
     ax2.set_xlim(-1.6 * c.radius, 1.6 * c.radius)
     ax2.set_ylim(-1.3 * c.radius, 1.3 * c.radius)
-    ax2.set_xlabel("along e1 [m]", fontsize=8)
-    ax2.set_ylabel("along e2 [m]", fontsize=8)
-    ax2.tick_params(labelsize=7)
-    ax2.set_title("in the circle's plane (curves projected onto it)", fontsize=9)
+    ax2.set_xlabel("along e1 [m]", fontsize=style.SMALL_FONT)
+    ax2.set_ylabel("along e2 [m]", fontsize=style.SMALL_FONT)
+    ax2.tick_params(labelsize=style.TICK_FONT)
+    ax2.set_title("in the circle's plane (curves projected onto it)", fontsize=style.FONT)
     handles = [h for a in (ax, ax2) for h in a.get_legend_handles_labels()[0]]
-    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=8)
+    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=style.SMALL_FONT)
     ax2.grid(alpha=0.3)
     tilt = math.degrees(math.acos(min(1.0, abs(c.normal[2]))))
     fig.suptitle(title or f"segment {segment + 1}: radius {c.radius:g} m, plane tilted {tilt:.1f}° from horizontal",
-                 fontsize=10)  # fmt: skip
+                 fontsize=style.FONT)
     return fig
 
 
 # ----------------------------------------------------------------------------- animation
 def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5, 4), dpi=80, azim=(-150, -20),
-                 elev=(40, 20, 55), bitrate=500):  # fmt: skip
+                 elev=(40, 20, 55), bitrate=500):
     """The trip seen from a moving bird's-eye view: an inline HTML5 video (the report's video).
 
     The camera turns slowly about the vertical (``azim``) and rises and dips (``elev``) while the
@@ -537,8 +540,8 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
         names = [traj.points[i]["name"] for i in idx if traj.points[i]["name"]]
         if names:
             P = traj.points[idx[0]]["position"]
-            ax.plot(*P, ls="none", marker="o", ms=4, color="tab:orange")
-            ax.text(P[0], P[1], P[2] + 0.03, ", ".join(names), fontsize=7, ha="center")
+            ax.plot(*P, ls="none", marker="o", ms=4, color=style.OKABE_ITO["orange"])
+            ax.text(P[0], P[1], P[2] + 0.03, ", ".join(names), fontsize=style.SMALL_FONT, ha="center")
     floor = max(0.0, dense[:, 2].min() - 0.1)
     bot = draw_robot(ax, robot, q[0], arm_height=arm, floor=floor, linewidth=3.0)
     lo, hi = np.minimum(dense.min(axis=0), 0.0) - 0.05, np.maximum(dense.max(axis=0), 0.0) + 0.05
@@ -546,8 +549,8 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(floor, arm + 0.05)
     ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor))
-    ax.tick_params(labelsize=6)
-    title = fig.text(0.5, 0.96, "", ha="center", fontsize=9)
+    ax.tick_params(labelsize=style.TICK_FONT)
+    title = fig.text(0.5, 0.96, "", ha="center", fontsize=style.FONT)
     u = np.linspace(0.0, 1.0, frames)
     az = azim[0] + (azim[1] - azim[0]) * u
     el = np.interp(u, [0.0, 0.5, 1.0], elev)
@@ -575,6 +578,26 @@ def _speed_axis(ax, traj, n=1500):
     ax.set_ylim(bottom=0)
 
 
+def _draw_replan(fig, traj):
+    a1, a2 = fig.subplots(1, 2, width_ratios=[1, 1.6])
+    arts = {"axes": (a1, a2)}
+    _update_replan(arts, traj)
+    return arts
+
+
+def _update_replan(arts, traj):
+    """Redraw both panels on their axes (the figure and its canvas stay)."""
+    a1, a2 = arts["axes"]
+    for ax in (a1, a2):
+        ax.cla()
+    plot_path_top(traj, ax=a1, labels=False)
+    a1.legend().remove()
+    _speed_axis(a2, traj)
+    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
+    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
+    a2.set_title(f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s", fontsize=style.SMALL_FONT)
+
+
 def replan_figure(accel=0.25, decel=0.25, advances=None):
     """Top view and speed ``|v(t)|`` of the report's trip replanned with other timing (one figure).
 
@@ -591,66 +614,50 @@ def replan_figure(accel=0.25, decel=0.25, advances=None):
 
     Raises
     ------
-    scara.planning.PlanningError
+    scara.trajectory.PlanningError
         For invalid values (the message names the field).
     """
     import matplotlib.pyplot as plt
 
     from ..trajectory import report_trajectory
 
-    traj = report_trajectory(accel, decel, advances)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), width_ratios=[1, 1.6], layout="constrained")
-    plot_path_top(traj, ax=a1, labels=False)
-    a1.legend().remove()
-    _speed_axis(a2, traj)
-    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
-    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
-    a2.set_title(f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s", fontsize=9)
+    fig = plt.figure(figsize=style.figsize(0.42), layout="constrained")
+    _draw_replan(fig, report_trajectory(accel, decel, advances))
     return fig
 
 
-def replan_widget():
+def replan_live():
     """Live replanning of the report's trip (needs a running kernel).
 
     Sliders for the acceleration and deceleration fractions (applied to every segment) and for
     the advances of the via points 3, 4, 6 and 8; every change replans and redraws the top view
     and the speed. Invalid combinations (e.g. ``accel + decel > 1``, or an advance that makes a
-    segment start before the previous one) show the planner's message instead of a figure.
+    segment start before the previous one) show the planner's message and keep the last figure.
 
     Returns
     -------
     ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
     """
     import ipywidgets as widgets
-    import matplotlib.pyplot as plt
-    from IPython.display import display
 
-    from ..planning import PlanningError
-    from ..trajectory import report_points
-    from .widgets import live
+    from ..trajectory import report_points, report_trajectory
+    from .widgets import live_figure
 
-    style = {"description_width": "initial"}
-    slider = dict(continuous_update=False, style=style, layout=widgets.Layout(width="31%"))
+    kw = style.slider_layout()
     controls = {
-        "accel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="accel fraction", **slider),
-        "decel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="decel fraction", **slider),
+        "accel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="accel fraction", **kw),
+        "decel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="decel fraction", **kw),
     }
     for i in VIA_POINTS:
         adv = report_points()[i].advance
         controls[f"adv{i}"] = widgets.FloatSlider(adv, min=0.0, max=95.0, step=5.0, description=f"advance {i} [%]",
-                                                  **slider)  # fmt: skip
+                                                  **kw)
 
-    def draw(accel, decel, **adv):
-        advances = {int(k[3:]): v for k, v in adv.items()}
-        try:
-            fig = replan_figure(accel, decel, advances)
-        except PlanningError as exc:
-            print(f"Cannot plan with these values: {exc}")
-            return
-        display(fig)
-        plt.close(fig)
+    def compute(accel, decel, **adv):
+        return report_trajectory(accel, decel, {int(k[3:]): v for k, v in adv.items()})
 
-    return live(draw, **controls)
+    return live_figure(compute, _draw_replan, _update_replan, controls, figsize=style.figsize(0.42))
 
 
 def _corner_window(traj, i, half):
@@ -700,7 +707,7 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
     def draw(value):
         traj = report_trajectory(advances={i: float(value) for i in VIA_POINTS})
         p = traj.sample(t_sharp).p
-        fig, axes = plt.subplots(1, 4, figsize=(11, 3.2), layout="constrained")
+        fig, axes = plt.subplots(1, 4, figsize=style.figsize(0.32), layout="constrained")
         for ax, i in zip(axes, VIA_POINTS):
             dims, centre = windows[i]
             ax.plot(p_sharp[:, dims[0]], p_sharp[:, dims[1]], color="0.6", lw=1.0, label="no advance")
@@ -712,12 +719,12 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
             ax.set_xlim(centre[dims[0]] - half, centre[dims[0]] + half)
             ax.set_ylim(centre[dims[1]] - half, centre[dims[1]] + half)
             ax.set_aspect("equal")
-            ax.set_xlabel(f"{'xyz'[dims[0]]} [m]", fontsize=8)
-            ax.set_ylabel(f"{'xyz'[dims[1]]} [m]", fontsize=8)
-            ax.tick_params(labelsize=6)
-            ax.set_title(f"point {_label(traj, i)}\nclosest {1e3 * info['distance']:.1f} mm", fontsize=9)
-        axes[0].legend(fontsize=7, loc="lower left")
-        fig.suptitle(f"advance {value:g} % at points 3, 4, 6, 8", fontsize=10)
+            ax.set_xlabel(f"{'xyz'[dims[0]]} [m]", fontsize=style.SMALL_FONT)
+            ax.set_ylabel(f"{'xyz'[dims[1]]} [m]", fontsize=style.SMALL_FONT)
+            ax.tick_params(labelsize=style.TICK_FONT)
+            ax.set_title(f"point {_label(traj, i)}\nclosest {1e3 * info['distance']:.1f} mm", fontsize=style.FONT)
+        axes[0].legend(fontsize=style.SMALL_FONT, loc="lower left")
+        fig.suptitle(f"advance {value:g} % at points 3, 4, 6, 8", fontsize=style.FONT)
         return fig
 
     return static_slider(values, draw, description="advance [%]", fmt="{:.0f}", dpi=dpi)

@@ -1,9 +1,9 @@
-"""Manipulability ellipsoids drawn on the robot: 3D and top views, reciprocity, animations, widgets.
+"""Figures of :mod:`scara.manipulability`: ellipsoids drawn on the robot: 3D and top views, reciprocity, animations, widgets.
 
 The numbers come from :func:`scara.manipulability.ellipsoid`; this module only draws them. The three
 kinds have different units, so each is drawn at its own scale: a semi-axis of length ``s`` (in the
 kind's unit, per unit-norm joint vector) is drawn ``scales[kind] * s`` metres long, and every legend
-says so. Colours follow the report: red for velocity, green for force, blue for dynamic.
+says so. Colours come from :data:`scara.viz.style.ELLIPSOID_COLORS` (colour-blind safe, none the robot's).
 
 Where the force ellipsoid is unbounded (at a singularity, where a semi-axis is ``inf``) the drawing
 stops at ``clip`` metres from the centre along that axis, the axis is dotted and ends in an
@@ -13,15 +13,18 @@ stops at ``clip`` metres from the centre along that axis, the axis is dotted and
 import numpy as np
 
 from ..manipulability import KINDS, ellipsoid
+from . import style
+
+style.apply()
 
 __all__ = [
     "COLORS", "SCALES", "POSE_SCALES", "STATIC_SCALES", "UNITS", "REPORT_TIMES", "report_poses", "outline_2d",
     "surface_3d", "plot_ellipsoids_3d", "plot_ellipsoids_top", "plot_limiting_cases", "plot_reciprocity",
-    "animate_ellipsoids", "pose_figure", "pose_widget", "pose_static_slider",
-]  # fmt: skip
+    "animate_ellipsoids", "pose_figure", "pose_live", "pose_static_slider",
+]
 
-COLORS = {"velocity": "tab:red", "force": "tab:green", "dynamic": "tab:blue"}
-"""Colour of each kind of ellipsoid (the report's red, green, blue)."""
+COLORS = style.ELLIPSOID_COLORS
+"""Colour of each kind of ellipsoid (:data:`scara.viz.style.ELLIPSOID_COLORS`; none is the robot's)."""
 
 SCALES = {"velocity": 0.1, "force": 0.02, "dynamic": 0.5}
 """Default drawing scales, metres drawn per unit of each kind's semi-axis."""
@@ -171,7 +174,7 @@ def _draw_top_ellipses(ax, ells, k, scales, clip, n=73):
         (a,) = ax.plot(*curve.T, color=col, lw=1.6, gid=kind, zorder=z)
         (b,) = ax.plot(*fin.T, color=col, lw=0.9, alpha=0.8, gid=f"{kind}-axes", zorder=z)
         (c,) = ax.plot(*unb.T, color=col, lw=1.0, ls=":", marker=r"$\infty$", ms=13, markevery=[0, -1],
-                       gid=f"{kind}-unbounded", zorder=z)  # fmt: skip
+                       gid=f"{kind}-unbounded", zorder=z)
         arts[kind] = (a, b, c)
     return arts
 
@@ -215,7 +218,7 @@ def _legend_handles(kinds, scales, unbounded=False, clip=0.15):
     hs = [Line2D([], [], color=COLORS[k], lw=1.6, label=_label(k, scales[k])) for k in kinds]
     if unbounded:
         hs.append(Line2D([], [], color=COLORS["force"], ls=":", marker=r"$\infty$", ms=13,
-                         label=f"unbounded axis (drawn to ±{clip:g} m)"))  # fmt: skip
+                         label=f"unbounded axis (drawn to ±{clip:g} m)"))
     return hs
 
 
@@ -232,10 +235,10 @@ def _equal_3d(ax, lo, hi):
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(np.asarray(hi) - np.asarray(lo))
-    ax.set_xlabel("x [m]", fontsize=8)
-    ax.set_ylabel("y [m]", fontsize=8)
-    ax.set_zlabel("z [m]", fontsize=8)
-    ax.tick_params(labelsize=7)
+    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
+    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
+    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
+    ax.tick_params(labelsize=style.TICK_FONT)
 
 
 def _bounds(robot, q, pad=0.2, floor=0.3, top=0.85):
@@ -246,7 +249,7 @@ def _bounds(robot, q, pad=0.2, floor=0.3, top=0.85):
 
 
 def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, arm_height=0.8,
-                       floor=0.3, elev=28, azim=-120, figsize=(8, 6.5), ax=None, robot_alpha=0.45):  # fmt: skip
+                       floor=0.3, elev=28, azim=-120, figsize=style.figsize(0.8), ax=None, robot_alpha=0.45):
     """The manipulability ellipsoids of the positional Jacobian drawn on the robot at several poses (3D).
 
     Parameters
@@ -294,17 +297,17 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
     for k in range(len(q)):
         draw_robot(ax, robot, q[k], arm_height=arm_height, floor=floor, linewidth=2.0, alpha=robot_alpha,
-                   frame_length=0.05)  # fmt: skip
+                   frame_length=0.05)
         _draw_3d_ellipsoids(ax, ells, k, scales, clip)
     lo, hi = _bounds(robot, q, floor=floor, top=arm_height + 0.05)
     _equal_3d(ax, lo, hi)
     ax.view_init(elev=elev, azim=azim)
-    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=8, loc="upper left")
+    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
 
 def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, workspace=True,
-                        figsize=(7, 7), ax=None, xlim=None, ylim=None, robot_alpha=0.4):  # fmt: skip
+                        figsize=(7, 7), ax=None, xlim=None, ylim=None, robot_alpha=0.4):
     """The same ellipsoids seen from above: the ellipses of the planar (``task="xy"``) Jacobian.
 
     The SCARA's planar Jacobian rows are those of the two-link planar arm, so these are that arm's
@@ -359,12 +362,12 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
-    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=8, loc="upper left")
+    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
 
 def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), scales=None, clip=0.25,
-                        figsize=(11, 8.5)):  # fmt: skip
+                        figsize=style.figsize(0.77)):
     """The arm stretched (``theta2 = 0``) and folded (``theta2 = pi``): 3D (top row) and top views.
 
     Parameters
@@ -397,14 +400,14 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
         lo = np.array([min(p[0], 0) - 0.35, min(p[1], 0) - 0.35, 0.2])
         hi = np.array([max(p[0], 0.5) + 0.35, max(p[1], 0.2) + 0.35, 0.85])
         _equal_3d(ax, lo, hi)
-        ax.set_title(name, fontsize=10)
+        ax.set_title(name, fontsize=style.FONT)
         ax2 = fig.add_subplot(2, 2, col + 3)
         plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, workspace=False, robot_alpha=1.0,
-                            xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))  # fmt: skip
+                            xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
         ax2.get_legend().remove()
-        ax2.set_title(name + " (top view)", fontsize=10)
+        ax2.set_title(name + " (top view)", fontsize=style.FONT)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=9)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=style.FONT)
     return fig
 
 
@@ -439,26 +442,26 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
     ax.plot(x, prod, "kD", label="product")
     for bars, vals in ((bv, sv), (bf, sf)):
         for b, val in zip(bars, vals):
-            ax.text(b.get_x() + b.get_width() / 2, val, f"{val:.4g}", ha="center", va="bottom", fontsize=8)
+            ax.text(b.get_x() + b.get_width() / 2, val, f"{val:.4g}", ha="center", va="bottom", fontsize=style.SMALL_FONT)
     ax.set_yscale("log")
     from matplotlib.ticker import FormatStrFormatter
 
     ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
     ax.yaxis.set_minor_formatter(FormatStrFormatter("%g"))
-    ax.tick_params(axis="y", which="both", labelsize=7)
-    ax.set_xticks(x, [f"axis {i + 1}\n[{', '.join(f'{c:+.2f}' for c in v.axes[:, i])}]" for i in range(m)], fontsize=8)
+    ax.tick_params(axis="y", which="both", labelsize=style.TICK_FONT)
+    ax.set_xticks(x, [f"axis {i + 1}\n[{', '.join(f'{c:+.2f}' for c in v.axes[:, i])}]" for i in range(m)], fontsize=style.SMALL_FONT)
     ax.set_ylabel("semi-axis (per unit-norm joint vector)")
     ax.set_ylim(min(sv.min(), sf.min()) / 2, max(sv.max(), sf.max()) * 3)
     qq = np.asarray(q, float)
-    ax.set_title(f"θ1 = {qq[0]:.3f}, θ2 = {qq[1]:.3f} rad: velocity × force = 1 on each axis", fontsize=9)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(f"θ1 = {qq[0]:.3f}, θ2 = {qq[1]:.3f} rad: velocity × force = 1 on each axis", fontsize=style.FONT)
+    ax.legend(fontsize=style.SMALL_FONT, loc="upper left")
     fig.tight_layout()
     return fig
 
 
 # ----------------------------------------------------------------------------- animation
 def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds=10.0, fps=15, frames=None,
-                       clip=0.15, figsize=(5, 4), dpi=80, bitrate=400):  # fmt: skip
+                       clip=0.15, figsize=(5, 4), dpi=80, bitrate=400):
     """The ellipsoids transforming while the robot follows a trajectory: an inline HTML5 video.
 
     Joint positions come from ``robot.ikine(traj.sample(t).x)`` at ``frames`` evenly spaced times
@@ -503,7 +506,7 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     q = robot.ikine(traj.sample(t).x)
     path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
     fig = plt.figure(figsize=figsize, dpi=dpi)
-    title = fig.text(0.5, 0.965, "", ha="center", fontsize=8)
+    title = fig.text(0.5, 0.965, "", ha="center", fontsize=style.SMALL_FONT)
     if view == "3d":
         ells = _ellipsoids(robot, q, kinds, "xyz")
         ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
@@ -513,7 +516,7 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
         _equal_3d(ax, lo, hi)
         ax.view_init(elev=28, azim=-120)
         ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
-        ax.legend(handles=_legend_handles(kinds, scales), fontsize=6, loc="upper left")
+        ax.legend(handles=_legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
         state = {"arts": _draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
 
         def frame(k):
@@ -534,12 +537,12 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
         ax.set_aspect("equal")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
-        ax.set_xlabel("x [m]", fontsize=8)
-        ax.set_ylabel("y [m]", fontsize=8)
-        ax.tick_params(labelsize=7)
+        ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
+        ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
+        ax.tick_params(labelsize=style.TICK_FONT)
         ax.locator_params(nbins=5)
         ax.grid(alpha=0.3)
-        ax.legend(handles=_legend_handles(kinds, scales), fontsize=6, loc="upper left")
+        ax.legend(handles=_legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
 
         def frame(k):
             title.set_text(f"t = {t[k]:5.2f} s")
@@ -569,7 +572,30 @@ POSE_SCALES = {"velocity": 0.25, "force": 0.05, "dynamic": 1.2}
 """Drawing scales of the single-pose views (the whole workspace is shown, so larger than :data:`SCALES`)."""
 
 
-def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=(10, 4.6)):
+def _draw_pose(fig, pose):
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(1, 2, 2)
+    arts = {"axes": (ax3, ax2), "title": fig.suptitle("", fontsize=style.SMALL_FONT)}
+    _update_pose(arts, pose)
+    return arts
+
+
+def _update_pose(arts, pose):
+    """Redraw both views on their axes (the figure and its canvas stay)."""
+    robot, q, kinds, scales, clip = pose
+    ax3, ax2 = arts["axes"]
+    ax3.cla()
+    ax2.cla()
+    plot_ellipsoids_3d(robot, q, kinds, scales, clip, ax=ax3, floor=0.0, robot_alpha=1.0)
+    lim = 1.2
+    _equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
+    ax3.get_legend().remove()
+    plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, xlim=(-lim, lim), ylim=(-lim, lim), robot_alpha=1.0)
+    ax2.legend(fontsize=style.SMALL_FONT, loc="lower left", handles=ax2.get_legend().legend_handles)
+    arts["title"].set_text("semi-axes, 3D (per unit-norm joint vector):  " + _semi_axes_text(robot, q, kinds, "xyz"))
+
+
+def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=None):
     """One pose: the three ellipsoids in 3D (left) and from above (right), semi-axes in the title.
 
     Parameters
@@ -581,7 +607,7 @@ def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=(10, 4.6)
         As in :func:`plot_ellipsoids_3d`.
     scales : dict, optional
         Drawing scales; missing kinds take :data:`POSE_SCALES`.
-    figsize : (float, float)
+    figsize : (float, float), optional
 
     Returns
     -------
@@ -589,24 +615,13 @@ def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=(10, 4.6)
     """
     import matplotlib.pyplot as plt
 
-    scales = {**POSE_SCALES, **(scales or {})}
-    q = np.asarray(q, float)
-    fig = plt.figure(figsize=figsize)
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    plot_ellipsoids_3d(robot, q, kinds, scales, clip, ax=ax3, floor=0.0, robot_alpha=1.0)
-    lim = 1.2
-    _equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
-    ax3.get_legend().remove()
-    ax2 = fig.add_subplot(1, 2, 2)
-    plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, xlim=(-lim, lim), ylim=(-lim, lim), robot_alpha=1.0)
-    ax2.legend(fontsize=7, loc="lower left", handles=ax2.get_legend().legend_handles)
-    fig.suptitle("semi-axes, 3D (per unit-norm joint vector):  " + _semi_axes_text(robot, q, kinds, "xyz"), fontsize=9)
-    fig.tight_layout()
+    fig = plt.figure(figsize=figsize or style.figsize(0.5), layout="constrained")
+    _draw_pose(fig, (robot, np.asarray(q, float), kinds, {**POSE_SCALES, **(scales or {})}, clip))
     return fig
 
 
-def pose_widget(robot=None, kinds=KINDS, scales=None):
-    """Live widget: sliders for ``theta1``, ``theta2`` (rad) and ``d3`` (m) redraw :func:`pose_figure`.
+def pose_live(robot=None, kinds=KINDS, scales=None, clip=0.25):
+    """Live widget: sliders for ``theta1``, ``theta2`` (rad) and ``d3`` (m) redraw :func:`pose_figure`'s views.
 
     Needs a running kernel (use :func:`pose_static_slider` on a static page).
 
@@ -614,35 +629,38 @@ def pose_widget(robot=None, kinds=KINDS, scales=None):
     ----------
     robot : scara.Scara, optional
         Default: the book's robot.
-    kinds, scales
+    kinds, clip
         As in :func:`plot_ellipsoids_3d`.
+    scales : dict, optional
+        Drawing scales; missing kinds take :data:`POSE_SCALES`.
 
     Returns
     -------
     ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
     """
     import ipywidgets as widgets
-    import matplotlib.pyplot as plt
 
     from .. import Scara
-    from .widgets import live
+    from .widgets import live_figure
 
     robot = robot or Scara()
-
-    def draw(theta1, theta2, d3):
-        pose_figure(robot, [theta1, theta2, d3, 0.0], kinds, scales)
-        plt.show()
+    scales = {**POSE_SCALES, **(scales or {})}
 
     def slider(desc, lo, hi, value, step):
-        return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc, continuous_update=False,
-                                   readout_format=".2f")  # fmt: skip
+        return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc, readout_format=".2f",
+                                   **style.slider_layout())
 
-    return live(
-        draw,
-        theta1=slider("θ1 [rad]", -np.pi, np.pi, -0.6, 0.05),
-        theta2=slider("θ2 [rad]", -np.pi, np.pi, 1.6, 0.05),
-        d3=slider("d3 [m]", 0.3, 0.7, 0.5, 0.01),
-    )
+    controls = {
+        "theta1": slider("θ1 [rad]", -np.pi, np.pi, -0.6, 0.05),
+        "theta2": slider("θ2 [rad]", -np.pi, np.pi, 1.6, 0.05),
+        "d3": slider("d3 [m]", 0.3, 0.7, 0.5, 0.01),
+    }
+
+    def compute(theta1, theta2, d3):
+        return robot, np.array([theta1, theta2, d3, 0.0]), kinds, scales, clip
+
+    return live_figure(compute, _draw_pose, _update_pose, controls, figsize=style.figsize(0.5))
 
 
 STATIC_SCALES = {"velocity": 0.2, "force": 0.03, "dynamic": 1.0}
@@ -650,7 +668,7 @@ STATIC_SCALES = {"velocity": 0.2, "force": 0.03, "dynamic": 1.0}
 
 
 def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), theta1=-0.6, d3=0.5, kinds=KINDS,
-                       scales=None, clip=0.25, dpi=72, initial=4):  # fmt: skip
+                       scales=None, clip=0.25, dpi=72, initial=4):
     """Precomputed slider over ``theta2``: the top view of the three ellipses, semi-axes in the title.
 
     Works on a static page (images in an ipywidgets ``Stack`` linked in the browser).
@@ -694,7 +712,7 @@ def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), the
         fig, ax = plt.subplots(figsize=(5.5, 5.2))
         q = [theta1, theta2, d3, 0.0]
         plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax, xlim=xlim, ylim=ylim, robot_alpha=1.0)
-        ax.set_title(f"θ2 = {np.degrees(theta2):.1f}°, semi-axes\n" + _semi_axes_text(robot, q, kinds), fontsize=9)
+        ax.set_title(f"θ2 = {np.degrees(theta2):.1f}°, semi-axes\n" + _semi_axes_text(robot, q, kinds), fontsize=style.FONT)
         return fig
 
     # the slider shows degrees; draw() receives the value in radians

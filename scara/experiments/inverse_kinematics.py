@@ -1,15 +1,22 @@
-"""Kinematic experiments: closed-loop inverse kinematics (section 4) and redundancy (section 5)."""
+"""Inverse-kinematics experiments: closed-loop inverse kinematics (section 4) and redundancy (section 5).
+
+Every gain's default is in :data:`BOOK_GAINS`; the runs, the stability verdicts and the widgets of
+the chapters read it from there.
+"""
 
 from functools import lru_cache
 
 import numpy as np
 
-from ..clik import METHODS, run_clik
-from ..errors import ScaraValueError
+from ..clik import DIVERGENCE_LIMIT, METHODS, run_clik, stability, transpose_gain_eigenvalue
+from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from ..robot import Scara
 from ..trajectory import report_trajectory
 
-__all__ = ["BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy"]
+__all__ = [
+    "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
+    "run_or_partial",
+]
 
 BOOK_GAINS = {
     "inverse": {"K": 100.0},
@@ -66,8 +73,17 @@ def _start(robot, x0, initial_error):
     return robot.ikine(x0 - e0)
 
 
+def _gains(method, **given):
+    """The book's gains of ``method`` with the given (not ``None``) ones in their place."""
+    if method not in METHODS:
+        raise ScaraValueError(f"method must be one of {METHODS}, got {method!r}")
+    gains = dict(BOOK_GAINS[method])
+    gains.update({k: v for k, v in given.items() if v is not None})
+    return gains
+
+
 def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, duration=30.0,
-         initial_error=INITIAL_ERROR, check=True, robot=None):  # fmt: skip
+         initial_error=INITIAL_ERROR, check=True, robot=None):
     """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
 
     Parameters
@@ -95,20 +111,15 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     scara.clik.ClikResult
         With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
     """
-    if method not in METHODS:
-        raise ScaraValueError(f"method must be one of {METHODS}, got {method!r}")
+    gains = _gains(method, K=K, KP=KP, KD=KD, damping=damping)
     robot = Scara() if robot is None else robot
-    gains = dict(BOOK_GAINS[method])
-    for name, value in (("K", K), ("KP", KP), ("KD", KD), ("damping", damping)):
-        if value is not None:
-            gains[name] = value
     t, x, xd, xdd = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
     return run_clik(robot, t, x, xd, xdd, method=method, q0=q0, check=check, **gains)
 
 
-def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=100.0, dt=1e-3, duration=30.0,
-               initial_error=(0.0, 0.0, 0.0, 0.0), robot=None):  # fmt: skip
+def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
+               initial_error=(0.0, 0.0, 0.0, 0.0), robot=None):
     """Position-only CLIK (task ``[x, y, z]``, one redundant joint) with null-space objectives.
 
     ``qd = J_P^+ (pd_d + K e) + (I - J_P^+ J_P) qd_0`` with ``qd_0 = k0 dw/dq - kc (theta4 - theta4_pref) e_4``,
@@ -122,8 +133,8 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=100.0, dt=1e-3, duration=30.0,
         Gain pulling the wrist angle ``theta4`` to ``theta4_pref``, 1/s.
     theta4_pref : float
         Preferred wrist angle, rad.
-    K : float
-        Task gain, 1/s.
+    K : float, optional
+        Task gain, 1/s (default the pseudoinverse's in :data:`BOOK_GAINS`).
     dt, duration, initial_error, robot
         As for :func:`clik` (``initial_error``'s angle entry is ignored: the angle is not a task).
 
@@ -131,9 +142,84 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=100.0, dt=1e-3, duration=30.0,
     -------
     scara.clik.ClikResult
     """
+    K = _gains("pseudoinverse", K=K)["K"]
     robot = Scara() if robot is None else robot
     t, x, xd, _ = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
     kcv = np.array([0.0, 0.0, 0.0, float(kc)])
     q_pref = np.array([0.0, 0.0, 0.0, float(theta4_pref)])
     return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k0=k0, kc=kcv, q_pref=q_pref)
+
+
+def clik_verdict(method, K=None, KP=None, KD=None, dt=1e-3, duration=30.0, robot=None):
+    """The discrete-time stability verdict of a CLIK run along the report's path, before it runs.
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`scara.clik.METHODS`.
+    K, KP, KD : float, optional
+        Gains (1/s; 1/s^2 and 1/s for ``"second_order"``), the same for every coordinate (default
+        :data:`BOOK_GAINS`).
+    dt, duration : float
+        Step and length of the run, s.
+    robot : Scara, optional
+
+    Returns
+    -------
+    scara.clik.Stability
+        From :func:`scara.clik.stability`; for the transpose with the path's largest eigenvalue of
+        ``K^1/2 J J^T K^1/2`` (:func:`scara.clik.transpose_gain_eigenvalue`).
+    """
+    gains = {**BOOK_GAINS["inverse"], **BOOK_GAINS["second_order"], **_gains(method, K=K, KP=KP, KD=KD)}
+    Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "KP", "KD"))
+    jjt = None
+    if method == "transpose":
+        _, x, _, _ = reference(dt, duration)
+        jjt = transpose_gain_eigenvalue(robot or Scara(), x, Kv, 4)
+    return stability(method, dt, Kv, KPv, KDv, jjt_max=jjt)
+
+
+def transpose_gain_bound(dt=1e-3, duration=30.0, robot=None):
+    """The largest uniform transpose gain ``K`` with ``dt lambda_max(K^1/2 J J^T K^1/2) < 2`` on the path, 1/s.
+
+    With the same gain on every coordinate the eigenvalue scales with ``K``, so the bound is
+    ``2 / (dt lambda_max(J J^T))``.
+
+    Parameters
+    ----------
+    dt, duration : float
+        Step and length of the path, s.
+    robot : Scara, optional
+
+    Returns
+    -------
+    float
+    """
+    _, x, _, _ = reference(dt, duration)
+    return 2.0 / (dt * transpose_gain_eigenvalue(robot or Scara(), x, np.ones(4), 4))
+
+
+def run_or_partial(run, *args, **kwargs):
+    """``run(*args, **kwargs)``'s result and ``None``, or what is left of it and a message when it fails.
+
+    Parameters
+    ----------
+    run : callable
+        An experiment, e.g. :func:`clik`.
+    *args, **kwargs
+        Its arguments.
+
+    Returns
+    -------
+    result : ClikResult or None
+        The whole run; the partial result of a diverged run; ``None`` at a singular Jacobian.
+    message : str or None
+        Why the run stopped early (``None`` when it did not).
+    """
+    try:
+        return run(*args, **kwargs), None
+    except SimulationDiverged as exc:
+        return exc.result, f"diverged at t = {exc.time:.4f} s (task error above {DIVERGENCE_LIMIT:g}); partial run shown"
+    except SingularJacobianError as exc:
+        return None, str(exc)

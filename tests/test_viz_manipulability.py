@@ -9,7 +9,7 @@ import pytest  # noqa: E402
 
 from scara import ScaraValueError  # noqa: E402
 from scara.manipulability import ellipsoid  # noqa: E402
-from scara.viz import ellipsoids as ve  # noqa: E402
+from scara.viz import manipulability as ve  # noqa: E402
 
 Q = np.array([[0.3, 0.9, 0.55, -0.4], [-1.2, 2.0, 0.5, 1.0], [0.7, 1.4, 0.6, 0.0]])
 
@@ -141,12 +141,16 @@ def test_pose_figure_title_lists_the_semi_axes(robot):
     assert "∞" in title and "1.12" in title  # stretched: unbounded force axis, velocity sqrt(1.25)
 
 
-def test_pose_widget_has_three_sliders(robot):
+def test_pose_live_has_three_sliders_and_redraws_on_one_canvas(robot):
     import ipywidgets as widgets
 
-    box = ve.pose_widget(robot)
-    sliders = box.children[0].children
+    box = ve.pose_live(robot)
+    sliders = list(box.controls.values())
     assert len(sliders) == 3 and all(isinstance(s, widgets.FloatSlider) for s in sliders)
+    fig, ax3, ax2 = box.figure, *box.live.artists["axes"]
+    box.controls["theta2"].value = 0.0  # stretched: the force ellipse is unbounded along the links
+    assert box.figure is fig and fig.axes == [ax3, ax2]
+    assert "∞" in box.live.artists["title"].get_text()
 
 
 @pytest.mark.parametrize("view", ["3d", "top"])

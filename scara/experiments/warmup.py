@@ -1,0 +1,41 @@
+"""Compile (or load from numba's cache) every kernel the notebooks use, once, at a notebook's start."""
+
+import importlib.util
+
+import numpy as np
+
+__all__ = ["warm_up"]
+
+
+def warm_up():
+    """Compile or load every kernel the book uses: the model's, the CLIK kernel of every method and, when
+    the simulation package is present, the simulation engine's.
+
+    Each kernel runs once on a short reference (a few steps), so that the first interactive run of a
+    fresh kernel costs what every later one does.
+
+    Returns
+    -------
+    list of str
+        What was warmed: ``"model"``, ``"clik"`` and, if importable, ``"sim"``.
+    """
+    from .. import compiled
+    from ..clik import METHODS, run_clik
+    from ..robot import Scara
+
+    compiled.warm_up()
+    robot = Scara()
+    x0 = robot.fkine(np.array([0.3, 1.2, 0.5, 0.0]))
+    t = np.arange(3) * 1e-3
+    x = np.repeat([[x0[0, 3], x0[1, 3], x0[2, 3], 1.5]], len(t), axis=0)
+    z = np.zeros_like(x)
+    for method in METHODS:
+        run_clik(robot, t, x, z, z, method=method)
+    run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
+    done = ["model", "clik"]
+    if importlib.util.find_spec("scara.sim") is not None:
+        sim = importlib.import_module("scara.sim")
+        if hasattr(sim, "warm_up"):
+            sim.warm_up()
+            done.append("sim")
+    return done

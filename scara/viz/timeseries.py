@@ -1,0 +1,356 @@
+"""The time plots every chapter uses, for any result with ``t``, ``q``, ``x`` and ``x_d``.
+
+A result is a :class:`scara.clik.ClikResult` or a simulation result (``scara.sim``'s ``SimResult``,
+which adds ``tau``, ``qd`` and ``extras``); the task error is ``x_d - x``. A run that stopped early
+(the partial result of a diverged run) is drawn up to its last sample and its end marked.
+
+* :func:`plot_path`: desired against actual path, top view and height;
+* :func:`plot_path_3d`: the same path in 3-D;
+* :func:`plot_errors`: position or orientation errors of several runs;
+* :func:`plot_joints`: joint trajectories; :func:`plot_torques`: joint torques;
+* :func:`plot_poles`: poles of continuous models, eigenvalues of discrete ones with the unit circle.
+
+Colours and sizes come from :mod:`scara.viz.style`.
+"""
+
+import numpy as np
+
+from . import style
+
+style.apply()
+
+__all__ = [
+    "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints", "plot_torques", "plot_poles",
+]
+
+_AXES = ("x", "y", "z", "phi")
+_JOINTS = (r"$\theta_1$ [rad]", r"$\theta_2$ [rad]", r"$d_3$ [m]", r"$\theta_4$ [rad]")
+_TORQUES = (r"$\tau_1$ [N m]", r"$\tau_2$ [N m]", r"$f_3$ [N]", r"$\tau_4$ [N m]")
+_DIVERGED_ERROR = 10.0  # m or rad: a run whose last task error is beyond this stopped by diverging
+
+
+def as_list(results):
+    """``results`` as a list (one result becomes a list of one)."""
+    return list(results) if isinstance(results, (list, tuple)) else [results]
+
+
+def _name(result):
+    return getattr(result, "method", None) or getattr(result, "controller", None) or "run"
+
+
+def result_labels(results, labels):
+    """Legend entries: ``labels`` checked against ``results``, or the methods' (controllers') names."""
+    if labels is None:
+        return [_name(r).replace("_", " ") for r in results]
+    labels = as_list(labels)
+    if len(labels) != len(results):
+        from ..errors import ScaraValueError
+
+        raise ScaraValueError(f"labels must hold one entry per result ({len(results)}), got {len(labels)}")
+    return labels
+
+
+def result_colors(results):
+    """One colour per result: its method's or controller's for the first run of each, the cycle for repeats.
+
+    Parameters
+    ----------
+    results : list of results
+
+    Returns
+    -------
+    list of str
+    """
+    named = {**style.METHOD_COLORS, **style.CONTROLLER_COLORS}
+    cycle = list(style.OKABE_ITO.values())
+    seen, out = set(), []
+    for i, r in enumerate(results):
+        name = _name(r)
+        fresh = name in named and name not in seen
+        out.append(named[name] if fresh else cycle[(i + 1) % len(cycle)])
+        seen.add(name)
+    return out
+
+
+def diverged(result):
+    """True when the run ends with a task error beyond the divergence limit (a partial result)."""
+    m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
+    last = np.abs((result.x_d - result.x)[-1, :m])
+    return bool(not np.all(np.isfinite(last)) or last.max() > _DIVERGED_ERROR)
+
+
+def _position_error(r):
+    return np.linalg.norm((r.x_d - r.x)[:, :3], axis=1)
+
+
+# ----------------------------------------------------------------------------- paths and errors
+def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
+    """Desired against actual end-effector path: top view ``x-y`` and height ``z(t)`` (report Fig. 5).
+
+    Parameters
+    ----------
+    results : ClikResult or list of ClikResult
+        Runs to overlay (a diverged run's partial ``exc.result`` is drawn up to its last sample,
+        marked with a cross).
+    labels : list of str, optional
+        Legend entries, one per result (default: the method names).
+    reference : (N, 4) array, optional
+        The whole desired path ``x_d`` (default: the first result's ``x_d``); useful when the first
+        result stopped early.
+    pad : float
+        Margin around the desired path, m; an actual path that leaves it is clipped by the axes.
+    figsize : (float, float), optional
+        Inches (default a full-column figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes ``[top view, z(t)]``; the desired path is the first line of each axis.
+    """
+    import matplotlib.pyplot as plt
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    x_d = results[0].x_d if reference is None else np.asarray(reference)
+    t_d = results[0].t[0] + np.arange(len(x_d)) * (results[0].t[1] - results[0].t[0])
+    figsize = figsize or style.figsize(0.42)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize, width_ratios=[1, 1.5], layout="constrained")
+    a1.plot(x_d[:, 0], x_d[:, 1], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
+    a2.plot(t_d, x_d[:, 2], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
+    for r, lab, c in zip(results, labels, result_colors(results)):
+        a1.plot(r.x[:, 0], r.x[:, 1], color=c, lw=1.0, label=lab)
+        a2.plot(r.t, r.x[:, 2], color=c, lw=1.0, label=lab)
+        if diverged(r):
+            a2.plot(r.t[-1], np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
+                    mew=2)
+            a2.annotate(f"diverged at {r.t[-1]:.3f} s", (r.t[-1], x_d[:, 2].max() + 0.6 * pad), color=c, fontsize=style.SMALL_FONT,
+                        xytext=(6, 0), textcoords="offset points")
+    lo, hi = x_d[:, :3].min(axis=0) - pad, x_d[:, :3].max(axis=0) + pad
+    a1.set_xlim(lo[0], hi[0])
+    a1.set_ylim(lo[1], hi[1])
+    a1.set_aspect("equal")
+    a1.set_xlabel("x [m]")
+    a1.set_ylabel("y [m]")
+    a1.set_title("top view")
+    a2.set_ylim(lo[2], hi[2])
+    a2.set_xlabel("t [s]")
+    a2.set_ylabel("z [m]")
+    a2.set_title("height")
+    a2.legend(fontsize=style.SMALL_FONT, loc="lower right")
+    return fig
+
+
+def plot_errors(results, labels=None, kind="position", log=True, per_axis=False, tlim=None, figsize=None):
+    """Errors of several CLIK runs (report Figs. 6 and 7).
+
+    Parameters
+    ----------
+    results : ClikResult or list of ClikResult
+    labels : list of str, optional
+        Legend entries (default: the method names).
+    kind : {"position", "orientation"}
+        ``"position"``: the norm ``|p_d - p|`` (``result.position_error``), m, or with ``per_axis``
+        its three components; ``"orientation"``: ``phi_d - phi`` (``result.orientation_error``), rad.
+    log : bool
+        Logarithmic error axis (absolute values are drawn).
+    per_axis : bool
+        Position only: one panel per coordinate ``x, y, z`` instead of the norm.
+    tlim : (float, float), optional
+        Time window, s (a close-up such as report Fig. 6b).
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axis (or three with ``per_axis``); line ``i`` of an axis belongs to ``results[i]``.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..errors import ScaraValueError
+
+    if kind not in ("position", "orientation"):
+        raise ScaraValueError(f"kind must be 'position' or 'orientation', got {kind!r}")
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    panels = [0, 1, 2] if (per_axis and kind == "position") else [None]
+    figsize = figsize or (style.figsize(0.3 * len(panels) + 0.15 if len(panels) > 1 else 0.45))
+    fig, axes = plt.subplots(len(panels), 1, figsize=figsize, sharex=True, layout="constrained", squeeze=False)
+    for ax, p in zip(axes[:, 0], panels):
+        if kind == "orientation":
+            name, unit = r"\varphi_d - \varphi", "rad"
+        elif p is None:
+            name, unit = r"\|p_d - p\|", "m"
+        else:
+            name, unit = f"e_{_AXES[p]}", "m"
+        for r, lab, c in zip(results, labels, result_colors(results)):
+            y = (r.x_d - r.x)[:, 3] if kind == "orientation" else (_position_error(r) if p is None else (r.x_d - r.x)[:, p])
+            ax.plot(r.t, np.abs(y) if log else y, color=c, lw=1.0, label=lab)
+            if diverged(r):
+                ax.axvline(r.t[-1], color=c, ls=":", lw=1.0)
+        ax.set_ylabel(f"$|{name}|$ [{unit}]" if log and p is not None or log and kind == "orientation" else f"${name}$ [{unit}]")
+        if log:
+            ax.set_yscale("log")
+        ax.grid(True, which="major", alpha=0.3)
+        if tlim is not None:
+            ax.set_xlim(*tlim)
+    axes[0, 0].legend(fontsize=style.SMALL_FONT, loc="upper right")
+    axes[-1, 0].set_xlabel("t [s]")
+    return fig
+
+
+def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
+    """Joint trajectories of several runs, one panel per joint.
+
+    Parameters
+    ----------
+    results : ClikResult or list of ClikResult
+    labels : list of str, optional
+    joints : sequence of int
+        Which joints, 0..3 for ``theta1, theta2, d3, theta4``.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axis ``j`` holds line ``i`` = ``results[i].q[:, joints[j]]``.
+    """
+    import matplotlib.pyplot as plt
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    joints = list(joints)
+    fig, axes = plt.subplots(len(joints), 1, figsize=figsize or style.figsize(0.22 * len(joints) + 0.1), sharex=True,
+                             layout="constrained", squeeze=False)
+    for ax, j in zip(axes[:, 0], joints):
+        for i, (r, lab, c) in enumerate(zip(results, labels, result_colors(results))):
+            ax.plot(r.t, r.q[:, j], color=c, lw=2.5 if i == 0 else 1.2, alpha=0.6 if i == 0 else 1, label=lab)
+        ax.set_ylabel(_JOINTS[j])
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=style.SMALL_FONT)
+    axes[-1, 0].set_xlabel("t [s]")
+    return fig
+
+
+def plot_poles(systems, labels=None, figsize=None):
+    """Poles of python-control models: continuous ones in the s-plane, discrete ones with the unit circle.
+
+    Parameters
+    ----------
+    systems : control.StateSpace or list of them
+        E.g. from :func:`scara.clik.error_system`; continuous (``dt == 0``) and discrete systems may
+        be mixed, each kind gets its own axis.
+    labels : list of str, optional
+        Legend entries, one per system.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes in order s-plane (if any continuous system), z-plane (if any discrete one); system
+        ``i`` of a kind is that axis's ``i``-th marker line, its points ``sys.poles()``.
+    """
+    import matplotlib.pyplot as plt
+
+    systems = as_list(systems)
+    labels = labels or [f"system {i + 1}" for i in range(len(systems))]
+    kinds = [bool(s.isdtime()) for s in systems]
+    planes = [k for k in (False, True) if k in kinds]
+    fig, axes = plt.subplots(1, len(planes), figsize=figsize or style.figsize(0.5 if len(planes) > 1 else 0.6),
+                             layout="constrained", squeeze=False)
+    markers = "ox^sdv<>p*"
+    for ax, discrete in zip(axes[0], planes):
+        if discrete:
+            th = np.linspace(0, 2 * np.pi, 400)
+            ax.plot(np.cos(th), np.sin(th), color="0.5", lw=0.8, label="_unit circle")
+            ax.set_title("discrete eigenvalues (z-plane)")
+            ax.set_xlabel("Re z")
+            ax.set_ylabel("Im z")
+        else:
+            ax.set_title("continuous poles (s-plane)")
+            ax.set_xlabel("Re s [1/s]")
+            ax.set_ylabel("Im s [1/s]")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.axvline(0.0, color="0.7", lw=0.6)
+        j = 0
+        for s, lab, k in zip(systems, labels, kinds):
+            if k != discrete:
+                continue
+            p = np.atleast_1d(s.poles())
+            ax.plot(p.real, p.imag, ls="none", marker=markers[j % len(markers)], ms=8, mfc="none", mew=1.6, label=lab)
+            j += 1
+        if discrete:
+            ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(fontsize=style.SMALL_FONT)
+    return fig
+
+
+def plot_torques(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
+    """Joint torques (and the prismatic joint's force) of several simulation runs, one panel per joint.
+
+    Parameters
+    ----------
+    results : result or list of results
+        Each with ``t`` (N,) and ``tau`` (N, 4), N m (N for ``d3``).
+    labels : list of str, optional
+    joints : sequence of int
+        Which joints, 0..3.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axis ``j`` holds line ``i`` = ``results[i].tau[:, joints[j]]``.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..errors import ScaraValueError
+
+    results = as_list(results)
+    if any(getattr(r, "tau", None) is None for r in results):
+        raise ScaraValueError("results must carry joint torques tau (a simulation result), got one without")
+    labels = result_labels(results, labels)
+    joints = list(joints)
+    fig, axes = plt.subplots(len(joints), 1, figsize=figsize or style.figsize(0.22 * len(joints) + 0.1), sharex=True,
+                             layout="constrained", squeeze=False)
+    for ax, j in zip(axes[:, 0], joints):
+        for r, lab, c in zip(results, labels, result_colors(results)):
+            ax.plot(r.t, r.tau[:, j], color=c, lw=1.1, label=lab)
+        ax.set_ylabel(_TORQUES[j])
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=style.SMALL_FONT)
+    axes[-1, 0].set_xlabel("t [s]")
+    return fig
+
+
+def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):
+    """Desired against actual end-effector path in 3-D.
+
+    Parameters
+    ----------
+    results : result or list of results
+    labels : list of str, optional
+    figsize : (float, float), optional
+    elev, azim : float
+        View angles, degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One 3-D axis; its first line is the desired path, line ``i + 1`` is ``results[i]``'s.
+    """
+    import matplotlib.pyplot as plt
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    fig = plt.figure(figsize=figsize or style.figsize(0.75, width=0.8 * style.WIDTH), layout="constrained")
+    ax = fig.add_subplot(projection="3d")
+    x_d = results[0].x_d
+    ax.plot(*x_d[:, :3].T, color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
+    for r, lab, c in zip(results, labels, result_colors(results)):
+        ax.plot(*r.x[:, :3].T, color=c, lw=1.0, label=lab)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.view_init(elev=elev, azim=azim)
+    ax.legend(fontsize=style.SMALL_FONT, loc="upper left")
+    return fig
