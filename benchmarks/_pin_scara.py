@@ -85,7 +85,7 @@ def build_pinocchio_model(params):
     model.appendBodyToJoint(j4, _body(m_l[3], [0.0, 0.0, -p.l4], I_l[3]), identity)
     model.addFrame(pin.Frame(END_EFFECTOR_FRAME, j4, identity, pin.FrameType.OP_FRAME))
 
-    model.armature = np.array([k * k * I for k, I in zip(p.k_r, I_m)])
+    model.armature = np.array([k * k * inertia for k, inertia in zip(p.k_r, I_m)])
     model.gravity = pin.Motion(np.array([0.0, 0.0, -p.g0]), np.zeros(3))
     return model
 

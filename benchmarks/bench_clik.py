@@ -80,8 +80,10 @@ def main():
     diff = np.abs(q_peer - res.q[:n_peer]).max()
     first, cached = compile_times()
     print("CLIK, Jacobian inverse, report path 30 s at 1 kHz (30 001 steps)")
-    print(f"  compiled kernel (run_clik)      {kernel_s * 1e3:9.2f} ms per run  ({kernel_s / len(t) * 1e6:.3f} µs per step)")
-    print(f"  numpy Python loop (peer)        {peer_full * 1e3:9.2f} ms per run  ({peer_full / len(t) * 1e6:.1f} µs per step;"
+    print(f"  compiled kernel (run_clik)      {kernel_s * 1e3:9.2f} ms per run  "
+          f"({kernel_s / len(t) * 1e6:.3f} µs per step)")
+    print(f"  numpy Python loop (peer)        {peer_full * 1e3:9.2f} ms per run  "
+          f"({peer_full / len(t) * 1e6:.1f} µs per step;"
           f" timed on {PEER_SECONDS:.0f} s, scaled)")  # fmt: skip
     print(f"  peer / kernel                   {peer_full / kernel_s:9.1f} x")
     print(f"  same result: max |q_peer - q_kernel| over the first {PEER_SECONDS:.0f} s = {diff:.2e} rad")

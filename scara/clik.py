@@ -552,7 +552,9 @@ def channel_models(result, axis):
     if result.method in ("inverse", "pseudoinverse", "dls"):
         k = float(g["K"][axis])
         return error_system(result.method, K=k), error_system(result.method, K=k, dt=result.dt), [e[0]]
-    raise ScaraValueError(f"no per-coordinate error model for method {result.method!r} (its channels are coupled by J J^T)")
+    raise ScaraValueError(
+        f"no per-coordinate error model for method {result.method!r} (its channels are coupled by J J^T)"
+    )
 
 
 def error_responses(result, axis, tmax):

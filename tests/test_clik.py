@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from scara import Scara, ScaraValueError, SingularJacobianError, experiments
-from scara.clik import (SimulationDiverged, error_dynamics, predicted_overshoot, run_clik, stability,
-                        transpose_gain_eigenvalue)  # fmt: skip
+from scara.clik import (
+    SimulationDiverged,
+    error_dynamics,
+    predicted_overshoot,
+    run_clik,
+    stability,
+    transpose_gain_eigenvalue,  # fmt: skip
+)
 from scara.planning import PathPoint, plan
 
 DT = 1e-3
@@ -56,7 +62,8 @@ def test_transpose_bound_separates_stable_from_divergent(robot):
     K_max = 2.0 / (DT * lam)
     verdict = stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam)
     assert verdict.stable and verdict.spectral_radius <= 1.0
-    assert stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam, jjt_min=50.0).spectral_radius < 1
+    verdict = stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam, jjt_min=50.0)
+    assert verdict.spectral_radius < 1
     below = experiments.clik("transpose", K=0.95 * K_max)
     assert np.all(np.isfinite(below.e)) and np.abs(below.e[-1]).max() < 0.01
     with pytest.raises(SimulationDiverged):

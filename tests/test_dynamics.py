@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from scipy.integrate import solve_ivp
+from states import joint_positions, joint_rates, parameter_sets, random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
-from states import joint_positions, joint_rates, parameter_sets, random_states
 
 H = 1e-6
 
@@ -103,7 +103,8 @@ def test_payload_adds_to_the_stage():
     assert loaded.gravity(q)[2] - base.gravity(q)[2] == pytest.approx(4.0 * 9.81)
     assert loaded.inertia(q)[2, 2] - base.inertia(q)[2, 2] == pytest.approx(4.0)
     a1, a2 = base.params.a1, base.params.a2
-    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9)))
+    expected = 4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9))
+    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(expected)
 
 
 @pytest.mark.parametrize(

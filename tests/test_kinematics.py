@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from states import joint_positions, joint_rates, random_states
 
 from scara import Scara, ScaraValueError, UnreachableError
-from states import joint_positions, joint_rates, random_states
 
 # Central differences: truncation error ~ h^2 |f'''| / 6 ~ 1e-12 for h = 1e-6 and O(1) derivatives,
 # round-off ~ eps |f| / h ~ 2e-10; 1e-8 bounds both with margin.
@@ -65,9 +65,9 @@ def test_analytic_jacobian_and_its_derivative(q, qd):
 
 
 def test_jacobian_is_report_eq17_symbolically():
-    from scara.symbolic import kinematics, report
-
     import sympy as sp
+
+    from scara.symbolic import kinematics, report
 
     assert sp.simplify(kinematics.geometric_jacobian() - report.JACOBIAN_EQ17) == sp.zeros(6, 4)
 

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from states import random_states
 
 from scara import Scara, ScaraValueError
 from scara.manipulability import ellipsoid
-from states import random_states
 
 
 @pytest.fixture(scope="module")

@@ -7,10 +7,10 @@ import sys
 
 import numpy as np
 import pytest
+from states import random_states
 
 import scara
 from scara import Scara, compiled
-from states import random_states
 
 ROOT = pathlib.Path(scara.__file__).resolve().parent.parent
 
@@ -23,7 +23,8 @@ def test_generated_module_is_fresh():
 
 
 def test_import_scara_does_not_import_sympy_or_numba():
-    code = "import sys, scara; r = scara.Scara(); r.inertia([0, 0, 0, 0]); print(sorted(m for m in ('sympy', 'numba') if m in sys.modules))"
+    code = ("import sys, scara; r = scara.Scara(); r.inertia([0, 0, 0, 0]); "
+            "print(sorted(m for m in ('sympy', 'numba') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
 

@@ -27,8 +27,9 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
-from scara import Scara, ScaraParameters, compiled  # noqa: E402
 from states import random_states  # noqa: E402
+
+from scara import Scara, ScaraParameters, compiled  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
 try:

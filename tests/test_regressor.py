@@ -2,9 +2,9 @@
 
 import numpy as np
 from hypothesis import given, settings
+from states import joint_positions, joint_rates, parameter_sets, random_states
 
 from scara import Scara, _generated
-from states import joint_positions, joint_rates, parameter_sets, random_states
 
 
 @settings(max_examples=60, deadline=None)

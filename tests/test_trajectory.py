@@ -124,7 +124,7 @@ def test_report_each_segment_follows_its_trapezoid(report):
 
 
 def test_report_circles_radius_and_plane(report):
-    for j, curve in enumerate(report.curves):
+    for curve in report.curves:
         if curve.kind != "circle":
             continue
         sigma = np.linspace(0, curve.length, 501)

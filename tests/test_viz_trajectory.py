@@ -8,14 +8,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from scara.trajectory import PathPoint, PathSegment  # noqa: E402
-from scara.trajectory import PLACES, report_trajectory  # noqa: E402
+from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  # noqa: E402  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
 
 
 def _line(ax, gid=None, label=None):
-    lines = [ln for ln in ax.get_lines() if (gid is None or ln.get_gid() == gid) and (label is None or ln.get_label() == label)]
+    lines = [ln for ln in ax.get_lines()
+             if (gid is None or ln.get_gid() == gid) and (label is None or ln.get_label() == label)]
     assert len(lines) == 1, [ln.get_label() for ln in ax.get_lines()]
     return lines[0]
 

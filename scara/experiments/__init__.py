@@ -13,7 +13,14 @@ algorithms); the functions return results and never draw.
 """
 
 from .inverse_kinematics import (
-    BOOK_GAINS, INITIAL_ERROR, clik, clik_verdict, redundancy, reference, run_or_partial, transpose_gain_bound,
+    BOOK_GAINS,
+    INITIAL_ERROR,
+    clik,
+    clik_verdict,
+    redundancy,
+    reference,
+    run_or_partial,
+    transpose_gain_bound,
 )
 from .warmup import warm_up
 

@@ -220,6 +220,7 @@ def run_or_partial(run, *args, **kwargs):
     try:
         return run(*args, **kwargs), None
     except SimulationDiverged as exc:
-        return exc.result, f"diverged at t = {exc.time:.4f} s (task error above {DIVERGENCE_LIMIT:g}); partial run shown"
+        limit = f"task error above {DIVERGENCE_LIMIT:g}"
+        return exc.result, f"diverged at t = {exc.time:.4f} s ({limit}); partial run shown"
     except SingularJacobianError as exc:
         return None, str(exc)

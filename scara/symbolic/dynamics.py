@@ -16,17 +16,17 @@ Every body turns about a vertical axis, so only the inertia about ``z`` enters t
 :func:`angular_velocities` checks that the horizontal components vanish.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
 from .kinematics import DH_TABLE, frame_transforms, geometric_jacobian
-from .symbols import I_l, I_m, N_JOINTS, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd
+from .symbols import N_JOINTS, I_l, I_m, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd
 
 Z = sp.Matrix([0, 0, 1])
 
 
-@lru_cache(maxsize=None)
+@cache
 def _centres_of_mass():
     """Positions of the link and motor centres of mass, two lists of ``(3, 1)`` matrices."""
     T = frame_transforms()
@@ -44,7 +44,7 @@ def _centres_of_mass():
     return links, motors
 
 
-@lru_cache(maxsize=None)
+@cache
 def angular_velocities():
     """Absolute angular velocities of links and rotors, two lists of ``(3, 1)`` matrices."""
     J_O = geometric_jacobian()[3:, :]
@@ -63,7 +63,7 @@ def _velocity(p):
     return p.jacobian(q) * qd
 
 
-@lru_cache(maxsize=None)
+@cache
 def kinetic_energy():
     """Total kinetic energy ``T(q, qd)``, J."""
     p_links, p_motors = _centres_of_mass()
@@ -77,7 +77,7 @@ def kinetic_energy():
     return sp.expand(sp.simplify(T))
 
 
-@lru_cache(maxsize=None)
+@cache
 def potential_energy():
     """Gravitational potential energy ``U(q)``, J, with gravity ``-g0 z0`` and ``U = 0`` at ``z = 0``."""
     p_links, p_motors = _centres_of_mass()
@@ -85,7 +85,7 @@ def potential_energy():
     return sp.expand(U)
 
 
-@lru_cache(maxsize=None)
+@cache
 def inertia_matrix():
     """``B(q)``, ``(4, 4)``: the Hessian of the kinetic energy in ``qd``."""
     T = kinetic_energy()
@@ -116,7 +116,7 @@ def gravity_vector():
     return sp.Matrix([sp.diff(potential_energy(), qi) for qi in q])
 
 
-@lru_cache(maxsize=None)
+@cache
 def model():
     """The whole dynamic model: a dict with ``T``, ``U``, ``B``, ``C``, ``g``."""
     B = inertia_matrix()

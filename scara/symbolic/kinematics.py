@@ -4,7 +4,7 @@ Standard DH convention: ``A_i = Rot_z(theta_i) Trans_z(d_i) Trans_x(a_i) Rot_x(a
 All joint axes are parallel to ``z0``, which points up.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -34,7 +34,7 @@ def dh_transform(a, alpha, d, theta):
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def frame_transforms():
     """Transforms ``T_0^i`` for ``i = 0..4`` (base to frame i), tuple of ``(4, 4)`` matrices."""
     frames = [sp.eye(4)]
@@ -48,7 +48,7 @@ def forward_kinematics():
     return frame_transforms()[-1]
 
 
-@lru_cache(maxsize=None)
+@cache
 def geometric_jacobian():
     """Geometric Jacobian ``J(q)``, ``(6, 4)``: rows ``[v; omega]`` in the base frame.
 
@@ -68,7 +68,7 @@ def geometric_jacobian():
     return sp.simplify(sp.Matrix.hstack(*columns))
 
 
-@lru_cache(maxsize=None)
+@cache
 def task_coordinates():
     """Task coordinates ``x = [x, y, z, phi]`` as functions of ``q``, ``(4, 1)``.
 
@@ -82,7 +82,7 @@ def task_coordinates():
     return sp.Matrix([T[0, 3], T[1, 3], T[2, 3], phi])
 
 
-@lru_cache(maxsize=None)
+@cache
 def analytic_jacobian():
     """Analytic Jacobian ``J_A = d[x, y, z, phi]/dq``, ``(4, 4)``."""
     return sp.simplify(task_coordinates().jacobian(q))

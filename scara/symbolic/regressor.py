@@ -12,12 +12,12 @@ combination of them, and folding those combinations into the independent paramet
 base parameter vector.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
 from .dynamics import model
-from .symbols import I_l, I_m, N_JOINTS, a1, a2, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd, qd_r, qdd_r
+from .symbols import N_JOINTS, I_l, I_m, a1, a2, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd, qd_r, qdd_r
 
 PI = sp.Matrix(sp.symbols("pi1:21", real=True))
 """Symbols of the report's parameter vector, Eq. 23."""
@@ -62,7 +62,7 @@ def _in_terms_of_pi(expr):
     return sp.expand(sp.cancel(expr.xreplace(subs)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def regressor():
     """``Y(q, qd, qd_r, qdd_r)``, ``(4, 20)``, for the report's ``pi`` (Eq. 23).
 
@@ -86,7 +86,7 @@ def _state_monomials(expr):
     return dict(poly.terms())
 
 
-@lru_cache(maxsize=None)
+@cache
 def coefficient_matrix():
     """``W`` with ``Y pi = sum_j W[:, j] pi_j`` over (joint, state monomial) rows, sympy matrix."""
     Y = regressor()
@@ -102,7 +102,7 @@ def coefficient_matrix():
     return sp.Matrix([rows[k] for k in keys])
 
 
-@lru_cache(maxsize=None)
+@cache
 def base_parameters():
     """The identifiable parameters.
 

@@ -375,7 +375,8 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
         ax.legend(fontsize=style.SMALL_FONT, loc="upper right",
                   labels=["position error norm [m]", "|orientation error| [rad]"])
         state = "stable" if verdict.stable else "beyond the bound"
-        ax.set_title(f"K = {K:.0f} 1/s = {K / bound:.2f} x bound ({state})" + (f"; {note.split(';')[0]}" if note else ""))
+        stop = f"; {note.split(';')[0]}" if note else ""
+        ax.set_title(f"K = {K:.0f} 1/s = {K / bound:.2f} x bound ({state}){stop}")
         return fig
 
     values = [f * bound for f in fractions]

@@ -1,4 +1,5 @@
-"""Figures of :mod:`scara.manipulability`: ellipsoids drawn on the robot: 3D and top views, reciprocity, animations, widgets.
+"""Figures of :mod:`scara.manipulability`: ellipsoids on the robot in 3D and from above, reciprocity, animations,
+widgets.
 
 The numbers come from :func:`scara.manipulability.ellipsoid`; this module only draws them. The three
 kinds have different units, so each is drawn at its own scale: a semi-axis of length ``s`` (in the
@@ -302,7 +303,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     lo, hi = _bounds(robot, q, floor=floor, top=arm_height + 0.05)
     _equal_3d(ax, lo, hi)
     ax.view_init(elev=elev, azim=azim)
-    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=style.SMALL_FONT, loc="upper left")
+    handles = _legend_handles(kinds, scales, _any_unbounded(ells), clip)
+    ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
 
@@ -362,7 +364,8 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
-    ax.legend(handles=_legend_handles(kinds, scales, _any_unbounded(ells), clip), fontsize=style.SMALL_FONT, loc="upper left")
+    handles = _legend_handles(kinds, scales, _any_unbounded(ells), clip)
+    ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
 
@@ -442,14 +445,16 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
     ax.plot(x, prod, "kD", label="product")
     for bars, vals in ((bv, sv), (bf, sf)):
         for b, val in zip(bars, vals):
-            ax.text(b.get_x() + b.get_width() / 2, val, f"{val:.4g}", ha="center", va="bottom", fontsize=style.SMALL_FONT)
+            ax.text(b.get_x() + b.get_width() / 2, val, f"{val:.4g}", ha="center", va="bottom",
+                    fontsize=style.SMALL_FONT)
     ax.set_yscale("log")
     from matplotlib.ticker import FormatStrFormatter
 
     ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
     ax.yaxis.set_minor_formatter(FormatStrFormatter("%g"))
     ax.tick_params(axis="y", which="both", labelsize=style.TICK_FONT)
-    ax.set_xticks(x, [f"axis {i + 1}\n[{', '.join(f'{c:+.2f}' for c in v.axes[:, i])}]" for i in range(m)], fontsize=style.SMALL_FONT)
+    ticks = [f"axis {i + 1}\n[{', '.join(f'{c:+.2f}' for c in v.axes[:, i])}]" for i in range(m)]
+    ax.set_xticks(x, ticks, fontsize=style.SMALL_FONT)
     ax.set_ylabel("semi-axis (per unit-norm joint vector)")
     ax.set_ylim(min(sv.min(), sf.min()) / 2, max(sv.max(), sf.max()) * 3)
     qq = np.asarray(q, float)
@@ -712,7 +717,8 @@ def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), the
         fig, ax = plt.subplots(figsize=(5.5, 5.2))
         q = [theta1, theta2, d3, 0.0]
         plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax, xlim=xlim, ylim=ylim, robot_alpha=1.0)
-        ax.set_title(f"θ2 = {np.degrees(theta2):.1f}°, semi-axes\n" + _semi_axes_text(robot, q, kinds), fontsize=style.FONT)
+        semi = _semi_axes_text(robot, q, kinds)
+        ax.set_title(f"θ2 = {np.degrees(theta2):.1f}°, semi-axes\n{semi}", fontsize=style.FONT)
         return fig
 
     # the slider shows degrees; draw() receives the value in radians

@@ -80,7 +80,7 @@ def _segments_top(g):
 
 
 def draw_robot(ax, robot, q, arm_height=0.8, floor=0.0, color=style.ROBOT_COLOR, quill_color="0.35", base_color="0.25",
-               frame_color=style.OKABE_ITO["vermillion"], ee_color="k", frame_length=0.1, linewidth=4.0, alpha=1.0, zorder=5):
+               frame_color=style.ACCENT_COLOR, ee_color="k", frame_length=0.1, linewidth=4.0, alpha=1.0, zorder=5):
     """Draw the robot on a 3D axis.
 
     Parameters
@@ -126,8 +126,8 @@ def draw_robot(ax, robot, q, arm_height=0.8, floor=0.0, color=style.ROBOT_COLOR,
     return artists
 
 
-def draw_robot_top(ax, robot, q, color=style.ROBOT_COLOR, frame_color=style.OKABE_ITO["vermillion"], ee_color="k", frame_length=0.1,
-                   linewidth=4.0, alpha=1.0, zorder=5):
+def draw_robot_top(ax, robot, q, color=style.ROBOT_COLOR, frame_color=style.ACCENT_COLOR, ee_color="k",
+                   frame_length=0.1, linewidth=4.0, alpha=1.0, zorder=5):
     """Draw the robot seen from above (x-y plane) on a 2D axis.
 
     Parameters

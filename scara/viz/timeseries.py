@@ -20,7 +20,8 @@ from . import style
 style.apply()
 
 __all__ = [
-    "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints", "plot_torques", "plot_poles",
+    "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints",
+    "plot_torques", "plot_poles",
 ]
 
 _AXES = ("x", "y", "z", "phi")
@@ -30,7 +31,16 @@ _DIVERGED_ERROR = 10.0  # m or rad: a run whose last task error is beyond this s
 
 
 def as_list(results):
-    """``results`` as a list (one result becomes a list of one)."""
+    """``results`` as a list (one result becomes a list of one).
+
+    Parameters
+    ----------
+    results : result or list or tuple of results
+
+    Returns
+    -------
+    list
+    """
     return list(results) if isinstance(results, (list, tuple)) else [results]
 
 
@@ -39,7 +49,18 @@ def _name(result):
 
 
 def result_labels(results, labels):
-    """Legend entries: ``labels`` checked against ``results``, or the methods' (controllers') names."""
+    """Legend entries: ``labels`` checked against ``results``, or the methods' (controllers') names.
+
+    Parameters
+    ----------
+    results : list of results
+    labels : str or list of str or None
+        One per result; ``None`` names each by its ``method`` (or ``controller``).
+
+    Returns
+    -------
+    list of str
+    """
     if labels is None:
         return [_name(r).replace("_", " ") for r in results]
     labels = as_list(labels)
@@ -73,7 +94,16 @@ def result_colors(results):
 
 
 def diverged(result):
-    """True when the run ends with a task error beyond the divergence limit (a partial result)."""
+    """True when the run ends with a task error beyond the divergence limit (a partial result).
+
+    Parameters
+    ----------
+    result : result with ``x`` and ``x_d`` (N, 4)
+
+    Returns
+    -------
+    bool
+    """
     m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
     last = np.abs((result.x_d - result.x)[-1, :m])
     return bool(not np.all(np.isfinite(last)) or last.max() > _DIVERGED_ERROR)
@@ -123,8 +153,8 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
         if diverged(r):
             a2.plot(r.t[-1], np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
                     mew=2)
-            a2.annotate(f"diverged at {r.t[-1]:.3f} s", (r.t[-1], x_d[:, 2].max() + 0.6 * pad), color=c, fontsize=style.SMALL_FONT,
-                        xytext=(6, 0), textcoords="offset points")
+            a2.annotate(f"diverged at {r.t[-1]:.3f} s", (r.t[-1], x_d[:, 2].max() + 0.6 * pad), color=c,
+                        fontsize=style.SMALL_FONT, xytext=(6, 0), textcoords="offset points")
     lo, hi = x_d[:, :3].min(axis=0) - pad, x_d[:, :3].max(axis=0) + pad
     a1.set_xlim(lo[0], hi[0])
     a1.set_ylim(lo[1], hi[1])
@@ -183,11 +213,13 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
         else:
             name, unit = f"e_{_AXES[p]}", "m"
         for r, lab, c in zip(results, labels, result_colors(results)):
-            y = (r.x_d - r.x)[:, 3] if kind == "orientation" else (_position_error(r) if p is None else (r.x_d - r.x)[:, p])
+            e = r.x_d - r.x
+            y = e[:, 3] if kind == "orientation" else (_position_error(r) if p is None else e[:, p])
             ax.plot(r.t, np.abs(y) if log else y, color=c, lw=1.0, label=lab)
             if diverged(r):
                 ax.axvline(r.t[-1], color=c, ls=":", lw=1.0)
-        ax.set_ylabel(f"$|{name}|$ [{unit}]" if log and p is not None or log and kind == "orientation" else f"${name}$ [{unit}]")
+        absolute = log and (p is not None or kind == "orientation")
+        ax.set_ylabel(f"$|{name}|$ [{unit}]" if absolute else f"${name}$ [{unit}]")
         if log:
             ax.set_yscale("log")
         ax.grid(True, which="major", alpha=0.3)

@@ -27,6 +27,8 @@ _KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
                "via": dict(marker="D", ms=5, mfc=style.OKABE_ITO["orange"], mec="k", mew=0.8)}
 _PATH_COLOR = style.OKABE_ITO["blue"]
 _ADVANCE_COLOR = style.OKABE_ITO["vermillion"]
+_CENTRE_COLOR = style.OKABE_ITO["bluish_green"]
+_XYZ_COLORS = (style.OKABE_ITO["blue"], style.OKABE_ITO["orange"], style.OKABE_ITO["bluish_green"])
 
 
 def _times(traj, n):
@@ -108,12 +110,12 @@ def segment_table(traj):
 # ----------------------------------------------------------------------------- path figures
 def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMALL_FONT, offset=(4, 4)):
     P = traj.positions
-    for kind, style in _KIND_STYLE.items():
+    for kind, marker in _KIND_STYLE.items():
         idx = [i for i, p in enumerate(traj.points) if p["kind"] == kind]
         if not idx:
             continue
         coords = [P[idx, d] for d in ((0, 1, 2) if three_d else dims)]
-        ax.plot(*coords, ls="none", label=f"{kind} point", zorder=6, **style)
+        ax.plot(*coords, ls="none", label=f"{kind} point", zorder=6, **marker)
     if not labels:
         return
     groups = _groups(traj, (0, 1, 2) if three_d else dims)
@@ -173,8 +175,8 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     ax.plot(*p.T, color=_PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=True, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
-        ax.plot(*c, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=6, label="circle centre" if k == 0 else None)
-        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=style.OKABE_ITO["bluish_green"])
+        ax.plot(*c, ls="none", marker="x", color=_CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
+        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=_CENTRE_COLOR)
     if robot is not None and q is not None:
         draw_args = dict(arm_height=max(0.8, p[:, 2].max() + 0.1))
         from .robot import draw_robot
@@ -233,8 +235,8 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     p = traj.sample(_times(traj, n)).p
     ax.plot(p[:, 0], p[:, 1], color=_PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=False, labels=labels)
-    for k, (j, c) in enumerate(_centres(traj)):
-        ax.plot(c[0], c[1], ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=6, label="circle centre" if k == 0 else None)
+    for k, (_, c) in enumerate(_centres(traj)):
+        ax.plot(c[0], c[1], ls="none", marker="x", color=_CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
     if robot is None and (workspace or q is not None):
         from .. import Scara
 
@@ -331,7 +333,8 @@ def plot_speed_profiles(traj, n=3000, ncols=3, figsize=None):
     ax.plot(t, speed, color="k", lw=1.5, label="|v(t)|")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|v| [m/s]")
-    ax.set_title("end-effector speed |v(t)|: near a via point the two segments' velocities add as vectors", fontsize=style.FONT)
+    ax.set_title("end-effector speed |v(t)|: near a via point the two segments' velocities add as vectors",
+                 fontsize=style.FONT)
     ax.set_xlim(traj.start, traj.duration)
     ax.set_ylim(bottom=0)
     return fig
@@ -361,7 +364,7 @@ def plot_kinematics(traj, n=3000, figsize=style.figsize(0.7)):
     left = ((s.p, "p [m]"), (s.v, "v [m/s]"), (s.a, "a [m/s²]"))
     right = ((s.phi, "φ [rad]"), (s.phid, "φ' [rad/s]"), (s.phidd, "φ'' [rad/s²]"))
     for (data, name), ax in zip(left, axes[:, 0]):
-        for k, (c, axis) in enumerate(zip((style.OKABE_ITO["blue"], style.OKABE_ITO["orange"], style.OKABE_ITO["bluish_green"]), "xyz")):
+        for k, (c, axis) in enumerate(zip(_XYZ_COLORS, "xyz")):
             ax.plot(t, data[:, k], color=c, lw=1.3, label=axis)
         ax.set_ylabel(name)
     axes[0, 0].legend(ncols=3, fontsize=style.SMALL_FONT, loc="upper right")
@@ -433,10 +436,10 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     ax.plot(*sp.T, color="0.45", ls="--", lw=1.2, label="spline through all points")
     ax.plot(*path.T, color=_PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
-    ax.plot(*full.T, color=style.OKABE_ITO["bluish_green"], ls=":", lw=1.0)
-    ax.plot(*arc.T, color=style.OKABE_ITO["bluish_green"], lw=2.5, label="circle replacing the spline")
+    ax.plot(*full.T, color=_CENTRE_COLOR, ls=":", lw=1.0)
+    ax.plot(*arc.T, color=_CENTRE_COLOR, lw=2.5, label="circle replacing the spline")
     ax.plot(*mid, ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=11, label="spline midpoint")
-    ax.plot(*c.centre, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=7, label="centre")
+    ax.plot(*c.centre, ls="none", marker="x", color=_CENTRE_COLOR, ms=7, label="centre")
     tip = c.centre + 0.6 * c.radius * c.normal
     ax.plot(*np.array([c.centre, tip]).T, color=style.OKABE_ITO["reddish_purple"], lw=2, label="plane normal")
     P = traj.positions
@@ -456,14 +459,15 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
 
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.plot(*plane(sp), color="0.45", ls="--", lw=1.2)
-    ax2.plot(*plane(full), color=style.OKABE_ITO["bluish_green"], ls=":", lw=1.0)
-    ax2.plot(*plane(arc), color=style.OKABE_ITO["bluish_green"], lw=2.5)
+    ax2.plot(*plane(full), color=_CENTRE_COLOR, ls=":", lw=1.0)
+    ax2.plot(*plane(arc), color=_CENTRE_COLOR, lw=2.5)
     ax2.plot(*plane(np.array([c.p0, c.p1])), color="0.3", lw=0.8, label="chord")
     ax2.plot(*plane(mid), ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=12)
-    ax2.plot(0, 0, ls="none", marker="x", color=style.OKABE_ITO["bluish_green"], ms=8)
-    ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color=style.OKABE_ITO["bluish_green"], lw=1)
+    ax2.plot(0, 0, ls="none", marker="x", color=_CENTRE_COLOR, ms=8)
+    ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color=_CENTRE_COLOR, lw=1)
     ax2.annotate(f"ρ = {c.radius:g} m", (0.3 * np.cos(c.angle / 2) * c.radius, 0.3 * np.sin(c.angle / 2) * c.radius),
-                 xytext=(-6, 0), textcoords="offset points", fontsize=style.SMALL_FONT, color=style.OKABE_ITO["bluish_green"], ha="right")
+                 xytext=(-6, 0), textcoords="offset points", fontsize=style.SMALL_FONT, color=_CENTRE_COLOR,
+                 ha="right")
     for i in (segment, segment + 1):
         ax2.plot(*plane(P[i]), ls="none", marker="o", mfc="w", mec="k", ms=6)
         ax2.annotate(f"{i}", plane(P[i]), xytext=(4, 4), textcoords="offset points", fontsize=style.SMALL_FONT)

@@ -13,7 +13,8 @@ ipympl ``Canvas`` (no ``pyplot``, so the global backend stays inline). A change 
 values; if no run is in progress, one starts: ``compute`` runs in a worker thread while the kernel's
 event loop goes on receiving widget messages, which only overwrite the recorded values. When the
 run ends, its result updates the artists (``update``), ``draw_idle`` asks the browser for a new
-image (the layout is computed once, when the figure is made, and kept), and if the values moved meanwhile exactly one more run follows with the latest ones. With no
+image (the layout is computed once, when the figure is made, and kept), and if the values moved
+meanwhile exactly one more run follows with the latest ones. With no
 running event loop (a script, a test) each change runs at once. A failure of ``compute`` (our
 :class:`~scara.errors.ScaraValueError`, a diverged simulation) goes to the message line; the figure keeps
 the last good result.
