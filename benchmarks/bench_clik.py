@@ -63,7 +63,7 @@ def compile_times():
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         run = lambda: float(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,  # noqa: E731
-                                           check=True, cwd=ROOT).stdout.strip())  # fmt: skip
+                                           check=True, cwd=ROOT).stdout.strip())
         return run(), run()
 
 
@@ -84,7 +84,7 @@ def main():
           f"({kernel_s / len(t) * 1e6:.3f} µs per step)")
     print(f"  numpy Python loop (peer)        {peer_full * 1e3:9.2f} ms per run  "
           f"({peer_full / len(t) * 1e6:.1f} µs per step;"
-          f" timed on {PEER_SECONDS:.0f} s, scaled)")  # fmt: skip
+          f" timed on {PEER_SECONDS:.0f} s, scaled)")
     print(f"  peer / kernel                   {peer_full / kernel_s:9.1f} x")
     print(f"  same result: max |q_peer - q_kernel| over the first {PEER_SECONDS:.0f} s = {diff:.2e} rad")
     print(f"  numba, empty cache: first experiments.clik call {first:.2f} s (compile); cache filled: {cached:.2f} s")

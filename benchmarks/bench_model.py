@@ -220,7 +220,7 @@ def main():
     sympy_loaded = any(r[1] == "True" for r in imports)
     numba_loaded = any(r[2] == "True" for r in imports)
     print(f"import scara (fresh interpreter, median of {N_SUBPROCESS}): {t_import:.1f} ms; "
-          f"imports sympy: {sympy_loaded}; imports numba: {numba_loaded}")  # fmt: skip
+          f"imports sympy: {sympy_loaded}; imports numba: {numba_loaded}")
     print(f"  (import numpy alone, same way: {t_numpy:.1f} ms)")
 
     with tempfile.TemporaryDirectory(prefix="scara-numba-cache-") as cache:
@@ -245,7 +245,7 @@ def main():
     t_loop = (time.perf_counter() - t0) / N_VECTOR * 1e6
     t_vec = statistics.median(t_vec) / N_VECTOR * 1e6
     print(f"Scara.inertia over {N_VECTOR} states: one vectorised call {t_vec:.3f} µs/state, "
-          f"Python loop {t_loop:.2f} µs/state ({t_loop / t_vec:.0f}x)")  # fmt: skip
+          f"Python loop {t_loop:.2f} µs/state ({t_loop / t_vec:.0f}x)")
 
 
 if __name__ == "__main__":

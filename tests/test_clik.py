@@ -10,7 +10,7 @@ from scara.clik import (
     predicted_overshoot,
     run_clik,
     stability,
-    transpose_gain_eigenvalue,  # fmt: skip
+    transpose_gain_eigenvalue,
 )
 from scara.planning import PathPoint, plan
 

@@ -65,7 +65,7 @@ def _free_motion(params, duration, q0, qd0):
         return np.concatenate([x[4:], robot.forward_dynamics(x[:4], x[4:], np.zeros(4))])
 
     sol = solve_ivp(rhs, (0, duration), np.concatenate([q0, qd0]), method="DOP853", rtol=1e-12, atol=1e-12,
-                    dense_output=False, t_eval=np.linspace(0, duration, 501))  # fmt: skip
+                    dense_output=False, t_eval=np.linspace(0, duration, 501))
     assert sol.success
     q, qd = sol.y[:4].T, sol.y[4:].T
     return robot.kinetic_energy(q, qd), robot.potential_energy(q), qd

@@ -36,7 +36,7 @@ def test_codegen_is_deterministic_across_hash_seeds(tmp_path):
     for seed in ("1", "2"):
         env = dict(os.environ, PYTHONHASHSEED=seed)
         outs.append(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                                   env=env, cwd=ROOT).stdout)  # fmt: skip
+                                   env=env, cwd=ROOT).stdout)
     assert outs[0] == outs[1]
 
 

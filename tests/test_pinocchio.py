@@ -49,7 +49,7 @@ def _random_parameters(rng):
         a1=u(0.2, 0.8), a2=u(0.2, 0.8), l1=u(0.05, 0.5), l2=u(0.05, 0.5), l3=u(0.0, 0.3), l4=u(0.0, 0.2),
         g0=u(1.0, 12.0), m_l=tuple(u(0.5, 20.0, 4)), I_l=tuple(u(1e-3, 0.5, 4)),
         m_m=tuple(u(0.2, 6.0, 4)), I_m=tuple(u(1e-6, 5e-4, 4)), k_r=k_r,
-    )  # fmt: skip
+    )
 
 
 PARAMETER_SETS = {

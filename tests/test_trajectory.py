@@ -49,7 +49,7 @@ def test_report_table(report):
     assert report.duration == 30.0
     assert len(report.points) == 10 and len(report.segments) == 9
     assert [s["kind"] for s in report.segments] == ["spline", "spline", "line", "circle", "line",
-                                                    "spline", "spline", "circle", "circle"]  # fmt: skip
+                                                    "spline", "spline", "circle", "circle"]
     assert {i: report.points[i]["name"] for i in PLACES} == PLACES
     assert [i for i, p in enumerate(report.points) if p["kind"] == "via"] == [3, 4, 6, 8]
     end = report.points[-1]["position"]
@@ -144,7 +144,7 @@ def test_report_circles_radius_and_plane(report):
 def test_circle_without_plane_uses_spline_midpoint():
     """Appendix B: the plane through the chord and the midpoint of the spline through all points."""
     pts = [PathPoint(0, (0.5, 0.0, 0.3)), PathPoint(2, (0.6, 0.3, 0.3)), PathPoint(4, (0.3, 0.5, 0.45)),
-           PathPoint(6, (0.0, 0.6, 0.4))]  # fmt: skip
+           PathPoint(6, (0.0, 0.6, 0.4))]
     traj = plan(pts, [0, PathSegment(1 / 0.2), 0])
     circle = traj.curves[1]
     from scara.planning.curves import spline_through
@@ -197,7 +197,7 @@ def test_random_tables_keep_the_guarantees(table):
         traj = plan(pts, segs, reach=Scara().reach)
     except PlanningError as exc:  # some random tables are invalid by construction: skip those
         assume(not any(w in str(exc) for w in ("workspace", "defines no plane", "parallel to the chord",
-                                               "before segments")))  # fmt: skip
+                                               "before segments")))
         raise
     _, s = _check_guarantees(traj)
     assert np.all(np.isfinite(Scara().ikine(s.x)))  # every sample has a closed-form IK solution
@@ -242,7 +242,7 @@ BAD = [
     ("bad segment row", lambda p: p, [0, "arc"], r"segments\[1\] must be a PathSegment, a dict or a curvature, got str"),
     ("outside the workspace", lambda p: [p[0], PathPoint(2.0, (0.95, 0.5, 0.4)), p[2]], [0, 0], r"segments\[0\] \(points\[0\] -> points\[1\]\) leaves the workspace"),
     ("advance before the previous segment", lambda p: [p[0], PathPoint(1.0, (0.5, 0.1, 0.4), "via", 90), PathPoint(20.0, (0.5, 0.2, 0.4))], [0, 0], r"points\[1\]\.advance: 90\.0 % makes segments\[1\] start"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize("name, make_points, segments, message", BAD, ids=[b[0] for b in BAD])

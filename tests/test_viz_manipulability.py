@@ -9,6 +9,7 @@ import pytest  # noqa: E402
 
 from scara import ScaraValueError  # noqa: E402
 from scara.manipulability import ellipsoid  # noqa: E402
+from scara.viz import ellipses as vel  # noqa: E402
 from scara.viz import manipulability as ve  # noqa: E402
 
 Q = np.array([[0.3, 0.9, 0.55, -0.4], [-1.2, 2.0, 0.5, 1.0], [0.7, 1.4, 0.6, 0.0]])
@@ -28,7 +29,7 @@ def test_top_view_ellipses_have_their_vertices_at_scale_times_semi_axis(robot):
     scales = {"velocity": 0.1, "force": 0.02, "dynamic": 0.5}
     fig = ve.plot_ellipsoids_top(robot, Q, scales=scales)
     ax = fig.axes[0]
-    for kind in ve.COLORS:
+    for kind in vel.COLORS:
         lines = _lines(ax, kind)
         assert len(lines) == len(Q)
         e = ellipsoid(robot, Q, kind, "xy")
@@ -73,11 +74,11 @@ def test_unbounded_force_axis_is_clipped_and_marked(robot):
 
 def test_surface_3d_lies_on_the_ellipsoid_and_becomes_a_cylinder(robot):
     e = ellipsoid(robot, Q[0], "dynamic")
-    X, Y, Z = ve.surface_3d(e.centre, e.axes, e.semi_axes, scale=0.5)
+    X, Y, Z = vel.surface_3d(e.centre, e.axes, e.semi_axes, scale=0.5)
     u = (np.stack([X, Y, Z], -1) - e.centre) / 0.5
     assert np.allclose(np.einsum("...i,ij,...j->...", u, e.matrix, u), 1.0)
     f = ellipsoid(robot, [0.3, np.pi, 0.5, 0.0], "force")  # folded: unbounded along link 1
-    X, Y, Z = ve.surface_3d(f.centre, f.axes, f.semi_axes, scale=0.1, clip=0.3)
+    X, Y, Z = vel.surface_3d(f.centre, f.axes, f.semi_axes, scale=0.1, clip=0.3)
     d = np.stack([X, Y, Z], -1) - f.centre
     along = d @ f.axes[:, 0]
     assert np.isclose(np.abs(along).max(), 0.3)
@@ -97,7 +98,7 @@ def test_3d_figure_draws_a_robot_and_three_wireframes_per_pose(robot, traj):
     box = ax.get_box_aspect()
     spans = np.array([np.diff(ax.get_xlim())[0], np.diff(ax.get_ylim())[0], np.diff(ax.get_zlim())[0]])
     assert np.allclose(box / box[0], spans / spans[0])  # equal scales on the three axes
-    assert [t.get_text().split(" ×")[0] for t in ax.get_legend().get_texts()] == list(ve.COLORS)
+    assert [t.get_text().split(" ×")[0] for t in ax.get_legend().get_texts()] == list(vel.COLORS)
 
 
 def test_reciprocity_figure_bars_and_products(robot):

@@ -76,7 +76,7 @@ def test_errata_table_gravity_and_coriolis(model):
 
 def test_errata_table_regressor_labels():
     row = {"entry": "y1,18", "i": 1, "j": 18, "printed": sp.Integer(2), "derived": sp.Integer(1),
-           "difference": sp.Integer(1)}  # fmt: skip
+           "difference": sp.Integer(1)}
     (cells,) = _rows(tables.errata_table([row]))
     assert cells == ["$y_{1,18}$", "$2$", "$1$", "$1$"]
 

@@ -8,8 +8,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  # noqa: E402  # noqa: E402
+from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  # noqa: E402
+from scara.viz import curves as vcu  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
+from scara.viz import timing as vti  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
 
 
@@ -99,7 +101,7 @@ def test_3d_view_marks_points_by_kind_and_circle_centres(traj):
 
 
 def test_speed_profiles_peak_is_the_segment_top_speed(traj):
-    fig = vt.plot_speed_profiles(traj)
+    fig = vti.plot_speed_profiles(traj)
     assert len(fig.axes) == len(traj.segments) + 1
     for j, (curve, law) in enumerate(zip(traj.curves, traj.laws)):
         ax = fig.axes[j]
@@ -117,7 +119,7 @@ def test_speed_profiles_peak_is_the_segment_top_speed(traj):
 
 
 def test_kinematics_figure_holds_p_v_a_and_phi(traj):
-    fig = vt.plot_kinematics(traj, n=400)
+    fig = vti.plot_kinematics(traj, n=400)
     axes = np.array(fig.axes).reshape(3, 2)
     t = np.linspace(traj.start, traj.duration, 400)
     s = traj.sample(t)
@@ -130,8 +132,8 @@ def test_kinematics_figure_holds_p_v_a_and_phi(traj):
 
 def test_circle_substitution_draws_the_planned_circle():
     pts = [PathPoint(0, (0.5, 0.0, 0.3)), PathPoint(2, (0.6, 0.3, 0.3)), PathPoint(4, (0.3, 0.5, 0.45)),
-           PathPoint(6, (0.0, 0.6, 0.4))]  # fmt: skip
-    fig = vt.plot_circle_substitution(pts, [0, PathSegment(1 / 0.2), 0], n=100)
+           PathPoint(6, (0.0, 0.6, 0.4))]
+    fig = vcu.plot_circle_substitution(pts, [0, PathSegment(1 / 0.2), 0], n=100)
     ax = fig.axes[0]
     from scara.trajectory import plan
 
@@ -141,7 +143,7 @@ def test_circle_substitution_draws_the_planned_circle():
     mx, my, mz = _line(ax, label="spline midpoint").get_data_3d()
     assert abs((np.array([mx[0], my[0], mz[0]]) - c.p0) @ c.normal) < 1e-12  # the midpoint is in the plane
     with pytest.raises(ValueError, match="no circular segment without a plane"):
-        vt.plot_circle_substitution(pts, [0, PathSegment(1 / 0.2, (0, 0, 1)), 0])
+        vcu.plot_circle_substitution(pts, [0, PathSegment(1 / 0.2, (0, 0, 1)), 0])
 
 
 def test_tables_list_every_row(traj):

@@ -43,7 +43,7 @@ PI_NAMES = (
     "I_l1+m_l1*l1^2", "I_l2+m_l2*l2^2", "I_l3", "I_l4",
     "m_m1", "m_m2", "m_m3", "m_m4",
     "I_m1", "I_m2", "I_m3", "I_m4",
-)  # fmt: skip
+)
 
 # Preferred representatives of each group of dependent columns, by index into pi: the link
 # inertias about the joint axes first, then the first moment of link 2, the stage mass, the wrist

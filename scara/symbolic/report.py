@@ -18,7 +18,7 @@ _NAMES = {
     "th1": q[0], "th2": q[1], "d3": q[2], "th4": q[3],
     "thd1": qd[0], "thd2": qd[1], "dd3": qd[2], "thd4": qd[3],
     "thdd1": qdd[0], "thdd2": qdd[1], "ddd3": qdd[2], "thdd4": qdd[3],
-}  # fmt: skip
+}
 
 
 def _parse(text):

@@ -7,8 +7,11 @@ Modules:
 * :mod:`scara.viz.robot`: the SCARA drawn in 3-D and from above, updatable for animations;
 * :mod:`scara.viz.style`: colours, sizes, fonts and slider settings, shared by every module;
 * :mod:`scara.viz.timeseries`: the time plots of every chapter (errors, joints, torques, path, poles);
+* :mod:`scara.viz.ellipses`: ellipses and ellipsoids as drawn (geometry, scales, legends);
 * :mod:`scara.viz.manipulability`: manipulability ellipsoids on the robot (section 2);
-* :mod:`scara.viz.trajectory`: the planned path, speed profiles, the circle substitution (section 3);
+* :mod:`scara.viz.trajectory`: the planned path, its tables, the trip and its widgets (section 3);
+* :mod:`scara.viz.timing`: speed profiles and kinematics of the timing laws (section 3);
+* :mod:`scara.viz.curves`: the circle substitution of the report's Appendix B;
 * :mod:`scara.viz.clik`: tracking errors, error dynamics and poles of the CLIK algorithms (sections 4, 5);
 * :mod:`scara.viz.widgets`: the live-figure helper (Jupyter) and precomputed sliders for the static book;
 * :mod:`scara.viz.animation`: animations as inline videos.

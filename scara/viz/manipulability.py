@@ -1,50 +1,38 @@
 """Figures of :mod:`scara.manipulability`: ellipsoids on the robot in 3D and from above, reciprocity, animations,
 widgets.
 
-The numbers come from :func:`scara.manipulability.ellipsoid`; this module only draws them. The three
-kinds have different units, so each is drawn at its own scale: a semi-axis of length ``s`` (in the
-kind's unit, per unit-norm joint vector) is drawn ``scales[kind] * s`` metres long, and every legend
-says so. Colours come from :data:`scara.viz.style.ELLIPSOID_COLORS` (colour-blind safe, none the robot's).
-
-Where the force ellipsoid is unbounded (at a singularity, where a semi-axis is ``inf``) the drawing
-stops at ``clip`` metres from the centre along that axis, the axis is dotted and ends in an
-``∞`` marker, and the legend names it "unbounded".
+The numbers come from :func:`scara.manipulability.ellipsoid`; this module only draws them, with the
+geometry, scales and legends of :mod:`scara.viz.ellipses`. Colours come from
+:data:`scara.viz.style.ELLIPSOID_COLORS` (colour-blind safe, none the robot's).
 """
 
 import numpy as np
 
 from ..manipulability import KINDS, ellipsoid
 from . import style
+from .ellipses import (
+    COLORS,
+    any_unbounded,
+    draw_3d_ellipsoids,
+    draw_top_ellipses,
+    ellipsoids_at,
+    equal_3d,
+    legend_handles,
+    merged_scales,
+    pose_bounds,
+    update_top_ellipses,
+)
 
 style.apply()
 
 __all__ = [
-    "COLORS", "SCALES", "POSE_SCALES", "STATIC_SCALES", "UNITS", "REPORT_TIMES", "report_poses", "outline_2d",
-    "surface_3d", "plot_ellipsoids_3d", "plot_ellipsoids_top", "plot_limiting_cases", "plot_reciprocity",
-    "animate_ellipsoids", "pose_figure", "pose_live", "pose_static_slider",
+    "POSE_SCALES", "STATIC_SCALES", "REPORT_TIMES", "report_poses", "plot_ellipsoids_3d", "plot_ellipsoids_top",
+    "plot_limiting_cases", "plot_reciprocity", "animate_ellipsoids", "pose_figure", "pose_live",
+    "pose_static_slider",
 ]
-
-COLORS = style.ELLIPSOID_COLORS
-"""Colour of each kind of ellipsoid (:data:`scara.viz.style.ELLIPSOID_COLORS`; none is the robot's)."""
-
-SCALES = {"velocity": 0.1, "force": 0.02, "dynamic": 0.5}
-"""Default drawing scales, metres drawn per unit of each kind's semi-axis."""
-
-UNITS = {"velocity": "m/s", "force": "N", "dynamic": "m/s²"}
-"""Task-space unit of each kind's semi-axes (per unit-norm joint velocity or torque vector)."""
 
 REPORT_TIMES = (0.0, 5.0, 8.0, 12.0, 19.0, 24.0, 30.0)
 """Times (s) of the seven poses of the book's Figures 2 and 3: points 0, 1, 2, 3, 5, 7, 9 of the report's path."""
-
-
-def _scales(scales):
-    out = dict(SCALES)
-    out.update(scales or {})
-    return out
-
-
-def _label(kind, scale):
-    return f"{kind} ×{scale:g} m per {UNITS[kind]}"
 
 
 def report_poses(robot, traj, times=REPORT_TIMES):
@@ -64,189 +52,6 @@ def report_poses(robot, traj, times=REPORT_TIMES):
         Joint positions (rad, rad, m, rad).
     """
     return robot.ikine(traj.sample(np.asarray(times, dtype=float)).x)
-
-
-# ----------------------------------------------------------------------------- geometry of one drawing
-def outline_2d(centre, axes, semi_axes, scale=1.0, clip=0.15, n=73):
-    """Outline of a planar ellipse as drawn: its points and its principal axes, m.
-
-    Parameters
-    ----------
-    centre : array_like, shape (2,)
-        Centre, m.
-    axes : array_like, shape (2, 2)
-        Unit axis directions as columns.
-    semi_axes : array_like, shape (2,)
-        Semi-axis lengths in the kind's unit; ``inf`` for an unbounded axis.
-    scale : float
-        Metres drawn per unit of semi-axis.
-    clip : float
-        Drawn half-length of an unbounded axis, m.
-    n : int
-        Points on the outline (``n - 1`` divisible by 4 puts a point on every vertex).
-
-    Returns
-    -------
-    curve : ndarray, shape (k, 2)
-        The outline (a closed ellipse) or, with an unbounded axis, the two lines of the strip
-        separated by a row of NaN.
-    segments : list of ((2,) ndarray, (2,) ndarray, bool)
-        For each axis, its two drawn ends and whether it is unbounded.
-    """
-    c, U, s = np.asarray(centre, float), np.asarray(axes, float), np.asarray(semi_axes, float)
-    finite = np.isfinite(s)
-    r = np.where(finite, s * scale, clip)
-    segments = [(c - r[i] * U[:, i], c + r[i] * U[:, i], not finite[i]) for i in range(2)]
-    if finite.all():
-        a = np.linspace(0.0, 2.0 * np.pi, n)
-        curve = c + (np.cos(a)[:, None] * r[0]) * U[:, 0] + (np.sin(a)[:, None] * r[1]) * U[:, 1]
-    elif finite.any():
-        i, j = int(np.argmax(~finite)), int(np.argmax(finite))
-        t = np.array([-1.0, 1.0])[:, None] * clip * U[:, i]
-        side = r[j] * U[:, j]
-        curve = np.vstack([c + side + t, [[np.nan, np.nan]], c - side + t])
-    else:
-        curve = np.full((1, 2), np.nan)
-    return curve, segments
-
-
-def surface_3d(centre, axes, semi_axes, scale=1.0, clip=0.15, n=13):
-    """Surface of an ellipsoid as drawn, as three ``(n, n)`` grids ``X, Y, Z``, m.
-
-    A flat ellipsoid (a zero semi-axis) is drawn as the flat ellipse it is; one unbounded semi-axis
-    turns the surface into an elliptic cylinder, drawn ``clip`` metres either side of the centre.
-
-    Parameters
-    ----------
-    centre : array_like, shape (3,)
-    axes : array_like, shape (3, 3)
-        Unit axis directions as columns.
-    semi_axes : array_like, shape (3,)
-        Semi-axis lengths in the kind's unit, ``inf`` where unbounded.
-    scale, clip : float
-        As in :func:`outline_2d`.
-    n : int
-        Grid size.
-    """
-    c, U, s = np.asarray(centre, float), np.asarray(axes, float), np.asarray(semi_axes, float)
-    finite = np.isfinite(s)
-    r = np.where(finite, s * scale, clip)
-    u, v = np.meshgrid(np.linspace(0.0, 2.0 * np.pi, n), np.linspace(0.0, np.pi, n))
-    if finite.all():
-        unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
-    elif finite.sum() == 2:
-        i = int(np.argmax(~finite))
-        j, k = [m for m in range(3) if m != i]
-        unit = np.empty(u.shape + (3,))
-        unit[..., i] = np.linspace(-1.0, 1.0, n)[:, None]
-        unit[..., j], unit[..., k] = np.cos(u), np.sin(u)
-    else:
-        return tuple(np.full((n, n), np.nan) for _ in range(3))
-    pts = c + np.einsum("ij,j,...j->...i", U, r, unit)
-    return pts[..., 0], pts[..., 1], pts[..., 2]
-
-
-# ----------------------------------------------------------------------------- drawing
-def _top_data(e, k, kind, scale, clip, n=73):
-    """Outline and axis segments of pose ``k`` of Ellipsoid ``e`` (task "xy") as Line2D data."""
-    idx = (k,) if e.centre.ndim > 1 else ()
-    curve, segs = outline_2d(e.centre[idx], e.axes[idx], e.semi_axes[idx], scale, clip, n)
-    finite = [np.array([p0, p1]) for p0, p1, unb in segs if not unb]
-    unbounded = [np.array([p0, p1]) for p0, p1, unb in segs if unb]
-
-    def join(parts):
-        if not parts:
-            return np.full((1, 2), np.nan)
-        return np.vstack([np.vstack([p, [[np.nan, np.nan]]]) for p in parts])[:-1]
-
-    return curve, join(finite), join(unbounded)
-
-
-def _draw_top_ellipses(ax, ells, k, scales, clip, n=73):
-    """Draw the planar ellipses of pose ``k``; artists by kind.
-
-    Line gids: ``"<kind>"``, ``"<kind>-axes"``, ``"<kind>-unbounded"``.
-    """
-    arts = {}
-    for kind, e in ells.items():
-        curve, fin, unb = _top_data(e, k, kind, scales[kind], clip, n)
-        col = COLORS[kind]
-        z = _ZORDER[kind]
-        (a,) = ax.plot(*curve.T, color=col, lw=1.6, gid=kind, zorder=z)
-        (b,) = ax.plot(*fin.T, color=col, lw=0.9, alpha=0.8, gid=f"{kind}-axes", zorder=z)
-        (c,) = ax.plot(*unb.T, color=col, lw=1.0, ls=":", marker=r"$\infty$", ms=13, markevery=[0, -1],
-                       gid=f"{kind}-unbounded", zorder=z)
-        arts[kind] = (a, b, c)
-    return arts
-
-
-_ZORDER = {"dynamic": 6, "force": 7, "velocity": 8}  # above the robot; velocity on top where they overlap
-
-
-def _update_top_ellipses(arts, ells, k, scales, clip, n=73):
-    out = []
-    for kind, e in ells.items():
-        for line, data in zip(arts[kind], _top_data(e, k, kind, scales[kind], clip, n)):
-            line.set_data(*data.T)
-            line.set_markevery([0, -1] if np.isfinite(data).any() and len(data) > 1 else None)
-            out.append(line)
-    return out
-
-
-def _draw_3d_ellipsoids(ax, ells, k, scales, clip, n=13):
-    """Draw the ellipsoids of pose ``k`` as wireframes plus their principal axes; returns the artists."""
-    arts = []
-    for kind, e in ells.items():
-        idx = (k,) if e.centre.ndim > 1 else ()
-        c, U, s = e.centre[idx], e.axes[idx], e.semi_axes[idx]
-        X, Y, Z = surface_3d(c, U, s, scales[kind], clip, n)
-        arts.append(ax.plot_wireframe(X, Y, Z, color=COLORS[kind], lw=0.5, alpha=0.55))
-        for i in range(3):
-            bounded = np.isfinite(s[i])
-            r = s[i] * scales[kind] if bounded else clip
-            seg = np.array([c - r * U[:, i], c + r * U[:, i]]).T
-            if bounded:
-                (ln,) = ax.plot(*seg, color=COLORS[kind], lw=1.0)
-            else:
-                (ln,) = ax.plot(*seg, color=COLORS[kind], lw=1.2, ls=":", marker=r"$\infty$", ms=13)
-            arts.append(ln)
-    return arts
-
-
-def _legend_handles(kinds, scales, unbounded=False, clip=0.15):
-    from matplotlib.lines import Line2D
-
-    hs = [Line2D([], [], color=COLORS[k], lw=1.6, label=_label(k, scales[k])) for k in kinds]
-    if unbounded:
-        hs.append(Line2D([], [], color=COLORS["force"], ls=":", marker=r"$\infty$", ms=13,
-                         label=f"unbounded axis (drawn to ±{clip:g} m)"))
-    return hs
-
-
-def _any_unbounded(ells):
-    return any(np.isinf(e.semi_axes).any() for e in ells.values())
-
-
-def _ellipsoids(robot, q, kinds, task):
-    return {k: ellipsoid(robot, q, k, task) for k in kinds}
-
-
-def _equal_3d(ax, lo, hi):
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(np.asarray(hi) - np.asarray(lo))
-    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
-    ax.tick_params(labelsize=style.TICK_FONT)
-
-
-def _bounds(robot, q, pad=0.2, floor=0.3, top=0.85):
-    p = robot.fkine(q)[..., :3, 3].reshape(-1, 3)
-    lo = np.array([min(p[:, 0].min(), 0.0) - pad, min(p[:, 1].min(), 0.0) - pad, floor])
-    hi = np.array([p[:, 0].max() + pad, p[:, 1].max() + pad, top])
-    return lo, hi
 
 
 def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, arm_height=0.8,
@@ -286,24 +91,24 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
 
     from .robot import draw_robot
 
-    scales = _scales(scales)
+    scales = merged_scales(scales)
     q = np.atleast_2d(np.asarray(poses, float))
     if ax is None:
         fig = plt.figure(figsize=figsize)
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
-    ells = _ellipsoids(robot, q, kinds, "xyz")
+    ells = ellipsoids_at(robot, q, kinds, "xyz")
     if traj is not None:
         path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
         ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
     for k in range(len(q)):
         draw_robot(ax, robot, q[k], arm_height=arm_height, floor=floor, linewidth=2.0, alpha=robot_alpha,
                    frame_length=0.05)
-        _draw_3d_ellipsoids(ax, ells, k, scales, clip)
-    lo, hi = _bounds(robot, q, floor=floor, top=arm_height + 0.05)
-    _equal_3d(ax, lo, hi)
+        draw_3d_ellipsoids(ax, ells, k, scales, clip)
+    lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
+    equal_3d(ax, lo, hi)
     ax.view_init(elev=elev, azim=azim)
-    handles = _legend_handles(kinds, scales, _any_unbounded(ells), clip)
+    handles = legend_handles(kinds, scales, any_unbounded(ells), clip)
     ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
@@ -340,12 +145,12 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
 
     from .robot import draw_robot_top, workspace_circle
 
-    scales = _scales(scales)
+    scales = merged_scales(scales)
     q = np.atleast_2d(np.asarray(poses, float))
     if ax is None:
         fig, ax = plt.subplots(figsize=figsize)
     fig = ax.figure
-    ells = _ellipsoids(robot, q, kinds, "xy")
+    ells = ellipsoids_at(robot, q, kinds, "xy")
     if workspace:
         workspace_circle(ax, robot)
     if traj is not None:
@@ -353,10 +158,10 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
     for k in range(len(q)):
         draw_robot_top(ax, robot, q[k], linewidth=2.0, alpha=robot_alpha, frame_length=0.05)
-        _draw_top_ellipses(ax, ells, k, scales, clip)
+        draw_top_ellipses(ax, ells, k, scales, clip)
     ax.set_aspect("equal")
     if xlim is None or ylim is None:
-        lo, hi = _bounds(robot, q, pad=0.25)
+        lo, hi = pose_bounds(robot, q, pad=0.25)
         xlim = xlim or (lo[0], hi[0])
         ylim = ylim or (lo[1], hi[1])
     ax.set_xlim(*xlim)
@@ -364,7 +169,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
-    handles = _legend_handles(kinds, scales, _any_unbounded(ells), clip)
+    handles = legend_handles(kinds, scales, any_unbounded(ells), clip)
     ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
@@ -402,7 +207,7 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
         p = robot.fkine(q)[:3, 3]
         lo = np.array([min(p[0], 0) - 0.35, min(p[1], 0) - 0.35, 0.2])
         hi = np.array([max(p[0], 0.5) + 0.35, max(p[1], 0.2) + 0.35, 0.85])
-        _equal_3d(ax, lo, hi)
+        equal_3d(ax, lo, hi)
         ax.set_title(name, fontsize=style.FONT)
         ax2 = fig.add_subplot(2, 2, col + 3)
         plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, workspace=False, robot_alpha=1.0,
@@ -505,7 +310,7 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
 
     if view not in ("3d", "top"):
         raise ScaraValueError(f"view must be '3d' or 'top', got {view!r}")
-    scales = _scales(scales)
+    scales = merged_scales(scales)
     frames = int(round(seconds * fps)) if frames is None else int(frames)
     t = np.linspace(traj.start, traj.duration, frames)
     q = robot.ikine(traj.sample(t).x)
@@ -513,32 +318,32 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     fig = plt.figure(figsize=figsize, dpi=dpi)
     title = fig.text(0.5, 0.965, "", ha="center", fontsize=style.SMALL_FONT)
     if view == "3d":
-        ells = _ellipsoids(robot, q, kinds, "xyz")
+        ells = ellipsoids_at(robot, q, kinds, "xyz")
         ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
         ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
         bot = draw_robot(ax, robot, q[0], arm_height=0.8, floor=0.3, linewidth=2.5, frame_length=0.05)
-        lo, hi = _bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
-        _equal_3d(ax, lo, hi)
+        lo, hi = pose_bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
+        equal_3d(ax, lo, hi)
         ax.view_init(elev=28, azim=-120)
         ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
-        ax.legend(handles=_legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
-        state = {"arts": _draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
+        ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+        state = {"arts": draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
 
         def frame(k):
             for a in state["arts"]:
                 a.remove()
-            state["arts"] = _draw_3d_ellipsoids(ax, ells, k, scales, clip)
+            state["arts"] = draw_3d_ellipsoids(ax, ells, k, scales, clip)
             title.set_text(f"t = {t[k]:5.2f} s")
             return [title, *update_robot(bot, robot, q[k]), *state["arts"]]
 
     else:
-        ells = _ellipsoids(robot, q, kinds, "xy")
+        ells = ellipsoids_at(robot, q, kinds, "xy")
         ax = fig.add_axes([0.1, 0.08, 0.88, 0.84])
         workspace_circle(ax, robot)
         ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
         bot = draw_robot_top(ax, robot, q[0], linewidth=2.5, frame_length=0.05)
-        arts = _draw_top_ellipses(ax, ells, 0, scales, clip)
-        lo, hi = _bounds(robot, q, pad=0.2)
+        arts = draw_top_ellipses(ax, ells, 0, scales, clip)
+        lo, hi = pose_bounds(robot, q, pad=0.2)
         ax.set_aspect("equal")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
@@ -547,11 +352,11 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
         ax.tick_params(labelsize=style.TICK_FONT)
         ax.locator_params(nbins=5)
         ax.grid(alpha=0.3)
-        ax.legend(handles=_legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+        ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
 
         def frame(k):
             title.set_text(f"t = {t[k]:5.2f} s")
-            return [title, *update_robot(bot, robot, q[k]), *_update_top_ellipses(arts, ells, k, scales, clip)]
+            return [title, *update_robot(bot, robot, q[k]), *update_top_ellipses(arts, ells, k, scales, clip)]
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate)
@@ -593,7 +398,7 @@ def _update_pose(arts, pose):
     ax2.cla()
     plot_ellipsoids_3d(robot, q, kinds, scales, clip, ax=ax3, floor=0.0, robot_alpha=1.0)
     lim = 1.2
-    _equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
+    equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
     ax3.get_legend().remove()
     plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, xlim=(-lim, lim), ylim=(-lim, lim), robot_alpha=1.0)
     ax2.legend(fontsize=style.SMALL_FONT, loc="lower left", handles=ax2.get_legend().legend_handles)

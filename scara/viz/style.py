@@ -12,9 +12,9 @@ widths and fonts below keep every text at or above :data:`MIN_TEXT_PX`.
 
 __all__ = [
     "OKABE_ITO", "METHOD_COLORS", "CONTROLLER_COLORS", "ELLIPSOID_COLORS", "ROBOT_COLOR", "DESIRED_COLOR",
-    "REFERENCE_COLOR", "ACCENT_COLOR", "COLUMN_PX", "MIN_TEXT_PX", "DPI", "LIVE_DPI", "WIDTH", "LIVE_FIGSIZE",
-    "FONT", "SMALL_FONT", "TICK_FONT", "SLIDER_STYLE", "STATIC_SLIDER_WIDTH", "LIVE_SLIDER_WIDTH", "RC",
-    "figsize", "shown_px", "slider_layout", "apply",
+    "REFERENCE_COLOR", "ACCENT_COLOR", "PATH_COLOR", "ADVANCE_COLOR", "CENTRE_COLOR", "XYZ_COLORS", "COLUMN_PX",
+    "MIN_TEXT_PX", "DPI", "LIVE_DPI", "WIDTH", "LIVE_FIGSIZE", "FONT", "SMALL_FONT", "TICK_FONT", "SLIDER_STYLE",
+    "STATIC_SLIDER_WIDTH", "LIVE_SLIDER_WIDTH", "RC", "figsize", "shown_px", "slider_layout", "apply",
 ]
 
 OKABE_ITO = {
@@ -49,6 +49,18 @@ REFERENCE_COLOR = OKABE_ITO["black"]
 
 ACCENT_COLOR = OKABE_ITO["sky_blue"]
 """A second model or a marker set apart from the data."""
+
+PATH_COLOR = OKABE_ITO["blue"]
+"""A planned path."""
+
+ADVANCE_COLOR = OKABE_ITO["vermillion"]
+"""A path as planned with via advances, against the one without."""
+
+CENTRE_COLOR = OKABE_ITO["bluish_green"]
+"""Circle centres and the circles of the planner."""
+
+XYZ_COLORS = (OKABE_ITO["blue"], OKABE_ITO["orange"], OKABE_ITO["bluish_green"])
+"""The coordinates x, y and z of one quantity."""
 
 COLUMN_PX = 688
 """Width of the book's content column, CSS pixels."""

@@ -230,6 +230,24 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
     return fig
 
 
+def _per_joint(times, data, results, labels, joints, ylabels, figsize):
+    """One panel per joint, line ``i`` of each = ``data[i][:, joint]`` over ``times[i]`` (first run wide and light)."""
+    import matplotlib.pyplot as plt
+
+    labels = result_labels(results, labels)
+    joints = list(joints)
+    fig, axes = plt.subplots(len(joints), 1, figsize=figsize or style.figsize(0.22 * len(joints) + 0.1), sharex=True,
+                             layout="constrained", squeeze=False)
+    for ax, j in zip(axes[:, 0], joints):
+        for i, (t, y, lab, c) in enumerate(zip(times, data, labels, result_colors(results))):
+            ax.plot(t, y[:, j], color=c, lw=2.5 if i == 0 else 1.2, alpha=0.6 if i == 0 else 1, label=lab)
+        ax.set_ylabel(ylabels[j])
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=style.SMALL_FONT)
+    axes[-1, 0].set_xlabel("t [s]")
+    return fig
+
+
 def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     """Joint trajectories of several runs, one panel per joint.
 
@@ -246,21 +264,8 @@ def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     matplotlib.figure.Figure
         Axis ``j`` holds line ``i`` = ``results[i].q[:, joints[j]]``.
     """
-    import matplotlib.pyplot as plt
-
     results = as_list(results)
-    labels = result_labels(results, labels)
-    joints = list(joints)
-    fig, axes = plt.subplots(len(joints), 1, figsize=figsize or style.figsize(0.22 * len(joints) + 0.1), sharex=True,
-                             layout="constrained", squeeze=False)
-    for ax, j in zip(axes[:, 0], joints):
-        for i, (r, lab, c) in enumerate(zip(results, labels, result_colors(results))):
-            ax.plot(r.t, r.q[:, j], color=c, lw=2.5 if i == 0 else 1.2, alpha=0.6 if i == 0 else 1, label=lab)
-        ax.set_ylabel(_JOINTS[j])
-        ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(fontsize=style.SMALL_FONT)
-    axes[-1, 0].set_xlabel("t [s]")
-    return fig
+    return _per_joint([r.t for r in results], [r.q for r in results], results, labels, joints, _JOINTS, figsize)
 
 
 def plot_poles(systems, labels=None, figsize=None):
@@ -333,25 +338,12 @@ def plot_torques(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     matplotlib.figure.Figure
         Axis ``j`` holds line ``i`` = ``results[i].tau[:, joints[j]]``.
     """
-    import matplotlib.pyplot as plt
-
     from ..errors import ScaraValueError
 
     results = as_list(results)
     if any(getattr(r, "tau", None) is None for r in results):
         raise ScaraValueError("results must carry joint torques tau (a simulation result), got one without")
-    labels = result_labels(results, labels)
-    joints = list(joints)
-    fig, axes = plt.subplots(len(joints), 1, figsize=figsize or style.figsize(0.22 * len(joints) + 0.1), sharex=True,
-                             layout="constrained", squeeze=False)
-    for ax, j in zip(axes[:, 0], joints):
-        for r, lab, c in zip(results, labels, result_colors(results)):
-            ax.plot(r.t, r.tau[:, j], color=c, lw=1.1, label=lab)
-        ax.set_ylabel(_TORQUES[j])
-        ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(fontsize=style.SMALL_FONT)
-    axes[-1, 0].set_xlabel("t [s]")
-    return fig
+    return _per_joint([r.t for r in results], [r.tau for r in results], results, labels, joints, _TORQUES, figsize)
 
 
 def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):

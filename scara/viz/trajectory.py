@@ -1,4 +1,6 @@
-"""Figures, tables, the trip's animation and the widgets of the trajectory-planning chapter.
+"""Figures of :mod:`scara.trajectory`: the path, its tables, the trip's animation and the widgets of the chapter.
+
+The timing laws' figures are in :mod:`scara.viz.timing`, the circle substitution in :mod:`scara.viz.curves`.
 
 Every helper takes a planned :class:`scara.planning.Trajectory` (or builds the report's one) and
 returns a matplotlib ``Figure``, a Markdown string, an HTML video or an ipywidgets container, so a
@@ -9,15 +11,15 @@ import math
 
 import numpy as np
 
-from ..trajectory import Trapezoid
 from . import style
 from .tables import markdown_table
+from .timing import speed_axis
 
 style.apply()
 
 __all__ = [
-    "point_table", "segment_table", "plot_path_3d", "plot_path_top", "plot_speed_profiles", "plot_kinematics",
-    "plot_circle_substitution", "animate_trip", "replan_figure", "replan_live", "advance_static_slider", "VIA_POINTS",
+    "point_table", "segment_table", "plot_path_3d", "plot_path_top", "animate_trip", "replan_figure", "replan_live",
+    "advance_static_slider", "VIA_POINTS",
 ]
 
 VIA_POINTS = (3, 4, 6, 8)
@@ -25,10 +27,6 @@ VIA_POINTS = (3, 4, 6, 8)
 
 _KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
                "via": dict(marker="D", ms=5, mfc=style.OKABE_ITO["orange"], mec="k", mew=0.8)}
-_PATH_COLOR = style.OKABE_ITO["blue"]
-_ADVANCE_COLOR = style.OKABE_ITO["vermillion"]
-_CENTRE_COLOR = style.OKABE_ITO["bluish_green"]
-_XYZ_COLORS = (style.OKABE_ITO["blue"], style.OKABE_ITO["orange"], style.OKABE_ITO["bluish_green"])
 
 
 def _times(traj, n):
@@ -172,11 +170,11 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
     p = traj.sample(_times(traj, n)).p
-    ax.plot(*p.T, color=_PATH_COLOR, lw=1.8, label="path", gid="path")
+    ax.plot(*p.T, color=style.PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=True, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
-        ax.plot(*c, ls="none", marker="x", color=_CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
-        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=_CENTRE_COLOR)
+        ax.plot(*c, ls="none", marker="x", color=style.CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
+        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=style.CENTRE_COLOR)
     if robot is not None and q is not None:
         draw_args = dict(arm_height=max(0.8, p[:, 2].max() + 0.1))
         from .robot import draw_robot
@@ -233,10 +231,11 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
         fig, ax = plt.subplots(figsize=figsize)
     fig = ax.figure
     p = traj.sample(_times(traj, n)).p
-    ax.plot(p[:, 0], p[:, 1], color=_PATH_COLOR, lw=1.8, label="path", gid="path")
+    ax.plot(p[:, 0], p[:, 1], color=style.PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=False, labels=labels)
     for k, (_, c) in enumerate(_centres(traj)):
-        ax.plot(c[0], c[1], ls="none", marker="x", color=_CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
+        ax.plot(c[0], c[1], ls="none", marker="x", color=style.CENTRE_COLOR, ms=6,
+                label="circle centre" if k == 0 else None)
     if robot is None and (workspace or q is not None):
         from .. import Scara
 
@@ -261,229 +260,6 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=style.SMALL_FONT)
-    return fig
-
-
-# ----------------------------------------------------------------------------- timing figures
-def _trapezoid_vertices(law, scale):
-    """The exact corners of a trapezoidal speed ``scale * s-dot``: times and speeds (4 each)."""
-    ta, td = law.phase_times()
-    v = scale * law.peak_speed
-    return np.array([law.start, ta, td, law.end]), np.array([0.0, v, v, 0.0])
-
-
-def plot_speed_profiles(traj, n=3000, ncols=3, figsize=None):
-    """Speed profile of every segment (the lost column of the report's Table 3) and the total speed.
-
-    One small axis per segment shows the speed that segment contributes, ``L_j s_j'(t)`` (m/s,
-    the line labelled ``"planned"``), with the segment's nominal interval ``[t_j, t_{j+1}]``
-    shaded. When the segment leaves a via point it starts early: the planned trapezoid is drawn
-    dotted in red, and the trapezoid it would have without the advance is drawn thin in grey.
-    The last, wide axis shows the end-effector's speed ``|v(t)|``.
-
-    Parameters
-    ----------
-    traj : Trajectory
-    n : int
-        Samples of ``|v(t)|``.
-    ncols : int
-        Segment axes per row.
-    figsize : (float, float), optional
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        ``len(traj.segments) + 1`` axes; the total is the last one.
-    """
-    import matplotlib.pyplot as plt
-
-    m = len(traj.segments)
-    nrows = math.ceil(m / ncols)
-    figsize = figsize or style.figsize((1.9 * nrows + 2.4) / (3.2 * ncols))
-    fig = plt.figure(figsize=figsize, layout="constrained")
-    grid = fig.add_gridspec(nrows + 1, ncols, height_ratios=[1] * nrows + [1.3])
-    times = traj.times
-    for j, (seg, curve, law) in enumerate(zip(traj.segments, traj.curves, traj.laws)):
-        ax = fig.add_subplot(grid[j // ncols, j % ncols])
-        t0, t1 = times[j], times[j + 1]
-        ax.axvspan(t0, t1, color="0.9", zorder=0)
-        t, v = _trapezoid_vertices(law, curve.length)
-        advanced = law.start < t0 - 1e-12
-        if advanced:
-            nominal = Trapezoid(start=t0, duration=t1 - t0, accel=seg["accel"], decel=seg["decel"])
-            tn, vn = _trapezoid_vertices(nominal, curve.length)
-            ax.plot(tn, vn, color="0.5", lw=1.0, label="without advance")
-            ax.plot(t, v, color=_ADVANCE_COLOR, ls=":", lw=2.0, label="planned")
-            ax.legend(fontsize=style.SMALL_FONT, loc="lower center")
-            top = max(v.max(), vn.max())
-        else:
-            top = v.max()
-            ax.plot(t, v, color=_PATH_COLOR, lw=1.8, label="planned")
-        ax.set_title(f"segment {j + 1} ({seg['kind']}, L = {curve.length:.3f} m)", fontsize=style.SMALL_FONT)
-        ax.set_xlim(min(law.start, t0) - 0.3, t1 + 0.3)
-        ax.set_ylim(0, 1.15 * top)
-        ax.tick_params(labelsize=style.TICK_FONT)
-        if j % ncols == 0:
-            ax.set_ylabel("m/s", fontsize=style.SMALL_FONT)
-    ax = fig.add_subplot(grid[nrows, :])
-    t = _times(traj, n)
-    speed = np.linalg.norm(traj.sample(t).v, axis=-1)
-    for tp in times:
-        ax.axvline(tp, color="0.8", lw=0.8, zorder=0)
-    ax.plot(t, speed, color="k", lw=1.5, label="|v(t)|")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("|v| [m/s]")
-    ax.set_title("end-effector speed |v(t)|: near a via point the two segments' velocities add as vectors",
-                 fontsize=style.FONT)
-    ax.set_xlim(traj.start, traj.duration)
-    ax.set_ylim(bottom=0)
-    return fig
-
-
-def plot_kinematics(traj, n=3000, figsize=style.figsize(0.7)):
-    """Position, velocity and acceleration against time, and the angle ``phi`` with its derivatives.
-
-    Parameters
-    ----------
-    traj : Trajectory
-    n : int
-        Samples.
-    figsize : (float, float)
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        3 x 2 axes: ``p, v, a`` components (x, y, z) on the left, ``phi, phi', phi''`` on the
-        right; the points' times as vertical lines.
-    """
-    import matplotlib.pyplot as plt
-
-    t = _times(traj, n)
-    s = traj.sample(t)
-    fig, axes = plt.subplots(3, 2, figsize=figsize, sharex=True, layout="constrained")
-    left = ((s.p, "p [m]"), (s.v, "v [m/s]"), (s.a, "a [m/s²]"))
-    right = ((s.phi, "φ [rad]"), (s.phid, "φ' [rad/s]"), (s.phidd, "φ'' [rad/s²]"))
-    for (data, name), ax in zip(left, axes[:, 0]):
-        for k, (c, axis) in enumerate(zip(_XYZ_COLORS, "xyz")):
-            ax.plot(t, data[:, k], color=c, lw=1.3, label=axis)
-        ax.set_ylabel(name)
-    axes[0, 0].legend(ncols=3, fontsize=style.SMALL_FONT, loc="upper right")
-    for (data, name), ax in zip(right, axes[:, 1]):
-        ax.plot(t, data, color=style.OKABE_ITO["reddish_purple"], lw=1.3)
-        ax.set_ylabel(name)
-    for ax in axes.ravel():
-        for tp in traj.times:
-            ax.axvline(tp, color="0.8", lw=0.8, zorder=0)
-        ax.grid(alpha=0.25)
-    for ax in axes[-1]:
-        ax.set_xlabel("t [s]")
-    axes[0, 0].set_xlim(traj.start, traj.duration)
-    return fig
-
-
-# ----------------------------------------------------------------------------- Appendix B
-def plot_circle_substitution(points, segments, segment=None, n=400, figsize=style.figsize(0.48), title=None):
-    """How a circle without a plane vector is placed (report Appendix B, Fig. 20).
-
-    The planner fits a cubic spline through all the points (parameterised by time), takes its
-    point at the middle of the circle's time interval, and lays the circle of the given radius in
-    the plane through the circle's two ends and that midpoint, bulging towards it. The left panel
-    shows this in 3D (the spline through all points dashed, the planned path, the midpoint, the
-    plane's normal at the centre, the replacing circle dotted in full); the right panel looks at
-    the circle's plane face-on (coordinates along ``e1`` and ``e2``), where the radius is drawn.
-
-    Parameters
-    ----------
-    points, segments : lists
-        A table for :func:`scara.planning.plan`.
-    segment : int, optional
-        Index of the circular segment to show; default the first circle without a plane vector.
-    n : int
-        Samples per curve.
-    figsize : (float, float)
-    title : str, optional
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    from ..planning import plan
-    from ..planning.curves import spline_through
-
-    traj = plan(points, segments)
-    if segment is None:
-        free = [j for j, s in enumerate(traj.segments) if s["kind"] == "circle" and s["plane"] is None]
-        if not free:
-            raise ValueError("the table has no circular segment without a plane vector")
-        segment = free[0]
-    c = traj.curves[segment]
-    if c.kind != "circle":
-        raise ValueError(f"segments[{segment}] is a {c.kind}, not a circle")
-    times = traj.times
-    spline, _ = spline_through(traj.positions, parameter=times)
-    ts = np.linspace(times[0], times[-1], n)
-    sp = spline(ts)
-    t_mid = 0.5 * (times[segment] + times[segment + 1])
-    mid = spline(t_mid)
-    path = traj.sample(np.linspace(traj.start, traj.duration, n)).p
-    ang = np.linspace(0, 2 * np.pi, n)
-    full = c.centre + c.radius * (np.cos(ang)[:, None] * c.e1 + np.sin(ang)[:, None] * c.e2)
-    arc = c.evaluate(np.linspace(0, c.length, n))[0]
-
-    fig = plt.figure(figsize=figsize, layout="constrained")
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
-    ax.plot(*sp.T, color="0.45", ls="--", lw=1.2, label="spline through all points")
-    ax.plot(*path.T, color=_PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
-    ax.plot(*full.T, color=_CENTRE_COLOR, ls=":", lw=1.0)
-    ax.plot(*arc.T, color=_CENTRE_COLOR, lw=2.5, label="circle replacing the spline")
-    ax.plot(*mid, ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=11, label="spline midpoint")
-    ax.plot(*c.centre, ls="none", marker="x", color=_CENTRE_COLOR, ms=7, label="centre")
-    tip = c.centre + 0.6 * c.radius * c.normal
-    ax.plot(*np.array([c.centre, tip]).T, color=style.OKABE_ITO["reddish_purple"], lw=2, label="plane normal")
-    P = traj.positions
-    ax.plot(*P.T, ls="none", marker="o", mfc="w", mec="k", ms=5)
-    for i, pt in enumerate(P):
-        ax.text(*pt, f" {i}", fontsize=style.SMALL_FONT)
-    span = np.ptp(np.vstack([sp, full]), axis=0)
-    ax.set_box_aspect(np.maximum(span, 0.25 * span.max()))
-    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
-    ax.tick_params(labelsize=style.TICK_FONT)
-
-    def plane(xyz):
-        r = np.asarray(xyz) - c.centre
-        return r @ c.e1, r @ c.e2
-
-    ax2 = fig.add_subplot(1, 2, 2)
-    ax2.plot(*plane(sp), color="0.45", ls="--", lw=1.2)
-    ax2.plot(*plane(full), color=_CENTRE_COLOR, ls=":", lw=1.0)
-    ax2.plot(*plane(arc), color=_CENTRE_COLOR, lw=2.5)
-    ax2.plot(*plane(np.array([c.p0, c.p1])), color="0.3", lw=0.8, label="chord")
-    ax2.plot(*plane(mid), ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=12)
-    ax2.plot(0, 0, ls="none", marker="x", color=_CENTRE_COLOR, ms=8)
-    ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color=_CENTRE_COLOR, lw=1)
-    ax2.annotate(f"ρ = {c.radius:g} m", (0.3 * np.cos(c.angle / 2) * c.radius, 0.3 * np.sin(c.angle / 2) * c.radius),
-                 xytext=(-6, 0), textcoords="offset points", fontsize=style.SMALL_FONT, color=_CENTRE_COLOR,
-                 ha="right")
-    for i in (segment, segment + 1):
-        ax2.plot(*plane(P[i]), ls="none", marker="o", mfc="w", mec="k", ms=6)
-        ax2.annotate(f"{i}", plane(P[i]), xytext=(4, 4), textcoords="offset points", fontsize=style.SMALL_FONT)
-    ax2.set_aspect("equal")
-    ax2.set_xlim(-1.6 * c.radius, 1.6 * c.radius)
-    ax2.set_ylim(-1.3 * c.radius, 1.3 * c.radius)
-    ax2.set_xlabel("along e1 [m]", fontsize=style.SMALL_FONT)
-    ax2.set_ylabel("along e2 [m]", fontsize=style.SMALL_FONT)
-    ax2.tick_params(labelsize=style.TICK_FONT)
-    ax2.set_title("in the circle's plane (curves projected onto it)", fontsize=style.FONT)
-    handles = [h for a in (ax, ax2) for h in a.get_legend_handles_labels()[0]]
-    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=style.SMALL_FONT)
-    ax2.grid(alpha=0.3)
-    tilt = math.degrees(math.acos(min(1.0, abs(c.normal[2]))))
-    fig.suptitle(title or f"segment {segment + 1}: radius {c.radius:g} m, plane tilted {tilt:.1f}° from horizontal",
-                 fontsize=style.FONT)
     return fig
 
 
@@ -538,8 +314,8 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     arm = max(0.8, float(dense[:, 2].max()) + 0.1)
     fig = plt.figure(figsize=figsize, dpi=dpi)
     ax = fig.add_axes([0, 0, 1, 0.94], projection="3d")
-    ax.plot(*dense.T, color=_PATH_COLOR, lw=0.8, alpha=0.3)
-    (trail,) = ax.plot(*s.p[:1].T, color=_PATH_COLOR, lw=2.0)
+    ax.plot(*dense.T, color=style.PATH_COLOR, lw=0.8, alpha=0.3)
+    (trail,) = ax.plot(*s.p[:1].T, color=style.PATH_COLOR, lw=2.0)
     for idx in _groups(traj, (0, 1, 2)):
         names = [traj.points[i]["name"] for i in idx if traj.points[i]["name"]]
         if names:
@@ -571,17 +347,6 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
 
 
 # ----------------------------------------------------------------------------- widgets
-def _speed_axis(ax, traj, n=1500):
-    t = np.linspace(traj.start, traj.duration, n)
-    ax.plot(t, np.linalg.norm(traj.sample(t).v, axis=-1), color="k", lw=1.3)
-    for tp in traj.times:
-        ax.axvline(tp, color="0.8", lw=0.8, zorder=0)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("|v| [m/s]")
-    ax.set_xlim(traj.start, traj.duration)
-    ax.set_ylim(bottom=0)
-
-
 def _draw_replan(fig, traj):
     a1, a2 = fig.subplots(1, 2, width_ratios=[1, 1.6])
     arts = {"axes": (a1, a2)}
@@ -596,7 +361,7 @@ def _update_replan(arts, traj):
         ax.cla()
     plot_path_top(traj, ax=a1, labels=False)
     a1.legend().remove()
-    _speed_axis(a2, traj)
+    speed_axis(a2, traj)
     worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
     top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
     a2.set_title(f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s", fontsize=style.SMALL_FONT)
@@ -715,11 +480,12 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
         for ax, i in zip(axes, VIA_POINTS):
             dims, centre = windows[i]
             ax.plot(p_sharp[:, dims[0]], p_sharp[:, dims[1]], color="0.6", lw=1.0, label="no advance")
-            ax.plot(p[:, dims[0]], p[:, dims[1]], color=_PATH_COLOR, lw=2.0, label="planned")
+            ax.plot(p[:, dims[0]], p[:, dims[1]], color=style.PATH_COLOR, lw=2.0, label="planned")
             ax.plot(centre[dims[0]], centre[dims[1]], ls="none", **_KIND_STYLE["via"])
             info = traj.via[i]
             near = traj.sample(info["time"]).p
-            ax.plot([centre[dims[0]], near[dims[0]]], [centre[dims[1]], near[dims[1]]], color=_ADVANCE_COLOR, lw=1.2)
+            ax.plot([centre[dims[0]], near[dims[0]]], [centre[dims[1]], near[dims[1]]], color=style.ADVANCE_COLOR,
+                    lw=1.2)
             ax.set_xlim(centre[dims[0]] - half, centre[dims[0]] + half)
             ax.set_ylim(centre[dims[1]] - half, centre[dims[1]] + half)
             ax.set_aspect("equal")
