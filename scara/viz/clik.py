@@ -122,6 +122,8 @@ def plot_singular_value_ratio(results, labels=None, robot=None, task=None, figsi
 # ----------------------------------------------------------------------------- one run at a glance
 def _draw_clik(fig, result):
     """Top view, position error and orientation error of one run; returns the artists to update."""
+    from matplotlib.ticker import LogLocator
+
     a1, a2, a3 = fig.subplots(1, 3, width_ratios=[1, 1.3, 1.3])
     x_d = result.x_d
     k = slice(None, None, max(1, len(x_d) // _LIVE_POINTS))
@@ -138,6 +140,8 @@ def _draw_clik(fig, result):
     for ax in (a2, a3):
         ax.set_xlabel("t [s]")
         ax.grid(True, alpha=0.3)
+        ax.yaxis.set_major_locator(LogLocator(numticks=5))  # few ticks: each costs a log transform per redraw
+        ax.minorticks_off()
         arts["end"].append(ax.axvline(0.0, color="k", ls=":", lw=1.0, visible=False))
     _update_clik(arts, result)
     return arts
