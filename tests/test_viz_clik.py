@@ -10,6 +10,7 @@ import pytest  # noqa: E402
 
 from scara import Scara, clik, experiments  # noqa: E402
 from scara.viz import clik as vc  # noqa: E402
+from scara.viz import redundancy as vr  # noqa: E402
 from scara.viz import timeseries as vts  # noqa: E402
 
 
@@ -77,7 +78,7 @@ def test_error_prediction_and_overshoot():
 
 def test_singular_value_ratio_and_joints():
     r = experiments.redundancy(duration=1.0)
-    fig = vc.plot_singular_value_ratio(r)
+    fig = vr.plot_singular_value_ratio(r)
     np.testing.assert_array_equal(fig.axes[0].get_lines()[0].get_ydata(), Scara().singular_value_ratio(r.q, "xyz"))
     plt.close(fig)
     w = experiments.redundancy(kc=1.0, theta4_pref=0.5, duration=1.0)
@@ -135,7 +136,7 @@ def test_clik_live_disables_the_gains_of_other_methods_and_draws_the_run():
 
 
 def test_redundancy_live_updates_the_wrist_angle():
-    box = vc.redundancy_live(k0=0.0, kc=0.0, duration=1.0)
+    box = vr.redundancy_live(k0=0.0, kc=0.0, duration=1.0)
     assert box.controls["theta4_pref"].disabled  # kc = 0: the preferred angle does not matter
     box.controls["kc"].value = 2.0
     assert not box.controls["theta4_pref"].disabled

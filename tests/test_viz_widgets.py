@@ -126,3 +126,20 @@ def test_text_sizes_at_the_book_width():
     for pts in (style.FONT, style.SMALL_FONT, style.TICK_FONT):
         assert style.shown_px(pts, style.WIDTH) >= style.MIN_TEXT_PX
     assert style.shown_px(10.0, 2 * 688 / 96) == pytest.approx(10.0 * 96 / 72 / 2)
+
+
+def test_an_unexpected_failure_is_a_message_and_the_widget_stays_responsive():
+    calls = []
+    compute, draw, update, controls = _parts(calls)
+
+    def fragile(a, mode):
+        if a == 4.0:
+            raise RuntimeError("boom")
+        return compute(a, mode)
+
+    box = live_figure(fragile, draw, update, controls)
+    box.controls["a"].value = 4.0
+    assert "RuntimeError: boom" in box.message.value
+    box.controls["a"].value = 2.0
+    assert box.message.value == "" and calls[-1][0] == 2.0
+    np.testing.assert_allclose(box.live.artists.get_ydata(), 2.0 * np.linspace(0, 1, 11))

@@ -12,7 +12,8 @@ Modules:
 * :mod:`scara.viz.trajectory`: the planned path, its tables, the trip and its widgets (section 3);
 * :mod:`scara.viz.timing`: speed profiles and kinematics of the timing laws (section 3);
 * :mod:`scara.viz.curves`: the circle substitution of the report's Appendix B;
-* :mod:`scara.viz.clik`: tracking errors, error dynamics and poles of the CLIK algorithms (sections 4, 5);
+* :mod:`scara.viz.clik`: the CLIK algorithms' runs, error dynamics and stability sliders (section 4);
+* :mod:`scara.viz.redundancy`: null-space objectives of the redundant task (section 5);
 * :mod:`scara.viz.widgets`: the live-figure helper (Jupyter) and precomputed sliders for the static book;
 * :mod:`scara.viz.animation`: animations as inline videos.
 

@@ -13,8 +13,9 @@ widths and fonts below keep every text at or above :data:`MIN_TEXT_PX`.
 __all__ = [
     "OKABE_ITO", "METHOD_COLORS", "CONTROLLER_COLORS", "ELLIPSOID_COLORS", "ROBOT_COLOR", "DESIRED_COLOR",
     "REFERENCE_COLOR", "ACCENT_COLOR", "PATH_COLOR", "ADVANCE_COLOR", "CENTRE_COLOR", "XYZ_COLORS", "COLUMN_PX",
-    "MIN_TEXT_PX", "DPI", "LIVE_DPI", "WIDTH", "LIVE_FIGSIZE", "FONT", "SMALL_FONT", "TICK_FONT", "SLIDER_STYLE",
-    "STATIC_SLIDER_WIDTH", "LIVE_SLIDER_WIDTH", "RC", "figsize", "shown_px", "slider_layout", "apply",
+    "MIN_TEXT_PX", "DPI", "LIVE_DPI", "WIDTH", "LIVE_FIGSIZE", "LIVE_POINTS", "FONT", "SMALL_FONT", "TICK_FONT",
+    "SLIDER_STYLE", "STATIC_SLIDER_WIDTH", "LIVE_SLIDER_WIDTH", "RC", "figsize", "shown_px", "slider_layout",
+    "apply",
 ]
 
 OKABE_ITO = {
@@ -85,6 +86,9 @@ SMALL_FONT = 8.5
 
 TICK_FONT = 8.5
 """Tick labels, points."""
+
+LIVE_POINTS = 3000
+"""Samples per line of a live figure (a 30 s run has 30 001): keeps each redraw short."""
 
 LIVE_FIGSIZE = (WIDTH, 3.0)
 """Default size of a live figure, inches."""

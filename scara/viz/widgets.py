@@ -245,17 +245,23 @@ class LiveFigure:
     def _start(self, values):
         loop = _event_loop() if self._threaded else None
         if loop is None:
-            self._finish(values, *self._safe_compute(values))
+            self._finish(values, lambda: self._safe_compute(values))
             return
         future = loop.run_in_executor(None, self._safe_compute, values)
-        future.add_done_callback(lambda f: self._finish(values, *f.result()))
+        future.add_done_callback(lambda f: self._finish(values, f.result))
 
-    def _finish(self, values, result, error):
-        if result is not None:
-            try:
+    def _finish(self, values, outcome):
+        """Apply a run's outcome, then start the next run if the values moved meanwhile.
+
+        ``outcome()`` returns ``(result, message)``; any other failure (a bug, not bad input) is shown
+        as a message too, so the widget never stays busy.
+        """
+        try:
+            result, error = outcome()
+            if result is not None:
                 self._update(self.artists, result)
-            except ScaraValueError as exc:
-                error = str(exc)
+        except Exception as exc:  # the message line is where the reader sees it
+            error = f"{type(exc).__name__}: {exc}"
         self._say(error)
         self.runs += 1
         self.canvas.draw_idle()

@@ -1,0 +1,191 @@
+"""Figures and widgets of the redundancy chapter: position-only CLIK with null-space objectives.
+
+* :func:`plot_singular_value_ratio`: ``sigma_min / sigma_max`` along the path (report Fig. 10);
+* :func:`redundancy_figure`: a null-space run against the plain minimum-norm run;
+* :func:`redundancy_live`: live tuning of ``k0``, ``kc`` and ``theta4_pref`` (needs a kernel);
+* :func:`wrist_gain_slider`: a precomputed slider over ``kc`` that works on the static page.
+"""
+
+import numpy as np
+
+from .. import experiments
+from . import style
+from .timeseries import as_list, result_labels
+
+style.apply()
+
+__all__ = ["plot_singular_value_ratio", "redundancy_figure", "redundancy_live", "wrist_gain_slider"]
+
+
+
+def _new_figure(figsize):
+    import matplotlib.pyplot as plt
+
+    return plt.figure(figsize=figsize, layout="constrained")
+
+
+def plot_singular_value_ratio(results, labels=None, robot=None, task=None, figsize=None):
+    """``sigma_min / sigma_max`` of the task Jacobian along the runs (report Fig. 10).
+
+    Parameters
+    ----------
+    results : ClikResult or list of ClikResult
+    labels : list of str, optional
+    robot : Scara, optional
+    task : {"xyz", "xyzphi"}, optional
+        Which Jacobian (default: each result's task).
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Line ``i`` is ``robot.singular_value_ratio(results[i].q, task)``; later lines are dashed so
+        that coincident curves stay visible.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..robot import Scara
+
+    robot = robot or Scara()
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.42), layout="constrained")
+    for i, (r, lab) in enumerate(zip(results, labels)):
+        ratio = robot.singular_value_ratio(r.q, task or r.task)
+        ax.plot(r.t, ratio, lw=2.5 if i == 0 else 1.2, ls="-" if i == 0 else (0, (4, 3)), alpha=0.6 if i == 0 else 1,
+                label=lab)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(r"$\sigma_{\min} / \sigma_{\max}$")
+    ax.set_ylim(bottom=0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=style.SMALL_FONT)
+    return fig
+
+
+def _draw_redundancy(fig, runs):
+    base, run, theta4_pref, robot = runs
+    a1, a2 = fig.subplots(2, 1, sharex=True)
+    k = slice(None, None, max(1, len(base.t) // style.LIVE_POINTS))
+    a1.plot(base.t[k], base.q[k, 3], color=style.DESIRED_COLOR, lw=2.5, alpha=0.7, label="no secondary task")
+    a2.plot(base.t[k], robot.singular_value_ratio(base.q[k], "xyz"), color=style.DESIRED_COLOR, lw=2.5)
+    c = style.METHOD_COLORS["pseudoinverse"]
+    arts = {
+        "q4": a1.plot([], [], color=c, lw=1.2, label="with secondary task")[0],
+        "pref": a1.axhline(0.0, color=c, ls=":", lw=1.0, label=r"$\theta_{4,pref}$"),
+        "ratio": a2.plot([], [], color=c, lw=1.2, ls="--")[0],
+        "title": a1.set_title("", fontsize=style.SMALL_FONT), "axes": (a1, a2), "robot": robot, "base": base,
+    }
+    a1.set_ylabel(r"$\theta_4$ [rad]")
+    a1.legend(fontsize=style.SMALL_FONT, loc="upper right")
+    a2.set_ylabel(r"$\sigma_{\min}/\sigma_{\max}$ of $J_P$")
+    a2.set_xlabel("t [s]")
+    _update_redundancy(arts, runs)
+    return arts
+
+
+def _update_redundancy(arts, runs):
+    base, run, theta4_pref, robot = runs
+    k = slice(None, None, max(1, len(run.t) // style.LIVE_POINTS))
+    arts["q4"].set_data(run.t[k], run.q[k, 3])
+    arts["pref"].set_ydata([theta4_pref] * 2)
+    arts["pref"].set_visible(bool(run.gains["kc"][3] > 0))
+    arts["ratio"].set_data(run.t[k], robot.singular_value_ratio(run.q[k], "xyz"))
+    dq = np.abs(run.q - base.q).max(axis=0)
+    dp = np.linalg.norm(run.x[:, :3] - base.x[:, :3], axis=1).max()
+    arts["title"].set_text(f"max |Δθ1|, |Δθ2|, |Δd3|, |Δθ4| = {', '.join(f'{v:.2g}' for v in dq)}; "
+                           f"max end-effector difference {dp:.2g} m")
+    for ax in arts["axes"]:
+        ax.relim()
+        ax.autoscale_view()
+
+
+def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
+    """A null-space run against the plain minimum-norm run.
+
+    Parameters
+    ----------
+    base, run : ClikResult
+        From :func:`scara.experiments.redundancy` without and with secondary objectives.
+    theta4_pref : float
+        Preferred wrist angle of ``run``, rad (drawn when its ``kc`` is positive).
+    robot : Scara, optional
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: ``theta4(t)`` of both runs; bottom: ``sigma_min / sigma_max`` of both; the title gives
+        the largest joint and end-effector differences.
+    """
+    from ..robot import Scara
+
+    fig = _new_figure(figsize or style.figsize(0.6))
+    _draw_redundancy(fig, (base, run, theta4_pref, robot or Scara()))
+    return fig
+
+
+def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
+    """Live null-space tuning (needs a kernel): ``k0``, the wrist gain ``kc`` and ``theta4_pref``.
+
+    Parameters
+    ----------
+    k0, kc, theta4_pref : float
+        Initial values of the controls (see :func:`scara.experiments.redundancy`).
+    duration : float
+        Length of the runs, s.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
+    """
+    import ipywidgets as widgets
+
+    from ..robot import Scara
+    from .widgets import live_figure
+
+    robot = Scara()
+    base = experiments.redundancy(duration=duration, robot=robot)
+    kw = style.slider_layout()
+    controls = {
+        "k0": widgets.FloatSlider(k0, min=0.0, max=50.0, step=1.0, description="k0", **kw),
+        "kc": widgets.FloatSlider(kc, min=0.0, max=10.0, step=0.1, description="kc [1/s]", **kw),
+        "theta4_pref": widgets.FloatSlider(theta4_pref, min=-3.0, max=3.0, step=0.1, description="θ4 pref [rad]", **kw),
+    }
+
+    def compute(k0, kc, theta4_pref):
+        run = experiments.redundancy(k0=k0, kc=kc, theta4_pref=theta4_pref, duration=duration, robot=robot)
+        return base, run, theta4_pref, robot
+
+    return live_figure(compute, _draw_redundancy, _update_redundancy, controls,
+                       applies={"theta4_pref": lambda v: v["kc"] > 0}, figsize=style.figsize(0.6))
+
+
+def wrist_gain_slider(gains=(0.0, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0), theta4_pref=0.5, dpi=None):
+    """A precomputed slider over the wrist task's gain ``kc``; works on a static page.
+
+    Parameters
+    ----------
+    gains : sequence of float
+        Values of ``kc``, 1/s (at most 10 keeps the page light).
+    theta4_pref : float
+        Preferred wrist angle, rad.
+    dpi : int, optional
+        Resolution of the images.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        ``children == (slider, stack)`` of :func:`redundancy_figure` images.
+    """
+    from ..robot import Scara
+    from .widgets import static_slider
+
+    robot = Scara()
+    base = experiments.redundancy(robot=robot)
+
+    def draw(kc):
+        run = experiments.redundancy(kc=kc, theta4_pref=theta4_pref, robot=robot)
+        return redundancy_figure(base, run, theta4_pref, robot, figsize=style.figsize(0.55))
+
+    return static_slider(gains, draw, description="kc [1/s]", fmt="{:g}", dpi=dpi)
