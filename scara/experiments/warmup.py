@@ -1,6 +1,7 @@
 """Compile (or load from numba's cache) every kernel the notebooks use, once, at a notebook's start."""
 
 import importlib.util
+from pathlib import Path
 
 import numpy as np
 
@@ -17,7 +18,7 @@ def warm_up():
     Returns
     -------
     list of str
-        What was warmed: ``"model"``, ``"clik"`` and, if importable, ``"sim"``.
+        What was warmed: ``"model"``, ``"clik"`` and, when this package has ``scara/sim``, ``"sim"``.
     """
     from .. import compiled
     from ..clik import METHODS, run_clik
@@ -33,7 +34,9 @@ def warm_up():
         run_clik(robot, t, x, z, z, method=method)
     run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
     done = ["model", "clik"]
-    if importlib.util.find_spec("scara.sim") is not None:
+    spec = importlib.util.find_spec("scara.sim")
+    package = Path(__file__).resolve().parents[1]
+    if spec is not None and spec.origin and Path(spec.origin).resolve().parents[1] == package:
         sim = importlib.import_module("scara.sim")
         if hasattr(sim, "warm_up"):
             sim.warm_up()

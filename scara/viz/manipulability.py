@@ -383,25 +383,46 @@ POSE_SCALES = {"velocity": 0.25, "force": 0.05, "dynamic": 1.2}
 
 
 def _draw_pose(fig, pose):
+    """The robot and its ellipsoids in 3D (left) and from above (right); returns the artists to update."""
+    from .robot import draw_robot, draw_robot_top, workspace_circle
+
+    robot, q, kinds, scales, clip = pose
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
-    arts = {"axes": (ax3, ax2), "title": fig.suptitle("", fontsize=style.SMALL_FONT)}
+    lim = 1.2
+    equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
+    ax3.locator_params(nbins=4)  # fewer ticks: the 3D axes dominate a redraw
+    workspace_circle(ax2, robot)
+    ax2.set(xlim=(-lim, lim), ylim=(-lim, lim), xlabel="x [m]", ylabel="y [m]")
+    ax2.set_aspect("equal")
+    ax2.grid(alpha=0.3)
+    ells = ellipsoids_at(robot, q[None], kinds, "xy")
+    arts = {
+        "axes": (ax3, ax2), "title": fig.suptitle("", fontsize=style.SMALL_FONT), "surfaces": [],
+        "robot3": draw_robot(ax3, robot, q, arm_height=0.8, floor=0.0, linewidth=2.5, frame_length=0.05),
+        "robot2": draw_robot_top(ax2, robot, q, linewidth=2.5, frame_length=0.05),
+        "top": draw_top_ellipses(ax2, ells, 0, scales, clip),
+    }
     _update_pose(arts, pose)
     return arts
 
 
 def _update_pose(arts, pose):
-    """Redraw both views on their axes (the figure and its canvas stay)."""
+    """Move the robots, redraw the 3D wireframes, update the top-view ellipses, legend and title in place."""
+    from .robot import update_robot
+
     robot, q, kinds, scales, clip = pose
     ax3, ax2 = arts["axes"]
-    ax3.cla()
-    ax2.cla()
-    plot_ellipsoids_3d(robot, q, kinds, scales, clip, ax=ax3, floor=0.0, robot_alpha=1.0)
-    lim = 1.2
-    equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
-    ax3.get_legend().remove()
-    plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax2, xlim=(-lim, lim), ylim=(-lim, lim), robot_alpha=1.0)
-    ax2.legend(fontsize=style.SMALL_FONT, loc="lower left", handles=ax2.get_legend().legend_handles)
+    update_robot(arts["robot3"], robot, q)
+    update_robot(arts["robot2"], robot, q)
+    for a in arts["surfaces"]:
+        a.remove()
+    ells3 = ellipsoids_at(robot, q[None], kinds, "xyz")
+    arts["surfaces"] = draw_3d_ellipsoids(ax3, ells3, 0, scales, clip)
+    ells = ellipsoids_at(robot, q[None], kinds, "xy")
+    update_top_ellipses(arts["top"], ells, 0, scales, clip)
+    handles = legend_handles(kinds, scales, any_unbounded(ells), clip)
+    ax2.legend(handles=handles, fontsize=style.SMALL_FONT, loc="lower left")
     arts["title"].set_text("semi-axes, 3D (per unit-norm joint vector):  " + _semi_axes_text(robot, q, kinds, "xyz"))
 
 
@@ -426,7 +447,7 @@ def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=None):
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=figsize or style.figsize(0.5), layout="constrained")
-    _draw_pose(fig, (robot, np.asarray(q, float), kinds, {**POSE_SCALES, **(scales or {})}, clip))
+    _draw_pose(fig, (robot, np.asarray(q, float), kinds, merged_scales({**POSE_SCALES, **(scales or {})}), clip))
     return fig
 
 
@@ -455,7 +476,7 @@ def pose_live(robot=None, kinds=KINDS, scales=None, clip=0.25):
     from .widgets import live_figure
 
     robot = robot or Scara()
-    scales = {**POSE_SCALES, **(scales or {})}
+    scales = merged_scales({**POSE_SCALES, **(scales or {})})
 
     def slider(desc, lo, hi, value, step):
         return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc, readout_format=".2f",
