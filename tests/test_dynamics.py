@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from scipy.integrate import solve_ivp
+from states import joint_positions, joint_rates, parameter_sets, random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
-from states import joint_positions, joint_rates, parameter_sets, random_states
 
 H = 1e-6
 
@@ -65,7 +65,7 @@ def _free_motion(params, duration, q0, qd0):
         return np.concatenate([x[4:], robot.forward_dynamics(x[:4], x[4:], np.zeros(4))])
 
     sol = solve_ivp(rhs, (0, duration), np.concatenate([q0, qd0]), method="DOP853", rtol=1e-12, atol=1e-12,
-                    dense_output=False, t_eval=np.linspace(0, duration, 501))  # fmt: skip
+                    dense_output=False, t_eval=np.linspace(0, duration, 501))
     assert sol.success
     q, qd = sol.y[:4].T, sol.y[4:].T
     return robot.kinetic_energy(q, qd), robot.potential_energy(q), qd
@@ -103,7 +103,8 @@ def test_payload_adds_to_the_stage():
     assert loaded.gravity(q)[2] - base.gravity(q)[2] == pytest.approx(4.0 * 9.81)
     assert loaded.inertia(q)[2, 2] - base.inertia(q)[2, 2] == pytest.approx(4.0)
     a1, a2 = base.params.a1, base.params.a2
-    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9)))
+    expected = 4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9))
+    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(expected)
 
 
 @pytest.mark.parametrize(
