@@ -4,6 +4,7 @@ Every gain is a keyword whose default comes from one table (:data:`BOOK_GAINS` f
 algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
+* :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
 * :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
 
 >>> from scara import experiments
@@ -22,9 +23,22 @@ from .inverse_kinematics import (
     run_or_partial,
     transpose_gain_bound,
 )
+from .joint_control import (
+    FRICTION,
+    adaptation_gain_bisection,
+    adaptive_control,
+    adaptive_payload_sweep,
+    joint_space_comparison,
+    robust_control,
+    robust_epsilon_sweep,
+    robust_rho_sweep,
+    tracking_error_norm,
+)
 from .warmup import warm_up
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
-    "transpose_gain_bound", "warm_up",
+    "transpose_gain_bound", "warm_up", "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
+    "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
+    "tracking_error_norm",
 ]

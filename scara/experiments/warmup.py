@@ -1,16 +1,13 @@
 """Compile (or load from numba's cache) every kernel the notebooks use, once, at a notebook's start."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 
 __all__ = ["warm_up"]
 
 
 def warm_up():
-    """Compile or load every kernel the book uses: the model's, the CLIK kernel of every method and, when
-    the simulation package is present, the simulation engine's.
+    """Compile or load every kernel the book uses: the model's, the CLIK kernel of every method, the
+    simulation engine and every controller law.
 
     Each kernel runs once on a short reference (a few steps), so that the first interactive run of a
     fresh kernel costs what every later one does.
@@ -18,7 +15,7 @@ def warm_up():
     Returns
     -------
     list of str
-        What was warmed: ``"model"``, ``"clik"`` and, when this package has ``scara/sim``, ``"sim"``.
+        What was warmed: ``["model", "clik", "sim"]``.
     """
     from .. import compiled
     from ..clik import METHODS, run_clik
@@ -33,12 +30,7 @@ def warm_up():
     for method in METHODS:
         run_clik(robot, t, x, z, z, method=method)
     run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
-    done = ["model", "clik"]
-    spec = importlib.util.find_spec("scara.sim")
-    package = Path(__file__).resolve().parents[1]
-    if spec is not None and spec.origin and Path(spec.origin).resolve().parents[1] == package:
-        sim = importlib.import_module("scara.sim")
-        if hasattr(sim, "warm_up"):
-            sim.warm_up()
-            done.append("sim")
-    return done
+    from .. import sim
+
+    sim.warm_up()
+    return ["model", "clik", "sim"]

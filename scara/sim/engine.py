@@ -329,8 +329,10 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
 
 def warm_up():
     """Compile, or load from numba's cache, the engine and the controllers of the book with a tiny run."""
-    from ..control import computed_torque, pd_gravity
+    from ..control import adaptive, computed_torque, pd_gravity, robust
 
     reference = joint_reference(dt=1e-3, duration=0.01)
-    for module in (computed_torque, pd_gravity):
-        simulate(module.controller(), reference=reference, duration=0.002)
+    controllers = [m.controller() for m in (computed_torque, pd_gravity, robust)]
+    controllers += [adaptive.controller(parameters=p) for p in ("base", "full")]
+    for controller in controllers:
+        simulate(controller, reference=reference, duration=0.002)
