@@ -28,9 +28,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from . import _numba_cache
 from . import compiled as _c
 from .errors import ScaraValueError, SimulationDiverged, SingularJacobianError
+from .robot import Scara
 from .smallmat import solve4, solve_spd3, solve_spd4
+from .validate import choice, flag, int_index, real_array, real_scalar, show
 
 __all__ = [
     "METHODS", "ClikResult", "Stability", "SimulationDiverged", "run_clik", "stability", "error_dynamics",
@@ -43,7 +46,7 @@ _STATUS_OK, _STATUS_SINGULAR, _STATUS_DIVERGED = 0, 1, 2
 DIVERGENCE_LIMIT = 10.0
 """A task error above this (m or rad) counts as divergence."""
 
-_jit = njit(cache=True, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 @_jit
@@ -198,16 +201,18 @@ def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0,
 
 
 def _gain(value, name, m, positive=True):
-    a = np.asarray(value, dtype=float)
+    a = real_array(value, name, positive=positive)
     if a.ndim == 0:
         a = np.full(m, float(a))
     if a.shape != (m,):
-        raise ScaraValueError(f"{name} must be a number or {m} numbers (one per task coordinate), got {value!r}")
-    if not np.all(np.isfinite(a)):
-        raise ScaraValueError(f"{name} must be finite, got {value!r}")
-    if positive and np.any(a <= 0):
-        raise ScaraValueError(f"{name} must be positive, got {value!r}")
+        raise ScaraValueError(f"{name} must be a number or {m} numbers (one per task coordinate), got {show(value)}")
     return np.concatenate([a, np.zeros(4 - m)])
+
+
+def _channel_gain(value, name, method):
+    if value is None:
+        raise ScaraValueError(f"method {method!r} needs the gain {name}")
+    return real_scalar(value, name)
 
 
 @dataclass
@@ -291,9 +296,14 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
         For first-order methods ``[[1 - dt K]]`` (``[[1 - dt K JJt]]`` for the transpose);
         for the second order, on ``(e, ed)``: ``[[1, dt], [-dt KP, 1 - dt KD]]``.
     """
+    method = choice(method, "method", METHODS)
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
     if method == "second_order":
+        KP, KD = _channel_gain(KP, "KP", method), _channel_gain(KD, "KD", method)
         return np.array([[1.0, dt], [-dt * KP, 1.0 - dt * KD]])
+    K = _channel_gain(K, "K", method)
     if method == "transpose":
+        JJt = real_scalar(_channel_gain(JJt, "JJt", method), "JJt", nonnegative=True)
         return np.array([[1.0 - dt * K * JJt]])
     return np.array([[1.0 - dt * K]])
 
@@ -314,6 +324,12 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         the path, 1/s (:func:`transpose_gain_eigenvalue`); the smallest defaults to 0, its lower
         bound, which makes the reported spectral radius the conservative 1.
 
+    Raises
+    ------
+    ScaraValueError
+        For an unknown method, a step that is not a positive finite number, or gains that are not
+        real and finite (gains of any sign are judged: non-positive ones are reported unstable).
+
     Returns
     -------
     Stability
@@ -321,20 +337,33 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         ``I - dt J J^T K``: stable for ``dt lambda_max(K^1/2 J J^T K^1/2) < 2``. The second order's
         is ``[[1, dt], [-dt KP, 1 - dt KD]]`` per coordinate.
     """
+    method = choice(method, "method", METHODS)
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
     if method == "transpose":
         if jjt_max is None:
             raise ScaraValueError("the transpose method's stability needs jjt_max (transpose_gain_eigenvalue)")
+        jjt_max = real_scalar(jjt_max, "jjt_max", nonnegative=True, unit="1/s")
+        jjt_min = real_scalar(jjt_min, "jjt_min", nonnegative=True, high=jjt_max, unit="1/s")
         rho = max(abs(1.0 - dt * jjt_max), abs(1.0 - dt * jjt_min))
         ok = dt * jjt_max < 2.0
         msg = (f"Jacobian transpose: dt * lambda_max(K^1/2 J J^T K^1/2) = {dt * jjt_max:.4g} along the path; "
                f"stable below 2")  # fmt: skip
         return Stability(bool(ok), float(rho), msg + ("" if ok else ": the error grows, expect divergence"))
     if method == "second_order":
+        for name, g in (("KP", KP), ("KD", KD)):
+            if g is None:
+                raise ScaraValueError(f"method {method!r} needs the gain {name}")
+        KP, KD = (np.atleast_1d(real_array(g, n)) for g, n in ((KP, "KP"), (KD, "KD")))
+        if KP.ndim != 1 or KD.ndim != 1 or (KP.shape != KD.shape and 1 not in (KP.size, KD.size)):
+            raise ScaraValueError(f"KP and KD must be numbers or 1-D arrays of one length, got shapes {KP.shape}, {KD.shape}")
+        KP, KD = np.broadcast_arrays(KP, KD)
         rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, KP=kp, KD=kd)))) for kp, kd in zip(KP, KD))
         ok = rho < 1.0
         msg = f"second order: spectral radius of the Euler error map {rho:.6f}"
         return Stability(bool(ok), float(rho), msg + (" < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"))
-    Kdt = np.asarray(K) * dt
+    if K is None:
+        raise ScaraValueError(f"method {method!r} needs the gain K")
+    Kdt = real_array(K, "K") * dt
     rho = float(np.max(np.abs(1.0 - Kdt)))
     ok = bool(np.all((Kdt > 0) & (Kdt < 2)))
     msg = f"{method}: K dt = {np.array2string(Kdt, precision=4)}; stable for 0 < K dt < 2"
@@ -353,6 +382,14 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
     m : int
         Task size.
     """
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
+    x_ref = real_array(x_ref, "x_ref", shape=(None, 4), min_size=1)
+    m = int_index(m, "m", 3, 4)
+    K = real_array(K, "K", shape=(None,), positive=True)
+    if K.shape[0] < m:
+        raise ScaraValueError(f"K must have at least m = {m} entries, got shape {K.shape}")
+    samples = int_index(samples, "samples", 1, 100_000)
     idx = np.linspace(0, len(x_ref) - 1, min(samples, len(x_ref))).astype(int)
     q = robot.ikine(x_ref[idx], elbow=elbow)
     J = robot.analytic_jacobian(q)[:, :m, :]
@@ -402,23 +439,24 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     SimulationDiverged
         With the time and the partial result, when the error exceeds :data:`DIVERGENCE_LIMIT`.
     """
-    if method not in METHODS:
-        raise ScaraValueError(f"method must be one of {METHODS}, got {method!r}")
-    if task not in TASK_SIZE:
-        raise ScaraValueError(f"task must be one of {tuple(TASK_SIZE)}, got {task!r}")
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
+    method = choice(method, "method", METHODS)
+    task = choice(task, "task", TASK_SIZE)
+    check = flag(check, "check")
     m = TASK_SIZE[task]
     if method in ("inverse", "second_order") and m != 4:
         raise ScaraValueError(f"method {method!r} needs the square task 'xyzphi'; use 'pseudoinverse' for task {task!r}")
-    t = np.asarray(t, dtype=float)
+    t = real_array(t, "t", unit="s")
     if t.ndim != 1 or len(t) < 2:
         raise ScaraValueError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
     dt = float(t[1] - t[0])
     if not dt > 0 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=1e-12):
         raise ScaraValueError(f"t must be uniformly increasing (dt > 0), got steps from {np.diff(t).min()!r} to {np.diff(t).max()!r}")
     n = len(t)
-    x_ref = np.ascontiguousarray(x_ref, dtype=float)
-    xd_ref = np.ascontiguousarray(xd_ref, dtype=float)
-    xdd_ref = np.zeros_like(x_ref) if xdd_ref is None else np.ascontiguousarray(xdd_ref, dtype=float)
+    x_ref = np.ascontiguousarray(real_array(x_ref, "x_ref"))
+    xd_ref = np.ascontiguousarray(real_array(xd_ref, "xd_ref"))
+    xdd_ref = np.zeros_like(x_ref) if xdd_ref is None else np.ascontiguousarray(real_array(xdd_ref, "xdd_ref"))
     for name, a in (("x_ref", x_ref), ("xd_ref", xd_ref), ("xdd_ref", xdd_ref)):
         if a.shape != (n, 4):
             raise ScaraValueError(f"{name} must have shape ({n}, 4), got {a.shape}")
@@ -427,19 +465,18 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     Kv = _gain(K, "K", m)
     KPv = _gain(KP, "KP", m)
     KDv = _gain(KD, "KD", m)
-    if not (np.isfinite(damping) and damping >= 0):
-        raise ScaraValueError(f"damping must be finite and >= 0 m, got {damping!r}")
-    kcv = np.broadcast_to(np.asarray(kc, dtype=float), (4,)).copy()
-    if not np.isfinite(k0) or not np.all(np.isfinite(kcv)) or np.any(kcv < 0):
-        raise ScaraValueError(f"k0 must be finite and kc finite and >= 0, got k0={k0!r}, kc={kc!r}")
+    damping = real_scalar(damping, "damping", nonnegative=True, unit="m")
+    k0 = real_scalar(k0, "k0")
+    kcv = real_array(kc, "kc", nonnegative=True)
+    if kcv.shape not in ((), (4,)):
+        raise ScaraValueError(f"kc must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
+    kcv = np.broadcast_to(kcv, (4,)).copy()
     if (k0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
         raise ScaraValueError(f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}")
-    q0 = robot.ikine(x_ref[0]) if q0 is None else np.asarray(q0, dtype=float)
-    qd0 = np.zeros(4) if qd0 is None else np.asarray(qd0, dtype=float)
-    q_pref = np.zeros(4) if q_pref is None else np.asarray(q_pref, dtype=float)
-    for name, a in (("q0", q0), ("qd0", qd0), ("q_pref", q_pref)):
-        if a.shape != (4,) or not np.all(np.isfinite(a)):
-            raise ScaraValueError(f"{name} must be 4 finite numbers, got {a!r}")
+    q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
+    qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
+    q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
+    q0, qd0, q_pref = (np.ascontiguousarray(a) for a in (q0, qd0, q_pref))
     gains = {"K": Kv[:m], "KP": KPv[:m], "KD": KDv[:m], "damping": damping, "k0": k0, "kc": kcv}
     if check:
         jjt = transpose_gain_eigenvalue(robot, x_ref, Kv, m) if method == "transpose" else None
@@ -469,8 +506,14 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
 
 
 def damping_ratio(KP, KD):
-    """``zeta = KD / (2 sqrt(KP))`` of the second-order error dynamics ``ed' + KD ed + KP e = 0``."""
-    return np.asarray(KD, dtype=float) / (2.0 * np.sqrt(np.asarray(KP, dtype=float)))
+    """``zeta = KD / (2 sqrt(KP))`` of the second-order error dynamics ``ed' + KD ed + KP e = 0``.
+
+    ``KP`` (1/s^2) and ``KD`` (1/s) are positive numbers or arrays; zero or negative gains are
+    refused (:class:`ScaraValueError`).
+    """
+    KP = real_array(KP, "KP", positive=True, unit="1/s^2")
+    KD = real_array(KD, "KD", positive=True, unit="1/s")
+    return KD / (2.0 * np.sqrt(KP))
 
 
 def predicted_overshoot(KP, KD):
@@ -503,12 +546,14 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
     """
     import control
 
+    method = choice(method, "method", METHODS)
+    JJt = real_scalar(JJt, "JJt", nonnegative=True)
     if dt is not None:
         A = error_dynamics(method, dt, K=K, KP=KP, KD=KD, JJt=JJt)
     elif method == "second_order":
-        A = np.array([[0.0, 1.0], [-KP, -KD]])
+        A = np.array([[0.0, 1.0], [-_channel_gain(KP, "KP", method), -_channel_gain(KD, "KD", method)]])
     else:
-        A = np.array([[-K * (JJt if method == "transpose" else 1.0)]])
+        A = np.array([[-_channel_gain(K, "K", method) * (JJt if method == "transpose" else 1.0)]])
     n = A.shape[0]
     C = np.zeros((1, n))
     C[0, 0] = 1.0

@@ -5,15 +5,29 @@ and signature (``name(q, ..., P, out)``), plus a hand-written 4x4 symmetric posi
 and the forward dynamics built on it. They allocate nothing when given their buffers, so they can
 sit inside a compiled simulation loop.
 
+**These kernels check nothing, by design**: they sit inside loops of tens of thousands of steps,
+where a check would cost more than the arithmetic. They expect C-contiguous float64 arrays of the
+documented shapes, a parameter array from :meth:`scara.ScaraParameters.as_array` (whose
+constructor refuses bad parameters, including any for which ``B(q)`` is not positive definite),
+and finite numbers; anything else gives garbage, NaN or a crash, not an error naming the
+argument. Every Python-level entry that feeds them (:class:`scara.Scara`,
+:func:`scara.clik.run_clik`, the experiments) checks its arguments first
+(:mod:`scara.validate`); call the kernels directly only from code that has done the same.
+
 The first call in a new environment compiles (seconds); later processes load the machine code
-from numba's cache (``__pycache__`` beside :mod:`scara._generated`).
+from numba's cache: ``__pycache__`` beside :mod:`scara._generated` when the package folder is
+writable, otherwise ``$XDG_CACHE_HOME/scara-numba`` (``~/.cache/scara-numba``), seeded from a
+shipped ``__pycache__``; set ``NUMBA_CACHE_DIR`` to choose another folder (see
+:mod:`scara._numba_cache`).
 """
 
 import numpy as np
-from numba import njit
 
-from . import _generated as _g
-from .smallmat import solve_spd4
+from . import _numba_cache  # first: chooses numba's cache folder before anything compiles
+from numba import njit  # noqa: E402
+
+from . import _generated as _g  # noqa: E402
+from .smallmat import solve_spd4  # noqa: E402
 
 __all__ = [
     "fkine", "jacobian", "analytic_jacobian", "analytic_jacobian_dot", "inertia", "coriolis",
@@ -22,7 +36,7 @@ __all__ = [
     "forward_dynamics", "inverse_dynamics_into", "warm_up",
 ]  # fmt: skip
 
-_jit = njit(cache=True, fastmath=False, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, fastmath=False, error_model="numpy")
 
 fkine = _jit(_g.fkine)
 jacobian = _jit(_g.jacobian)
@@ -38,10 +52,19 @@ regressor_base = _jit(_g.regressor_base)
 dynamic_parameters = _jit(_g.dynamic_parameters)
 base_parameters = _jit(_g.base_parameters)
 
+for _kernel in (fkine, jacobian, analytic_jacobian, analytic_jacobian_dot, inertia, coriolis, gravity, kinetic_energy,
+                potential_energy, regressor, regressor_base, dynamic_parameters, base_parameters):  # fmt: skip
+    _kernel.__doc__ = (
+        f"{_kernel.py_func.__doc__}\n\n"
+        f"Compiled :func:`scara._generated.{_kernel.py_func.__name__}`: fills ``out`` and checks nothing (no shapes, "
+        f"dtypes or finiteness): see :mod:`scara.compiled`."
+    )
+del _kernel
+
 
 @_jit
 def forward_dynamics_into(q, qd, tau, P, B, C, g, rhs, qdd):
-    """``qdd = B(q)^-1 (tau - C(q, qd) qd - g(q))`` into ``qdd`` (4,), with work buffers.
+    """``qdd = B(q)^-1 (tau - C(q, qd) qd - g(q))`` into ``qdd`` (4,), with work buffers. Checks nothing.
 
     Parameters
     ----------
@@ -72,7 +95,10 @@ def forward_dynamics_into(q, qd, tau, P, B, C, g, rhs, qdd):
 
 @_jit
 def forward_dynamics(q, qd, tau, P):
-    """Joint accelerations ``(4,)`` for one state; allocates its buffers (see ``forward_dynamics_into``)."""
+    """Joint accelerations ``(4,)`` for one state; allocates its buffers (see ``forward_dynamics_into``).
+
+    Checks nothing but the definiteness of ``B`` (a plain ``ValueError``).
+    """
     B = np.empty((4, 4))
     C = np.empty((4, 4))
     g = np.empty(4)
@@ -85,7 +111,7 @@ def forward_dynamics(q, qd, tau, P):
 
 @_jit
 def inverse_dynamics_into(q, qd, qdd, P, B, C, g, tau):
-    """``tau = B(q) qdd + C(q, qd) qd + g(q)`` into ``tau`` (4,), with work buffers ``B``, ``C``, ``g``."""
+    """``tau = B(q) qdd + C(q, qd) qd + g(q)`` into ``tau`` (4,), with work buffers ``B``, ``C``, ``g``. Checks nothing."""
     inertia(q, P, B)
     coriolis(q, qd, P, C)
     gravity(q, P, g)
@@ -108,7 +134,9 @@ def warm_up(P=None):
         from .params import ScaraParameters
 
         P = ScaraParameters().as_array()
-    P = np.ascontiguousarray(P, dtype=float)
+    from .validate import real_array
+
+    P = np.ascontiguousarray(real_array(P, "P", shape=(len(_g.PARAMETER_NAMES),)))
     z = np.zeros(4)
     forward_dynamics(z, z, z, P)
     out44 = np.empty((4, 4))

@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ScaraValueError
-from .robot import TASKS
+from .robot import TASKS, Scara
+from .validate import choice, int_index, real_array, real_scalar, show
 
 __all__ = ["Ellipsoid", "ellipsoid", "KINDS"]
 
@@ -61,10 +62,12 @@ class Ellipsoid:
         Parameters
         ----------
         n : int
-            Resolution.
+            Resolution, in ``[2, 10000]``.
         scale : float
-            Drawing scale: semi-axis ``s`` is drawn as ``scale * s`` metres.
+            Drawing scale (> 0): semi-axis ``s`` is drawn as ``scale * s`` metres.
         """
+        n = int_index(n, "n", 2, 10_000)
+        scale = real_scalar(scale, "scale", positive=True)
         m = self.semi_axes.shape[-1]
         r = np.where(np.isfinite(self.semi_axes), self.semi_axes, np.nan) * scale
         if m == 2:
@@ -103,10 +106,11 @@ def ellipsoid(robot, q, kind="velocity", task="xyz"):
     >>> bool(np.allclose(e.semi_axes * f.semi_axes[::-1], 1.0))
     True
     """
-    if kind not in KINDS:
-        raise ScaraValueError(f"kind must be one of {KINDS}, got {kind!r}")
-    if task not in ("xy", "xyz"):
-        raise ScaraValueError(f"task must be 'xy' or 'xyz' (position only), got {task!r}")
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
+    kind = choice(kind, "kind", KINDS)
+    task = choice(task, "task", ("xy", "xyz"))
+    q = real_array(q, "q", shape=(..., 4))
     J = robot.task_jacobian(q, task)
     centre = robot.fkine(q)[..., : len(TASKS[task]), 3]
     if kind == "dynamic":

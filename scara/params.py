@@ -12,18 +12,55 @@ import numpy as np
 
 from ._generated import PARAMETER_NAMES
 from .errors import ScaraValueError
+from .validate import real_array, real_scalar
 
-__all__ = ["ScaraParameters"]
+__all__ = ["ScaraParameters", "inertia_extremes"]
 
 
-def _four(name, value):
-    try:
-        values = tuple(float(v) for v in value)
-    except TypeError:
-        raise ScaraValueError(f"{name} must be a sequence of 4 numbers, got {value!r}") from None
-    if len(values) != 4:
-        raise ScaraValueError(f"{name} must have 4 entries (one per joint), got {len(values)}: {value!r}")
-    return values
+LENGTH_MAX = 100.0
+"""Largest link length or centre-of-mass distance accepted, m."""
+LENGTH_MIN = 1e-3
+"""Smallest link length ``a1``, ``a2`` accepted, m."""
+G0_MAX = 1000.0
+"""Largest gravitational acceleration accepted, m/s^2."""
+MASS_MAX = 1e6
+"""Largest mass accepted, kg."""
+INERTIA_MAX = 1e6
+"""Largest moment of inertia accepted, kg m^2."""
+GEAR_MAX = 1e6
+"""Largest gear ratio magnitude accepted (rad/rad, rad/m)."""
+CONDITION_MAX = 1e12
+"""Largest condition number of B(q) accepted (SI units): beyond it B counts as singular."""
+
+_FOURS = {"m_l": MASS_MAX, "I_l": INERTIA_MAX, "m_m": MASS_MAX, "I_m": INERTIA_MAX}
+
+
+def inertia_extremes(P):
+    """``B`` at ``cos(theta2) = 1`` and ``-1``: the two matrices that decide definiteness, (2, 4, 4).
+
+    ``B(q)`` depends on ``q`` only through ``c = cos(theta2)``, affinely: ``B = B_0 + c B_1``.
+    """
+    from . import _generated as _g
+
+    out = np.empty((2, 4, 4))
+    for k, theta2 in enumerate((0.0, math.pi)):
+        _g.inertia([0.0, theta2, 0.0, 0.0], list(P), out[k])
+        out[k, 1, 0] = out[k, 0, 1]  # exact symmetry (the generated code already writes it so)
+    return out
+
+
+def _check_definite(params):
+    B = inertia_extremes(params.as_array())
+    lam = np.linalg.eigvalsh(B)  # ascending, per matrix
+    lo, hi = float(lam[:, 0].min()), float(lam[:, -1].max())
+    if not lo > hi / CONDITION_MAX:
+        which = "theta2 = 0" if lam[0, 0] <= lam[1, 0] else "theta2 = pi"
+        raise ScaraValueError(
+            f"these masses and inertias make the inertia matrix B(q) singular or not positive definite: at "
+            f"{which} its smallest eigenvalue is {lo:.6g} against a largest of {hi:.6g} (condition above "
+            f"{CONDITION_MAX:g}); give the links, motors or rotors mass and inertia "
+            f"(m_l={params.m_l!r}, I_l={params.I_l!r}, m_m={params.m_m!r}, I_m={params.I_m!r}, k_r={params.k_r!r})"
+        )
 
 
 @dataclass(frozen=True)
@@ -54,6 +91,41 @@ class ScaraParameters:
         Gear ratios: rotor speed over joint speed (rad/rad for revolute joints, rad/m for the
         prismatic joint 3).
 
+    Raises
+    ------
+    ScaraValueError
+        For a field that is not a real finite number (or four of them), outside its bounds, or for a
+        set of masses and inertias whose inertia matrix is not positive definite everywhere.
+
+    Notes
+    -----
+    Bounds (SI): ``1e-3 <= a1, a2 <= 100`` m (:data:`LENGTH_MIN`, :data:`LENGTH_MAX`);
+    ``|l1|, ..., |l4| <= 100`` m; ``0 <= g0 <= 1000`` m/s^2; masses in ``[0, 1e6]`` kg and inertias
+    in ``[0, 1e6]`` kg m^2; gear ratios non-zero with ``|k_r| <= 1e6``.
+
+    Positive definiteness. ``B(q)`` depends on ``q`` only through ``c = cos(theta2)``, and affinely:
+    with ``M = m_l3 + m_l4 + m_m3 + m_m4`` (the mass at the end of link 2),
+    ``beta = I_l2 + I_l3 + I_l4 + I_m3 + I_m4 + m_l2 l2^2 + M a2^2`` and
+    ``gamma = a1 (m_l2 l2 + M a2)``,
+
+    * ``b11 = I_l1 + I_m1 k_r1^2 + I_m2 + m_l1 l1^2 + (m_l2 + m_m2 + M) a1^2 + beta + 2 gamma c``,
+    * ``b12 = beta + I_m2 k_r2 + gamma c``, ``b22 = beta + I_m2 k_r2^2``,
+    * ``b13 = b23 = I_m3 k_r3``, ``b33 = M + I_m3 k_r3^2``,
+    * ``b14 = b24 = I_l4 + I_m4 k_r4``, ``b44 = I_l4 + I_m4 k_r4^2``, ``b34 = 0``.
+
+    Since ``B(c)`` is affine in ``c`` and ``c`` ranges over ``[-1, 1]``, every ``B(c)`` is a convex
+    combination of ``B(1)`` (``theta2 = 0``) and ``B(-1)`` (``theta2 = pi``); positive-definite
+    matrices form a convex cone, so ``B(q)`` is positive definite for every ``q`` if and only if
+    it is at ``theta2 = 0`` and ``theta2 = pi``. Moreover ``lambda_min(B(c))`` is concave and
+    ``lambda_max(B(c))`` convex in ``c``, so the two extremes also bound the condition number over
+    all ``q``. Explicitly (Schur complement on the decoupled joints 3 and 4): ``B > 0`` iff
+    ``b33 > 0``, ``b44 > 0`` and the 2x2 matrix ``S(c) = A(c) - sigma [[1, 1], [1, 1]]``, with ``A``
+    the upper-left block and ``sigma = b13^2 / b33 + b14^2 / b44``, is positive definite at
+    ``c = 1`` and ``c = -1`` (``det S(c)`` is concave in ``c``, with ``-gamma^2`` as the coefficient
+    of ``c^2``). The constructor refuses a set whose ``B`` at the two extremes has a smallest
+    eigenvalue below ``1e-12`` (:data:`CONDITION_MAX`) times the largest: e.g. all masses and
+    inertias zero, or a lone point mass on link 2 (singular at ``theta2 = 0`` and ``pi`` only).
+
     Examples
     --------
     >>> p = ScaraParameters()
@@ -78,33 +150,22 @@ class ScaraParameters:
     _array: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        for name in ("a1", "a2", "l1", "l2", "l3", "l4", "g0"):
-            value = getattr(self, name)
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise ScaraValueError(f"{name} must be a number, got {value!r}") from None
-            if not math.isfinite(value):
-                raise ScaraValueError(f"{name} must be finite, got {value!r}")
-            object.__setattr__(self, name, value)
         for name in ("a1", "a2"):
-            if getattr(self, name) <= 0:
-                raise ScaraValueError(f"{name} must be positive (a link length in m), got {getattr(self, name)!r}")
-        if self.g0 < 0:
-            raise ScaraValueError(f"g0 must be >= 0 (gravity acts along -z0), got {self.g0!r}")
-        for name in ("m_l", "I_l", "m_m", "I_m", "k_r"):
-            values = _four(name, getattr(self, name))
-            for i, v in enumerate(values):
-                if not math.isfinite(v):
-                    raise ScaraValueError(f"{name}[{i}] must be finite, got {v!r}")
-                if name == "k_r" and v == 0:
-                    raise ScaraValueError(f"k_r[{i}] (gear ratio) must be non-zero, got {v!r}")
-                if name != "k_r" and v < 0:
-                    raise ScaraValueError(f"{name}[{i}] must be >= 0, got {v!r}")
-            object.__setattr__(self, name, values)
+            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=LENGTH_MIN, high=LENGTH_MAX, unit="m"))
+        for name in ("l1", "l2", "l3", "l4"):
+            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=-LENGTH_MAX, high=LENGTH_MAX, unit="m"))
+        object.__setattr__(self, "g0", real_scalar(self.g0, "g0", nonnegative=True, high=G0_MAX, unit="m/s^2"))
+        for name, top in _FOURS.items():
+            values = real_array(getattr(self, name), name, shape=(4,), nonnegative=True, high=top)
+            object.__setattr__(self, name, tuple(values.tolist()))
+        k_r = real_array(self.k_r, "k_r", shape=(4,), low=-GEAR_MAX, high=GEAR_MAX)
+        if np.any(k_r == 0):
+            raise ScaraValueError(f"k_r (gear ratios) must be non-zero, got {self.k_r!r}")
+        object.__setattr__(self, "k_r", tuple(k_r.tolist()))
         array = np.array([self._flat(name) for name in PARAMETER_NAMES], dtype=float)
         array.setflags(write=False)
         object.__setattr__(self, "_array", array)
+        _check_definite(self)
 
     def _flat(self, name):
         if name[-1].isdigit() and name[:-1] in ("m_l", "I_l", "m_m", "I_m", "k_r"):
@@ -117,6 +178,9 @@ class ScaraParameters:
 
     def replace(self, **changes):
         """A copy with some fields changed, e.g. ``p.replace(g0=0.0)``."""
+        unknown = sorted(set(changes) - set(self.field_names()))
+        if unknown:
+            raise ScaraValueError(f"unknown ScaraParameters field(s) {unknown}; fields are {self.field_names()}")
         return replace(self, **changes)
 
     def with_payload(self, mass):
@@ -125,9 +189,7 @@ class ScaraParameters:
         A point mass on the joint-4 axis adds to the wrist's mass and, on that axis, nothing to its
         inertia. The report's experiments hang an unknown 4 kg payload this way.
         """
-        mass = float(mass)
-        if not math.isfinite(mass) or mass < 0:
-            raise ScaraValueError(f"payload mass must be finite and >= 0 kg, got {mass!r}")
+        mass = real_scalar(mass, "mass", nonnegative=True, high=MASS_MAX, unit="kg")
         m_l = self.m_l[:3] + (self.m_l[3] + mass,)
         return replace(self, m_l=m_l)
 

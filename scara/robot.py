@@ -1,7 +1,10 @@
 """The SCARA robot: kinematics, dynamics, regressor, inverse kinematics and manipulability.
 
 Every method accepts a single state (shape ``(4,)``) or a stack of states (shape ``(..., 4)``) and
-returns arrays with the same leading axes. The numbers come from code generated from the symbolic
+returns arrays with the same leading axes; arguments that take several states must have leading shapes
+that broadcast (equal, or one state against a stack). Every argument is checked first
+(:mod:`scara.validate`: real, finite, the right shape) and bad input raises
+:class:`~scara.errors.ScaraValueError` naming it. The numbers come from code generated from the symbolic
 model (:mod:`scara._generated`); nothing here imports sympy.
 """
 
@@ -11,6 +14,7 @@ import numpy as np
 
 from . import _generated as _g
 from .errors import ScaraValueError, UnreachableError
+from .validate import choice, real_array, real_scalar, stack_shapes
 from .params import ScaraParameters
 
 __all__ = ["Scara", "TASKS"]
@@ -25,26 +29,35 @@ TASKS = {
 
 def _joint_array(value, name, size=4):
     """``value`` as a float array of shape ``(..., size)``, finite; else :class:`ScaraValueError`."""
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be an array of numbers with last axis {size}, got {value!r}") from None
-    if a.ndim == 0 or a.shape[-1] != size:
-        raise ScaraValueError(f"{name} must have shape (..., {size}), got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        bad = np.argwhere(~np.isfinite(a))[0]
-        raise ScaraValueError(f"{name} must be finite, got {float(a[tuple(bad)])!r} at index {tuple(int(i) for i in bad)}")
-    return a
+    return real_array(value, name, shape=(..., size))
 
 
-def _model(self, name, shape, *states):
-    """Evaluate generated function ``name`` on joint arrays: the scalar code for one state (fast on
-    Python floats), the vectorised code for stacks."""
+def _model(self, name, shape, *states, names=("q",)):
+    """Evaluate generated function ``name`` on checked joint arrays: the scalar code for one state (fast
+    on Python floats), the vectorised code for stacks (leading shapes checked first)."""
     if all(x.ndim == 1 for x in states):
         out = np.empty(shape)
         getattr(_g, name)(*(x.tolist() for x in states), self._P_list, out)
         return out
+    if len(states) > 1:
+        stack_shapes(zip(names, states))
     return getattr(_g, name + "_v")(*states, self._P)
+
+
+def _states(*pairs):
+    """Check ``(value, name)`` pairs as joint arrays and their leading shapes; list of arrays."""
+    arrays = [_joint_array(v, n) for v, n in pairs]
+    if len(arrays) > 1:
+        stack_shapes(zip((n for _, n in pairs), arrays))
+    return arrays
+
+
+def _elbow(elbow):
+    """``elbow`` as the float 1.0 or -1.0 (a real scalar, not a bool, not an array)."""
+    value = real_scalar(elbow, "elbow")
+    if value not in (1.0, -1.0):
+        raise ScaraValueError(f"elbow must be 1 or -1, got {elbow!r} (the sign of sin(theta2))")
+    return value
 
 
 class Scara:
@@ -116,7 +129,7 @@ class Scara:
 
     def analytic_jacobian_dot(self, q, qd):
         """Time derivative of the analytic Jacobian along ``qd`` (rad/s, m/s), ``(..., 4, 4)``."""
-        return _model(self, "analytic_jacobian_dot", (4, 4), _joint_array(q, "q"), _joint_array(qd, "qd"))
+        return _model(self, "analytic_jacobian_dot", (4, 4), *_states((q, "q"), (qd, "qd")))
 
     def ikine(self, x, elbow=1):
         """Closed-form inverse kinematics of ``x = [x, y, z, phi]``.
@@ -126,20 +139,22 @@ class Scara:
         x : array_like, shape (..., 4)
             End-effector position (m) and yaw about ``z0`` (rad).
         elbow : {1, -1}
-            Sign of ``sin(theta2)``: the two mirror-image arm configurations.
+            Sign of ``sin(theta2)``: the two mirror-image arm configurations (one number for the
+            whole stack).
 
         Returns
         -------
         q : ndarray, shape (..., 4)
-            Joint positions; ``theta4`` wrapped into ``(-pi, pi]``.
+            Joint positions; ``theta1`` and ``theta4`` wrapped into ``(-pi, pi]``, so the pose's yaw
+            ``theta1 + theta2 + theta4`` equals ``phi`` modulo ``2 pi`` (add the multiple of ``2 pi``
+            to ``theta4`` to keep a yaw outside that range).
 
         Raises
         ------
         UnreachableError
             If a point's horizontal distance from the base axis lies outside ``[|a1-a2|, a1+a2]``.
         """
-        if elbow not in (1, -1):
-            raise ScaraValueError(f"elbow must be 1 or -1, got {elbow!r}")
+        elbow = _elbow(elbow)
         x = _joint_array(x, "x")
         a1, a2 = self.params.a1, self.params.a2
         r2 = x[..., 0] ** 2 + x[..., 1] ** 2
@@ -165,7 +180,7 @@ class Scara:
 
     def coriolis(self, q, qd):
         """Coriolis/centrifugal matrix ``C(q, qd)`` (Christoffel symbols), ``(..., 4, 4)``."""
-        return _model(self, "coriolis", (4, 4), _joint_array(q, "q"), _joint_array(qd, "qd"))
+        return _model(self, "coriolis", (4, 4), *_states((q, "q"), (qd, "qd")))
 
     def gravity(self, q):
         """Gravity torques/forces ``g(q)`` (N m, N), ``(..., 4)``."""
@@ -173,7 +188,7 @@ class Scara:
 
     def kinetic_energy(self, q, qd):
         """Kinetic energy ``qd^T B(q) qd / 2``, J, ``(...)``."""
-        return _model(self, "kinetic_energy", (1,), _joint_array(q, "q"), _joint_array(qd, "qd"))[..., 0]
+        return _model(self, "kinetic_energy", (1,), *_states((q, "q"), (qd, "qd")))[..., 0]
 
     def potential_energy(self, q):
         """Gravitational potential energy (zero at ``z = 0``), J, ``(...)``."""
@@ -181,7 +196,7 @@ class Scara:
 
     def inverse_dynamics(self, q, qd, qdd):
         """Joint torques/forces ``tau = B qdd + C qd + g`` (N m, N), ``(..., 4)``."""
-        q, qd, qdd = _joint_array(q, "q"), _joint_array(qd, "qd"), _joint_array(qdd, "qdd")
+        q, qd, qdd = _states((q, "q"), (qd, "qd"), (qdd, "qdd"))
         q, qd, qdd = np.broadcast_arrays(q, qd, qdd)
         B = _model(self, "inertia", (4, 4), q)
         C = _model(self, "coriolis", (4, 4), q, qd)
@@ -197,7 +212,7 @@ class Scara:
         tau : array_like, shape (..., 4)
             Joint torques (N m) and the force on joint 3 (N).
         """
-        q, qd, tau = _joint_array(q, "q"), _joint_array(qd, "qd"), _joint_array(tau, "tau")
+        q, qd, tau = _states((q, "q"), (qd, "qd"), (tau, "tau"))
         q, qd, tau = np.broadcast_arrays(q, qd, tau)
         B = _model(self, "inertia", (4, 4), q)
         C = _model(self, "coriolis", (4, 4), q, qd)
@@ -216,12 +231,12 @@ class Scara:
             Reference velocities and accelerations (with ``qd_r = qd``, ``qdd_r = qdd`` the regressor
             of the inverse dynamics).
         """
-        args = [_joint_array(v, n) for v, n in ((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))]
+        args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor", (4, 20), *args)
 
     def regressor_base(self, q, qd, qd_r, qdd_r):
         """Regressor of the base parameters: ``Y_b @ base_parameters() == Y @ dynamic_parameters()``, ``(..., 4, 8)``."""
-        args = [_joint_array(v, n) for v, n in ((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))]
+        args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor_base", (4, len(_g.BASE_NAMES)), *args)
 
     def dynamic_parameters(self):
@@ -241,8 +256,7 @@ class Scara:
         task : {"xy", "xyz", "xyzphi"}
             Planar position (m = 2), position (m = 3), or position and yaw (m = 4).
         """
-        if task not in TASKS:
-            raise ScaraValueError(f"task must be one of {sorted(TASKS)}, got {task!r}")
+        task = choice(task, "task", TASKS)
         return self.jacobian(q)[..., TASKS[task], :]
 
     def manipulability(self, q, task="xyz"):

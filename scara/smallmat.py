@@ -1,15 +1,19 @@
 """Small dense linear algebra for compiled loops (numba, no allocation).
 
 Hand-written 3x3 and 4x4 solves: inside a loop of 30 000 steps, ``np.linalg.solve`` on tiny
-matrices costs far more in call overhead than the arithmetic.
+matrices costs far more in call overhead than the arithmetic. Like :mod:`scara.compiled`, these
+check nothing about their arguments (shapes, dtypes, finiteness): callers pass float64 arrays of
+the documented shapes.
 """
 
 import numpy as np
-from numba import njit
+
+from . import _numba_cache  # first: chooses numba's cache folder
+from numba import njit  # noqa: E402
 
 __all__ = ["solve_spd4", "solve_spd3", "solve4"]
 
-_jit = njit(cache=True, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 @_jit

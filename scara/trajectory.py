@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .validate import int_index, real_array, real_scalar, show
 from .planning import PathPoint, PathSegment, PlanningError, Trajectory, TrajectorySample, Trapezoid, plan
 
 __all__ = [
@@ -44,15 +45,32 @@ _TABLE3 = (
 )  # fmt: skip
 
 
+def _advances(advances):
+    """Checked ``{point index: percent}``: indices of the report's via points, real percents."""
+    if advances is None:
+        return {}
+    if not isinstance(advances, dict):
+        raise PlanningError(f"advances must be a dict {{point index: percent}}, got {show(advances)}")
+    via = tuple(i for i, row in enumerate(_TABLE1) if row[2] == "via")
+    out = {}
+    for key, value in advances.items():
+        i = int_index(key, "advances key (a point index)", 0, len(_TABLE1) - 1)
+        if i not in via:
+            raise PlanningError(f"advances[{i}]: point {i} is a path point; only the via points {via} have an advance")
+        out[i] = real_scalar(value, f"advances[{i}]", low=0.0, high=100.0, unit="%")
+    return out
+
+
 def report_points(advances=None):
     """The report's point table (Table 1) as a list of :class:`PathPoint`.
 
     Parameters
     ----------
     advances : dict {int: float}, optional
-        Replace the advance (percent) of the given via points, by point index.
+        Replace the advance (percent, in ``[0, 100)``) of the given via points, by point index
+        (3, 4, 6 or 8); another index is an error.
     """
-    advances = advances or {}
+    advances = _advances(advances)
     rows = []
     for i, (t, p, kind, adv, phi) in enumerate(_TABLE1):
         rows.append(PathPoint(t, p, kind, float(advances.get(i, adv)), phi, PLACES.get(i, "")))
@@ -68,12 +86,13 @@ def report_segments(accel=0.25, decel=0.25):
         Acceleration and deceleration fractions of every segment (or of each).
     """
     n = len(_TABLE3)
-    if isinstance(accel, str) or isinstance(decel, str):
-        raise PlanningError(f"accel and decel must be numbers or sequences of {n} numbers, got {accel!r}, {decel!r}")
-    acc = list(accel) if np.ndim(accel) else [accel] * n
-    dec = list(decel) if np.ndim(decel) else [decel] * n
-    if len(acc) != n or len(dec) != n:
-        raise PlanningError(f"accel and decel must be numbers or sequences of {n}, got {accel!r}, {decel!r}")
+    acc = real_array(accel, "accel")
+    dec = real_array(decel, "decel")
+    for name, a in (("accel", acc), ("decel", dec)):
+        if a.shape not in ((), (n,)):
+            raise PlanningError(f"{name} must be a number or a sequence of {n} numbers, got shape {a.shape}")
+    acc = [float(v) for v in np.broadcast_to(acc, (n,))]
+    dec = [float(v) for v in np.broadcast_to(dec, (n,))]
     return [PathSegment(k, plane, a, d) for (k, plane), a, d in zip(_TABLE3, acc, dec)]
 
 

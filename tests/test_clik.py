@@ -157,16 +157,16 @@ def test_redundancy_null_space(robot):
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"K": 0.0}, "K must be positive"),
-        ({"K": -5.0}, "K must be positive"),
+        ({"K": 0.0}, "K must be > 0, got 0.0"),
+        ({"K": -5.0}, "K must be > 0, got -5.0"),
         ({"K": [1.0, 2.0]}, "K must be a number or 4 numbers"),
-        ({"dt": 0.0}, "dt must be a positive step"),
-        ({"dt": -1e-3}, "dt must be a positive step"),
-        ({"duration": 45.0}, r"duration must be in \(0, 30\]"),
+        ({"dt": 0.0}, "dt must be > 0 s, got 0.0"),
+        ({"dt": -1e-3}, "dt must be > 0 s, got -0.001"),
+        ({"duration": 45.0}, "duration must be > 0 and <= 30 s, got 45.0"),
         ({"method": "newton"}, "method must be one of"),
-        ({"initial_error": (0.0, 0.0)}, "initial_error must be 4 finite numbers"),
+        ({"initial_error": (0.0, 0.0)}, r"initial_error must have shape \(4,\), got shape \(2,\)"),
         ({"method": "second_order", "KP": float("nan")}, "KP must be finite"),
-        ({"method": "dls", "damping": -0.1}, "damping must be finite and >= 0"),
+        ({"method": "dls", "damping": -0.1}, "damping must be >= 0 m, got -0.1"),
     ],
 )
 def test_bad_clik_input(kwargs, message):

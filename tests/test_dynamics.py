@@ -109,14 +109,15 @@ def test_payload_adds_to_the_stage():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"a1": -0.5}, "a1 must be positive"),
+        ({"a1": -0.5}, r"a1 must be >= 0.001 and <= 100 m, got -0.5"),
         ({"a2": float("nan")}, "a2 must be finite"),
         ({"g0": -9.81}, "g0 must be >= 0"),
-        ({"m_l": (1.0, 2.0, 3.0)}, "m_l must have 4 entries"),
-        ({"I_m": (1.0, -2.0, 3.0, 4.0)}, r"I_m\[1\] must be >= 0, got -2.0"),
-        ({"k_r": (1.0, 0.0, 3.0, 4.0)}, r"k_r\[1\] \(gear ratio\) must be non-zero"),
-        ({"m_m": 5.0}, "m_m must be a sequence of 4 numbers"),
-        ({"l1": "long"}, "l1 must be a number"),
+        ({"m_l": (1.0, 2.0, 3.0)}, r"m_l must have shape \(4,\), got shape \(3,\)"),
+        ({"I_m": (1.0, -2.0, 3.0, 4.0)}, r"I_m must be >= 0 .*entry \(1,\) is -2.0"),
+        ({"k_r": (1.0, 0.0, 3.0, 4.0)}, r"k_r \(gear ratios\) must be non-zero"),
+        ({"m_m": 5.0}, r"m_m must have shape \(4,\), got shape \(\)"),
+        ({"l1": "long"}, "l1 must be a real number, got 'long'"),
+        ({"m_l": "1234"}, "m_l must be an array of real numbers, got '1234'"),
     ],
 )
 def test_bad_parameters_name_the_field(kwargs, message):
@@ -131,5 +132,5 @@ def test_bad_state_names_the_argument(robot):
         robot.forward_dynamics(np.zeros(4), np.zeros(4), [0, np.inf, 0, 0])
     with pytest.raises(ScaraValueError, match="params must be a ScaraParameters"):
         Scara({"a1": 0.5})
-    with pytest.raises(ScaraValueError, match="payload mass must be finite and >= 0 kg, got -1.0"):
+    with pytest.raises(ScaraValueError, match="mass must be >= 0 and <= 1e\\+06 kg, got -1"):
         robot.params.with_payload(-1)

@@ -84,5 +84,5 @@ def test_semi_axes_in_the_plane_match_the_two_link_arm(robot):
 def test_bad_ellipsoid_input(robot):
     with pytest.raises(ScaraValueError, match="kind must be one of"):
         ellipsoid(robot, [0, 1, 0.5, 0], kind="acceleration")
-    with pytest.raises(ScaraValueError, match="task must be 'xy' or 'xyz'"):
+    with pytest.raises(ScaraValueError, match=r"task must be one of \('xy', 'xyz'\), got 'xyzphi'"):
         ellipsoid(robot, [0, 1, 0.5, 0], task="xyzphi")

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import scara
-from scara import Scara, compiled
+import scara._generated
+from scara import Scara, ScaraValueError, compiled
 from states import random_states
 
 ROOT = pathlib.Path(scara.__file__).resolve().parent.parent
@@ -69,6 +70,13 @@ def test_solve_spd4_against_numpy():
 
 
 def test_compiled_forward_dynamics_refuses_a_massless_robot():
-    zero = Scara().params.replace(m_l=(0, 0, 0, 0), I_l=(0, 0, 0, 0), m_m=(0, 0, 0, 0), I_m=(0, 0, 0, 0))
+    """The kernels check nothing else, but a singular B is reported (ScaraParameters refuses one)."""
+    P = Scara().P.copy()
+    names = scara._generated.PARAMETER_NAMES
+    for i, name in enumerate(names):
+        if name[:3] in ("m_l", "I_l", "m_m", "I_m"):
+            P[i] = 0.0
     with pytest.raises(ValueError, match="not positive definite"):
-        compiled.forward_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), zero.as_array())
+        compiled.forward_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), P)
+    with pytest.raises(ScaraValueError, match="not positive definite"):
+        Scara().params.replace(m_l=(0, 0, 0, 0), I_l=(0, 0, 0, 0), m_m=(0, 0, 0, 0), I_m=(0, 0, 0, 0))

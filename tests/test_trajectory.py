@@ -217,8 +217,8 @@ BAD = [
     ("decreasing times", lambda p: [p[0], p[1], PathPoint(1.0, (0.5, 0.2, 0.4))], [0, 0], r"points\[2\]\.time must be later"),
     ("NaN time", lambda p: [p[0], PathPoint(float("nan"), (0.5, 0.1, 0.4)), p[2]], [0, 0], r"points\[1\]\.time must be finite"),
     ("NaN coordinate", lambda p: [p[0], PathPoint(2.0, (0.5, float("nan"), 0.4)), p[2]], [0, 0], r"points\[1\]\.position must be finite"),
-    ("two coordinates", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1)), p[2]], [0, 0], r"points\[1\]\.position must have 3 entries"),
-    ("text coordinate", lambda p: [p[0], PathPoint(2.0, ("a", 0, 0)), p[2]], [0, 0], r"points\[1\]\.position must be 3 numbers"),
+    ("two coordinates", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1)), p[2]], [0, 0], r"points\[1\]\.position must have shape \(3,\), got shape \(2,\)"),
+    ("text coordinate", lambda p: [p[0], PathPoint(2.0, ("a", 0, 0)), p[2]], [0, 0], r"points\[1\]\.position must contain real numbers, got \('a', 0, 0\)"),
     ("unknown kind", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1, 0.4), "corner"), p[2]], [0, 0], r"points\[1\]\.kind must be 'path' or 'via'"),
     ("via first", lambda p: [PathPoint(0.0, (0.5, 0, 0.4), "via", 10), p[1], p[2]], [0, 0], r"points\[0\]\.kind: the first and the last"),
     ("via last", lambda p: [p[0], p[1], PathPoint(4.0, (0.5, 0.2, 0.4), "via", 10)], [0, 0], r"points\[2\]\.kind: the first and the last"),
@@ -260,6 +260,6 @@ def test_report_tables_can_be_tuned():
     slow_start = report_trajectory(accel=[0.5] + [0.25] * 8, decel=0.25, advances={6: 10.0})
     assert slow_start.laws[0].accel == 0.5
     assert slow_start.via[6]["distance"] < report_trajectory().via[6]["distance"]  # less advance, closer pass
-    with pytest.raises(PlanningError, match="sequences of 9"):
+    with pytest.raises(PlanningError, match="sequence of 9"):
         report_segments(accel=[0.2, 0.3])
     assert len(report_points()) == 10

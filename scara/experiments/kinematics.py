@@ -6,6 +6,7 @@ import numpy as np
 
 from ..clik import METHODS, run_clik
 from ..errors import ScaraValueError
+from ..validate import choice, real_array, real_scalar, show
 from ..robot import Scara
 from ..trajectory import report_trajectory
 
@@ -28,7 +29,7 @@ INITIAL_ERROR = (0.02, -0.02, 0.01, 0.1)
 @lru_cache(maxsize=8)
 def _reference(dt, duration):
     traj = report_trajectory()
-    t = np.arange(int(round(duration / dt)) + 1) * dt
+    t = np.arange(int(np.floor(duration / dt + 1e-9)) + 1) * dt  # the last sample at or before duration
     s = traj.sample(t)
     x, xd, xdd = s.x, s.xd, s.xdd
     for a in (t, x, xd, xdd):
@@ -42,28 +43,38 @@ def reference(dt=1e-3, duration=30.0):
     Parameters
     ----------
     dt : float
-        Step, s (> 0).
+        Step, s (> 0, at most ``duration``).
     duration : float
-        Length, s, in ``(0, 30]``.
+        Length, s, in ``(0, 30]``; the last sample is the last multiple of ``dt`` not after it.
 
     Returns
     -------
     t : (N,) array; x, xd, xdd : (N, 4) arrays of ``[x, y, z, phi]`` and derivatives (read-only, cached)
     """
-    if not (np.isfinite(dt) and dt > 0):
-        raise ScaraValueError(f"dt must be a positive step in s, got {dt!r}")
-    if not (np.isfinite(duration) and 0 < duration <= 30.0):
-        raise ScaraValueError(f"duration must be in (0, 30] s, got {duration!r}")
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
+    duration = real_scalar(duration, "duration", positive=True, high=30.0, unit="s")
+    if dt > duration:
+        raise ScaraValueError(f"dt = {dt!r} s must not exceed duration = {duration!r} s")
     if duration / dt > 3e6:
         raise ScaraValueError(f"dt = {dt!r} s over {duration!r} s is more than 3 million steps")
     return _reference(float(dt), float(duration))
 
 
+def _robot(robot):
+    if robot is None:
+        return Scara()
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a Scara or None, got {show(robot)} ({type(robot).__name__})")
+    return robot
+
+
 def _start(robot, x0, initial_error):
-    e0 = np.asarray(initial_error, dtype=float)
-    if e0.shape != (4,) or not np.all(np.isfinite(e0)):
-        raise ScaraValueError(f"initial_error must be 4 finite numbers (m, m, m, rad), got {initial_error!r}")
-    return robot.ikine(x0 - e0)
+    """Joint positions whose pose is ``x0 - initial_error``, the yaw kept as given (not wrapped)."""
+    e0 = real_array(initial_error, "initial_error", shape=(4,))
+    target = x0 - e0
+    q0 = robot.ikine(target)
+    q0[3] += target[3] - (q0[0] + q0[1] + q0[3])  # ikine wraps theta4; add back the multiple of 2 pi
+    return q0
 
 
 def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, duration=30.0,
@@ -84,7 +95,7 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     duration : float
         How much of the 30 s path to run, s.
     initial_error : (4,) array_like
-        ``x_d(0) - x(0)``, m and rad.
+        ``x_d(0) - x(0)``, m and rad (the yaw error is kept as given, e.g. 4 rad stays 4 rad).
     check : bool
         Refuse gains outside the discrete stability bound (``False`` runs anyway, e.g. to show
         divergence).
@@ -95,9 +106,8 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     scara.clik.ClikResult
         With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
     """
-    if method not in METHODS:
-        raise ScaraValueError(f"method must be one of {METHODS}, got {method!r}")
-    robot = Scara() if robot is None else robot
+    method = choice(method, "method", METHODS)
+    robot = _robot(robot)
     gains = dict(BOOK_GAINS[method])
     for name, value in (("K", K), ("KP", KP), ("KD", KD), ("damping", damping)):
         if value is not None:
@@ -131,9 +141,11 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=100.0, dt=1e-3, duration=30.0,
     -------
     scara.clik.ClikResult
     """
-    robot = Scara() if robot is None else robot
+    robot = _robot(robot)
+    kc = real_scalar(kc, "kc", nonnegative=True, unit="1/s")
+    theta4_pref = real_scalar(theta4_pref, "theta4_pref", unit="rad")
     t, x, xd, _ = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
-    kcv = np.array([0.0, 0.0, 0.0, float(kc)])
-    q_pref = np.array([0.0, 0.0, 0.0, float(theta4_pref)])
+    kcv = np.array([0.0, 0.0, 0.0, kc])
+    q_pref = np.array([0.0, 0.0, 0.0, theta4_pref])
     return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k0=k0, kc=kcv, q_pref=q_pref)

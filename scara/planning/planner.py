@@ -20,17 +20,17 @@ The end-effector position is the superposition of the segments' displacements,
 (phi_j - phi_{j-1}) s_j(t)``.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..errors import ScaraValueError
+from ..validate import real_array, real_scalar
 from .curves import Circle, Line, SplinePiece, circle_through, spline_runs, spline_through
 from .timing import Trapezoid
 
-__all__ = ["PathPoint", "PathSegment", "Trajectory", "TrajectorySample", "PlanningError", "plan"]
+__all__ = ["PathPoint", "PathSegment", "Trajectory", "TrajectorySample", "PlanningError", "plan", "check_reach"]
 
 POINT_KINDS = ("path", "via")
 
@@ -46,15 +46,16 @@ class PathPoint:
     Parameters
     ----------
     time : float
-        When the point is reached (path) or passed (via), s.
+        When the point is reached (path) or passed (via), s; ``|time| <= 1e5`` (:data:`TIME_MAX`),
+        at least 1 ms (:data:`DURATION_MIN`) after the previous point.
     position : (3,) tuple of float
-        ``[x, y, z]`` in the base frame, m.
+        ``[x, y, z]`` in the base frame, m, each within 100 m of the base (:data:`COORD_MAX`).
     kind : {"path", "via"}
     advance : float
         For a via point, how early the next segment starts, in percent of its nominal duration,
         in ``[0, 100)``; 0 for a path point.
     phi : float
-        End-effector angle about ``z0``, rad.
+        End-effector angle about ``z0``, rad, ``|phi| <= 1000`` (kept as given, never wrapped).
     name : str
         Optional label for figures (e.g. a place on the report's trip).
     """
@@ -74,7 +75,8 @@ class PathSegment:
     Parameters
     ----------
     curvature : float
-        ``-1`` spline, ``0`` straight line, ``1/rho > 0`` circle of radius ``rho`` (m).
+        ``-1`` spline, ``0`` straight line, ``1/rho > 0`` circle of radius ``rho`` (m), with
+        ``1/rho >= 1e-3`` 1/m (:data:`CURVATURE_MIN`; smaller curvatures are refused: use 0).
     plane : (3,) tuple of float or None
         For a circle: the plane vector (the plane through the chord whose normal is closest to it;
         the arc turns counter-clockwise about that normal). ``None``: the plane through the ends and
@@ -137,26 +139,46 @@ class TrajectorySample:
         return np.concatenate([self.a, self.phidd[..., None]], axis=-1)
 
 
-def _number(value, where):
+CURVATURE_MIN = 1e-3
+"""Smallest circle curvature accepted, 1/m (radius at most 1 km); use 0 for a straight line.
+
+Over a chord ``c`` an arc of radius ``rho`` departs from the line by its sagitta ``~ c^2 / (8 rho)``:
+at ``rho = 1`` km and the robot's chords (< 2 m) that is under 0.5 mm, while a centre ``1/k`` metres
+away loses positions to round-off (``~ 1e-16 / k`` m): a curvature of ``1e-12`` quantises the path
+to 0.1 mm."""
+TIME_MAX = 1e5
+"""Largest ``|time|`` of a point, s (about 28 h)."""
+DURATION_MIN = 1e-3
+"""Shortest time between consecutive points, s (below any controller's sample period)."""
+COORD_MAX = 100.0
+"""Largest ``|x|``, ``|y|``, ``|z|`` of a point or a plane vector's entry, m."""
+PHI_MAX = 1e3
+"""Largest ``|phi|`` of a point, rad."""
+
+
+def _number(value, where, **bounds):
     try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise PlanningError(f"{where} must be a number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise PlanningError(f"{where} must be finite, got {value!r}")
-    return value
+        return real_scalar(value, where, **bounds)
+    except ScaraValueError as exc:
+        raise PlanningError(str(exc)) from None
 
 
 def _vector(value, where):
     try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise PlanningError(f"{where} must be 3 numbers, got {value!r}") from None
-    if v.shape != (3,):
-        raise PlanningError(f"{where} must have 3 entries [x, y, z], got {value!r}")
-    if not np.all(np.isfinite(v)):
-        raise PlanningError(f"{where} must be finite, got {value!r}")
-    return v
+        return real_array(value, where, shape=(3,), low=-COORD_MAX, high=COORD_MAX)
+    except ScaraValueError as exc:
+        raise PlanningError(str(exc)) from None
+
+
+def check_reach(reach, name="reach"):
+    """``reach`` as ``(r_min, r_max)`` floats, m: finite, ``0 <= r_min < r_max <= 200``; else PlanningError."""
+    try:
+        r = real_array(reach, name, shape=(2,), nonnegative=True, high=2 * COORD_MAX, unit="m")
+    except ScaraValueError as exc:
+        raise PlanningError(str(exc)) from None
+    if not r[0] < r[1]:
+        raise PlanningError(f"{name} must be (r_min, r_max) with r_min < r_max, got {reach!r}")
+    return float(r[0]), float(r[1])
 
 
 def _as_point(row, i):
@@ -178,7 +200,7 @@ def _as_segment(row, j):
             return PathSegment(**row)
         except TypeError as exc:
             raise PlanningError(f"segments[{j}]: {exc}") from None
-    if isinstance(row, (int, float)) and not isinstance(row, bool):
+    if isinstance(row, (int, float, np.integer, np.floating)) and not isinstance(row, (bool, np.bool_)):
         return PathSegment(curvature=row)
     raise PlanningError(f"segments[{j}] must be a PathSegment, a dict or a curvature, got {type(row).__name__}")
 
@@ -197,12 +219,14 @@ def _validate(points, segments):
         )
     checked = []
     for i, pt in enumerate(points):
-        time = _number(pt.time, f"points[{i}].time")
+        time = _number(pt.time, f"points[{i}].time", low=-TIME_MAX, high=TIME_MAX, unit="s")
         pos = _vector(pt.position, f"points[{i}].position")
-        if pt.kind not in POINT_KINDS:
+        if not isinstance(pt.kind, str) or pt.kind not in POINT_KINDS:
             raise PlanningError(f"points[{i}].kind must be 'path' or 'via', got {pt.kind!r}")
         adv = _number(pt.advance, f"points[{i}].advance")
-        phi = _number(pt.phi, f"points[{i}].phi")
+        phi = _number(pt.phi, f"points[{i}].phi", low=-PHI_MAX, high=PHI_MAX, unit="rad")
+        if not isinstance(pt.name, str):
+            raise PlanningError(f"points[{i}].name must be a str, got {pt.name!r}")
         if pt.kind == "via":
             if i == 0 or i == len(points) - 1:
                 raise PlanningError(f"points[{i}].kind: the first and the last point must be path points, got 'via'")
@@ -212,12 +236,22 @@ def _validate(points, segments):
             raise PlanningError(f"points[{i}].advance must be 0 for a path point, got {adv!r}")
         if i > 0 and not time > checked[-1]["time"]:
             raise PlanningError(f"points[{i}].time must be later than points[{i - 1}].time ({checked[-1]['time']!r}), got {time!r}")
+        if i > 0 and time - checked[-1]["time"] < DURATION_MIN:
+            raise PlanningError(
+                f"points[{i}].time must be at least {DURATION_MIN:g} s after points[{i - 1}].time "
+                f"({checked[-1]['time']!r}), got {time!r}"
+            )
         checked.append(dict(time=time, position=pos, kind=pt.kind, advance=adv, phi=phi, name=str(pt.name)))
     segs = []
     for j, sg in enumerate(segments):
         k = _number(sg.curvature, f"segments[{j}].curvature")
         if not (k == -1 or k >= 0):
             raise PlanningError(f"segments[{j}].curvature must be -1 (spline), 0 (line) or 1/radius > 0, got {k!r}")
+        if 0 < k < CURVATURE_MIN:
+            raise PlanningError(
+                f"segments[{j}].curvature {k!r} 1/m is below {CURVATURE_MIN:g} 1/m (a radius above "
+                f"{1 / CURVATURE_MIN:g} m): use 0 for a straight line"
+            )
         accel = _number(sg.accel, f"segments[{j}].accel")
         decel = _number(sg.decel, f"segments[{j}].decel")
         for name, f in (("accel", accel), ("decel", decel)):
@@ -330,15 +364,14 @@ class Trajectory:
     def sample(self, t):
         """Position, velocity, acceleration and orientation at times ``t`` (scalar or array, s).
 
-        Before the first point's time and after the last one the end-effector rests at its ends.
+        Before the first point's time and after the last one the end-effector rests at its ends
+        (any finite time is accepted).
 
         Returns
         -------
         TrajectorySample
         """
-        t = np.asarray(t, dtype=float)
-        if not np.all(np.isfinite(t)):
-            raise ScaraValueError("t must be finite")
+        t = real_array(t, "t", unit="s")
         p = np.broadcast_to(self.points[0]["position"], t.shape + (3,)).copy()
         v = np.zeros(t.shape + (3,))
         a = np.zeros(t.shape + (3,))
@@ -385,28 +418,113 @@ class Trajectory:
             return {"distance": float(res.fun), "time": float(res.x)}
         return {"distance": float(dist[k]), "time": float(grid[k])}
 
-    def check_workspace(self, reach, dt=None):
-        """Raise :class:`PlanningError` naming the segment if a sample leaves the annulus ``reach``.
+    def _windows(self):
+        """Time windows between consecutive starts and ends of the segments' timing laws, with the
+        indices of the segments moving in each."""
+        edges = sorted({law.start for law in self.laws} | {law.end for law in self.laws})
+        out = []
+        for a, b in zip(edges[:-1], edges[1:]):
+            mid = 0.5 * (a + b)
+            moving = [j for j, law in enumerate(self.laws) if law.start < mid < law.end]
+            if moving:
+                out.append((a, b, moving))
+        return out
+
+    def _radius(self, t):
+        return np.linalg.norm(self.sample(t).p[..., :2], axis=-1)
+
+    def _extremes(self, windows, n=64, rounds=5):
+        """Smallest and largest horizontal distance over each window ``(a, b)``: ``n`` samples per
+        window, then ``rounds`` of ``n`` samples around the extreme one (the bracket shrinks by
+        ``n / 2`` each round), all windows in one vectorised call per round.
+
+        Returns a list of ``((r_min, t_min), (r_max, t_max))``.
+        """
+        a = np.array([w[0] for w in windows])
+        b = np.array([w[1] for w in windows])
+        lo, hi = np.repeat(a, 2), np.repeat(b, 2)  # rows 2i: minimum of window i, 2i + 1: maximum
+        sign = np.tile([1.0, -1.0], len(windows))
+        best_r, best_t = np.full(len(lo), np.inf), np.zeros(len(lo))
+        for _ in range(rounds + 1):
+            grid = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, n + 1)
+            r = sign[:, None] * self._radius(grid)
+            k = np.argmin(r, axis=1)
+            rows = np.arange(len(lo))
+            better = r[rows, k] < best_r
+            best_r = np.where(better, r[rows, k], best_r)
+            best_t = np.where(better, grid[rows, k], best_t)
+            step = (hi - lo) / n
+            lo, hi = np.maximum(grid[rows, k] - step, lo), np.minimum(grid[rows, k] + step, hi)
+        best_r = sign * best_r
+        return [((float(best_r[2 * i]), float(best_t[2 * i])), (float(best_r[2 * i + 1]), float(best_t[2 * i + 1])))
+                for i in range(len(windows))]  # fmt: skip
+
+    def _pieces(self):
+        """Horizontal-distance extremes piece by piece, in time order: a list of
+        ``(segment, (r_min, t_min), (r_max, t_max))``, one per point and per time window."""
+        pieces = []
+        for i, p in enumerate(self.points):  # every point is a position held at rest or passed
+            r = float(np.linalg.norm(p["position"][:2]))
+            pieces.append((max(i - 1, 0), (r, p["time"]), (r, p["time"])))
+        sampled = []
+        for a, b, moving in self._windows():
+            if len(moving) == 1 and self.curves[moving[0]].kind == "line":
+                law, line = self.laws[moving[0]], self.curves[moving[0]]
+                s_a, s_b = (float(law.evaluate(x)[0]) for x in (a, b))
+                pa, pb = (line.p0 + line.length * s * line.direction for s in (s_a, s_b))
+                d = (pb - pa)[:2]
+                u = 0.0 if d @ d == 0 else float(np.clip(-(pa[:2] @ d) / (d @ d), 0.0, 1.0))
+                r_near = float(np.linalg.norm(pa[:2] + u * d))
+                ra, rb = float(np.linalg.norm(pa[:2])), float(np.linalg.norm(pb[:2]))
+                # the time of the nearest point is interpolated (for messages only)
+                pieces.append((moving[0], (r_near, a + u * (b - a)), max((ra, a), (rb, b))))
+            else:
+                sampled.append((a, b, moving[0]))
+        if sampled:
+            for (_, _, j), (w_lo, w_hi) in zip(sampled, self._extremes([w[:2] for w in sampled])):
+                pieces.append((j, w_lo, w_hi))
+        return sorted(pieces, key=lambda piece: min(piece[1][1], piece[2][1]))
+
+    def radius_range(self):
+        """Smallest and largest horizontal distance from the base axis along the whole trajectory.
+
+        The cost is bounded per segment, independent of the duration: the trajectory splits into
+        windows between the starts and ends of the segments' timing laws (at most ``2 n - 1``).
+        Where a single straight segment moves, the extremes follow in closed form (the closest
+        point of the chord's horizontal projection to the axis, and the farther end); elsewhere
+        (circles, spline pieces, and via blends where two segments superpose) 64 samples per window
+        and five rounds of 64 samples around the extreme one locate them to ``1e-8`` of the
+        window's length.
+
+        Returns
+        -------
+        ((r_min, t_min), (r_max, t_max)) : floats, m and s
+        """
+        pieces = self._pieces()
+        return min(p[1] for p in pieces), max(p[2] for p in pieces)
+
+    def check_workspace(self, reach):
+        """Raise :class:`PlanningError` naming the segment if the end-effector leaves the annulus ``reach``.
 
         Parameters
         ----------
         reach : (float, float)
-            Reachable horizontal distances from the base axis ``(r_min, r_max)``, m.
-        dt : float, optional
-            Sampling step, s; default ``duration / 20000`` (at most 2 ms).
+            Reachable horizontal distances from the base axis ``(r_min, r_max)``, m (finite,
+            ``0 <= r_min < r_max``).
+
+        Notes
+        -----
+        The extremes come from :meth:`radius_range`'s pieces (a cost bounded per segment, not per
+        time step); the first piece in time that leaves the annulus is reported.
         """
-        span = self.duration - self.start
-        dt = min(2e-3, span / 20000) if dt is None else dt
-        t = np.linspace(self.start, self.duration, int(math.ceil(span / dt)) + 1)
-        r = np.linalg.norm(self.sample(t).p[:, :2], axis=-1)
-        bad = (r > reach[1] * (1 + 1e-12)) | (r < reach[0] * (1 - 1e-12))
-        if np.any(bad):
-            k = int(np.argmax(bad))
-            j = self.segment_at(t[k])
-            raise PlanningError(
-                f"segments[{j}] (points[{j}] -> points[{j + 1}]) leaves the workspace: at t = {t[k]:.4f} s the "
-                f"end-effector is {r[k]:.4f} m from the base axis, outside [{reach[0]:.4g}, {reach[1]:.4g}] m"
-            )
+        reach = check_reach(reach)
+        for j, (r_lo, t_lo), (r_hi, t_hi) in self._pieces():
+            for r, t in ((r_hi, t_hi), (r_lo, t_lo)):
+                if r > reach[1] * (1 + 1e-12) or r < reach[0] * (1 - 1e-12):
+                    raise PlanningError(
+                        f"segments[{j}] (points[{j}] -> points[{j + 1}]) leaves the workspace: at t = {t:.4f} s "
+                        f"the end-effector is {r:.4f} m from the base axis, outside [{reach[0]:.4g}, {reach[1]:.4g}] m"
+                    )
 
 
 def plan(points, segments, reach=None):
@@ -419,8 +537,9 @@ def plan(points, segments, reach=None):
     segments : list of PathSegment, dict or float
         ``len(points) - 1`` segments (a bare number is a curvature with default timing fractions).
     reach : (float, float), optional
-        Workspace annulus ``(r_min, r_max)`` in m to check every sample against (e.g.
-        ``Scara().reach``); ``None`` skips the check.
+        Workspace annulus ``(r_min, r_max)`` in m (finite, ``0 <= r_min < r_max``) the whole path
+        must stay in (e.g. ``Scara().reach``; see :meth:`Trajectory.check_workspace`); ``None``
+        skips the check.
 
     Returns
     -------
@@ -438,6 +557,8 @@ def plan(points, segments, reach=None):
     >>> s.p.round(12).tolist(), float(s.phi)
     ([0.7, 0.2, 0.3], 1.0)
     """
+    if reach is not None:
+        reach = check_reach(reach)
     pts, segs = _validate(points, segments)
     curves = _build_curves(pts, segs)
     laws = _build_laws(pts, segs)

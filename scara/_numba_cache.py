@@ -1,0 +1,117 @@
+"""Where numba caches the package's compiled kernels, chosen before anything is compiled.
+
+Every module that compiles with numba imports this module first and passes ``cache=ENABLED``
+to ``njit``. The choice, made once per process:
+
+1. ``NUMBA_CACHE_DIR`` set by the user: numba uses it (nothing is changed).
+2. The package folder is writable: numba's default, ``__pycache__`` beside each source file
+   (where a shipped warm cache also lives).
+3. The package folder is not writable (a system-wide or container install): the per-user
+   directory ``$XDG_CACHE_HOME/scara-numba`` (default ``~/.cache/scara-numba``) becomes
+   ``NUMBA_CACHE_DIR`` for this process (and its children), after copying into it the shipped
+   cache files of the package's ``__pycache__`` folders that are missing there or newer than
+   its copies, so a warm cache still loads instead of recompiling. Numba then also caches other
+   code of the same process there.
+4. Nothing writable: caching is switched off, with one :class:`RuntimeWarning`; the kernels
+   compile in every new process (seconds).
+
+The outcome is in :data:`MODE` (``"user"``, ``"package"``, ``"per-user"``, ``"off"``) and
+:data:`CACHE_DIR` (the directory used, or ``None`` when caching is off).
+"""
+
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import warnings
+from pathlib import Path
+
+__all__ = ["CACHE_DIR", "ENABLED", "MODE", "PACKAGE_DIR", "cache_subpath", "user_cache_root"]
+
+ENV = "NUMBA_CACHE_DIR"
+PACKAGE_DIR = Path(os.path.abspath(os.path.dirname(__file__)))  # as numba spells source paths
+_CACHE_SUFFIXES = (".nbi", ".nbc")
+
+
+def _writable(directory):
+    """Whether files can be created in ``directory`` (created if missing), tested as numba does."""
+    try:
+        os.makedirs(directory, exist_ok=True)
+        tempfile.TemporaryFile(dir=directory).close()
+    except OSError:
+        return False
+    return True
+
+
+def _source_dirs():
+    """Folders of the package that hold Python sources (each has its own ``__pycache__``)."""
+    dirs = []
+    for root, subdirs, files in os.walk(PACKAGE_DIR):
+        subdirs[:] = sorted(d for d in subdirs if d != "__pycache__" and not d.startswith("."))
+        if any(f.endswith(".py") for f in files):
+            dirs.append(Path(root))
+    return dirs
+
+
+def cache_subpath(directory):
+    """The sub-folder numba uses under ``NUMBA_CACHE_DIR`` for sources in ``directory``.
+
+    Numba's rule (``_CacheLocator.get_suitable_cache_subpath``): the folder's name, ``_``, and the
+    SHA-1 of its absolute path.
+    """
+    path = os.path.abspath(directory)
+    return "_".join([os.path.split(path)[-1], hashlib.sha1(path.encode()).hexdigest()])
+
+
+def user_cache_root():
+    """The per-user cache folder: ``$XDG_CACHE_HOME/scara-numba`` or ``~/.cache/scara-numba``."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "scara-numba"
+
+
+def _seed(root, dirs):
+    """Copy the shipped cache files of ``dirs``' ``__pycache__`` into ``root`` where missing or older."""
+    for d in dirs:
+        shipped = d / "__pycache__"
+        if not shipped.is_dir():
+            continue
+        target = root / cache_subpath(d)
+        for src in shipped.iterdir():
+            if src.suffix not in _CACHE_SUFFIXES:
+                continue
+            dst = target / src.name
+            try:
+                if not dst.exists() or dst.stat().st_mtime < src.stat().st_mtime:
+                    target.mkdir(parents=True, exist_ok=True)
+                    shutil.copy2(src, dst)
+            except OSError:  # an unreadable shipped file: numba compiles that function instead
+                continue
+
+
+def _configure():
+    if os.environ.get(ENV):
+        return "user", os.environ[ENV]
+    dirs = _source_dirs()
+    if all(_writable(d / "__pycache__") for d in dirs):
+        return "package", str(PACKAGE_DIR)
+    root = user_cache_root()
+    if _writable(root):
+        _seed(root, dirs)
+        os.environ[ENV] = str(root)
+        if "numba" in sys.modules:  # numba read its configuration at import: read it again
+            from numba.core import config
+
+            config.reload_config()
+        return "per-user", str(root)
+    warnings.warn(
+        f"scara: neither the package folder {PACKAGE_DIR} nor {root} is writable, so numba's cache is off "
+        f"and the kernels compile in every process; set {ENV} to a writable folder to cache them",
+        RuntimeWarning,
+        stacklevel=2,
+    )
+    return "off", None
+
+
+MODE, CACHE_DIR = _configure()
+ENABLED = MODE != "off"
