@@ -339,6 +339,8 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
     """
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
+    if K is not None:
+        K = real_array(K, "K")
     if method == "transpose":
         if jjt_max is None:
             raise ScaraValueError("the transpose method's stability needs jjt_max (transpose_gain_eigenvalue)")
@@ -363,7 +365,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         return Stability(bool(ok), float(rho), msg + (" < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"))
     if K is None:
         raise ScaraValueError(f"method {method!r} needs the gain K")
-    Kdt = real_array(K, "K") * dt
+    Kdt = K * dt
     rho = float(np.max(np.abs(1.0 - Kdt)))
     ok = bool(np.all((Kdt > 0) & (Kdt < 2)))
     msg = f"{method}: K dt = {np.array2string(Kdt, precision=4)}; stable for 0 < K dt < 2"

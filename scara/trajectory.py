@@ -58,6 +58,8 @@ def _advances(advances):
         if i not in via:
             raise PlanningError(f"advances[{i}]: point {i} is a path point; only the via points {via} have an advance")
         out[i] = real_scalar(value, f"advances[{i}]", low=0.0, high=100.0, unit="%")
+        if out[i] == 100.0:
+            raise PlanningError(f"advances[{i}] must be in [0, 100) percent, got {value!r}")
     return out
 
 
