@@ -9,13 +9,14 @@ with ``h = env(t, q, qd, x, xd, env_params)`` added by :func:`add_wrench` only w
 attached (free space costs nothing).
 """
 
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import compiled as _c
 
 __all__ = ["add_wrench", "pose_into", "wrench_into"]
 
-_jit = njit(cache=True, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 @_jit
