@@ -60,10 +60,13 @@ book: venv npm
 
 # pytest exits non-zero on failures and with 5 when it collects nothing:
 # both stop make.
-# The browser test runs after the rest, on its own, so that page loads do not compete with the
-# notebooks that nbval executes on the two workers.
+# Each notebook executes once per `make test`: in the book build (which fails on any cell error).
+# tests/test_notebook_outputs.py then makes nbval's comparison of the marked cells on the build's
+# executed copies (_build/jupyter_execute) instead of executing every notebook again with
+# `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
+# The browser test runs after the rest, on its own.
 test: venv npm chromium book
-	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests notebooks
+	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests
 	$(PYTHON) -m pytest -p no:randomly tests/browser
 
 lab: venv

@@ -41,7 +41,8 @@ bibtex_bibfiles:
   - book/references.bib
 
 html:
-  favicon: ""
+  # a tiny committed SVG: without it browsers ask for /favicon.ico and log a 404
+  favicon: book/favicon.svg
   use_edit_page_button: false
   use_repository_button: false
   use_issues_button: false
@@ -75,6 +76,15 @@ latex:
 
 sphinx:
   config:
+    # numeric labels [1], [2], ... sorted by author: the report has no year
+    # (an "alpha" label would read [Not]) and the alpha label of {\AA}str{\"o}m
+    # reads [AAstromM09]
+    bibtex_default_style: plain
+    bibtex_reference_style: label
+    html_context:
+      # the pydata theme's script reads the page's data-mode from this; left
+      # empty it logs "Got invalid theme mode" on every page
+      default_mode: light
     # The full extension list (it replaces Jupyter Book's default list): the
     # defaults minus sphinx_thebe (its pages would name an online script) and
     # sphinx.ext.intersphinx (it would fetch inventories at build time).
@@ -91,6 +101,8 @@ sphinx:
       - sphinx.ext.autodoc
       - sphinx.ext.napoleon
       - sphinx.ext.autosummary
+      # [source] links from the API page to the highlighted package source, on this site
+      - sphinx.ext.viewcode
       - sphinx_multitoc_numbering
     # a notebook cell that raises fails the build
     nb_execution_raise_on_error: true
@@ -103,12 +115,19 @@ sphinx:
     # Widget pages load only the standalone HTML manager: embed.js bundles the
     # base, controls and output widgets and needs no require.js (embed-amd.js
     # is an AMD module that would need require.js and a CDN for other widgets).
+    # mathjax-hub-shim.js comes first: embed.js typesets widget labels through
+    # MathJax 2's MathJax.Hub.Queue, which MathJax 3 does not have; the shim
+    # (written by book/vendor.py) forwards it to MathJax 3's typesetPromise.
     nb_ipywidgets_js:
+      ../assets/mathjax-hub-shim.js: {}
       ../assets/html-manager/embed.js: {}
     # numpydoc-style docstrings in scara
     napoleon_google_docstring: false
     napoleon_numpy_docstring: true
     napoleon_use_rtype: false
+    # keep "q, qd : array_like" as one entry (with use_param the description
+    # would be repeated under each name)
+    napoleon_use_param: false
     autodoc_member_order: bysource
     autodoc_typehints: description
     autosummary_generate: false

@@ -1,7 +1,7 @@
 # Table of contents of the SCARA robot-control book (Jupyter Book 1.x).
 #
 # Order of the course (one notebook per section, in report order); add each
-# notebook to the "Model"/later parts as it is written:
+# notebook to its part as it is written:
 #   notebooks/00_model                     the symbolic model (Appendix A)
 #   notebooks/01_manipulability            manipulability ellipsoids
 #   notebooks/02_trajectory                trajectory planning (and Appendix B)
@@ -11,19 +11,32 @@
 #   notebooks/06_adaptive_control          adaptive control
 #   notebooks/07_impedance_force_control   impedance and force control
 #   notebooks/08_potentials                artificial potentials
-# then the back matter: book/references, book/api.
+# then the conclusion and the back matter: book/references, book/api.
+#
+# The chapters are numbered across parts (html.use_multitoc_numbering in
+# _config.yml): the parts with `numbered: true` count on from one another; the
+# intro (the root), "Getting started" and "Reference" are not numbered.
 format: jb-book
 root: book/intro
 parts:
+  - caption: Getting started
+    chapters:
+      - file: book/how_to_run
   - caption: Model
+    numbered: true
     chapters:
       - file: notebooks/00_model
   - caption: Kinematics
+    numbered: true
     chapters:
       - file: notebooks/01_manipulability
       - file: notebooks/02_trajectory
       - file: notebooks/03_inverse_kinematics
       - file: notebooks/04_redundancy
+  - caption: Conclusion
+    numbered: true
+    chapters:
+      - file: book/conclusion
   - caption: Reference
     chapters:
       - file: book/errata

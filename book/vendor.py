@@ -8,6 +8,7 @@ are installed from the pinned ``package.json`` / ``package-lock.json`` with
 
     _build/html/assets/html-manager/embed.js       (+ the font files it loads)
     _build/html/assets/mathjax/tex-chtml.js        (+ input, output, ui, a11y, sre)
+    _build/html/assets/mathjax-hub-shim.js         (written here, see MATHJAX_HUB_SHIM)
 
 Usage (from the repository root, after ``npm ci``)::
 
@@ -47,6 +48,51 @@ ITEMS: list[tuple[str, str]] = [
     (f"{MATHJAX}/sre", "mathjax/sre"),
     ("mathjax/LICENSE", "mathjax/LICENSE"),
 ]
+# embed.js (html-manager 1.0.x) typesets widget descriptions with MathJax 2's API,
+# ``MathJax.Hub.Queue(["Typeset", MathJax.Hub, element])``, whenever ``window.MathJax``
+# exists. The site loads MathJax 3, which has no ``Hub``: every widget page threw
+# "Cannot read properties of undefined (reading 'Queue')". This shim, loaded before
+# embed.js, gives whatever object is (or later becomes) ``window.MathJax`` a ``Hub``
+# whose ``Queue`` typesets the element with MathJax 3 once MathJax 3 has started.
+# Before MathJax 3 is ready there is nothing to do: its start-up typesets the page.
+MATHJAX_HUB_SHIM = """\
+/* MathJax 2 -> 3 bridge for the ipywidgets HTML manager (written by book/vendor.py). */
+(function () {
+  "use strict";
+  function typeset(element) {
+    var mj = window.MathJax;
+    if (!mj || !mj.startup || !mj.startup.promise || typeof mj.typesetPromise !== "function") {
+      return;
+    }
+    mj.startup.promise
+      .then(function () { return mj.typesetPromise(element ? [element] : undefined); })
+      .catch(function (err) { console.warn("MathJax typeset of a widget failed:", err); });
+  }
+  var hub = {
+    Queue: function () {
+      for (var i = 0; i < arguments.length; i++) {
+        var job = arguments[i];
+        if (Array.isArray(job) && job[0] === "Typeset") { typeset(job[2]); }
+        else if (typeof job === "function") { job(); }
+      }
+    }
+  };
+  function withHub(mj) {
+    if (mj && typeof mj === "object" && !Object.prototype.hasOwnProperty.call(mj, "Hub")) {
+      Object.defineProperty(mj, "Hub", { value: hub, enumerable: false, configurable: true });
+    }
+    return mj;
+  }
+  var current = withHub(window.MathJax);
+  Object.defineProperty(window, "MathJax", {
+    configurable: true,
+    enumerable: true,
+    get: function () { return current; },
+    set: function (value) { current = withHub(value); }
+  });
+})();
+"""
+
 # Font files of the widget bundle (Font Awesome, used by buttons and icons).
 FONT_SUFFIXES = (".woff2", ".woff", ".ttf", ".eot", ".svg")
 
@@ -66,6 +112,7 @@ def main() -> int:
         shutil.rmtree(DEST)
     for src, dst in ITEMS:
         _copy(NODE_MODULES / src, DEST / dst)
+    (DEST / "mathjax-hub-shim.js").write_text(MATHJAX_HUB_SHIM, encoding="utf-8")
     fonts = [p for p in (NODE_MODULES / HTML_MANAGER).iterdir() if p.suffix in FONT_SUFFIXES]
     for font in fonts:
         _copy(font, DEST / "html-manager" / font.name)

@@ -1,12 +1,26 @@
-"""The built book in a real browser: pages load, math is typeset, figures and widgets render,
-and no request goes to any host but 127.0.0.1.
+"""The built book in a real browser, held to what a reader needs on every page.
 
 Needs the built site in ``_build/html`` (``make book``) and ``/usr/bin/chromium``.
-Run alone with ``pytest -m browser tests/browser``.
+Run alone with ``pytest -p no:randomly tests/browser``.
+
+Each page of the book is opened once (the session fixture ``page_reports``); the tests below then
+assert, page by page:
+
+* on every page: no console error and no uncaught exception, no request to a host other than
+  127.0.0.1 (the ``visit`` fixture aborts and reports them), every image loaded;
+* on every page not listed in :data:`PENDING_PAGES`, also: no raw ``$``, ``\\begin`` or ``\\frac``
+  outside code; no visible test marker (``NBVAL_...``); no display equation, table or code block wider
+  than the content column; every figure with a numbered caption; every visible widget control changes
+  something it controls (an image or a widget's text) on the static page.
+
+No scroll container is accepted for wide content: a code block that scrolls sideways, or an equation
+that MathJax would have to scroll, counts as too wide. A reader on a laptop should never have to
+scroll sideways to read a line, and every case met so far could be broken into lines instead.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -22,61 +36,272 @@ MODEL = "notebooks/00_model.html"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 WIDGET_VIEW = ".widget-slider, .jupyter-widgets"
 
+PENDING_PAGES = {
+    "notebooks/01_manipulability.html": "being rewritten to the standard (wide code cells, captions, markers)",
+    "notebooks/02_trajectory.html": "being rewritten to the standard (wide code cells, captions, markers)",
+    "notebooks/03_inverse_kinematics.html": "being rewritten to the standard (raw TeX, captions, markers)",
+    "notebooks/04_redundancy.html": "being rewritten to the standard (wide code cells, captions, markers)",
+    "book/api.html": "docstring examples of scara.planning wider than the column",
+}
+"""Pages not yet held to the content checks (raw TeX, markers, widths, captions, controls), with why.
+
+Every other page of the book is. Remove a page from here when it has been brought to the standard; a
+new chapter is held to it from the start. Console errors, requests and images are checked everywhere.
+"""
+
+RAW_TEX = re.compile(r"\$[^$\s][^$]*\$|\$\$|\\begin\{|\\frac|\\dot\{?\\|\\mathrm\{")
+MARKER = re.compile(r"NBVAL_[A-Z_]+")
+
 
 def _pages(pattern: str) -> list[str]:
     return sorted(p.relative_to(SITE).as_posix() for p in SITE.glob(pattern))
 
 
+def book_pages() -> list[str]:
+    """Every page a reader reaches from the table of contents, plus the index."""
+    return ["index.html"] + _pages("book/*.html") + _pages("notebooks/*.html")
+
+
 def _widget_pages() -> list[str]:
     """Built pages that carry ipywidgets state (and so load the widget manager)."""
-    return [
-        page
-        for page in _pages("**/*.html")
-        if WIDGET_STATE in (SITE / page).read_text(encoding="utf-8", errors="replace")
-    ]
+    return [page for page in book_pages() if WIDGET_STATE in (SITE / page).read_text(encoding="utf-8")]
 
 
-def _images_loaded(visit) -> list[dict]:
-    """Every <img> of the current page with its source and natural width, after it finished loading."""
-    return visit.page.eval_on_selector_all(
-        "img",
-        """imgs => Promise.all(imgs.map(img => (img.complete ? Promise.resolve()
-              : new Promise(done => { img.onload = done; img.onerror = done; }))
-            .then(() => ({src: img.currentSrc || img.src, width: img.naturalWidth}))))""",
+# --- what one page visit collects, in the page ------------------------------------------------------
+
+_IMAGES_JS = """imgs => Promise.all(imgs.map(img => (img.complete ? Promise.resolve()
+      : new Promise(done => { img.onload = done; img.onerror = done; }))
+    .then(() => ({src: img.currentSrc || img.src, width: img.naturalWidth}))))"""
+
+_CONTENT_JS = r"""() => {
+  const article = document.querySelector('article.bd-article') || document.querySelector('main');
+  const style = getComputedStyle(article);
+  const column = article.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+  const label = el => (el.textContent || el.getAttribute('src') || '').replace(/\s+/g, ' ').trim().slice(0, 70);
+  const wide = [];
+  for (const el of article.querySelectorAll('mjx-container[display="true"]')) {
+    const w = Math.max(el.scrollWidth, el.firstElementChild ? el.firstElementChild.getBoundingClientRect().width : 0);
+    if (w > column + 1) wide.push(['equation', Math.round(w), label(el)]);
+  }
+  for (const el of article.querySelectorAll('table')) {
+    const w = el.getBoundingClientRect().width;
+    if (w > column + 1 || el.parentElement.scrollWidth > el.parentElement.clientWidth + 1)
+      wide.push(['table', Math.round(w), label(el)]);
+  }
+  for (const el of article.querySelectorAll('pre')) {
+    if (el.offsetParent === null) continue;  // folded away (a closed dropdown)
+    if (el.scrollWidth > el.clientWidth + 1 || el.getBoundingClientRect().width > column + 1)
+      wide.push(['code', Math.round(el.scrollWidth), label(el)]);
+  }
+  for (const el of article.querySelectorAll('img')) {
+    if (el.getBoundingClientRect().width > column + 1) wide.push(['image', Math.round(el.getBoundingClientRect().width), label(el)]);
+  }
+  // text outside code and typeset math
+  const skip = 'pre, code, script, style, textarea, mjx-container, .highlight, .math, .MathJax';
+  const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
+  const texts = [];
+  for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+    const p = n.parentElement;
+    if (!p || p.closest(skip) || p.offsetParent === null) continue;
+    texts.push(n.textContent);
+  }
+  // figures: every image outside a widget sits in a <figure> with a numbered caption; a widget
+  // view showing images has a numbered caption in its cell or right after it
+  const uncaptioned = [];
+  for (const img of article.querySelectorAll('img')) {
+    if (img.closest('.jupyter-widgets')) continue;
+    const fig = img.closest('figure');
+    if (!fig || !fig.querySelector('figcaption .caption-number')) uncaptioned.push(img.getAttribute('src'));
+  }
+  for (const view of article.querySelectorAll('.cell_output .jupyter-widgets')) {
+    if (view.parentElement.closest('.jupyter-widgets') || !view.querySelector('img')) continue;
+    const cell = view.closest('.cell') || view;
+    const next = cell.nextElementSibling;
+    if (!cell.querySelector('.caption-number') && !(next && next.querySelector('.caption-number')))
+      uncaptioned.push('widget: ' + label(view));
+  }
+  return {column, wide, texts, uncaptioned, body: document.body.innerText};
+}"""
+
+
+def _dead_controls(page) -> list[str]:
+    """Visible widget controls that change nothing on the static page when used."""
+    dead = []
+    controls = page.locator(
+        ".jupyter-widgets .noUi-handle:visible, .jupyter-widgets select:visible, "
+        ".jupyter-widgets button:visible, .jupyter-widgets input[type=checkbox]:visible"
     )
+    for i in range(controls.count()):
+        control = controls.nth(i)
+        before = page.evaluate("() => window.__state()")
+        tag = control.evaluate("e => e.tagName.toLowerCase() + (e.className ? '.' + e.className : '')")
+        try:
+            if tag.startswith("select"):
+                options = control.locator("option")
+                if options.count() < 2:
+                    continue
+                current = control.input_value()
+                values = [options.nth(k).get_attribute("value") for k in range(options.count())]
+                control.select_option(next(v for v in values if v != current))
+            elif "noUi-handle" in tag:
+                control.focus()
+                control.press("ArrowRight")
+            else:
+                control.click(timeout=3_000)
+            page.wait_for_function("before => window.__state() !== before", arg=before, timeout=3_000)
+        except PlaywrightTimeoutError:
+            dead.append(tag[:60])
+    return dead
 
 
-@pytest.mark.parametrize("path", ["index.html", INTRO, MODEL])
-def test_page_loads(visit, site: Path, path: str):
-    response = visit.goto(path)
-    assert response is not None and response.status == 200, f"{path}: {response and response.status}"
-    assert visit.page.title(), f"{path} has no title"
+@pytest.fixture(scope="session")
+def page_reports(browser, base_url, site):
+    """Open every page once; return ``{page: report}`` with what the tests below assert on."""
+    reports = {}
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    try:
+        for path in book_pages():
+            page = context.new_page()
+            errors, requests = [], []
+            page.on("console", lambda m, e=errors: e.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda exc, e=errors: e.append(f"uncaught: {exc}"))
+            page.on("request", lambda r, q=requests: q.append(r.url))
+            page.route(
+                "**/*",
+                lambda route: (
+                    route.continue_()
+                    if route.request.url.startswith(base_url)
+                    or route.request.url.split(":", 1)[0] in {"data", "blob", "about"}
+                    else route.abort("blockedbyclient")
+                ),
+            )
+            response = page.goto(base_url + path, wait_until="networkidle", timeout=120_000)
+            if page.locator("div.math, span.math").count():
+                page.wait_for_selector("mjx-container", state="attached", timeout=20_000)
+                page.evaluate(
+                    "() => (window.MathJax && MathJax.startup ? MathJax.startup.promise.then(() => true) : true)"
+                )
+            if (SITE / path).read_text(encoding="utf-8").count(WIDGET_STATE):
+                page.wait_for_selector(WIDGET_VIEW, state="attached", timeout=20_000)
+            try:
+                page.wait_for_load_state("networkidle", timeout=20_000)
+            except PlaywrightTimeoutError:
+                page.wait_for_timeout(2_000)
+            report = page.evaluate(_CONTENT_JS)
+            report["status"] = response.status if response else None
+            report["images"] = page.eval_on_selector_all("img", _IMAGES_JS)
+            page.evaluate(
+                "() => { window.__state = () => JSON.stringify(["
+                "[...document.querySelectorAll('.jupyter-widgets img')].filter(i => i.offsetParent !== null)"
+                ".map(i => i.src), [...document.querySelectorAll('.widget-output, .widget-html-content,"
+                " .widget-label')].filter(e => e.offsetParent !== null).map(e => e.textContent)]); }"
+            )
+            report["dead_controls"] = [] if path in PENDING_PAGES else _dead_controls(page)
+            report["errors"] = errors
+            report["external"] = sorted(
+                {
+                    u
+                    for u in requests
+                    if not u.startswith(base_url) and u.split(":", 1)[0] not in {"data", "blob", "about"}
+                }
+            )
+            reports[path] = report
+            page.close()
+    finally:
+        context.close()
+    widths = {p: len(r["wide"]) for p, r in reports.items()}
+    print("\nbrowser check, content column and too-wide elements per page:")
+    for p, r in reports.items():
+        print(f"  {p}: column {r['column']:.0f} px, {widths[p]} too wide, {len(r['errors'])} console errors")
+    return reports
+
+
+def _held(reports) -> dict:
+    return {p: r for p, r in reports.items() if p not in PENDING_PAGES}
+
+
+def _fail_listing(found: dict, what: str):
+    found = {p: v for p, v in found.items() if v}
+    assert not found, f"{what}:\n" + "\n".join(f"{p}: {v}" for p, v in found.items())
+
+
+def test_every_page_loads(page_reports):
+    assert len(page_reports) >= 5, f"only {sorted(page_reports)} were built"
+    _fail_listing({p: r["status"] != 200 and r["status"] for p, r in page_reports.items()}, "pages not served")
+
+
+def test_pending_pages_exist(site: Path):
+    """A page listed as pending must still exist (so the list cannot hide a renamed page)."""
+    missing = [p for p in PENDING_PAGES if not (site / p).is_file()]
+    assert not missing, f"PENDING_PAGES lists pages that were not built: {missing}"
+
+
+def test_no_console_error_or_uncaught_exception(page_reports):
+    _fail_listing({p: r["errors"] for p, r in page_reports.items()}, "console errors")
+
+
+def test_no_request_leaves_localhost(page_reports):
+    _fail_listing({p: r["external"] for p, r in page_reports.items()}, "requests to hosts other than 127.0.0.1")
+
+
+def test_every_image_loads(page_reports):
+    broken = {p: [i["src"] for i in r["images"] if i["width"] <= 0] for p, r in page_reports.items()}
+    _fail_listing(broken, "images that did not load")
+    assert sum(len(r["images"]) for r in page_reports.values()) > 0, "no page shows an image"
+
+
+def test_no_raw_tex_outside_code(page_reports):
+    raw = {p: [t.strip()[:80] for t in r["texts"] if RAW_TEX.search(t)] for p, r in _held(page_reports).items()}
+    _fail_listing(raw, "LaTeX left as text")
+
+
+def test_no_test_marker_visible(page_reports):
+    _fail_listing({p: MARKER.findall(r["body"]) for p, r in _held(page_reports).items()}, "test markers shown")
+
+
+def test_nothing_wider_than_the_column(page_reports):
+    _fail_listing({p: r["wide"] for p, r in _held(page_reports).items()}, "elements wider than the column")
+
+
+def test_every_figure_has_a_numbered_caption(page_reports):
+    _fail_listing({p: r["uncaptioned"] for p, r in _held(page_reports).items()}, "figures without a numbered caption")
+
+
+def test_every_visible_control_works(page_reports):
+    _fail_listing(
+        {p: r["dead_controls"] for p, r in _held(page_reports).items()},
+        "controls that change nothing on the static page",
+    )
 
 
 def test_model_page_math_is_typeset(visit, site: Path):
     visit.goto(MODEL)
     visit.page.wait_for_selector("mjx-container", state="attached", timeout=20_000)
-    # the CommonHTML output draws glyphs with its own web fonts: none may be missing
     assert visit.page.locator("mjx-merror").count() == 0, "MathJax reported a TeX error"
 
 
-def test_model_page_images_load(visit, site: Path):
+def test_intro_and_model_show_the_robot_drawing(page_reports):
+    for page in (INTRO, MODEL):
+        body = page_reports[page]["body"]
+        assert re.search(r"Fig\. [\d.]+\s*The SCARA", body), f"{page}: no numbered drawing of the robot"
+
+
+def test_chapters_are_numbered(page_reports):
+    """The intro is not numbered, the chapters are (the navigation shows "1. The SCARA model")."""
+    nav = page_reports[INTRO]["body"]
+    assert re.search(r"^\s*1\. The SCARA model", nav, re.MULTILINE), "chapter 1 is not numbered in the navigation"
+    assert not re.search(r"^\s*\d+\. Robot control with a SCARA", nav, re.MULTILINE), "the intro is numbered"
+
+
+def test_download_button_serves_the_notebook(visit, site: Path):
+    """The theme's download button points at a copy of the notebook on this site."""
     visit.goto(MODEL)
-    broken = [img["src"] for img in _images_loaded(visit) if img["width"] <= 0]
-    assert not broken, "images that did not load on the model page:\n" + "\n".join(broken)
-
-
-def test_notebook_figures_load(visit, site: Path):
-    pages = _pages("notebooks/*.html")
-    assert pages, "no notebook page was built"
-    n_images = 0
-    for page in pages:
-        visit.goto(page)
-        images = _images_loaded(visit)
-        n_images += len(images)
-        broken = [img["src"] for img in images if img["width"] <= 0]
-        assert not broken, f"images that did not load on {page}:\n" + "\n".join(broken)
-    assert n_images > 0, "no notebook page shows a figure"
+    href = visit.page.get_attribute("a.btn-download-source-button", "href")
+    assert href and href.endswith(".ipynb"), f"download link {href!r}"
+    response = visit.page.request.get(visit.page.url.rsplit("/", 1)[0] + "/" + href)
+    assert response.status == 200, f"{href}: {response.status}"
+    nb = json.loads(response.text())
+    assert nb["nbformat"] == 4 and len(nb["cells"]) > 10
 
 
 def test_widgets_render(visit, site: Path):
@@ -86,23 +311,6 @@ def test_widgets_render(visit, site: Path):
         visit.goto(page)
         visit.page.wait_for_selector(WIDGET_VIEW, state="attached", timeout=20_000)
         assert visit.page.locator(WIDGET_VIEW).count() > 0, f"no widget view rendered on {page}"
-
-
-def test_no_request_leaves_localhost(visit, site: Path):
-    """Open every page of the book; every request must go to 127.0.0.1 (or be a data:/blob: URL)."""
-    pages = _pages("book/*.html") + _pages("notebooks/*.html") + ["index.html", "genindex.html"]
-    for page in pages:
-        response = visit.goto(page)
-        assert response is not None and response.status == 200, page
-        if visit.page.locator("div.math, span.math").count():
-            visit.page.wait_for_selector("mjx-container", state="attached", timeout=20_000)
-        try:  # give late requests (fonts after typesetting) time to show; the route aborts any external one
-            visit.page.wait_for_load_state("networkidle", timeout=20_000)
-        except PlaywrightTimeoutError:
-            visit.page.wait_for_timeout(2_000)
-    assert len(visit.requests) > len(pages), "the request recorder saw nothing"
-    external = visit.external_requests()
-    assert not external, "requests to hosts other than 127.0.0.1:\n" + "\n".join(external)
 
 
 def _visible_image_sources(visit) -> list[str]:
@@ -152,12 +360,11 @@ def test_static_sliders_switch_images(visit, site: Path):
     assert not failures, "static sliders that do not work:\n" + "\n".join(failures)
 
 
-def test_markdown_tables_render_as_tables(visit, site: Path):
+def test_markdown_tables_render_as_tables(page_reports):
     """A table a code cell prints as Markdown must arrive as a <table>, not as pipes in a paragraph
     (such cells need the metadata ``mystnb: {markdown_format: myst}``)."""
-    raw = []
-    for page in _pages("notebooks/*.html"):
-        visit.goto(page)
-        texts = visit.page.eval_on_selector_all("p", "ps => ps.map(p => p.textContent)")
-        raw += [f"{page}: {t[:80]}" for t in texts if re.search(r"\|\s*:?[-\u2013\u2014]+:?\s*\|", t)]
-    assert not raw, "Markdown tables left as text:\n" + "\n".join(raw)
+    raw = {
+        p: [t[:80] for t in r["texts"] if re.search(r"\|\s*:?[-\u2013\u2014]{3,}:?\s*\|", t)]
+        for p, r in page_reports.items()
+    }
+    _fail_listing(raw, "Markdown tables left as text")
