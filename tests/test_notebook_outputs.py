@@ -17,6 +17,7 @@ executing it, while working on it.
 
 from __future__ import annotations
 
+import copy
 import re
 from collections import defaultdict
 from pathlib import Path
@@ -61,7 +62,8 @@ def _sanitize(value):
 def _flatten(outputs) -> dict:
     """nbval's comparison form: every kept key (``data`` flattened) to the list of its sanitized values."""
     flat = defaultdict(list)
-    for output in transform_streams_for_comparison(coalesce_streams(outputs)):
+    # nbval's coalesce_streams merges streams in place: work on a copy
+    for output in transform_streams_for_comparison(coalesce_streams(copy.deepcopy(outputs))):
         for key, value in output.items():
             if key in SKIP_COMPARE:
                 continue

@@ -8,8 +8,8 @@ none). A term that is a product with a long sum inside (``\\dot d_3^2 (a + b + .
 its inner sum broken over lines between ``\\Big(`` and ``\\Big)``. A matrix too wide for the column is
 shown with its long entries named (``c_{11}``, ...) and each named entry written out below.
 
-At the book's text size MathJax draws about 11 px per visible character, so the default width of 56
-characters keeps a line under about 620 px, inside the 688 px column.
+At the book's text size MathJax draws about 11 px per visible character, so the default width of 50
+characters keeps a line under about 560 px, inside the 688 px column.
 
 sympy is imported inside the functions, so importing :mod:`scara.viz` stays cheap.
 """
@@ -20,8 +20,8 @@ from .tables import latex
 
 __all__ = ["DEFAULT_WIDTH", "equation", "matrix_equations", "show", "show_matrix", "visible_length"]
 
-DEFAULT_WIDTH = 56
-"""Default budget of one equation line, in visible characters (about 620 px at the book's text size)."""
+DEFAULT_WIDTH = 50
+"""Default budget of one equation line, in visible characters (about 560 px at the text size)."""
 
 _IGNORED = re.compile(r"\\(left|right|Big|big|mathrm|operatorname|text|mathsf|quad|qquad|,|;|!)(?![a-zA-Z])")
 _COMMAND = re.compile(r"\\[a-zA-Z]+")
