@@ -49,7 +49,7 @@ def test_report_table(report):
     assert report.duration == 30.0
     assert len(report.points) == 10 and len(report.segments) == 9
     assert [s["kind"] for s in report.segments] == ["spline", "spline", "line", "circle", "line",
-                                                    "spline", "spline", "circle", "circle"]  # fmt: skip
+                                                    "spline", "spline", "circle", "circle"]
     assert {i: report.points[i]["name"] for i in PLACES} == PLACES
     assert [i for i, p in enumerate(report.points) if p["kind"] == "via"] == [3, 4, 6, 8]
     end = report.points[-1]["position"]
@@ -124,7 +124,7 @@ def test_report_each_segment_follows_its_trapezoid(report):
 
 
 def test_report_circles_radius_and_plane(report):
-    for j, curve in enumerate(report.curves):
+    for curve in report.curves:
         if curve.kind != "circle":
             continue
         sigma = np.linspace(0, curve.length, 501)
@@ -144,7 +144,7 @@ def test_report_circles_radius_and_plane(report):
 def test_circle_without_plane_uses_spline_midpoint():
     """Appendix B: the plane through the chord and the midpoint of the spline through all points."""
     pts = [PathPoint(0, (0.5, 0.0, 0.3)), PathPoint(2, (0.6, 0.3, 0.3)), PathPoint(4, (0.3, 0.5, 0.45)),
-           PathPoint(6, (0.0, 0.6, 0.4))]  # fmt: skip
+           PathPoint(6, (0.0, 0.6, 0.4))]
     traj = plan(pts, [0, PathSegment(1 / 0.2), 0])
     circle = traj.curves[1]
     from scara.planning.curves import spline_through
@@ -197,7 +197,7 @@ def test_random_tables_keep_the_guarantees(table):
         traj = plan(pts, segs, reach=Scara().reach)
     except PlanningError as exc:  # some random tables are invalid by construction: skip those
         assume(not any(w in str(exc) for w in ("workspace", "defines no plane", "parallel to the chord",
-                                               "before segments")))  # fmt: skip
+                                               "before segments")))
         raise
     _, s = _check_guarantees(traj)
     assert np.all(np.isfinite(Scara().ikine(s.x)))  # every sample has a closed-form IK solution
@@ -217,8 +217,8 @@ BAD = [
     ("decreasing times", lambda p: [p[0], p[1], PathPoint(1.0, (0.5, 0.2, 0.4))], [0, 0], r"points\[2\]\.time must be later"),
     ("NaN time", lambda p: [p[0], PathPoint(float("nan"), (0.5, 0.1, 0.4)), p[2]], [0, 0], r"points\[1\]\.time must be finite"),
     ("NaN coordinate", lambda p: [p[0], PathPoint(2.0, (0.5, float("nan"), 0.4)), p[2]], [0, 0], r"points\[1\]\.position must be finite"),
-    ("two coordinates", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1)), p[2]], [0, 0], r"points\[1\]\.position must have 3 entries"),
-    ("text coordinate", lambda p: [p[0], PathPoint(2.0, ("a", 0, 0)), p[2]], [0, 0], r"points\[1\]\.position must be 3 numbers"),
+    ("two coordinates", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1)), p[2]], [0, 0], r"points\[1\]\.position must have shape \(3,\), got shape \(2,\)"),
+    ("text coordinate", lambda p: [p[0], PathPoint(2.0, ("a", 0, 0)), p[2]], [0, 0], r"points\[1\]\.position must contain real numbers, got \('a', 0, 0\)"),
     ("unknown kind", lambda p: [p[0], PathPoint(2.0, (0.5, 0.1, 0.4), "corner"), p[2]], [0, 0], r"points\[1\]\.kind must be 'path' or 'via'"),
     ("via first", lambda p: [PathPoint(0.0, (0.5, 0, 0.4), "via", 10), p[1], p[2]], [0, 0], r"points\[0\]\.kind: the first and the last"),
     ("via last", lambda p: [p[0], p[1], PathPoint(4.0, (0.5, 0.2, 0.4), "via", 10)], [0, 0], r"points\[2\]\.kind: the first and the last"),
@@ -242,7 +242,7 @@ BAD = [
     ("bad segment row", lambda p: p, [0, "arc"], r"segments\[1\] must be a PathSegment, a dict or a curvature, got str"),
     ("outside the workspace", lambda p: [p[0], PathPoint(2.0, (0.95, 0.5, 0.4)), p[2]], [0, 0], r"segments\[0\] \(points\[0\] -> points\[1\]\) leaves the workspace"),
     ("advance before the previous segment", lambda p: [p[0], PathPoint(1.0, (0.5, 0.1, 0.4), "via", 90), PathPoint(20.0, (0.5, 0.2, 0.4))], [0, 0], r"points\[1\]\.advance: 90\.0 % makes segments\[1\] start"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize("name, make_points, segments, message", BAD, ids=[b[0] for b in BAD])
@@ -260,6 +260,6 @@ def test_report_tables_can_be_tuned():
     slow_start = report_trajectory(accel=[0.5] + [0.25] * 8, decel=0.25, advances={6: 10.0})
     assert slow_start.laws[0].accel == 0.5
     assert slow_start.via[6]["distance"] < report_trajectory().via[6]["distance"]  # less advance, closer pass
-    with pytest.raises(PlanningError, match="sequences of 9"):
+    with pytest.raises(PlanningError, match="sequence of 9"):
         report_segments(accel=[0.2, 0.3])
     assert len(report_points()) == 10

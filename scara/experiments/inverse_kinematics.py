@@ -1,0 +1,238 @@
+"""Inverse-kinematics experiments: closed-loop inverse kinematics (section 4) and redundancy (section 5).
+
+Every gain's default is in :data:`BOOK_GAINS`; the runs, the stability verdicts and the widgets of
+the chapters read it from there.
+"""
+
+from functools import lru_cache
+
+import numpy as np
+
+from ..clik import DIVERGENCE_LIMIT, METHODS, run_clik, stability, transpose_gain_eigenvalue
+from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
+from ..validate import choice, real_array, real_scalar, show
+from ..robot import Scara
+from ..trajectory import report_trajectory
+
+__all__ = [
+    "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
+    "run_or_partial",
+]
+
+BOOK_GAINS = {
+    "inverse": {"K": 100.0},
+    "transpose": {"K": 100.0},
+    "pseudoinverse": {"K": 100.0},
+    "dls": {"K": 100.0, "damping": 0.05},
+    "second_order": {"KP": 2500.0, "KD": 100.0},
+}
+"""Default gains per method: K in 1/s; KP = 2500 1/s^2 with KD = 2 sqrt(KP) = 100 1/s (coincident
+poles at -50 1/s, critically damped); damping in m."""
+
+INITIAL_ERROR = (0.02, -0.02, 0.01, 0.1)
+"""Initial task error ``x_d(0) - x(0)`` of the book's CLIK runs (m, m, m, rad)."""
+
+
+@lru_cache(maxsize=8)
+def _reference(dt, duration):
+    traj = report_trajectory()
+    t = np.arange(int(np.floor(duration / dt + 1e-9)) + 1) * dt  # the last sample at or before duration
+    s = traj.sample(t)
+    x, xd, xdd = s.x, s.xd, s.xdd
+    for a in (t, x, xd, xdd):
+        a.setflags(write=False)
+    return t, x, xd, xdd
+
+
+def reference(dt=1e-3, duration=30.0):
+    """The report's trajectory sampled every ``dt`` from 0 to ``duration``: ``(t, x, xd, xdd)``.
+
+    Parameters
+    ----------
+    dt : float
+        Step, s (> 0, at most ``duration``).
+    duration : float
+        Length, s, in ``(0, 30]``; the last sample is the last multiple of ``dt`` not after it.
+
+    Returns
+    -------
+    t : (N,) array; x, xd, xdd : (N, 4) arrays of ``[x, y, z, phi]`` and derivatives (read-only, cached)
+    """
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
+    duration = real_scalar(duration, "duration", positive=True, high=30.0, unit="s")
+    if dt > duration:
+        raise ScaraValueError(f"dt = {dt!r} s must not exceed duration = {duration!r} s")
+    if duration / dt > 3e6:
+        raise ScaraValueError(f"dt = {dt!r} s over {duration!r} s is more than 3 million steps")
+    return _reference(float(dt), float(duration))
+
+
+def _robot(robot):
+    if robot is None:
+        return Scara()
+    if not isinstance(robot, Scara):
+        raise ScaraValueError(f"robot must be a Scara or None, got {show(robot)} ({type(robot).__name__})")
+    return robot
+
+
+def _start(robot, x0, initial_error):
+    """Joint positions whose pose is ``x0 - initial_error``, the yaw kept as given (not wrapped)."""
+    e0 = real_array(initial_error, "initial_error", shape=(4,))
+    target = x0 - e0
+    q0 = robot.ikine(target)
+    q0[3] += target[3] - (q0[0] + q0[1] + q0[3])  # ikine wraps theta4; add back the multiple of 2 pi
+    return q0
+
+
+def _gains(method, **given):
+    """The book's gains of ``method`` with the given (not ``None``) ones in their place."""
+    method = choice(method, "method", METHODS)
+    gains = dict(BOOK_GAINS[method])
+    gains.update({k: v for k, v in given.items() if v is not None})
+    return gains
+
+
+def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, duration=30.0,
+         initial_error=INITIAL_ERROR, check=True, robot=None):
+    """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
+
+    Parameters
+    ----------
+    method : {"inverse", "transpose", "pseudoinverse", "dls", "second_order"}
+    K : float or (4,) array
+        First-order gain, 1/s (default :data:`BOOK_GAINS`).
+    KP, KD : float or (4,) array
+        Second-order gains, 1/s^2 and 1/s.
+    damping : float
+        Damped least squares' ``lambda``, m.
+    dt : float
+        Step, s.
+    duration : float
+        How much of the 30 s path to run, s.
+    initial_error : (4,) array_like
+        ``x_d(0) - x(0)``, m and rad (the yaw error is kept as given, e.g. 4 rad stays 4 rad).
+    check : bool
+        Refuse gains outside the discrete stability bound (``False`` runs anyway, e.g. to show
+        divergence).
+    robot : Scara, optional
+
+    Returns
+    -------
+    scara.clik.ClikResult
+        With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
+    """
+    gains = _gains(method, K=K, KP=KP, KD=KD, damping=damping)
+    robot = _robot(robot)
+    t, x, xd, xdd = reference(dt, duration)
+    q0 = _start(robot, x[0], initial_error)
+    return run_clik(robot, t, x, xd, xdd, method=method, q0=q0, check=check, **gains)
+
+
+def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
+               initial_error=(0.0, 0.0, 0.0, 0.0), robot=None):
+    """Position-only CLIK (task ``[x, y, z]``, one redundant joint) with null-space objectives.
+
+    ``qd = J_P^+ (pd_d + K e) + (I - J_P^+ J_P) qd_0`` with ``qd_0 = k0 dw/dq - kc (theta4 - theta4_pref) e_4``,
+    ``w = sqrt(det(J_P J_P^T))``.
+
+    Parameters
+    ----------
+    k0 : float
+        Manipulability-gradient gain (report section 5), 1/s per unit of ``w``.
+    kc : float
+        Gain pulling the wrist angle ``theta4`` to ``theta4_pref``, 1/s.
+    theta4_pref : float
+        Preferred wrist angle, rad.
+    K : float, optional
+        Task gain, 1/s (default the pseudoinverse's in :data:`BOOK_GAINS`).
+    dt, duration, initial_error, robot
+        As for :func:`clik` (``initial_error``'s angle entry is ignored: the angle is not a task).
+
+    Returns
+    -------
+    scara.clik.ClikResult
+    """
+    K = _gains("pseudoinverse", K=K)["K"]
+    robot = _robot(robot)
+    kc = real_scalar(kc, "kc", nonnegative=True, unit="1/s")
+    theta4_pref = real_scalar(theta4_pref, "theta4_pref", unit="rad")
+    t, x, xd, _ = reference(dt, duration)
+    q0 = _start(robot, x[0], initial_error)
+    kcv = np.array([0.0, 0.0, 0.0, kc])
+    q_pref = np.array([0.0, 0.0, 0.0, theta4_pref])
+    return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k0=k0, kc=kcv, q_pref=q_pref)
+
+
+def clik_verdict(method, K=None, KP=None, KD=None, dt=1e-3, duration=30.0, robot=None):
+    """The discrete-time stability verdict of a CLIK run along the report's path, before it runs.
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`scara.clik.METHODS`.
+    K, KP, KD : float, optional
+        Gains (1/s; 1/s^2 and 1/s for ``"second_order"``), the same for every coordinate (default
+        :data:`BOOK_GAINS`).
+    dt, duration : float
+        Step and length of the run, s.
+    robot : Scara, optional
+
+    Returns
+    -------
+    scara.clik.Stability
+        From :func:`scara.clik.stability`; for the transpose with the path's largest eigenvalue of
+        ``K^1/2 J J^T K^1/2`` (:func:`scara.clik.transpose_gain_eigenvalue`).
+    """
+    gains = {**BOOK_GAINS["inverse"], **BOOK_GAINS["second_order"], **_gains(method, K=K, KP=KP, KD=KD)}
+    Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "KP", "KD"))
+    jjt = None
+    if method == "transpose":
+        _, x, _, _ = reference(dt, duration)
+        jjt = transpose_gain_eigenvalue(robot or Scara(), x, Kv, 4)
+    return stability(method, dt, Kv, KPv, KDv, jjt_max=jjt)
+
+
+def transpose_gain_bound(dt=1e-3, duration=30.0, robot=None):
+    """The largest uniform transpose gain ``K`` with ``dt lambda_max(K^1/2 J J^T K^1/2) < 2`` on the path, 1/s.
+
+    With the same gain on every coordinate the eigenvalue scales with ``K``, so the bound is
+    ``2 / (dt lambda_max(J J^T))``.
+
+    Parameters
+    ----------
+    dt, duration : float
+        Step and length of the path, s.
+    robot : Scara, optional
+
+    Returns
+    -------
+    float
+    """
+    _, x, _, _ = reference(dt, duration)
+    return 2.0 / (dt * transpose_gain_eigenvalue(robot or Scara(), x, np.ones(4), 4))
+
+
+def run_or_partial(run, *args, **kwargs):
+    """``run(*args, **kwargs)``'s result and ``None``, or what is left of it and a message when it fails.
+
+    Parameters
+    ----------
+    run : callable
+        An experiment, e.g. :func:`clik`.
+    *args, **kwargs
+        Its arguments.
+
+    Returns
+    -------
+    result : ClikResult or None
+        The whole run; the partial result of a diverged run; ``None`` at a singular Jacobian.
+    message : str or None
+        Why the run stopped early (``None`` when it did not).
+    """
+    try:
+        return run(*args, **kwargs), None
+    except SimulationDiverged as exc:
+        limit = f"task error above {DIVERGENCE_LIMIT:g}"
+        return exc.result, f"diverged at t = {exc.time:.4f} s ({limit}); partial run shown"
+    except SingularJacobianError as exc:
+        return None, str(exc)
