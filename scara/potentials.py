@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from . import _numba_cache  # first: chooses where numba caches
 from . import compiled as _c
 from .errors import ScaraValueError, UnreachableError
 from .smallmat import solve4, solve_spd4
@@ -62,7 +63,7 @@ DLS_DAMPING = 0.05
 
 KINEMATIC_METHODS = ("inverse", "dls")
 
-_jit = njit(cache=True, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 def _number(name, value, positive=True):

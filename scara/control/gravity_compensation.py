@@ -12,6 +12,7 @@ the robot then feels gravity.
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from .. import compiled as _c
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
@@ -23,7 +24,7 @@ WORK_SIZE = 0
 """Scratch the law needs: none (it writes ``g`` straight into ``tau``)."""
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def gravity_compensation_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """``tau = g(q)`` with the believed ``model`` (signature ``LAW_SIG``)."""
     _c.gravity(q, model, tau)

@@ -15,6 +15,7 @@ singularities without trouble.
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..potentials import Field, field_gradient
 from .environment import ENV_SIG
@@ -23,7 +24,7 @@ from .plant import Plant
 __all__ = ["potential_environment", "environment_params", "field_plant"]
 
 
-@njit(ENV_SIG, cache=True, error_model="numpy")
+@njit(ENV_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def potential_environment(t, q, qd, x, xd, params, h):
     """``h = [-grad U(x, y) - D (xd, yd), 0, 0, 0, 0]`` with ``params = [D, *field]`` (signature ``ENV_SIG``)."""
     gx, gy = field_gradient(x[0], x[1], params[1:])

@@ -1,0 +1,94 @@
+"""The chase of ``08_potentials`` in a real JupyterLab: a scripted mouse drag moves the goal and the robot follows.
+
+One JupyterLab server and one headless Chromium (``tests/browser/lab.py``); the notebook runs whole, then the
+test raises the chase's damping (so that the robot settles instead of swinging), drags the goal twice on the
+ipympl canvas and reads the figure's message line, which gives the goal, the end-effector and the
+simulated time. Needs ``/usr/bin/chromium``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+from pathlib import Path
+
+import pytest
+from lab import ROOT, LabBrowser, LabServer
+
+pytestmark = pytest.mark.browser
+
+LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
+NOTEBOOK = "notebooks/08_potentials.ipynb"
+MESSAGE = re.compile(
+    r"goal \((?P<gx>-?[\d.]+), (?P<gy>-?[\d.]+)\) m; end-effector \((?P<x>-?[\d.]+), (?P<y>-?[\d.]+)\) m; "
+    r"(?P<d>[\d.]+) m apart; t = (?P<t>[\d.]+) s"
+)
+START_GOAL = (0.3, 0.6)
+"""The chase's first goal (``scara.viz.potentials.chase_live``)."""
+
+
+def _read(box) -> dict:
+    text = box.locator(".scara-live-message").inner_text()
+    m = MESSAGE.search(text)
+    return {k: float(v) for k, v in m.groupdict().items()} if m else {}
+
+
+def _wait(box, condition, timeout: float = 30.0) -> dict:
+    deadline = time.monotonic() + timeout
+    last = {}
+    while time.monotonic() < deadline:
+        last = _read(box)
+        if last and condition(last):
+            return last
+        time.sleep(0.2)
+    raise AssertionError(f"the chase's message never met the condition; last read {last}")
+
+
+def _drag(page, canvas_box, start, end, steps=12):
+    """Press at ``start``, move to ``end`` and release; points as fractions of the canvas (x right, y down)."""
+    x0 = canvas_box["x"] + start[0] * canvas_box["width"]
+    y0 = canvas_box["y"] + start[1] * canvas_box["height"]
+    x1 = canvas_box["x"] + end[0] * canvas_box["width"]
+    y1 = canvas_box["y"] + end[1] * canvas_box["height"]
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    page.mouse.move(x1, y1, steps=steps)
+    page.mouse.up()
+
+
+def test_drag_moves_the_goal_and_the_robot_follows():
+    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
+        browser.open_and_run(NOTEBOOK)
+        try:
+            browser.wait_for_figures()
+            chase = [w for w in browser.live_widgets() if [s["label"] for s in w["sliders"]] == ["damping [N s/m]"]]
+            assert len(chase) == 1, f"one chase figure expected, found {browser.live_widgets()}"
+            index = chase[0]["index"]
+            page = browser.page
+            box = page.locator(f'[data-lab-live="{index}"]')
+            assert "DLS switch" in box.inner_text()
+            r = browser.move(index, 0, 1.0)  # damping to the top of its range: the robot settles
+            assert r["changes"] and not r["timed_out"], r
+            canvas = box.locator(".scara-live-figure canvas").last
+            canvas.scroll_into_view_if_needed()
+            area = canvas.bounding_box()
+
+            _drag(page, area, (0.45, 0.5), (0.7, 0.3))  # right and up
+            first = _wait(box, lambda m: m["t"] > 0.5)
+            assert (first["gx"], first["gy"]) != START_GOAL
+            settled = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > first["t"] + 1.0)
+            assert abs(settled["x"] - settled["gx"]) < 0.03 and abs(settled["y"] - settled["gy"]) < 0.03
+
+            _drag(page, area, (0.7, 0.3), (0.4, 0.75))  # left and down: the goal follows the mouse
+            moved = _wait(box, lambda m: abs(m["gx"] - settled["gx"]) > 0.1)
+            assert moved["gx"] < settled["gx"] - 0.1 and moved["gy"] < settled["gy"] - 0.1
+            assert moved["d"] > 0.1  # the robot is left behind for a moment...
+            t_move, wall = moved["t"], time.monotonic()
+            again = _wait(box, lambda m: m["d"] < 0.03 and (m["gx"], m["gy"]) == (moved["gx"], moved["gy"]))
+            assert again["t"] > t_move  # ...and catches up, simulated alongside
+            assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
+            assert "Traceback" not in box.inner_text()
+        finally:
+            browser.shutdown_kernel()
+        assert not browser.external_requests()
