@@ -85,8 +85,9 @@ def test_drag_moves_the_goal_and_the_robot_follows():
             assert moved["gx"] < settled["gx"] - 0.1 and moved["gy"] < settled["gy"] - 0.1
             assert moved["d"] > 0.1  # the robot is left behind for a moment...
             t_move, wall = moved["t"], time.monotonic()
-            again = _wait(box, lambda m: m["d"] < 0.03 and (m["gx"], m["gy"]) == (moved["gx"], moved["gy"]))
-            assert again["t"] > t_move  # ...and catches up, simulated alongside
+            # ...and catches up (the mouse's last moves may still be arriving when the first new goal is read)
+            again = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > t_move + 0.5)
+            assert again["gx"] < settled["gx"] - 0.1 and again["gy"] < settled["gy"] - 0.1
             assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
             assert "Traceback" not in box.inner_text()
         finally:
