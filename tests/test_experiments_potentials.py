@@ -6,8 +6,16 @@ import pytest
 
 from scara import Scara, ScaraValueError, UnreachableError
 from scara.experiments.potentials import (
-    LOCAL_MINIMUM, SLALOMS, SPEED_TOLERANCE, Chase, LocalMinimumRule, energy_drift, make_field, obstacle_clearance,
-    potential_field, potential_kinematic,
+    LOCAL_MINIMUM,
+    SLALOMS,
+    SPEED_TOLERANCE,
+    Chase,
+    LocalMinimumRule,
+    energy_drift,
+    make_field,
+    obstacle_clearance,
+    potential_field,
+    potential_kinematic,
 )  # fmt: skip
 from scara.potentials import GOAL_TOLERANCE, stationary_point
 

@@ -7,7 +7,14 @@ import pytest
 from scara import ScaraValueError, UnreachableError
 from scara.control import gravity_compensation
 from scara.potentials import (
-    GOAL_TOLERANCE, Field, Goal, Obstacle, check_reachable, field_gradient, field_potential, run_kinematic,
+    GOAL_TOLERANCE,
+    Field,
+    Goal,
+    Obstacle,
+    check_reachable,
+    field_gradient,
+    field_potential,
+    run_kinematic,
     stationary_point,
 )  # fmt: skip
 from scara.sim.fields import environment_params, potential_environment

@@ -31,7 +31,14 @@ import numpy as np
 from ..control import gravity_compensation
 from ..errors import ScaraValueError, SimulationDiverged
 from ..potentials import (
-    DLS_DAMPING, GOAL_TOLERANCE, KINEMATIC_GAIN, Field, Goal, Obstacle, check_reachable, run_kinematic,
+    DLS_DAMPING,
+    GOAL_TOLERANCE,
+    KINEMATIC_GAIN,
+    Field,
+    Goal,
+    Obstacle,
+    check_reachable,
+    run_kinematic,
     stationary_point,
 )  # fmt: skip
 from ..robot import Scara
@@ -39,8 +46,9 @@ from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
 
 __all__ = [
-    "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field", "LocalMinimumRule", "DAMPING", "START", "CHUNK",
-    "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift", "obstacle_clearance", "START_Z",
+    "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
+    "LocalMinimumRule", "DAMPING", "START", "CHUNK", "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift",
+    "obstacle_clearance", "START_Z", "CHASE_MODELS",
 ]  # fmt: skip
 
 DAMPING = 30.0

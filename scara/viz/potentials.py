@@ -11,7 +11,6 @@
 
 import numpy as np
 
-from ..errors import ScaraValueError
 from ..experiments import potentials as ep
 from ..robot import Scara
 from . import style
