@@ -5,6 +5,7 @@ algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
+* :mod:`scara.experiments.potentials`: motion through artificial potentials;
 * :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
 
 >>> from scara import experiments
@@ -34,11 +35,12 @@ from .joint_control import (
     robust_rho_sweep,
     tracking_error_norm,
 )
+from .potentials import Chase, potential_field, potential_kinematic
 from .warmup import warm_up
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
     "transpose_gain_bound", "warm_up", "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
-    "tracking_error_norm",
+    "tracking_error_norm", "potential_field", "potential_kinematic", "Chase",
 ]

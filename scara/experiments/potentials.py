@@ -49,7 +49,7 @@ __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
     "LocalMinimumRule", "DAMPING", "START", "CHUNK", "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift",
     "obstacle_clearance", "START_Z", "CHASE_MODELS",
-]  # fmt: skip
+]
 
 DAMPING = 30.0
 """Default damping ``D`` on the end-effector's horizontal velocity, N s/m."""

@@ -7,7 +7,7 @@ __all__ = ["warm_up"]
 
 def warm_up():
     """Compile or load every kernel the book uses: the model's, the CLIK kernel of every method, the
-    simulation engine and every controller law.
+    simulation engine, every controller law and the potential-field kernels.
 
     Each kernel runs once on a short reference (a few steps), so that the first interactive run of a
     fresh kernel costs what every later one does.
@@ -15,7 +15,7 @@ def warm_up():
     Returns
     -------
     list of str
-        What was warmed: ``["model", "clik", "sim"]``.
+        What was warmed: ``["model", "clik", "sim", "potentials"]``.
     """
     from .. import compiled
     from ..clik import METHODS, run_clik
@@ -31,6 +31,8 @@ def warm_up():
         run_clik(robot, t, x, z, z, method=method)
     run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
     from .. import sim
+    from . import potentials
 
     sim.warm_up()
-    return ["model", "clik", "sim"]
+    potentials.warm_up()
+    return ["model", "clik", "sim", "potentials"]
