@@ -1,0 +1,349 @@
+"""Direct force control: an outer force loop around an inner motion loop (report sections 8.2-8.3).
+
+Both schemes use the task-space inverse dynamics of :mod:`scara.control.task_space` (report Eq. 10,
+``u = B y + n + J^T h_e``) and close the force loop through the reference ``x_F`` of the inner loop
+(Eq. 13, textbook convention: ``f_e`` the force the end-effector exerts on the environment, ``f_d`` the
+one wanted, the engine measuring ``h = -h_e``):
+
+``x_F = C_F (f_d - f_e)``.
+
+**Inner position loop** (section 8.2; Siciliano et al., section 9.5.2, Eq. 9.59 ff.):
+
+``y = J_A^-1 M_d^-1 (-K_D xd_e + K_P (x_F - x_e) - M_d Jdot_A qd)``  (the report's Eq. 12 prints
+``+K_D xd_e`` and ``J`` for ``Jdot``: see the errata),
+
+so ``M_d xdd_e + K_D xd_e + K_P x_e = K_P x_F``: the end-effector follows ``x_F``. Against a plane of
+stiffness ``K_e`` the force along the normal obeys the loop ``L(s) = C_F(s) K_P (K_e + D_e s) /
+(M_d s^2 + K_D s + K_P)`` (:func:`normal_loop`): with a pure gain ``C_F = k_F``, ``L(0) = k_F K_e`` is finite and
+a force error ``1 / (1 + k_F K_e)`` remains; a PI ``C_F = k_F + k_I / s`` removes it (the report's choice).
+The integrator starts at the measured initial pose (``x_F(0) = x_e(0)``), so the robot starts at rest.
+
+**Inner velocity loop** (section 8.3; Siciliano et al., Eq. 9.62 ff.):
+
+``y = J_A^-1 M_d^-1 (-K_D xd_e + K_P x_F - M_d Jdot_A qd)``  (Eq. 14, with ``Jdot`` for ``J``),
+
+so ``M_d xdd_e + K_D xd_e = K_P x_F``: ``x_F`` commands a velocity and the loop ``L(s) = K_F K_P
+(K_e + D_e s) / (s (M_d s + K_D))`` already holds an integrator: a pure gain ``C_F = K_F`` gives zero
+steady-state force error. That integrator sits in the plant, after where a disturbance enters; an
+unmodelled payload (a force ``m_p g0`` at the tip) therefore leaves the error
+``m_p g0 M_d / (B_33 K_P K_F)`` (:func:`payload_force_error`), while the PI of the position-loop scheme,
+integrating before the disturbance, still removes it.
+
+Along the directions where ``f_d`` and ``f_e`` vanish (the plane's tangent), ``x_F`` stays put: with the
+position loop the end-effector holds its initial ``x, y``; with the velocity loop it stands still only
+because nothing pushes it, and any tangential disturbance makes it drift (report footnote 2).
+
+Default gains: the inner loop ``M_d = 10`` kg, ``K_D = 800`` N s/m, ``K_P = 16000`` N/m (a double pole at
+-40 rad/s), on every axis. Position loop: the PI placing a triple pole at ``-K_D / (3 M_d) = -26.7`` rad/s
+on the default plane (:func:`design_pi`, ``K_e = 5000`` N/m, ``D_e`` neglected): ``k_F = 6.7e-5`` m/N,
+``k_I = 2.4e-3`` m/(N s). Velocity loop: ``K_F = 2e-4`` m/N, the double pole ``M_d s^2 + K_D s +
+K_F K_P K_e`` at -40 rad/s on that plane (:func:`design_velocity_gain`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..errors import ScaraValueError
+from ..params import ScaraParameters
+from .law import LAW_SIG, Controller
+from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
+
+__all__ = [
+    "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
+    "normal_loop", "closed_loop", "closed_loop_poles", "design_pi", "design_velocity_gain",
+    "payload_force_error", "WORK_SIZE", "LOOPS",
+]  # fmt: skip
+
+WORK_SIZE = CORE_WORK + 4
+"""Scratch of the laws: the core's and the task acceleration (4)."""
+
+LOOPS = ("position", "velocity")
+"""The inner loops of :func:`controller`."""
+
+_INNER = ("M_d", "K_D", "K_P")
+
+
+@dataclass(frozen=True)
+class PositionLoopGains:
+    """Force control with inner position loop: inner ``M_d, K_D, K_P`` and the PI ``C_F``, per task axis.
+
+    Parameters
+    ----------
+    M_d : float or 4-tuple
+        Inner-loop inertia, kg (kg m^2), > 0.
+    K_D : float or 4-tuple
+        Inner-loop damping, N s/m (N m s/rad), > 0.
+    K_P : float or 4-tuple
+        Inner-loop stiffness, N/m (N m/rad), > 0.
+    k_F : float or 4-tuple
+        Proportional part of ``C_F``, m/N (rad/(N m)), >= 0.
+    k_I : float or 4-tuple
+        Integral part of ``C_F``, m/(N s), >= 0 (0: a pure gain, which leaves a force error).
+    """
+
+    M_d: object = 10.0
+    K_D: object = 800.0
+    K_P: object = 16000.0
+    k_F: object = 6.7e-5
+    k_I: object = 2.4e-3
+
+    def as_array(self):
+        """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated."""
+        name = type(self).__name__
+        inner = [axis_gains(n, getattr(self, n), owner=name) for n in _INNER]
+        outer = [axis_gains(n, getattr(self, n), strict=False, owner=name) for n in ("k_F", "k_I")]
+        return np.concatenate(inner + outer)
+
+
+@dataclass(frozen=True)
+class VelocityLoopGains:
+    """Force control with inner velocity loop: inner ``M_d, K_D, K_P`` and the gain ``C_F = K_F``, per axis.
+
+    Parameters
+    ----------
+    M_d, K_D, K_P : float or 4-tuple
+        As in :class:`PositionLoopGains` (``K_P`` scales ``x_F`` into a force).
+    K_F : float or 4-tuple
+        ``C_F``, m/N (rad/(N m)), > 0.
+    """
+
+    M_d: object = 10.0
+    K_D: object = 800.0
+    K_P: object = 16000.0
+    K_F: object = 2e-4
+
+    def as_array(self):
+        """Flat gains ``[M_d, K_D, K_P, K_F]`` (4 each, 16), validated."""
+        name = type(self).__name__
+        return np.concatenate([axis_gains(n, getattr(self, n), owner=name) for n in (*_INNER, "K_F")])
+
+
+@njit(LAW_SIG, cache=True, error_model="numpy")
+def position_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """Force control with inner position loop and PI ``C_F`` (signature ``LAW_SIG``).
+
+    ``gains = [M_d, K_D, K_P, k_F, k_I (4 each), f_d (3)]``; ``state = [started, x_I (4)]`` with
+    ``x_F = x_I + k_F (f_d - f_e)`` and ``x_I`` the integral part, starting at the measured pose.
+    """
+    x, xd = task_state(q, qd, model, work)
+    a = work[CORE_WORK : CORE_WORK + 4]
+    if state[0] == 0.0:
+        for i in range(4):
+            state[1 + i] = x[i]
+        state[0] = 1.0
+    for i in range(4):
+        fd = gains[20 + i] if i < 3 else 0.0
+        ef = fd - contact_wrench_A(h, i)
+        xF = state[1 + i] + gains[12 + i] * ef
+        a[i] = (-gains[4 + i] * xd[i] + gains[8 + i] * (xF - x[i])) / gains[i]
+        state[1 + i] += gains[16 + i] * ef * dt
+    task_space_torque(q, qd, a, h, model, work, tau)
+
+
+@njit(LAW_SIG, cache=True, error_model="numpy")
+def velocity_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """Force control with inner velocity loop and ``C_F = K_F`` (signature ``LAW_SIG``).
+
+    ``gains = [M_d, K_D, K_P, K_F (4 each), f_d (3)]``, no state.
+    """
+    _, xd = task_state(q, qd, model, work)
+    a = work[CORE_WORK : CORE_WORK + 4]
+    for i in range(4):
+        fd = gains[16 + i] if i < 3 else 0.0
+        xF = gains[12 + i] * (fd - contact_wrench_A(h, i))
+        a[i] = (-gains[4 + i] * xd[i] + gains[8 + i] * xF) / gains[i]
+    task_space_torque(q, qd, a, h, model, work, tau)
+
+
+def _force(f_d):
+    try:
+        f = np.array(f_d, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ScaraValueError(f"f_d must be 3 numbers (N), got {f_d!r}") from None
+    if f.shape != (3,) or not np.all(np.isfinite(f)):
+        raise ScaraValueError(f"f_d must be 3 finite numbers (N), got {f_d!r}")
+    return f
+
+
+def _model(model):
+    model = ScaraParameters() if model is None else model
+    if not isinstance(model, ScaraParameters):
+        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    return np.array(model.as_array())
+
+
+def _x_i(state_log):
+    return {"x_I": state_log[:, 1:5]}
+
+
+def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
+    """Direct force control ready for :func:`scara.sim.simulate`.
+
+    Parameters
+    ----------
+    loop : {"position", "velocity"}
+        The inner loop (report sections 8.2 and 8.3).
+    gains : PositionLoopGains or VelocityLoopGains, optional
+        Default the book's for ``loop``.
+    f_d : 3 floats
+        Desired force the end-effector exerts on the environment, base frame, N. Default the report's
+        ``[0, 0, 40]``. (Whether a plane can produce it is checked where the plane is known:
+        :meth:`scara.sim.contact.Plane.check_force`.)
+    model : ScaraParameters, optional
+        What the controller believes.
+
+    Returns
+    -------
+    scara.control.law.Controller
+
+    Examples
+    --------
+    >>> c = controller("velocity")
+    >>> c.name, c.gains[-3:].tolist()
+    ('force_velocity_loop', [0.0, 0.0, 40.0])
+    """
+    if loop not in LOOPS:
+        raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
+    cls = PositionLoopGains if loop == "position" else VelocityLoopGains
+    gains = cls() if gains is None else gains
+    if not isinstance(gains, cls):
+        raise ScaraValueError(f"gains for loop={loop!r} must be a force.{cls.__name__}, got {type(gains).__name__}")
+    flat = np.concatenate([gains.as_array(), _force(f_d)])
+    if loop == "position":
+        return Controller(
+            name="force_position_loop", law=position_loop_law, gains=flat, model=_model(model),
+            state0=np.zeros(5), work_size=WORK_SIZE, extras=_x_i,
+        )  # fmt: skip
+    return Controller(
+        name="force_velocity_loop", law=velocity_loop_law, gains=flat, model=_model(model), state0=np.zeros(0),
+        work_size=WORK_SIZE,
+    )  # fmt: skip
+
+
+def _axis_values(gains, plane):
+    from ..sim.contact import Plane
+    from .impedance import normal_axis
+
+    plane = Plane() if plane is None else plane
+    i = normal_axis(plane)
+    g = gains.as_array()
+    return plane, g[i::4]
+
+
+def normal_loop(loop="position", gains=None, plane=None):
+    """Open force loop ``L(s)`` along the plane's normal (python-control), from the force error to ``f_e``.
+
+    Parameters
+    ----------
+    loop : {"position", "velocity"}
+    gains : PositionLoopGains or VelocityLoopGains, optional
+    plane : scara.sim.contact.Plane, optional
+
+    Returns
+    -------
+    control.TransferFunction
+    """
+    import control
+
+    if loop not in LOOPS:
+        raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
+    gains = (PositionLoopGains() if loop == "position" else VelocityLoopGains()) if gains is None else gains
+    plane, v = _axis_values(gains, plane)
+    env = control.tf([plane.damping, plane.stiffness], [1.0])
+    s = control.tf("s")
+    if loop == "position":
+        M, KD, KP, kF, kI = v
+        return (kF + kI / s) * KP * env / (M * s**2 + KD * s + KP)
+    M, KD, KP, KF = v
+    return KF * KP * env / (s * (M * s + KD))
+
+
+def closed_loop(loop="position", gains=None, plane=None):
+    """Closed force loop ``f_e / f_d = L / (1 + L)`` along the normal, ``control.TransferFunction``."""
+    import control
+
+    L = normal_loop(loop, gains, plane)
+    return control.minreal(control.feedback(L, 1), verbose=False)
+
+
+def closed_loop_poles(loop="position", gains=None, plane=None):
+    """Poles of :func:`closed_loop`, complex array, rad/s."""
+    return np.sort_complex(np.asarray(closed_loop(loop, gains, plane).poles()))
+
+
+def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
+    """PI gains ``(k_F, k_I)`` placing a triple closed-loop pole at ``-pole`` along the normal (``D_e`` neglected).
+
+    ``s (M_d s^2 + K_D s + K_P) + K_P K_e (k_F s + k_I) = M_d (s + p)^3`` needs ``p = K_D / (3 M_d)``,
+    ``k_F = (3 p^2 M_d / K_P - 1) / K_e`` and ``k_I = p^3 M_d / (K_P K_e)``.
+
+    Parameters
+    ----------
+    plane : Plane, optional
+    pole : float, optional
+        Must be ``K_D / (3 M_d)`` (the default); another value needs another ``K_D``.
+    M_d, K_D, K_P : float, optional
+        Inner gains along the normal (default :class:`PositionLoopGains`).
+
+    Returns
+    -------
+    (float, float)
+        ``k_F`` (m/N), ``k_I`` (m/(N s)).
+    """
+    from ..sim.contact import Plane
+
+    plane = Plane() if plane is None else plane
+    d = PositionLoopGains()
+    M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
+    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
+    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    p = KD / (3 * M)
+    if pole is not None and abs(float(pole) - p) > 1e-9 * p:
+        raise ScaraValueError(f"pole must be K_D / (3 M_d) = {p:.6g} rad/s for a triple pole, got {pole!r}")
+    kF = (3 * p**2 * M / KP - 1.0) / plane.stiffness
+    if kF < 0:
+        raise ScaraValueError(
+            f"a triple pole at -{p:.4g} rad/s needs 3 p^2 M_d >= K_P; got K_P = {KP!r} > {3 * p**2 * M:.6g}"
+        )
+    return kF, p**3 * M / (KP * plane.stiffness)
+
+
+def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
+    """``K_F`` (m/N) placing the double pole of ``M_d s^2 + K_D s + K_F K_P K_e`` at ``-K_D / (2 M_d)`` (``D_e`` neglected)."""
+    from ..sim.contact import Plane
+
+    plane = Plane() if plane is None else plane
+    d = VelocityLoopGains()
+    M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
+    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
+    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    p = KD / (2 * M)
+    if pole is not None and abs(float(pole) - p) > 1e-9 * p:
+        raise ScaraValueError(f"pole must be K_D / (2 M_d) = {p:.6g} rad/s for a double pole, got {pole!r}")
+    return p**2 * M / (KP * plane.stiffness)
+
+
+def payload_force_error(payload, gains=None, model=None, g0=None):
+    """Steady-state force error (N) of the velocity-loop scheme with an unmodelled payload on a ceiling.
+
+    At rest the payload's weight ``m_p g0`` is a force the inverse dynamics does not cancel; only the
+    force loop pushes against it, through ``B_33 K_P K_F / M_d``: ``f_d - f_e = m_p g0 M_d / (B_33 K_P K_F)``
+    along ``z0`` (``B_33`` the believed inertia of the prismatic joint). The position-loop scheme's PI
+    makes it zero.
+
+    Parameters
+    ----------
+    payload : float
+        kg.
+    gains : VelocityLoopGains, optional
+    model : ScaraParameters, optional
+    """
+    from ..robot import Scara
+
+    gains = VelocityLoopGains() if gains is None else gains
+    model = ScaraParameters() if model is None else model
+    g = gains.as_array()
+    B33 = Scara(model).inertia(np.zeros(4))[2, 2]
+    return float(payload) * model.g0 * g[2] / (B33 * g[10] * g[14])

@@ -1,0 +1,199 @@
+"""Impedance control (report section 8.1, Eqs. 10-11; Siciliano et al., section 9.3).
+
+The law (textbook convention: ``h_e`` the wrench the end-effector exerts on the environment, ``h_A`` its
+task-space form ``[f_e, mu_e,z]``; the engine measures ``h = -h_e``):
+
+``u = B(q) y + n(q, qd) + J^T(q) h_e``,
+``y = J_A^-1 M_d^-1 (M_d xdd_d + K_D xt_dot + K_P xt - M_d Jdot_A qd - h_A)``,  ``xt = x_d - x``.
+
+With an exact model the end-effector obeys, along each task axis,
+
+``M_d xt_ddot + K_D xt_dot + K_P xt = h_A``:
+
+a mass ``M_d`` tied to the path by a spring ``K_P`` and a damper ``K_D``, pushed by the contact force.
+Against a plane of stiffness ``K_e`` and damping ``D_e`` (normal along a task axis) the contact force
+follows a reference ``d`` metres inside the plane as the second-order system (:func:`normal_force_tf`)
+
+``F(s) / D(s) = K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)``,
+
+settling at ``K_P K_e d / (K_P + K_e)`` (the two springs in series).
+
+Default gains (:class:`Gains`): ``M_d = 10`` kg, ``K_D = 150`` N s/m, ``K_P = 1000`` N/m on every axis
+(kg m^2, N m s/rad, N m/rad for ``phi``). In free space ``omega_n = 10`` rad/s, ``zeta = 0.75``; on the
+default plane (5000 N/m, 20 N s/m) ``omega_n = 24.5`` rad/s, ``zeta = 0.35``: the second-order
+behaviour is made visible on purpose, as in the report's video (overshoot about 31 %).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..errors import ScaraValueError
+from ..params import ScaraParameters
+from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
+from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
+
+__all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
+           "closed_loop_energy", "WORK_SIZE"]  # fmt: skip
+
+WORK_SIZE = CORE_WORK + 4
+"""Scratch of the law: the core's and the task acceleration (4)."""
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Impedance gains, diagonal per task axis ``[x, y, z, phi]``, the book's defaults.
+
+    Parameters
+    ----------
+    M_d : float or 4-tuple
+        Desired (apparent) inertia, kg (kg m^2 for ``phi``), > 0: a zero makes ``M_d`` singular.
+    K_D : float or 4-tuple
+        Desired damping, N s/m (N m s/rad), > 0.
+    K_P : float or 4-tuple
+        Desired stiffness, N/m (N m/rad), > 0.
+    """
+
+    M_d: object = 10.0
+    K_D: object = 150.0
+    K_P: object = 1000.0
+
+    def as_array(self):
+        """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated."""
+        return np.concatenate([axis_gains(n, getattr(self, n)) for n in ("M_d", "K_D", "K_P")])
+
+
+@njit(LAW_SIG, cache=True, error_model="numpy")
+def impedance_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``)."""
+    x, xd = task_state(q, qd, model, work)
+    a = work[CORE_WORK : CORE_WORK + 4]
+    for i in range(4):
+        m = gains[i]
+        et = ref[REF_X + i] - x[i]
+        edt = ref[REF_XD + i] - xd[i]
+        a[i] = ref[REF_XDD + i] + (gains[4 + i] * edt + gains[8 + i] * et - contact_wrench_A(h, i)) / m
+    task_space_torque(q, qd, a, h, model, work, tau)
+
+
+def controller(gains=None, model=None):
+    """Impedance control ready for :func:`scara.sim.simulate`.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+        Default :class:`Gains`.
+    model : ScaraParameters, optional
+        What the controller believes (default the book's robot, no payload).
+
+    Returns
+    -------
+    scara.control.law.Controller
+
+    Examples
+    --------
+    >>> controller(Gains(K_P=500.0)).gains[8:].tolist()
+    [500.0, 500.0, 500.0, 500.0]
+    """
+    gains = Gains() if gains is None else gains
+    if not isinstance(gains, Gains):
+        raise ScaraValueError(f"gains must be an impedance.Gains, got {type(gains).__name__}")
+    model = ScaraParameters() if model is None else model
+    if not isinstance(model, ScaraParameters):
+        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    return Controller(
+        name="impedance", law=impedance_law, gains=gains.as_array(), model=np.array(model.as_array()),
+        state0=np.zeros(0), work_size=WORK_SIZE,
+    )  # fmt: skip
+
+
+def normal_axis(plane):
+    """Index (0, 1 or 2) of the task axis along the plane's normal; the analysis needs one.
+
+    Raises
+    ------
+    ScaraValueError
+        If the normal is not along ``x0``, ``y0`` or ``z0`` (the axes then couple through the gains).
+    """
+    n = np.asarray(plane.normal)
+    i = int(np.argmax(np.abs(n)))
+    if abs(abs(n[i]) - 1.0) > 1e-12:
+        raise ScaraValueError(f"the analysis needs a plane normal along x0, y0 or z0, got {list(plane.normal)}")
+    return i
+
+
+def normal_force_tf(gains=None, plane=None):
+    """Transfer function from the reference's depth in the plane (m) to the contact force (N), in contact.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+    plane : scara.sim.contact.Plane, optional
+        Default ``Plane()``.
+
+    Returns
+    -------
+    control.TransferFunction
+        ``K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)`` along the normal.
+    """
+    import control
+
+    from ..sim.contact import Plane
+
+    plane = Plane() if plane is None else plane
+    g = (gains or Gains()).as_array()
+    i = normal_axis(plane)
+    M, KD, KP = g[i], g[4 + i], g[8 + i]
+    Ke, De = plane.stiffness, plane.damping
+    return control.tf([KP * De, KP * Ke], [M, KD + De, KP + Ke])
+
+
+def contact_step_info(gains=None, plane=None, depth=0.01):
+    """Second-order prediction of the contact force for a reference ``depth`` m inside the plane.
+
+    Returns
+    -------
+    dict
+        ``final`` (N), ``rise_time`` (10-90 %, s), ``overshoot`` (%), ``peak_time`` (s), ``omega_n``
+        (rad/s), ``zeta``, ``poles`` (complex (2,)), from python-control's ``step_info``.
+    """
+    import control
+
+    tf = normal_force_tf(gains, plane)
+    den = np.asarray(tf.den[0][0], dtype=float)
+    wn = np.sqrt(den[2] / den[0])
+    T = np.linspace(0.0, 40.0 / wn, 40001)  # fine enough for the 10-90 % times to 1e-3 / omega_n
+    info = control.step_info(tf * depth, T=T, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
+    return {
+        "final": float(control.dcgain(tf) * depth), "rise_time": float(info["RiseTime"]),
+        "overshoot": float(info["Overshoot"]), "peak_time": float(info["PeakTime"]), "omega_n": float(wn),
+        "zeta": float(den[1] / (2 * np.sqrt(den[0] * den[2]))), "poles": np.roots(den),
+    }  # fmt: skip
+
+
+def closed_loop_energy(gains, x_d, x, xd, plane=None):
+    """Energy stored in the impedance and the plane for a constant reference, J (N,).
+
+    ``V = xd^T M_d xd / 2 + xt^T K_P xt / 2 + K_e delta^2 / 2`` (``delta`` > 0 inside the plane); with an
+    exact model and a constant ``x_d`` it does not increase (``Vdot = -xd^T K_D xd - D_e delta_dot^2``).
+
+    Parameters
+    ----------
+    gains : Gains
+    x_d : (4,) array
+        Constant reference.
+    x, xd : (N, 4) arrays
+        End-effector pose and rate.
+    plane : Plane, optional
+        The contact (None: free space).
+    """
+    g = (gains or Gains()).as_array()
+    x = np.asarray(x, dtype=float)
+    xd = np.asarray(xd, dtype=float)
+    et = np.asarray(x_d, dtype=float) - x
+    V = 0.5 * (xd**2 @ g[:4]) + 0.5 * (et**2 @ g[8:])
+    if plane is not None:
+        delta = np.maximum(plane.penetration(x[:, :3]), 0.0)
+        V = V + 0.5 * plane.stiffness * delta**2
+    return V

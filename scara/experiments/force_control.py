@@ -1,0 +1,226 @@
+"""Interaction experiments (report section 8): impedance, direct force and parallel force/position control.
+
+Every run puts the compliant plane of :class:`scara.sim.contact.Plane` in the workspace (its keywords
+``plane_point``, ``plane_normal``, ``K_e``, ``D_e``; None = the default plane, a ceiling 1 cm below the
+start of the report's path), runs a controller of :mod:`scara.control` along the report's path and
+returns the :class:`~scara.sim.SimResult` with ``extras["f_e"]`` (N, 3): the force the end-effector
+exerts on the plane, N (the textbook's ``f_e``, i.e. ``-h[:, :3]``).
+
+Unless ``q0`` is given the robot starts at rest on the plane's surface at the path's first point,
+moved along the normal out of the material if the path starts inside it (for the default plane: 1 cm
+below the path's start, touching the plane with zero force).
+"""
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..control import force as _force
+from ..control import impedance as _impedance
+from ..control import parallel as _parallel
+from ..errors import ScaraValueError
+from ..robot import Scara
+from ..sim import Plant, joint_reference, simulate
+from ..sim.contact import Plane, plane_environment
+from ..sim.reference import reference_rows
+
+__all__ = [
+    "make_plane", "contact_plant", "surface_start", "impedance_control", "force_control",
+    "parallel_force_position", "hold_reference", "joint_rates", "contact_force", "projected_reference",
+]  # fmt: skip
+
+
+def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
+    """The plane from keywords, None = :class:`~scara.sim.contact.Plane`'s default (m, unit, N/m, N s/m)."""
+    d = Plane()
+    return Plane(
+        point=d.point if plane_point is None else plane_point, normal=d.normal if plane_normal is None else plane_normal,
+        stiffness=d.stiffness if K_e is None else K_e, damping=d.damping if D_e is None else D_e,
+    )  # fmt: skip
+
+
+def contact_plant(plane, payload=0.0):
+    """The book's robot with ``payload`` kg at the tip, touching ``plane``, a :class:`~scara.sim.Plant`."""
+    return Plant(payload=payload, environment=plane_environment, environment_params=plane.as_array())
+
+
+def surface_start(ref, plane, robot=None):
+    """Joint positions (4,) at the path's first point, moved out of ``plane`` along its normal if inside."""
+    robot = Scara() if robot is None else robot
+    x0 = np.array(ref[0, 12:16], dtype=float)
+    depth = float(plane.penetration(x0[:3]))
+    if depth > 0:
+        x0[:3] += depth * np.asarray(plane.normal)
+    return robot.ikine(x0)
+
+
+def joint_rates(q, xd, robot=None):
+    """Joint velocities (4,) giving the task rate ``xd`` = ``[xd, yd, zd, phid]`` at ``q`` (``J_A^-1 xd``)."""
+    robot = Scara() if robot is None else robot
+    return np.linalg.solve(robot.analytic_jacobian(np.asarray(q, dtype=float)), np.asarray(xd, dtype=float))
+
+
+def hold_reference(x_d, dt=1e-3, duration=5.0):
+    """A constant reference at the pose ``x_d`` = ``[x, y, z, phi]`` (m, rad): ``(t, ref)`` for :func:`simulate`."""
+    x_d = np.asarray(x_d, dtype=float)
+    if x_d.shape != (4,) or not np.all(np.isfinite(x_d)):
+        raise ScaraValueError(f"x_d must be 4 finite numbers (m, m, m, rad), got {x_d!r}")
+    n = int(round(duration / dt)) + 1
+    t = np.arange(n) * dt
+    x = np.tile(x_d, (n, 1))
+    z = np.zeros_like(x)
+    return t, reference_rows(Scara(), t, x, z, z)
+
+
+def projected_reference(plane, dt=1e-3, duration=30.0):
+    """The report's path projected onto the plane's surface: ``(t, ref)`` for :func:`simulate`.
+
+    Points move along the normal onto the surface, ``p - ((p - p0) . n) n``; velocity and acceleration
+    lose their normal components. Along the plane the path is unchanged; along the normal the position
+    reference is the undeformed surface, which leaves the depth to the force loop.
+    """
+    t, ref = joint_reference(dt=dt, duration=duration)
+    n = np.asarray(plane.normal)
+    x = np.array(ref[:, 12:16])
+    xd = np.array(ref[:, 16:20])
+    xdd = np.array(ref[:, 20:24])
+    x[:, :3] -= ((x[:, :3] - np.asarray(plane.point)) @ n)[:, None] * n
+    for a in (xd, xdd):
+        a[:, :3] -= (a[:, :3] @ n)[:, None] * n
+    return t, reference_rows(Scara(), t, x, xd, xdd)
+
+
+def contact_force(result):
+    """The force the end-effector exerts on the environment, ``-h[:, :3]``, N (N, 3)."""
+    return -np.asarray(result.h)[:, :3]
+
+
+def _run(ctrl, plane, payload, dt, duration, reference, q0, qd0):
+    if reference is None:
+        reference = joint_reference(dt=dt, duration=duration)
+    if q0 is None:
+        q0 = surface_start(reference[1], plane)
+    r = simulate(ctrl, contact_plant(plane, payload), reference=reference, dt=dt, duration=duration, q0=q0,
+                 qd0=qd0)  # fmt: skip
+    return replace(r, extras={**r.extras, "f_e": contact_force(r)})
+
+
+def _pick(cls, **given):
+    """Gains of ``cls`` with the given non-None values, the rest its defaults."""
+    return cls(**{k: v for k, v in given.items() if v is not None})
+
+
+def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_normal=None, K_e=None, D_e=None,
+                      payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):  # fmt: skip
+    """Impedance control along the report's path against the plane (report Fig. 15 and its video).
+
+    Parameters
+    ----------
+    M_d, K_D, K_P : float or 4-tuple, optional
+        Impedance per task axis (kg, N s/m, N/m; default :class:`scara.control.impedance.Gains`).
+    plane_point, plane_normal, K_e, D_e : optional
+        The plane (m, unit vector, N/m, N s/m; default :class:`scara.sim.contact.Plane`).
+    payload : float
+        Unmodelled mass at the tip, kg.
+    dt, duration : float
+        Sample period and length, s.
+    reference : (t, ref), optional
+        Default the report's path (:func:`scara.sim.joint_reference`).
+    q0, qd0 : (4,) arrays, optional
+        Initial state (default: at rest on the surface at the path's start).
+
+    Returns
+    -------
+    SimResult
+        With ``extras["f_e"]`` (N, 3), N.
+
+    Examples
+    --------
+    >>> r = impedance_control(duration=0.2)
+    >>> round(float(r.extras["f_e"][-1, 2]), 1)  # pushing up into the ceiling, N
+    8.7
+    """
+    plane = make_plane(plane_point, plane_normal, K_e, D_e)
+    gains = _pick(_impedance.Gains, M_d=M_d, K_D=K_D, K_P=K_P)
+    return _run(_impedance.controller(gains), plane, payload, dt, duration, reference, q0, qd0)
+
+
+def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
+                  K_F=None, plane_point=None, plane_normal=None, K_e=None, D_e=None, payload=0.0, dt=1e-3,
+                  duration=30.0, reference=None, q0=None, qd0=None, check=True):  # fmt: skip
+    """Direct force control against the plane, inner position or velocity loop (report Figs. 16-17).
+
+    Parameters
+    ----------
+    loop : {"position", "velocity"}
+    f_d : 3 floats
+        Desired force on the plane, N (default the report's ``[0, 0, 40]``); it must push into the plane
+        along its normal (:meth:`~scara.sim.contact.Plane.check_force`).
+    M_d, K_D, K_P : optional
+        Inner loop (default the loop's gains of :mod:`scara.control.force`).
+    k_F, k_I : optional
+        PI ``C_F`` of the position loop (m/N, m/(N s)); only for ``loop="position"``.
+    K_F : optional
+        Gain ``C_F`` of the velocity loop (m/N); only for ``loop="velocity"``.
+    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
+        As in :func:`impedance_control`.
+    check : bool
+        Refuse an ``f_d`` the plane cannot produce (default). ``False`` runs it anyway, to show what a
+        force reference along the plane does: nothing resists it there, and the end-effector drifts.
+
+    Returns
+    -------
+    SimResult
+        With ``extras["f_e"]`` (N, 3).
+    """
+    if loop not in _force.LOOPS:
+        raise ScaraValueError(f"loop must be one of {_force.LOOPS}, got {loop!r}")
+    if loop == "position":
+        if K_F is not None:
+            raise ScaraValueError(f"K_F = {K_F!r} is the velocity loop's gain; the position loop takes k_F and k_I")
+        gains = _pick(_force.PositionLoopGains, M_d=M_d, K_D=K_D, K_P=K_P, k_F=k_F, k_I=k_I)
+    else:
+        if k_F is not None or k_I is not None:
+            raise ScaraValueError(
+                f"k_F = {k_F!r}, k_I = {k_I!r} are the position loop's PI; the velocity loop takes K_F"
+            )
+        gains = _pick(_force.VelocityLoopGains, M_d=M_d, K_D=K_D, K_P=K_P, K_F=K_F)
+    plane = make_plane(plane_point, plane_normal, K_e, D_e)
+    if check:
+        f_d = plane.check_force(f_d)
+    return _run(_force.controller(loop, gains, f_d), plane, payload, dt, duration, reference, q0, qd0)
+
+
+def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
+                            feedforward=False, project=True, plane_point=None, plane_normal=None, K_e=None, D_e=None,
+                            payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):  # fmt: skip
+    """Parallel force/position control: the force along the normal, the path along the plane (Figs. 18-19).
+
+    Parameters
+    ----------
+    f_d : 3 floats
+        Desired force on the plane, N (default ``[0, 0, 40]``), checked against the plane.
+    M_d, K_D, K_P, k_F, k_I : optional
+        Default :class:`scara.control.force.PositionLoopGains`.
+    feedforward : bool
+        Add the path's velocity and acceleration (beyond the textbook law).
+    project : bool
+        Project the path onto the plane (:func:`projected_reference`, default): the position loop then
+        asks nothing along the normal that the force loop has to fight. False keeps the path as planned,
+        whose climb of 13.7 cm into the default plane the integral action has to absorb (force errors of
+        about 20 N while it climbs). Ignored when ``reference`` is given.
+    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
+        As in :func:`impedance_control`.
+
+    Returns
+    -------
+    SimResult
+        With ``extras["f_e"]`` (N, 3) and ``extras["x_I"]`` (N, 4).
+    """
+    plane = make_plane(plane_point, plane_normal, K_e, D_e)
+    f_d = plane.check_force(f_d)
+    gains = _parallel.Gains(_pick(_force.PositionLoopGains, M_d=M_d, K_D=K_D, K_P=K_P, k_F=k_F, k_I=k_I))
+    ctrl = _parallel.controller(gains, f_d, feedforward=feedforward)
+    if reference is None and project:
+        reference = projected_reference(plane, dt, duration)
+    return _run(ctrl, plane, payload, dt, duration, reference, q0, qd0)
