@@ -234,3 +234,50 @@ def test_controllers_run_in_the_engine_without_an_environment():
     r = simulate(c, duration=0.5)
     g = force.VelocityLoopGains()
     assert r.qd[-1, 2] == pytest.approx(g.K_P * g.K_F * F_D / g.K_D, rel=0.01)
+
+
+# --- dragging the tip (beyond the report) -----------------------------------------------------------------
+
+
+def test_tip_drag_settles_between_the_springs_and_chunks_add_up():
+    drag = fc.TipDrag()
+    rest = drag.rest.copy()
+    hand = np.array([0.8, 0.4])
+    chunks = [drag.step(hand) for _ in range(50)]  # 2 s
+    K_s, K_P = drag.spring, 1000.0
+    assert drag.tip[:2] == pytest.approx((K_s * hand + K_P * rest[:2]) / (K_s + K_P), abs=1e-5)
+    assert drag.tip[2:] == pytest.approx(rest[2:], abs=1e-6)
+    # one 2 s run with the same spring gives the same states: chunking is exact
+    from scara.sim import Plant
+    from scara.sim.contact import point_spring
+
+    plant = Plant(environment=point_spring, environment_params=np.r_[hand, rest[2], K_s, drag.max_force])
+    ref = fc.hold_reference(rest, duration=2.0)
+    whole = simulate(impedance.controller(), plant, reference=ref, duration=2.0, q0=Scara().ikine(rest))
+    assert np.abs(whole.q[-1] - chunks[-1].q[-1]).max() < 1e-9
+    assert chunks[-1].t[-1] == pytest.approx(2.0)
+    # released, the impedance brings the tip back to rest
+    for _ in range(75):
+        drag.step(None)
+    assert drag.tip[:2] == pytest.approx(rest[:2], abs=1e-5)
+
+
+def test_tip_drag_gains_and_limits():
+    soft, stiff = fc.TipDrag(K_P=300.0), fc.TipDrag()
+    for d in (soft, stiff):
+        for _ in range(50):
+            d.step((0.8, 0.4))
+    assert np.linalg.norm(soft.tip[:2] - (0.8, 0.4)) < np.linalg.norm(stiff.tip[:2] - (0.8, 0.4))
+    stiff.set_gains(K_P=300.0)
+    for _ in range(50):
+        stiff.step((0.8, 0.4))
+    assert stiff.tip[:3] == pytest.approx(soft.tip[:3], abs=1e-5)
+    # the hand's point is kept inside the workspace, away from the stretched-arm singularity
+    assert np.hypot(*stiff.clip((3.0, 0.0))[:2]) == pytest.approx(fc.TipDrag.REACH[1])
+    with pytest.raises(ScaraValueError, match="target"):
+        stiff.step((np.nan, 0.0))
+    with pytest.raises(ScaraValueError, match="spring"):
+        fc.TipDrag(spring=0.0)
+    rec = fc.recorded_drag()
+    assert np.isnan(rec["hand"][-1]).all() and np.isfinite(rec["hand"][0]).all()
+    assert len(rec["t"]) == len(rec["x"]) and np.all(np.diff(rec["t"]) > 0)

@@ -311,7 +311,10 @@ def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
 
 
 def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
-    """``K_F`` (m/N) placing the double pole of ``M_d s^2 + K_D s + K_F K_P K_e`` at ``-K_D / (2 M_d)`` (``D_e`` neglected)."""
+    """``K_F`` (m/N) placing the double root of ``M_d s^2 + K_D s + K_F K_P K_e`` at ``-K_D / (2 M_d)``.
+
+    ``D_e`` is neglected (it adds ``K_F K_P D_e`` to the damping).
+    """
     from ..sim.contact import Plane
 
     plane = Plane() if plane is None else plane

@@ -21,12 +21,13 @@ from ..control import parallel as _parallel
 from ..errors import ScaraValueError
 from ..robot import Scara
 from ..sim import Plant, joint_reference, simulate
-from ..sim.contact import Plane, plane_environment
+from ..sim.contact import Plane, plane_environment, point_spring
 from ..sim.reference import reference_rows
 
 __all__ = [
     "make_plane", "contact_plant", "surface_start", "impedance_control", "force_control",
     "parallel_force_position", "hold_reference", "joint_rates", "contact_force", "projected_reference",
+    "TipDrag", "recorded_drag",
 ]  # fmt: skip
 
 
@@ -34,7 +35,8 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
     """The plane from keywords, None = :class:`~scara.sim.contact.Plane`'s default (m, unit, N/m, N s/m)."""
     d = Plane()
     return Plane(
-        point=d.point if plane_point is None else plane_point, normal=d.normal if plane_normal is None else plane_normal,
+        point=d.point if plane_point is None else plane_point,
+        normal=d.normal if plane_normal is None else plane_normal,
         stiffness=d.stiffness if K_e is None else K_e, damping=d.damping if D_e is None else D_e,
     )  # fmt: skip
 
@@ -224,3 +226,158 @@ def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, 
     if reference is None and project:
         reference = projected_reference(plane, dt, duration)
     return _run(ctrl, plane, payload, dt, duration, reference, q0, qd0)
+
+
+class TipDrag:
+    """Drag the end-effector of the robot under impedance control, a short chunk of simulation at a time.
+
+    A hand at the point ``target`` pulls the tip through a virtual spring (:func:`scara.sim.contact.point_spring`,
+    stiffness ``spring``, force capped at ``max_force``) while the impedance controller holds the rest pose
+    ``rest``: the tip settles where the two springs balance, ``(K_s p + K_P x_rest) / (K_s + K_P)`` along each
+    axis, with the transient of ``M_d s^2 + K_D s + K_P + K_s``. Each :meth:`step` runs the engine for
+    ``chunk`` seconds from the state where the last one stopped (the law has no internal state, so chunks
+    add up exactly to one long run).
+
+    Parameters
+    ----------
+    M_d, K_D, K_P : float or 4-tuple, optional
+        Impedance (default :class:`scara.control.impedance.Gains`); :meth:`set_gains` changes them.
+    spring : float
+        ``K_s``, N/m, > 0.
+    max_force : float
+        Cap of the spring's force, N, > 0.
+    dt, chunk : float
+        Sample period and length of one step, s.
+    rest : 4 floats, optional
+        Rest pose ``[x, y, z, phi]`` (default the start of the report's path).
+
+    Examples
+    --------
+    >>> drag = TipDrag()
+    >>> for _ in range(25):
+    ...     _ = drag.step((0.8, 0.4))
+    >>> drag.tip[:2].round(3).tolist()  # between the hand and the rest pose, 2/3 of the way to the hand
+    [0.789, 0.455]
+    """
+
+    REACH = (0.15, 0.92)
+    """Annulus (m) the hand's point is kept in, inside the workspace and away from its singular rims."""
+
+    def __init__(self, M_d=None, K_D=None, K_P=None, spring=2000.0, max_force=150.0, dt=1e-3, chunk=0.04,
+                 rest=None):  # fmt: skip
+        for name, v in (("spring", spring), ("max_force", max_force), ("dt", dt), ("chunk", chunk)):
+            if not (np.isfinite(v) and v > 0):
+                raise ScaraValueError(f"{name} must be finite and > 0, got {v!r}")
+        self.spring = float(spring)
+        self.max_force = float(max_force)
+        self.dt = float(dt)
+        self._robot = Scara()
+        if rest is None:
+            rest = joint_reference(dt=dt, duration=max(2 * dt, 0.01))[1][0, 12:16]
+        self.rest = np.array(rest, dtype=float)
+        self._ref = hold_reference(self.rest, dt, chunk)
+        self.chunk = float(self._ref[0][-1])
+        self._gains = _impedance.Gains()
+        self.set_gains(M_d, K_D, K_P)
+        self.reset()
+
+    def reset(self):
+        """Back to rest, at rest, at ``t = 0``."""
+        self.q = self._robot.ikine(self.rest)
+        self.qd = np.zeros(4)
+        self.t = 0.0
+        self.target = None
+
+    def set_gains(self, M_d=None, K_D=None, K_P=None):
+        """Change the impedance (None keeps the current value); takes effect at the next :meth:`step`."""
+        g = self._gains
+        self._gains = _impedance.Gains(
+            M_d=g.M_d if M_d is None else M_d, K_D=g.K_D if K_D is None else K_D, K_P=g.K_P if K_P is None else K_P
+        )
+        self._controller = _impedance.controller(self._gains)
+
+    @property
+    def gains(self):
+        """The current :class:`scara.control.impedance.Gains`."""
+        return self._gains
+
+    @property
+    def tip(self):
+        """Current end-effector pose ``[x, y, z, phi]`` (4,), m and rad."""
+        return self._robot.pose(self.q)
+
+    def clip(self, target):
+        """The hand's point (3,): ``target`` (x, y) or (x, y, z), its horizontal distance kept in :attr:`REACH`."""
+        p = np.array(target, dtype=float).reshape(-1)
+        if p.shape not in ((2,), (3,)) or not np.all(np.isfinite(p)):
+            raise ScaraValueError(f"target must be 2 or 3 finite numbers (m), got {target!r}")
+        p = np.append(p, self.rest[2]) if p.shape == (2,) else p
+        r = float(np.hypot(p[0], p[1]))
+        lo, hi = self.REACH
+        if r < lo:
+            p[:2] = (p[:2] / r * lo) if r > 0 else (lo, 0.0)
+        elif r > hi:
+            p[:2] *= hi / r
+        return p
+
+    def step(self, target=None, duration=None):
+        """Simulate one chunk with the hand at ``target`` (None: released); returns its :class:`SimResult`."""
+        if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
+            reference = hold_reference(self.rest, self.dt, float(duration))
+        else:
+            reference = self._ref
+        self.target = None if target is None else self.clip(target)
+        p = np.zeros(5) if self.target is None else np.r_[self.target, self.spring, self.max_force]
+        plant = Plant(environment=point_spring, environment_params=p)
+        r = simulate(self._controller, plant, reference=reference, dt=self.dt, duration=float(reference[0][-1]),
+                     q0=self.q, qd0=self.qd)  # fmt: skip
+        self.q = r.q[-1].copy()
+        self.qd = r.qd[-1].copy()
+        t0 = self.t
+        self.t += float(r.t[-1])
+        return replace(r, t=r.t + t0)
+
+
+def recorded_drag(times=None, points=None, drag=None, release=1.0):
+    """Replay a recorded hand path through :class:`TipDrag`: the static page's drag animation.
+
+    Parameters
+    ----------
+    times : (K,) array, optional
+        Times of the recorded points, s, increasing; default a scripted 4 s drag (out, round, and back).
+    points : (K, 2) array, optional
+        The hand's ``x, y`` at those times, m.
+    drag : TipDrag, optional
+        Default ``TipDrag()``.
+    release : float
+        Seconds simulated after the last point with the hand released, s.
+
+    Returns
+    -------
+    dict
+        ``t`` (N,), ``x`` (N, 4) tip pose, ``q`` (N, 4), ``hand`` (N, 3) the hand's point (NaN when released),
+        ``f`` (N, 3) the spring's force on the tip.
+    """
+    drag = TipDrag() if drag is None else drag
+    if times is None:
+        s = np.linspace(0.0, 1.0, 81)
+        ang = 2 * np.pi * s
+        points = drag.rest[:2] + 0.12 * np.c_[np.cos(ang) - 1.0, np.sin(ang)] * np.sin(np.pi * s)[:, None] ** 0.5
+        times = 4.0 * s
+    times = np.asarray(times, dtype=float)
+    points = np.asarray(points, dtype=float)
+    if times.ndim != 1 or points.shape != (len(times), 2) or np.any(np.diff(times) <= 0):
+        raise ScaraValueError("times must be increasing (K,) and points (K, 2) in m")
+    out = {k: [] for k in ("t", "x", "q", "hand", "f")}
+    spans = [(points[k], times[k + 1] - times[k]) for k in range(len(times) - 1)] + [(None, release)]
+    for target, span in spans:
+        n = max(1, int(round(span / drag.chunk)))
+        for _ in range(n):
+            r = drag.step(target, duration=span / n)
+            out["t"].append(r.t[:-1])
+            out["x"].append(r.x[:-1])
+            out["q"].append(r.q[:-1])
+            m = len(r.t) - 1
+            out["hand"].append(np.full((m, 3), np.nan) if drag.target is None else np.tile(drag.target, (m, 1)))
+            out["f"].append(r.h[:-1, :3])
+    return {k: np.concatenate(v) for k, v in out.items()}

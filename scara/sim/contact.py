@@ -33,7 +33,7 @@ from numba import njit
 from ..errors import ScaraValueError
 from .environment import ENV_SIG
 
-__all__ = ["Plane", "plane_environment", "plane_force", "PLANE_PARAMS"]
+__all__ = ["Plane", "plane_environment", "plane_force", "PLANE_PARAMS", "point_spring"]
 
 PLANE_PARAMS = 8
 """Length of the flat parameters of :func:`plane_environment`: ``[p0 (3), n (3), K_e, D_e]``."""
@@ -58,6 +58,27 @@ def plane_environment(t, q, qd, x, xd, params, h):
     for i in range(3):
         h[i] = f * params[3 + i]
         h[3 + i] = 0.0
+
+
+@njit(ENV_SIG, cache=True)
+def point_spring(t, q, qd, x, xd, params, h):
+    """A spring from a point to the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
+
+    ``params = [p_x, p_y, p_z, K_s, f_max]``: the force on the end-effector is ``K_s (p - x)`` (N), its
+    magnitude capped at ``f_max``; ``K_s = 0`` releases it. A hand dragging the tip through a rubber band.
+    """
+    f0 = params[3] * (params[0] - x[0])
+    f1 = params[3] * (params[1] - x[1])
+    f2 = params[3] * (params[2] - x[2])
+    norm = np.sqrt(f0 * f0 + f1 * f1 + f2 * f2)
+    scale = 1.0
+    if norm > params[4]:
+        scale = params[4] / norm
+    h[0] = scale * f0
+    h[1] = scale * f1
+    h[2] = scale * f2
+    for i in range(3, 6):
+        h[i] = 0.0
 
 
 def _vec3(name, value):
