@@ -261,7 +261,14 @@ def normal_loop(loop="position", gains=None, plane=None):
 
 
 def closed_loop(loop="position", gains=None, plane=None):
-    """Closed force loop ``f_e / f_d = L / (1 + L)`` along the normal, ``control.TransferFunction``."""
+    """Closed force loop ``f_e / f_d = L / (1 + L)`` along the normal, ``control.TransferFunction``.
+
+    Parameters
+    ----------
+    loop : {"position", "velocity"}
+    gains : PositionLoopGains or VelocityLoopGains, optional
+    plane : scara.sim.contact.Plane, optional
+    """
     import control
 
     L = normal_loop(loop, gains, plane)
@@ -269,7 +276,14 @@ def closed_loop(loop="position", gains=None, plane=None):
 
 
 def closed_loop_poles(loop="position", gains=None, plane=None):
-    """Poles of :func:`closed_loop`, complex array, rad/s."""
+    """Poles of :func:`closed_loop`, complex array, rad/s.
+
+    Parameters
+    ----------
+    loop : {"position", "velocity"}
+    gains : PositionLoopGains or VelocityLoopGains, optional
+    plane : scara.sim.contact.Plane, optional
+    """
     return np.sort_complex(np.asarray(closed_loop(loop, gains, plane).poles()))
 
 
@@ -314,6 +328,14 @@ def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     """``K_F`` (m/N) placing the double root of ``M_d s^2 + K_D s + K_F K_P K_e`` at ``-K_D / (2 M_d)``.
 
     ``D_e`` is neglected (it adds ``K_F K_P D_e`` to the damping).
+
+    Parameters
+    ----------
+    plane : Plane, optional
+    pole : float, optional
+        Must be ``K_D / (2 M_d)`` (the default).
+    M_d, K_D, K_P : float, optional
+        Inner gains along the normal (default :class:`VelocityLoopGains`).
     """
     from ..sim.contact import Plane
 
@@ -328,7 +350,7 @@ def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     return p**2 * M / (KP * plane.stiffness)
 
 
-def payload_force_error(payload, gains=None, model=None, g0=None):
+def payload_force_error(payload, gains=None, model=None):
     """Steady-state force error (N) of the velocity-loop scheme with an unmodelled payload on a ceiling.
 
     At rest the payload's weight ``m_p g0`` is a force the inverse dynamics does not cancel; only the

@@ -111,6 +111,10 @@ def controller(gains=None, model=None):
 def normal_axis(plane):
     """Index (0, 1 or 2) of the task axis along the plane's normal; the analysis needs one.
 
+    Parameters
+    ----------
+    plane : scara.sim.contact.Plane
+
     Raises
     ------
     ScaraValueError
@@ -151,6 +155,13 @@ def normal_force_tf(gains=None, plane=None):
 
 def contact_step_info(gains=None, plane=None, depth=0.01):
     """Second-order prediction of the contact force for a reference ``depth`` m inside the plane.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+    plane : scara.sim.contact.Plane, optional
+    depth : float
+        Depth of the reference inside the plane, m (the step's size).
 
     Returns
     -------

@@ -100,7 +100,24 @@ def task_space_torque(q, qd, a, h, model, work, tau):
 def axis_gains(name, value, strict=True, owner="Gains"):
     """A gain per task axis ``[x, y, z, phi]``: a number or 4 numbers, finite and > 0 (>= 0 if not ``strict``).
 
-    Returns a (4,) float array; raises :class:`~scara.errors.ScaraValueError` naming ``owner.name``.
+    Parameters
+    ----------
+    name : str
+        The gain's field name (for the message).
+    value : float or 4 floats
+    strict : bool
+        Require > 0 (True) or >= 0.
+    owner : str
+        The gains class's name (for the message).
+
+    Returns
+    -------
+    (4,) float array
+
+    Raises
+    ------
+    ScaraValueError
+        Naming ``owner.name`` and the value.
     """
     try:
         a = np.asarray(value, dtype=float)

@@ -32,7 +32,19 @@ __all__ = [
 
 
 def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
-    """The plane from keywords, None = :class:`~scara.sim.contact.Plane`'s default (m, unit, N/m, N s/m)."""
+    """The plane from keywords, None = :class:`~scara.sim.contact.Plane`'s default.
+
+    Parameters
+    ----------
+    plane_point : 3 floats, optional
+        A point of the surface, m.
+    plane_normal : 3 floats, optional
+        Normal out of the material.
+    K_e : float, optional
+        Stiffness, N/m.
+    D_e : float, optional
+        Damping, N s/m.
+    """
     d = Plane()
     return Plane(
         point=d.point if plane_point is None else plane_point,
@@ -42,12 +54,27 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
 
 
 def contact_plant(plane, payload=0.0):
-    """The book's robot with ``payload`` kg at the tip, touching ``plane``, a :class:`~scara.sim.Plant`."""
+    """The book's robot touching ``plane``, a :class:`~scara.sim.Plant`.
+
+    Parameters
+    ----------
+    plane : scara.sim.contact.Plane
+    payload : float
+        Mass at the tip the controllers do not know, kg.
+    """
     return Plant(payload=payload, environment=plane_environment, environment_params=plane.as_array())
 
 
 def surface_start(ref, plane, robot=None):
-    """Joint positions (4,) at the path's first point, moved out of ``plane`` along its normal if inside."""
+    """Joint positions (4,) at the path's first point, moved out of ``plane`` along its normal if inside.
+
+    Parameters
+    ----------
+    ref : (N, 24) array
+        Reference rows (:func:`scara.sim.joint_reference`).
+    plane : scara.sim.contact.Plane
+    robot : Scara, optional
+    """
     robot = Scara() if robot is None else robot
     x0 = np.array(ref[0, 12:16], dtype=float)
     depth = float(plane.penetration(x0[:3]))
@@ -57,13 +84,30 @@ def surface_start(ref, plane, robot=None):
 
 
 def joint_rates(q, xd, robot=None):
-    """Joint velocities (4,) giving the task rate ``xd`` = ``[xd, yd, zd, phid]`` at ``q`` (``J_A^-1 xd``)."""
+    """Joint velocities (4,) giving a task rate at a configuration, ``J_A(q)^-1 xd``.
+
+    Parameters
+    ----------
+    q : (4,) array
+        Joint positions, rad and m.
+    xd : 4 floats
+        ``[xd, yd, zd, phid]``, m/s and rad/s.
+    robot : Scara, optional
+    """
     robot = Scara() if robot is None else robot
     return np.linalg.solve(robot.analytic_jacobian(np.asarray(q, dtype=float)), np.asarray(xd, dtype=float))
 
 
 def hold_reference(x_d, dt=1e-3, duration=5.0):
-    """A constant reference at the pose ``x_d`` = ``[x, y, z, phi]`` (m, rad): ``(t, ref)`` for :func:`simulate`."""
+    """A constant reference: ``(t, ref)`` for :func:`simulate`.
+
+    Parameters
+    ----------
+    x_d : 4 floats
+        The pose ``[x, y, z, phi]`` held, m and rad.
+    dt, duration : float
+        Sample period and length, s.
+    """
     x_d = np.asarray(x_d, dtype=float)
     if x_d.shape != (4,) or not np.all(np.isfinite(x_d)):
         raise ScaraValueError(f"x_d must be 4 finite numbers (m, m, m, rad), got {x_d!r}")
@@ -80,6 +124,12 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     Points move along the normal onto the surface, ``p - ((p - p0) . n) n``; velocity and acceleration
     lose their normal components. Along the plane the path is unchanged; along the normal the position
     reference is the undeformed surface, which leaves the depth to the force loop.
+
+    Parameters
+    ----------
+    plane : scara.sim.contact.Plane
+    dt, duration : float
+        Sample period and length, s.
     """
     t, ref = joint_reference(dt=dt, duration=duration)
     n = np.asarray(plane.normal)
@@ -93,7 +143,12 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
 
 
 def contact_force(result):
-    """The force the end-effector exerts on the environment, ``-h[:, :3]``, N (N, 3)."""
+    """The force the end-effector exerts on the environment, ``-h[:, :3]``, N (N, 3).
+
+    Parameters
+    ----------
+    result : SimResult
+    """
     return -np.asarray(result.h)[:, :3]
 
 
@@ -289,7 +344,13 @@ class TipDrag:
         self.target = None
 
     def set_gains(self, M_d=None, K_D=None, K_P=None):
-        """Change the impedance (None keeps the current value); takes effect at the next :meth:`step`."""
+        """Change the impedance; takes effect at the next :meth:`step`.
+
+        Parameters
+        ----------
+        M_d, K_D, K_P : float or 4-tuple, optional
+            New values (kg, N s/m, N/m); None keeps the current one.
+        """
         g = self._gains
         self._gains = _impedance.Gains(
             M_d=g.M_d if M_d is None else M_d, K_D=g.K_D if K_D is None else K_D, K_P=g.K_P if K_P is None else K_P
@@ -307,7 +368,13 @@ class TipDrag:
         return self._robot.pose(self.q)
 
     def clip(self, target):
-        """The hand's point (3,): ``target`` (x, y) or (x, y, z), its horizontal distance kept in :attr:`REACH`."""
+        """The hand's point (3,), its horizontal distance kept in :attr:`REACH`.
+
+        Parameters
+        ----------
+        target : 2 or 3 floats
+            ``(x, y)`` (at the rest height) or ``(x, y, z)``, m.
+        """
         p = np.array(target, dtype=float).reshape(-1)
         if p.shape not in ((2,), (3,)) or not np.all(np.isfinite(p)):
             raise ScaraValueError(f"target must be 2 or 3 finite numbers (m), got {target!r}")
@@ -321,7 +388,15 @@ class TipDrag:
         return p
 
     def step(self, target=None, duration=None):
-        """Simulate one chunk with the hand at ``target`` (None: released); returns its :class:`SimResult`."""
+        """Simulate one chunk with the hand at ``target``; returns its :class:`SimResult` (times from :attr:`t`).
+
+        Parameters
+        ----------
+        target : 2 or 3 floats, optional
+            The hand's point (m, :meth:`clip`); None releases the tip.
+        duration : float, optional
+            Length of this chunk, s (default :attr:`chunk`).
+        """
         if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
             reference = hold_reference(self.rest, self.dt, float(duration))
         else:

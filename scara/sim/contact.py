@@ -147,18 +147,37 @@ class Plane:
         return np.array([*self.point, *self.normal, self.stiffness, self.damping])
 
     def penetration(self, p):
-        """Depth ``(p0 - p) . n`` of points ``p`` (..., 3) in the material, m (negative when apart)."""
+        """Depth ``(p0 - p) . n`` of points in the material, m (negative when apart).
+
+        Parameters
+        ----------
+        p : (..., >= 3) array
+            Points (extra columns such as ``phi`` are ignored), m.
+        """
         p = np.asarray(p, dtype=float)[..., :3]
         return (np.asarray(self.point) - p) @ np.asarray(self.normal)
 
     def height(self, p):
-        """Distance of points ``p`` (..., 3) from the surface on the free side, m (``-penetration``)."""
+        """Distance of points from the surface on the free side, m (``-penetration``).
+
+        Parameters
+        ----------
+        p : (..., >= 3) array
+            Points, m.
+        """
         return -self.penetration(p)
 
     def check_force(self, f_d, tol=1e-9):
-        """Validate a desired contact force ``f_d`` (3,) exerted by the end-effector on the plane.
+        """Validate a desired contact force exerted by the end-effector on the plane.
 
         A frictionless plane only resists pushes along its normal: ``f_d`` must be ``-|f_d| n``.
+
+        Parameters
+        ----------
+        f_d : 3 floats
+            The force, N.
+        tol : float
+            Relative tolerance on its component along the plane.
 
         Returns
         -------
@@ -191,9 +210,15 @@ class Plane:
 
 
 def plane_force(plane, x, xd):
-    """Force the end-effector exerts on ``plane``, ``f_e = -h_f``, for states ``x, xd`` (..., >= 3), N (..., 3).
+    """Force the end-effector exerts on ``plane``, ``f_e = -h_f``, N (..., 3).
 
     The same law as :func:`plane_environment`, vectorised in numpy (for checks and plots).
+
+    Parameters
+    ----------
+    plane : Plane
+    x, xd : (..., >= 3) arrays
+        End-effector positions (m) and velocities (m/s).
     """
     x = np.asarray(x, dtype=float)[..., :3]
     xd = np.asarray(xd, dtype=float)[..., :3]
