@@ -281,3 +281,12 @@ def test_tip_drag_gains_and_limits():
     rec = fc.recorded_drag()
     assert np.isnan(rec["hand"][-1]).all() and np.isfinite(rec["hand"][0]).all()
     assert len(rec["t"]) == len(rec["x"]) and np.all(np.diff(rec["t"]) > 0)
+
+
+def test_prediction_helpers_agree_with_the_transfer_functions(runs):
+    t = runs["position"].t[:1001]
+    f = force.predicted_force(t, "velocity")
+    assert f[-1] == pytest.approx(F_D, rel=1e-3) and f[0] == pytest.approx(0.0, abs=1e-9)
+    g = impedance.predicted_contact_force(t)
+    info = impedance.contact_step_info()
+    assert g.max() == pytest.approx(info["final"] * (1 + info["overshoot"] / 100), rel=1e-3)

@@ -53,7 +53,7 @@ from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torq
 __all__ = [
     "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
     "normal_loop", "closed_loop", "closed_loop_poles", "design_pi", "design_velocity_gain",
-    "payload_force_error", "WORK_SIZE", "LOOPS",
+    "payload_force_error", "predicted_force", "WORK_SIZE", "LOOPS",
 ]  # fmt: skip
 
 WORK_SIZE = CORE_WORK + 4
@@ -372,3 +372,25 @@ def payload_force_error(payload, gains=None, model=None):
     g = gains.as_array()
     B33 = Scara(model).inertia(np.zeros(4))[2, 2]
     return float(payload) * model.g0 * g[2] / (B33 * g[10] * g[14])
+
+
+def predicted_force(t, loop="position", gains=None, plane=None, f_d=40.0):
+    """The linear prediction of the contact force along the normal after a step ``f_d``, N (N,).
+
+    The step response of :func:`closed_loop` (python-control), to lay over a simulation started at rest
+    on the surface.
+
+    Parameters
+    ----------
+    t : (N,) array
+        Times from the step, s, evenly spaced from 0.
+    loop : {"position", "velocity"}
+    gains : PositionLoopGains or VelocityLoopGains, optional
+    plane : scara.sim.contact.Plane, optional
+    f_d : float
+        Size of the step, N.
+    """
+    import control
+
+    t = np.asarray(t, dtype=float)
+    return np.asarray(control.step_response(closed_loop(loop, gains, plane) * float(f_d), t).outputs).ravel()

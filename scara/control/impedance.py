@@ -35,7 +35,7 @@ from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
 __all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
-           "closed_loop_energy", "WORK_SIZE"]  # fmt: skip
+           "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]  # fmt: skip
 
 WORK_SIZE = CORE_WORK + 4
 """Scratch of the law: the core's and the task acceleration (4)."""
@@ -208,3 +208,21 @@ def closed_loop_energy(gains, x_d, x, xd, plane=None):
         delta = np.maximum(plane.penetration(x[:, :3]), 0.0)
         V = V + 0.5 * plane.stiffness * delta**2
     return V
+
+
+def predicted_contact_force(t, gains=None, plane=None, depth=0.01):
+    """The second-order prediction of the contact force for a reference ``depth`` inside the plane, N (N,).
+
+    Parameters
+    ----------
+    t : (N,) array
+        Times from first contact, s, evenly spaced from 0.
+    gains : Gains, optional
+    plane : scara.sim.contact.Plane, optional
+    depth : float
+        Depth of the reference inside the plane, m.
+    """
+    import control
+
+    t = np.asarray(t, dtype=float)
+    return np.asarray(control.step_response(normal_force_tf(gains, plane) * float(depth), t).outputs).ravel()
