@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from scara import Scara, ScaraValueError, SingularJacobianError, experiments
-from scara.clik import (SimulationDiverged, error_dynamics, predicted_overshoot, run_clik, stability,
-                        transpose_gain_eigenvalue)  # fmt: skip
+from scara.clik import (
+    SimulationDiverged,
+    error_dynamics,
+    predicted_overshoot,
+    run_clik,
+    stability,
+    transpose_gain_eigenvalue,
+)
 from scara.planning import PathPoint, plan
 
 DT = 1e-3
@@ -56,7 +62,8 @@ def test_transpose_bound_separates_stable_from_divergent(robot):
     K_max = 2.0 / (DT * lam)
     verdict = stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam)
     assert verdict.stable and verdict.spectral_radius <= 1.0
-    assert stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam, jjt_min=50.0).spectral_radius < 1
+    verdict = stability("transpose", DT, K=np.full(4, 0.95 * K_max), jjt_max=0.95 * K_max * lam, jjt_min=50.0)
+    assert verdict.spectral_radius < 1
     below = experiments.clik("transpose", K=0.95 * K_max)
     assert np.all(np.isfinite(below.e)) and np.abs(below.e[-1]).max() < 0.01
     with pytest.raises(SimulationDiverged):
@@ -157,16 +164,16 @@ def test_redundancy_null_space(robot):
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"K": 0.0}, "K must be positive"),
-        ({"K": -5.0}, "K must be positive"),
+        ({"K": 0.0}, "K must be > 0, got 0.0"),
+        ({"K": -5.0}, "K must be > 0, got -5.0"),
         ({"K": [1.0, 2.0]}, "K must be a number or 4 numbers"),
-        ({"dt": 0.0}, "dt must be a positive step"),
-        ({"dt": -1e-3}, "dt must be a positive step"),
-        ({"duration": 45.0}, r"duration must be in \(0, 30\]"),
+        ({"dt": 0.0}, "dt must be > 0 s, got 0.0"),
+        ({"dt": -1e-3}, "dt must be > 0 s, got -0.001"),
+        ({"duration": 45.0}, "duration must be > 0 and <= 30 s, got 45.0"),
         ({"method": "newton"}, "method must be one of"),
-        ({"initial_error": (0.0, 0.0)}, "initial_error must be 4 finite numbers"),
+        ({"initial_error": (0.0, 0.0)}, r"initial_error must have shape \(4,\), got shape \(2,\)"),
         ({"method": "second_order", "KP": float("nan")}, "KP must be finite"),
-        ({"method": "dls", "damping": -0.1}, "damping must be finite and >= 0"),
+        ({"method": "dls", "damping": -0.1}, "damping must be >= 0 m, got -0.1"),
     ],
 )
 def test_bad_clik_input(kwargs, message):

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from scipy.integrate import solve_ivp
+from states import joint_positions, joint_rates, parameter_sets, random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
-from states import joint_positions, joint_rates, parameter_sets, random_states
 
 H = 1e-6
 
@@ -65,7 +65,7 @@ def _free_motion(params, duration, q0, qd0):
         return np.concatenate([x[4:], robot.forward_dynamics(x[:4], x[4:], np.zeros(4))])
 
     sol = solve_ivp(rhs, (0, duration), np.concatenate([q0, qd0]), method="DOP853", rtol=1e-12, atol=1e-12,
-                    dense_output=False, t_eval=np.linspace(0, duration, 501))  # fmt: skip
+                    dense_output=False, t_eval=np.linspace(0, duration, 501))
     assert sol.success
     q, qd = sol.y[:4].T, sol.y[4:].T
     return robot.kinetic_energy(q, qd), robot.potential_energy(q), qd
@@ -103,20 +103,22 @@ def test_payload_adds_to_the_stage():
     assert loaded.gravity(q)[2] - base.gravity(q)[2] == pytest.approx(4.0 * 9.81)
     assert loaded.inertia(q)[2, 2] - base.inertia(q)[2, 2] == pytest.approx(4.0)
     a1, a2 = base.params.a1, base.params.a2
-    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9)))
+    expected = 4.0 * (a1**2 + a2**2 + 2 * a1 * a2 * np.cos(0.9))
+    assert loaded.inertia(q)[0, 0] - base.inertia(q)[0, 0] == pytest.approx(expected)
 
 
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"a1": -0.5}, "a1 must be positive"),
+        ({"a1": -0.5}, r"a1 must be >= 0.001 and <= 100 m, got -0.5"),
         ({"a2": float("nan")}, "a2 must be finite"),
         ({"g0": -9.81}, "g0 must be >= 0"),
-        ({"m_l": (1.0, 2.0, 3.0)}, "m_l must have 4 entries"),
-        ({"I_m": (1.0, -2.0, 3.0, 4.0)}, r"I_m\[1\] must be >= 0, got -2.0"),
-        ({"k_r": (1.0, 0.0, 3.0, 4.0)}, r"k_r\[1\] \(gear ratio\) must be non-zero"),
-        ({"m_m": 5.0}, "m_m must be a sequence of 4 numbers"),
-        ({"l1": "long"}, "l1 must be a number"),
+        ({"m_l": (1.0, 2.0, 3.0)}, r"m_l must have shape \(4,\), got shape \(3,\)"),
+        ({"I_m": (1.0, -2.0, 3.0, 4.0)}, r"I_m must be >= 0 .*entry \(1,\) is -2.0"),
+        ({"k_r": (1.0, 0.0, 3.0, 4.0)}, r"k_r \(gear ratios\) must be non-zero"),
+        ({"m_m": 5.0}, r"m_m must have shape \(4,\), got shape \(\)"),
+        ({"l1": "long"}, "l1 must be a real number, got 'long'"),
+        ({"m_l": "1234"}, "m_l must be an array of real numbers, got '1234'"),
     ],
 )
 def test_bad_parameters_name_the_field(kwargs, message):
@@ -131,5 +133,5 @@ def test_bad_state_names_the_argument(robot):
         robot.forward_dynamics(np.zeros(4), np.zeros(4), [0, np.inf, 0, 0])
     with pytest.raises(ScaraValueError, match="params must be a ScaraParameters"):
         Scara({"a1": 0.5})
-    with pytest.raises(ScaraValueError, match="payload mass must be finite and >= 0 kg, got -1.0"):
+    with pytest.raises(ScaraValueError, match="mass must be >= 0 and <= 1e\\+06 kg, got -1"):
         robot.params.with_payload(-1)

@@ -7,10 +7,11 @@ import sys
 
 import numpy as np
 import pytest
+from states import random_states
 
 import scara
-from scara import Scara, compiled
-from states import random_states
+import scara._generated
+from scara import Scara, ScaraValueError, compiled
 
 ROOT = pathlib.Path(scara.__file__).resolve().parent.parent
 
@@ -23,7 +24,8 @@ def test_generated_module_is_fresh():
 
 
 def test_import_scara_does_not_import_sympy_or_numba():
-    code = "import sys, scara; r = scara.Scara(); r.inertia([0, 0, 0, 0]); print(sorted(m for m in ('sympy', 'numba') if m in sys.modules))"
+    code = ("import sys, scara; r = scara.Scara(); r.inertia([0, 0, 0, 0]); "
+            "print(sorted(m for m in ('sympy', 'numba') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
 
@@ -35,7 +37,7 @@ def test_codegen_is_deterministic_across_hash_seeds(tmp_path):
     for seed in ("1", "2"):
         env = dict(os.environ, PYTHONHASHSEED=seed)
         outs.append(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                                   env=env, cwd=ROOT).stdout)  # fmt: skip
+                                   env=env, cwd=ROOT).stdout)
     assert outs[0] == outs[1]
 
 
@@ -69,6 +71,13 @@ def test_solve_spd4_against_numpy():
 
 
 def test_compiled_forward_dynamics_refuses_a_massless_robot():
-    zero = Scara().params.replace(m_l=(0, 0, 0, 0), I_l=(0, 0, 0, 0), m_m=(0, 0, 0, 0), I_m=(0, 0, 0, 0))
+    """The kernels check nothing else, but a singular B is reported (ScaraParameters refuses one)."""
+    P = Scara().P.copy()
+    names = scara._generated.PARAMETER_NAMES
+    for i, name in enumerate(names):
+        if name[:3] in ("m_l", "I_l", "m_m", "I_m"):
+            P[i] = 0.0
     with pytest.raises(ValueError, match="not positive definite"):
-        compiled.forward_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), zero.as_array())
+        compiled.forward_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), P)
+    with pytest.raises(ScaraValueError, match="not positive definite"):
+        Scara().params.replace(m_l=(0, 0, 0, 0), I_l=(0, 0, 0, 0), m_m=(0, 0, 0, 0), I_m=(0, 0, 0, 0))

@@ -12,12 +12,12 @@ combination of them, and folding those combinations into the independent paramet
 base parameter vector.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
 from .dynamics import model
-from .symbols import I_l, I_m, N_JOINTS, a1, a2, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd, qd_r, qdd_r
+from .symbols import N_JOINTS, I_l, I_m, a1, a2, g0, k_r, l1, l2, l3, l4, m_l, m_m, q, qd, qd_r, qdd_r
 
 PI = sp.Matrix(sp.symbols("pi1:21", real=True))
 """Symbols of the report's parameter vector, Eq. 23."""
@@ -43,7 +43,7 @@ PI_NAMES = (
     "I_l1+m_l1*l1^2", "I_l2+m_l2*l2^2", "I_l3", "I_l4",
     "m_m1", "m_m2", "m_m3", "m_m4",
     "I_m1", "I_m2", "I_m3", "I_m4",
-)  # fmt: skip
+)
 
 # Preferred representatives of each group of dependent columns, by index into pi: the link
 # inertias about the joint axes first, then the first moment of link 2, the stage mass, the wrist
@@ -62,7 +62,7 @@ def _in_terms_of_pi(expr):
     return sp.expand(sp.cancel(expr.xreplace(subs)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def regressor():
     """``Y(q, qd, qd_r, qdd_r)``, ``(4, 20)``, for the report's ``pi`` (Eq. 23).
 
@@ -86,7 +86,7 @@ def _state_monomials(expr):
     return dict(poly.terms())
 
 
-@lru_cache(maxsize=None)
+@cache
 def coefficient_matrix():
     """``W`` with ``Y pi = sum_j W[:, j] pi_j`` over (joint, state monomial) rows, sympy matrix."""
     Y = regressor()
@@ -102,7 +102,7 @@ def coefficient_matrix():
     return sp.Matrix([rows[k] for k in keys])
 
 
-@lru_cache(maxsize=None)
+@cache
 def base_parameters():
     """The identifiable parameters.
 
