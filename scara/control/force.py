@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
 from .law import LAW_SIG, Controller
@@ -120,7 +121,7 @@ class VelocityLoopGains:
         return np.concatenate([axis_gains(n, getattr(self, n), owner=name) for n in (*_INNER, "K_F")])
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def position_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Force control with inner position loop and PI ``C_F`` (signature ``LAW_SIG``).
 
@@ -142,7 +143,7 @@ def position_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     task_space_torque(q, qd, a, h, model, work, tau)
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def velocity_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Force control with inner velocity loop and ``C_F = K_F`` (signature ``LAW_SIG``).
 

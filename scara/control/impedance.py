@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
 from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
@@ -64,7 +65,7 @@ class Gains:
         return np.concatenate([axis_gains(n, getattr(self, n)) for n in ("M_d", "K_D", "K_P")])
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def impedance_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``)."""
     x, xd = task_state(q, qd, model, work)

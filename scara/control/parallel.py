@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from .force import PositionLoopGains, _force, _model
 from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
@@ -57,7 +58,7 @@ class Gains:
         return self.force.as_array()
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def parallel_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Parallel force/position control (signature ``LAW_SIG``).
 

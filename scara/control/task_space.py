@@ -17,6 +17,7 @@ after it.
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from .. import compiled as _c
 from ..errors import ScaraValueError
 from ..smallmat import solve4
@@ -31,7 +32,7 @@ RCOND = 1e-9
 """Pivot tolerance of the analytic-Jacobian solve; below it the law returns NaN torques (the engine then
 stops with a clear reason)."""
 
-_jit = njit(cache=True, error_model="numpy")
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 @_jit

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from .environment import ENV_SIG
 
@@ -39,7 +40,7 @@ PLANE_PARAMS = 8
 """Length of the flat parameters of :func:`plane_environment`: ``[p0 (3), n (3), K_e, D_e]``."""
 
 
-@njit(ENV_SIG, cache=True)
+@njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def plane_environment(t, q, qd, x, xd, params, h):
     """Wrench of a compliant plane on the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
 
@@ -60,7 +61,7 @@ def plane_environment(t, q, qd, x, xd, params, h):
         h[3 + i] = 0.0
 
 
-@njit(ENV_SIG, cache=True)
+@njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def point_spring(t, q, qd, x, xd, params, h):
     """A spring from a point to the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
 
