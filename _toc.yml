@@ -33,6 +33,11 @@ parts:
       - file: notebooks/02_trajectory
       - file: notebooks/03_inverse_kinematics
       - file: notebooks/04_redundancy
+  - caption: Interaction and planning
+    numbered: true
+    chapters:
+      - file: notebooks/07_impedance_force_control
+      - file: notebooks/08_potentials
   - caption: Conclusion
     numbered: true
     chapters:

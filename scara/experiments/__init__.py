@@ -5,6 +5,7 @@ algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
+* :mod:`scara.experiments.force_control`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
 * :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
 
@@ -35,6 +36,7 @@ from .joint_control import (
     robust_rho_sweep,
     tracking_error_norm,
 )
+from .force_control import TipDrag, force_control, impedance_control, parallel_force_position
 from .potentials import Chase, potential_field, potential_kinematic
 from .warmup import warm_up
 
@@ -43,4 +45,5 @@ __all__ = [
     "transpose_gain_bound", "warm_up", "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
     "tracking_error_norm", "potential_field", "potential_kinematic", "Chase",
+    "impedance_control", "force_control", "parallel_force_position", "TipDrag",
 ]

@@ -28,7 +28,7 @@ __all__ = [
     "make_plane", "contact_plant", "surface_start", "impedance_control", "force_control",
     "parallel_force_position", "hold_reference", "joint_rates", "contact_force", "projected_reference",
     "TipDrag", "recorded_drag",
-]  # fmt: skip
+]
 
 
 def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):

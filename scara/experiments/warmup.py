@@ -7,7 +7,7 @@ __all__ = ["warm_up"]
 
 def warm_up():
     """Compile or load every kernel the book uses: the model's, the CLIK kernel of every method, the
-    simulation engine, every controller law and the potential-field kernels.
+    simulation engine, every controller law, the contact environment and the potential-field kernels.
 
     Each kernel runs once on a short reference (a few steps), so that the first interactive run of a
     fresh kernel costs what every later one does.
@@ -15,7 +15,7 @@ def warm_up():
     Returns
     -------
     list of str
-        What was warmed: ``["model", "clik", "sim", "potentials"]``.
+        What was warmed: ``["model", "clik", "sim", "force", "potentials"]``.
     """
     from .. import compiled
     from ..clik import METHODS, run_clik
@@ -32,7 +32,12 @@ def warm_up():
     run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
     from .. import sim
     from . import potentials
+    from .force_control import force_control, impedance_control, parallel_force_position
 
     sim.warm_up()
+    for loop in ("position", "velocity"):
+        force_control(loop=loop, duration=0.002)
+    impedance_control(duration=0.002)
+    parallel_force_position(duration=0.002)
     potentials.warm_up()
-    return ["model", "clik", "sim", "potentials"]
+    return ["model", "clik", "sim", "force", "potentials"]
