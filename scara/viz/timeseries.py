@@ -8,7 +8,8 @@ which adds ``tau``, ``qd`` and ``extras``); the task error is ``x_d - x``. A run
 * :func:`plot_path_3d`: the same path in 3-D;
 * :func:`plot_errors`: position or orientation errors of several runs;
 * :func:`plot_joints`: joint trajectories; :func:`plot_torques`: joint torques;
-* :func:`plot_poles`: poles of continuous models, eigenvalues of discrete ones with the unit circle.
+* :func:`plot_poles`: poles of continuous models, eigenvalues of discrete ones with the unit circle;
+* :func:`plot_estimates`: logged estimates (e.g. adapted parameters) over time against their true values.
 
 Colours and sizes come from :mod:`scara.viz.style`.
 """
@@ -21,7 +22,7 @@ style.apply()
 
 __all__ = [
     "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints",
-    "plot_torques", "plot_poles",
+    "plot_torques", "plot_poles", "plot_estimates",
 ]
 
 _AXES = ("x", "y", "z", "phi")
@@ -377,4 +378,69 @@ def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):
     ax.set_zlabel("z [m]")
     ax.view_init(elev=elev, azim=azim)
     ax.legend(fontsize=style.SMALL_FONT, loc="upper left")
+    return fig
+
+
+def plot_estimates(results, index, truth=None, labels=None, key="pi_hat", relative=False, log=False, ylabel=None,
+                   ax=None, figsize=None, colors=None):  # fmt: skip
+    """One logged estimate of several runs over time, against its true value (a dashed line).
+
+    Parameters
+    ----------
+    results : result or list of results
+        Each with ``t`` (N,) and ``extras[key]`` (N, n).
+    index : int
+        Which column of ``extras[key]`` to draw.
+    truth : float, optional
+        The true value (drawn dashed; with ``relative`` the curves are ``|estimate - truth| / |truth|``).
+    labels : list of str, optional
+    key : str
+        Name of the logged array in ``result.extras``.
+    relative : bool
+        Draw the relative error to ``truth`` (needs ``truth``), on a log axis.
+    log : bool
+        Logarithmic value axis.
+    ylabel : str, optional
+    ax : matplotlib.axes.Axes, optional
+        Draw into this axis (default: a new full-column figure).
+    figsize : (float, float), optional
+    colors : list of matplotlib colours, optional
+        One per result (default :func:`result_colors`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Line ``i`` of the axis is ``results[i]``'s estimate (or its relative error); the truth line follows.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..errors import ScaraValueError
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    colors = list(colors) if colors is not None else result_colors(results)
+    if len(colors) != len(results):
+        raise ScaraValueError(f"colors must hold one entry per result ({len(results)}), got {len(colors)}")
+    for r in results:
+        est = getattr(r, "extras", {}).get(key)
+        if est is None or np.ndim(est) != 2 or not 0 <= index < np.shape(est)[1]:
+            raise ScaraValueError(f"index must name a column of extras[{key!r}] of every result, got {index!r}")
+    if relative and (truth is None or truth == 0):
+        raise ScaraValueError(f"relative needs a non-zero truth, got {truth!r}")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=figsize or style.figsize(0.4), layout="constrained")
+    fig = ax.figure
+    for r, lab, c in zip(results, labels, colors):
+        y = np.asarray(r.extras[key][:, index], dtype=float)
+        if relative:
+            y = np.maximum(np.abs(y - truth) / abs(truth), 1e-12)
+        ax.plot(r.t, y, color=c, lw=1.2, label=lab)
+    if truth is not None and not relative:
+        ax.axhline(truth, color=style.REFERENCE_COLOR, ls="--", lw=1.0, label="true value")
+    if relative or log:
+        ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel or ("relative error" if relative else f"{key}[{index}]"))
+    ax.grid(True, which="major", alpha=0.3)
+    ax.legend(fontsize=style.SMALL_FONT)
     return fig
