@@ -335,7 +335,7 @@ class _Run:
 
 
 def adaptive_live(duration=30.0):
-    """Live adaptive control (needs a kernel): ``K_pi`` of the stage mass and of the others, ``K_D``, ``Lambda``, payload.
+    """Live adaptive control (needs a kernel): ``K_pi`` of the stage mass and the others, ``K_D``, ``Lambda``, payload.
 
     ``K_D`` is a factor on the book's default (per joint, :class:`scara.control.adaptive.Gains`); the other
     seven parameters adapt only when their box is ticked. The message line gives the final estimate and
@@ -378,8 +378,10 @@ def adaptive_live(duration=30.0):
         truth = _truth(payload)
         if msg is None:
             est = r.extras["pi_hat"][-1, _stage_index()]
-            rms = error_stats(r, 1.0)["position_rms"]
-            msg = f"final estimate {est:.4g} kg (true {truth:.4g} kg); position error RMS after 1 s: {1e3 * rms:.3g} mm"
+            settle = min(1.0, 0.5 * float(r.t[-1]))
+            rms = error_stats(r, settle)["position_rms"]
+            msg = (f"final estimate {est:.4g} kg (true {truth:.4g} kg); position error RMS after {settle:.2g} s: "
+                   f"{1e3 * rms:.3g} mm")  # fmt: skip
         return _Run(r, truth), msg
 
     return live_figure(compute, _draw_live, _update_live, controls,
