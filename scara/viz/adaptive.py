@@ -24,8 +24,8 @@ __all__ = [
 ]  # fmt: skip
 
 BASE_LABELS = (
-    r"$\beta_1$ joint-1 inertia", r"$\beta_2$ link-2 inertia", r"$\beta_3 = m_{l_2} l_2$", r"$\beta_4$ stage mass",
-    r"$\beta_5 = I_{l_4}$", r"$\beta_6 = I_{m_2}$", r"$\beta_7 = I_{m_3}$", r"$\beta_8 = I_{m_4}$",
+    r"$\beta_1$ joint-1 inertia", r"$\beta_2$ link-2 inertia", r"$\beta_3 = m_{l2}\, l_2$", r"$\beta_4$ stage mass",
+    r"$\beta_5 = I_{l4}$", r"$\beta_6 = I_{m2}$", r"$\beta_7 = I_{m3}$", r"$\beta_8 = I_{m4}$",
 )  # fmt: skip
 """Short legend names of the 8 base parameters, in the order of ``scara._generated.BASE_NAMES``."""
 
@@ -163,7 +163,7 @@ def plot_excitation(eig_base, eig_full, column_energy, labels=BASE_LABELS, floor
     a.set_yscale("log")
     a.set(xlabel="eigenvalue number (ascending)", ylabel=r"eigenvalue of $\int Y^T Y\,dt$",
           title="(a) eigenvalues along the path")  # fmt: skip
-    a.legend(fontsize=style.SMALL_FONT, loc="upper left")
+    a.legend(fontsize=style.SMALL_FONT, loc="center left")
     ce = np.asarray(column_energy, dtype=float)
     y = np.arange(ce.size)[::-1]
     b.barh(y, ce, color=[style.CONTROLLER_COLORS["adaptive"] if j == _stage_index() else "0.6" for j in range(ce.size)])
