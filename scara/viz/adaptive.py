@@ -281,7 +281,7 @@ def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), pa
         vts.plot_estimates(r, _stage_index(), truth=truth, labels=["estimate"], ax=a, ylabel=r"$\hat\beta_4$ [kg]",
                            colors=[style.CONTROLLER_COLORS["adaptive"]])  # fmt: skip
         a.set_ylim(truth - 6.0, truth + 6.0)
-        a.legend(fontsize=style.SMALL_FONT, loc="lower right")
+        a.legend(fontsize=style.SMALL_FONT, loc="upper right", ncols=2)
         b.plot(r.t, np.maximum(np.abs(r.e[:, 2]), 1e-10), color=style.CONTROLLER_COLORS["adaptive"], lw=1.0)
         b.set_yscale("log")
         b.set_ylim(1e-10, 1e-1)
