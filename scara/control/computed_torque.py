@@ -22,6 +22,7 @@ adaptive controllers remove.
 from dataclasses import dataclass
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import compiled as _c
@@ -68,7 +69,7 @@ class Gains:
         return np.concatenate(out)
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def computed_torque_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """``tau = B (qdd_d + KD ed + KP e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``)."""
     B = work[0:16].reshape((4, 4))

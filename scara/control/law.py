@@ -1,10 +1,10 @@
 """The one interface between the simulation engine and every controller.
 
 A control law is a module-level numba function compiled with the explicit signature
-:data:`LAW_SIG` (and ``cache=True``), so that the engine can take it as a first-class function
+:data:`LAW_SIG` (and ``cache=_numba_cache.ENABLED``, see :mod:`scara._numba_cache`), so that the engine can take it as a first-class function
 argument without recompiling in every process::
 
-    @njit(LAW_SIG, cache=True)
+    @njit(LAW_SIG, cache=_numba_cache.ENABLED)
     def law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
         ...
 
@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import types
 
 __all__ = [

@@ -27,6 +27,7 @@ the report's path with computed torque, eight orders below the zero-order hold's
 import math
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit, types
 
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
@@ -68,7 +69,7 @@ ENGINE_SIG = types.UniTuple(_i, 2)(
 """Signature of the engine kernel (see :func:`_engine`)."""
 
 
-@njit(ENGINE_SIG, cache=True, error_model="numpy")
+@njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
             tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):  # fmt: skip
     """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
