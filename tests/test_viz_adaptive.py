@@ -123,8 +123,7 @@ def test_comparison_table_has_one_row_per_run():
     table = va.comparison_table(rows).splitlines()
     assert len(table) == 3
     cells = [c.strip() for c in table[2].strip("|").split("|")]
-    assert cells[:4] == ["adaptive", "on", "0.3", "0.5"]
-    assert cells[-1] == "0.12"
+    assert cells == ["adaptive", "on", "0.3", "0.5", "2 / 1 / 0.007", "103", "0.12"]
 
 
 def test_static_slider_holds_one_image_per_gain():

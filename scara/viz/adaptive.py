@@ -218,13 +218,14 @@ def comparison_table(rows):
     Returns
     -------
     str
-        Columns: controller, friction, position error RMS and max (mm), torque RMS of each joint
-        (N m; N for ``f_3``), chattering (largest share of torque power above 50 Hz, %).
+        Columns: controller, friction, position error RMS and max (mm), torque RMS of joints 1, 2, 4
+        (N m) and force RMS of joint 3 (N), chattering (largest share of torque power above 50 Hz, %).
     """
-    header = ["controller", "friction", "RMS error [mm]", "max error [mm]", "τ1 RMS [N m]", "τ2 RMS [N m]",
-              "f3 RMS [N]", "τ4 RMS [N m]", "chattering [%]"]  # fmt: skip
+    header = ["controller", "friction", "error RMS [mm]", "max [mm]", "τ1 / τ2 / τ4 RMS [N m]", "f3 RMS [N]",
+              "chattering [%]"]  # fmt: skip
     body = [[r["controller"], "on" if r["friction"] else "off", _mm(r["position_rms"]), _mm(r["position_max"]),
-             *(f"{v:.3g}" for v in r["torque_rms"]), f"{100 * r['chattering']:.2g}"] for r in rows]  # fmt: skip
+             " / ".join(f"{r['torque_rms'][j]:.3g}" for j in (0, 1, 3)), f"{r['torque_rms'][2]:.4g}",
+             f"{100 * r['chattering']:.2g}"] for r in rows]  # fmt: skip
     return markdown_table(header, body)
 
 
@@ -250,7 +251,7 @@ def _truth(payload):
     return float(initial_estimate(ScaraParameters().with_payload(payload))[_stage_index()])
 
 
-def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=4.0, duration=5.0, dpi=None):
+def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=4.0, duration=3.0, dpi=None):
     """Static slider over the stage-mass entry of ``K_pi`` (the others frozen): estimate and height error.
 
     Parameters
