@@ -33,6 +33,11 @@ parts:
       - file: notebooks/02_trajectory
       - file: notebooks/03_inverse_kinematics
       - file: notebooks/04_redundancy
+  - caption: Dynamics
+    numbered: true
+    chapters:
+      - file: notebooks/05_robust_control
+      - file: notebooks/06_adaptive_control
   - caption: Interaction and planning
     numbered: true
     chapters:
