@@ -119,7 +119,16 @@ def _ipympl():
 
 
 def _canvas(fig):
-    """An ipympl canvas for ``fig`` without switching matplotlib's backend (no pyplot registration)."""
+    """An ipympl canvas for ``fig`` without switching matplotlib's backend (no pyplot registration).
+
+    Nothing may draw into the canvas (``canvas.draw()``, which sends an image) before the browser's model
+    has sent its ``initialized`` message. Until then ipympl 0.10's ``Canvas.send_binary`` (while
+    ``syncing_data_url``) sends the raw RGBA buffer, not the PNG, as the image: the browser's image goes
+    to the 'broken' state, the ``drawImage`` in its ``_size`` and ``resize`` handlers throws, and the
+    canvas is never sized (0x0). A pyplot figure does not meet this because pyplot only calls
+    ``draw_idle``; here the first image is the one the browser asks for (``refresh`` -> ``draw``), and
+    every later one follows a ``draw_idle``.
+    """
     nbagg = _ipympl()
     Canvas, FigureManager = nbagg.Canvas, nbagg.FigureManager
 
@@ -193,7 +202,9 @@ class LiveFigure:
         if error is not None and result is None:
             raise ScaraValueError(f"the initial values must give a figure: {error}")
         self.artists = draw(self.figure, result)
-        self.figure.canvas.draw()  # lay out once (constrained), then keep that layout: redraws skip it
+        # Lay out once (constrained), then keep that layout: redraws skip it. Not ``canvas.draw()``: that
+        # would send an image before the browser's model is initialized (see :func:`_canvas`).
+        self.figure.draw_without_rendering()
         self.figure.set_layout_engine("none")
         self._say(error)
         self.runs = 1
