@@ -145,7 +145,7 @@ def numpy_loop(robot, ref, n, gains):
         a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
         tau = robot.inverse_dynamics(q, qd, a)
         taus[k] = tau
-        q, qd = _rk4(lambda q, qd: robot.forward_dynamics(q, qd, tau), q, qd, DT)
+        q, qd = _rk4(lambda q, qd, tau=tau: robot.forward_dynamics(q, qd, tau), q, qd, DT)
     return out, taus
 
 
@@ -176,7 +176,7 @@ def pinocchio_loop(ref, n, gains):
         a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
         tau = inertia(q) @ a + pin.nonLinearEffects(model, data, q, qd)
         taus[k] = tau
-        q, qd = _rk4(lambda q, qd: fd(q, qd, tau), q, qd, DT)
+        q, qd = _rk4(lambda q, qd, tau=tau: fd(q, qd, tau), q, qd, DT)
     return out, taus
 
 

@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from scara import ScaraValueError
-from scara.sim import SimResult, chattering_power_fraction, error_stats, position_error, torque_rms
-from scara.sim import torque_total_variation
+from scara.sim import (
+    SimResult,
+    chattering_power_fraction,
+    error_stats,
+    position_error,
+    torque_rms,
+    torque_total_variation,
+)
 from scara.sim.metrics import CHATTER_CUTOFF
 
 DT = 1e-3

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 from scipy.integrate import cumulative_simpson, cumulative_trapezoid
+from test_sim_engine import Q0, QD0, law, zero_law
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import computed_torque
 from scara.control.law import Controller
 from scara.sim import Plant, joint_reference, simulate
 from scara.sim.environment import no_environment
-from test_sim_engine import QD0, Q0, law, zero_law
 
 
 def test_friction_dissipates_energy_at_its_power():

@@ -278,7 +278,9 @@ def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, par
     Y = _regressor_on_path(ref[rows], P, parameters)
     Binv = np.linalg.inv(_g.inertia_v(ref[rows, REF_Q:REF_Q + 4], np.asarray(plant.as_array())))
     kinv = _kpi_inverse(gains, n)
-    stable = lambda c: _spectral_radius(c, Y, Binv, gains, kinv, dt) < 1.0 + 1e-9
+    def stable(c):
+        return _spectral_radius(c, Y, Binv, gains, kinv, dt) < 1.0 + 1e-9
+
     if not stable(1e-12):
         return 0.0
     if stable(c_max):

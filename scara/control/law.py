@@ -27,8 +27,8 @@ argument   shape      meaning
 Every array is float64, one-dimensional and C-contiguous.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from numba import types

@@ -28,7 +28,9 @@ from ..errors import ScaraValueError
 from ._checks import check_model, positive_scalar, positive_vector
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
-__all__ = ["Gains", "controller", "robust_law", "lyapunov", "error_bound", "RhoBound", "rho_bound", "eta_norm", "epsilon_min"]
+__all__ = [
+    "Gains", "controller", "robust_law", "lyapunov", "error_bound", "RhoBound", "rho_bound", "eta_norm", "epsilon_min",
+]
 
 G_KP, G_KD, G_RHO, G_EPS, G_DTQ = 0, 4, 8, 9, 10
 """Offsets in the flat gains: ``K_P`` (4), ``K_D`` (4), ``rho``, ``epsilon``, ``D^T Q`` (4 x 8, row-major)."""

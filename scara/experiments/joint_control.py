@@ -13,8 +13,15 @@ from ..control import pd_gravity as _pd_gravity
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..params import ScaraParameters
-from ..sim import Plant, chattering_power_fraction, error_stats, joint_reference, simulate, torque_rms
-from ..sim import torque_total_variation
+from ..sim import (
+    Plant,
+    chattering_power_fraction,
+    error_stats,
+    joint_reference,
+    simulate,
+    torque_rms,
+    torque_total_variation,
+)
 
 __all__ = [
     "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
@@ -102,7 +109,8 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
     gains = _adaptive_gains(K_pi, KD, Lambda, parameters)
     ctrl = _adaptive.controller(gains, model, parameters)
     _, ref = joint_reference(dt, duration)
-    return simulate(ctrl, _plant(payload, friction), dt=dt, duration=duration, reference=(np.arange(len(ref)) * dt, ref))
+    reference = (np.arange(len(ref)) * dt, ref)
+    return simulate(ctrl, _plant(payload, friction), dt=dt, duration=duration, reference=reference)
 
 
 def tracking_error_norm(result):
@@ -227,8 +235,10 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
         r = adaptive_control(K_pi=K_pi, payload=m, duration=duration, dt=dt, parameters=parameters, **gains)
         truth = _adaptive.initial_estimate(ScaraParameters().with_payload(m), parameters)[i]
         est = float(r.extras["pi_hat"][-1, i])
-        rows.append({"payload": float(m), "estimate": est, "truth": float(truth),
-                     "relative_error": abs(est - truth) / truth, "position_rms": _summary(r)["position_rms"]})  # fmt: skip
+        rows.append({
+            "payload": float(m), "estimate": est, "truth": float(truth), "relative_error": abs(est - truth) / truth,
+            "position_rms": _summary(r)["position_rms"],
+        })
     return rows
 
 
@@ -265,7 +275,9 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
             break
         lo /= 10.0
     else:
-        raise ScaraValueError(f"no stable adaptation found down to c = {lo:.3g}: K_D or Lambda are too large for dt = {dt!r}")
+        raise ScaraValueError(
+            f"no stable adaptation found down to c = {lo:.3g}: K_D or Lambda are too large for dt = {dt!r}"
+        )
     hi = lo * 10.0
     for _ in range(12):
         if not stable(hi):

@@ -11,8 +11,12 @@ from ..errors import SimulationDiverged
 from .engine import SPEED_LIMIT, SUBSTEPS, simulate, warm_up
 from .environment import ENV_SIG, no_environment
 from .metrics import (
-    chattering_power_fraction, error_stats, position_error, torque_rms, torque_total_variation,
-)  # fmt: skip
+    chattering_power_fraction,
+    error_stats,
+    position_error,
+    torque_rms,
+    torque_total_variation,
+)
 from .plant import COULOMB_SPEED, Plant
 from .reference import joint_reference
 from .result import SimResult

@@ -29,13 +29,13 @@ import math
 import numpy as np
 from numba import njit, types
 
+from .. import compiled as _c
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
 from ..errors import ScaraValueError, SimulationDiverged
 from .environment import ENV_SIG, accepts_signature
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
-from .. import compiled as _c
 from .step import add_wrench, pose_into
 
 __all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]

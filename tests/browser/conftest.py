@@ -116,7 +116,8 @@ class Visit:
 
     def goto(self, path: str):
         """Open ``path`` (relative to the site root), wait until the network is idle, return the response."""
-        return self.page.goto(self.base_url + path, wait_until="networkidle", timeout=120_000)  # generous: CI runs notebooks beside it
+        # generous timeout: CI runs notebooks beside it
+        return self.page.goto(self.base_url + path, wait_until="networkidle", timeout=120_000)
 
     def external_requests(self) -> list[str]:
         return sorted({url for url in self.requests if not is_local(url)})
