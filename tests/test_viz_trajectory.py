@@ -200,3 +200,27 @@ def test_replan_live_shows_the_message_for_invalid_values():
     t, speed = fig.axes[1].get_lines()[0].get_data()
     assert np.allclose(speed, np.linalg.norm(report_trajectory(0.3, 0.3, {3: 10.0}).sample(t).v, axis=-1))
 
+
+
+def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
+    box = vt.replan_live()
+    arts = box.live.artists
+    a1, a2 = arts["axes"]
+    path, speed = arts["path"], arts["speed"]
+    n_artists = (len(a1.get_children()), len(a2.get_children()))
+    box.controls["accel"].value = 0.4
+    box.controls["adv3"].value = 60.0
+    assert box.message.value == ""
+    assert path in a1.get_lines() and speed in a2.get_lines()  # the same lines, not cleared and redrawn
+    assert (len(a1.get_children()), len(a2.get_children())) == n_artists
+    t, v = speed.get_data()
+    assert len(t) == vt.LIVE_SAMPLES
+    advances = {i: box.controls[f"adv{i}"].value for i in vt.VIA_POINTS}
+    traj = report_trajectory(0.4, 0.25, advances)
+    s = traj.sample(t)
+    np.testing.assert_allclose(v, np.linalg.norm(s.v, axis=-1), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(path.get_xydata(), s.p[:, :2], rtol=0, atol=1e-12)
+    assert a2.get_ylim()[1] >= v.max()
+    (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
+    assert x0 <= s.p[:, 0].min() and s.p[:, 0].max() <= x1 and y0 <= s.p[:, 1].min() and s.p[:, 1].max() <= y1
+    assert f"{1e3 * max(d['distance'] for d in traj.via.values()):.1f} mm" in arts["title"].get_text()

@@ -347,24 +347,50 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
 
 
 # ----------------------------------------------------------------------------- widgets
-def _draw_replan(fig, traj):
+LIVE_SAMPLES = 400
+"""Samples of the path and the speed in the live replanning figure (the static figures use 1500)."""
+
+LIVE_CHECK_DT = 0.01
+"""Sampling step of the live view's workspace check, s (the planner's default is at most 2 ms)."""
+
+
+def _replan_view(traj, n=1500):
+    """What the replanning figure shows of ``traj``: path (top view), speed, title."""
+    t = _times(traj, n)
+    s = traj.sample(t)
+    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
+    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
+    title = f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s"
+    return {"traj": traj, "t": t, "p": s.p, "speed": np.linalg.norm(s.v, axis=-1), "title": title}
+
+
+def _draw_replan(fig, view):
+    """Both panels, once; returns the artists :func:`_update_replan` changes."""
     a1, a2 = fig.subplots(1, 2, width_ratios=[1, 1.6])
-    arts = {"axes": (a1, a2)}
-    _update_replan(arts, traj)
+    traj = view["traj"]
+    plot_path_top(traj, ax=a1, labels=False, n=len(view["t"]))
+    a1.legend().remove()
+    speed_axis(a2, traj, n=len(view["t"]))
+    arts = {"axes": (a1, a2), "path": a1.get_lines()[0], "speed": a2.get_lines()[0],
+            "title": a2.set_title(view["title"], fontsize=style.SMALL_FONT)}
+    _update_replan(arts, view)
     return arts
 
 
-def _update_replan(arts, traj):
-    """Redraw both panels on their axes (the figure and its canvas stay)."""
+def _update_replan(arts, view):
+    """The new path, speed and title in place; the top view's window grows only if the path leaves it."""
     a1, a2 = arts["axes"]
-    for ax in (a1, a2):
-        ax.cla()
-    plot_path_top(traj, ax=a1, labels=False)
-    a1.legend().remove()
-    speed_axis(a2, traj)
-    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
-    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
-    a2.set_title(f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s", fontsize=style.SMALL_FONT)
+    p = view["p"]
+    arts["path"].set_data(p[:, 0], p[:, 1])
+    arts["speed"].set_data(view["t"], view["speed"])
+    arts["title"].set_text(view["title"])
+    a2.set_ylim(0.0, 1.08 * float(view["speed"].max()))
+    (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
+    lo, hi = p[:, :2].min(axis=0), p[:, :2].max(axis=0)
+    if lo[0] < x0 or hi[0] > x1 or lo[1] < y0 or hi[1] > y1:
+        margin = 0.08 * (hi - lo).max()
+        a1.set_xlim(min(lo[0], 0, x0) - margin, max(hi[0], x1) + margin)
+        a1.set_ylim(min(lo[1], y0) - margin, max(hi[1], y1) + margin)
 
 
 def replan_figure(accel=0.25, decel=0.25, advances=None):
@@ -391,7 +417,7 @@ def replan_figure(accel=0.25, decel=0.25, advances=None):
     from ..trajectory import report_trajectory
 
     fig = plt.figure(figsize=style.figsize(0.42), layout="constrained")
-    _draw_replan(fig, report_trajectory(accel, decel, advances))
+    _draw_replan(fig, _replan_view(report_trajectory(accel, decel, advances)))
     return fig
 
 
@@ -399,9 +425,11 @@ def replan_live():
     """Live replanning of the report's trip (needs a running kernel).
 
     Sliders for the acceleration and deceleration fractions (applied to every segment) and for
-    the advances of the via points 3, 4, 6 and 8; every change replans and redraws the top view
-    and the speed. Invalid combinations (e.g. ``accel + decel > 1``, or an advance that makes a
+    the advances of the via points 3, 4, 6 and 8; every change replans and updates the top view
+    and the speed in place. Invalid combinations (e.g. ``accel + decel > 1``, or an advance that makes a
     segment start before the previous one) show the planner's message and keep the last figure.
+    The live view samples the path at :data:`LIVE_SAMPLES` times and checks the workspace every
+    :data:`LIVE_CHECK_DT` s (the book's figures: 1500 samples, the planner's 2 ms check).
 
     Returns
     -------
@@ -410,6 +438,7 @@ def replan_live():
     """
     import ipywidgets as widgets
 
+    from .. import Scara
     from ..trajectory import report_points, report_trajectory
     from .widgets import live_figure
 
@@ -423,8 +452,12 @@ def replan_live():
         controls[f"adv{i}"] = widgets.FloatSlider(adv, min=0.0, max=95.0, step=5.0, description=f"advance {i} [%]",
                                                   **kw)
 
+    reach = Scara().reach
+
     def compute(accel, decel, **adv):
-        return report_trajectory(accel, decel, {int(k[3:]): v for k, v in adv.items()})
+        traj = report_trajectory(accel, decel, {int(k[3:]): v for k, v in adv.items()}, reach=None)
+        traj.check_workspace(reach, dt=LIVE_CHECK_DT)
+        return _replan_view(traj, LIVE_SAMPLES)
 
     return live_figure(compute, _draw_replan, _update_replan, controls, figsize=style.figsize(0.42))
 
