@@ -21,9 +21,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from scara import experiments  # noqa: E402
 from scara.viz import clik as vc  # noqa: E402
-from scara.viz import manipulability as vm  # noqa: E402
+from scara.viz import pose_ellipsoids as vp  # noqa: E402
 from scara.viz import redundancy as vr  # noqa: E402
-from scara.viz import trajectory as vt  # noqa: E402
+from scara.viz import replanning as vrp  # noqa: E402
 
 
 def measure(box, moves):
@@ -53,8 +53,8 @@ def main():
         ("clik_live, second-order ζ", second, [("zeta", v) for v in (0.3, 0.5, 0.7, 1.2, 1.5)]),
         ("redundancy_live, k0/kc/θ4", vr.redundancy_live(),
          [("k0", 10.0), ("kc", 2.0), ("theta4_pref", 0.3), ("kc", 0.5), ("k0", 20.0)]),
-        ("pose_live, θ2", vm.pose_live(), [("theta2", v) for v in (0.5, 1.0, 1.5, 2.0, 2.5)]),
-        ("replan_live, accel", vt.replan_live(), [("accel", v) for v in (0.2, 0.3, 0.35, 0.4, 0.15)]),
+        ("pose_live, θ2", vp.pose_live(), [("theta2", v) for v in (0.5, 1.0, 1.5, 2.0, 2.5)]),
+        ("replan_live, accel", vrp.replan_live(), [("accel", v) for v in (0.2, 0.3, 0.35, 0.4, 0.15)]),
     ]
     print("Live widgets, Python side (median and largest of 5 moves)")
     for name, box, moves in cases:

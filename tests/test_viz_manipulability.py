@@ -11,6 +11,7 @@ from scara import ScaraValueError  # noqa: E402
 from scara.manipulability import ellipsoid  # noqa: E402
 from scara.viz import ellipses as vel  # noqa: E402
 from scara.viz import manipulability as ve  # noqa: E402
+from scara.viz import pose_ellipsoids as vp  # noqa: E402
 
 Q = np.array([[0.3, 0.9, 0.55, -0.4], [-1.2, 2.0, 0.5, 1.0], [0.7, 1.4, 0.6, 0.0]])
 
@@ -125,7 +126,7 @@ def test_static_slider_holds_one_image_per_value_and_a_jslink(robot):
     from ipywidgets.widgets.widget_link import Link
 
     values = np.linspace(0.0, np.pi, 3)
-    box = ve.pose_static_slider(robot, values=values, initial=1)
+    box = vp.pose_static_slider(robot, values=values, initial=1)
     slider, stack = box.children
     assert len(stack.children) == len(values) == len(slider.options)
     assert all(isinstance(im, widgets.Image) and im.value[:4] == b"\x89PNG" for im in stack.children)
@@ -137,7 +138,7 @@ def test_static_slider_holds_one_image_per_value_and_a_jslink(robot):
 
 
 def test_pose_figure_title_lists_the_semi_axes(robot):
-    fig = ve.pose_figure(robot, [0.2, 0.0, 0.5, 0.0])
+    fig = vp.pose_figure(robot, [0.2, 0.0, 0.5, 0.0])
     title = fig._suptitle.get_text()
     assert "∞" in title and "1.12" in title  # stretched: unbounded force axis, velocity sqrt(1.25)
 
@@ -145,7 +146,7 @@ def test_pose_figure_title_lists_the_semi_axes(robot):
 def test_pose_live_has_three_sliders_and_redraws_on_one_canvas(robot):
     import ipywidgets as widgets
 
-    box = ve.pose_live(robot)
+    box = vp.pose_live(robot)
     sliders = list(box.controls.values())
     assert len(sliders) == 3 and all(isinstance(s, widgets.FloatSlider) for s in sliders)
     fig, ax3, ax2 = box.figure, *box.live.artists["axes"]

@@ -10,6 +10,7 @@ import pytest  # noqa: E402
 
 from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  # noqa: E402
 from scara.viz import curves as vcu  # noqa: E402
+from scara.viz import replanning as vrp  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
 from scara.viz import timing as vti  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
@@ -166,7 +167,7 @@ def test_advance_static_slider_is_linked_in_the_browser():
     from ipywidgets.widgets.widget_link import Link
 
     values = [0.0, 30.0, 60.0]
-    box = vt.advance_static_slider(values=values, dpi=30)
+    box = vrp.advance_static_slider(values=values, dpi=30)
     assert isinstance(box, widgets.VBox)
     slider, stack = box.children
     assert isinstance(stack, widgets.Stack) and len(stack.children) == len(values)
@@ -180,15 +181,15 @@ def test_advance_static_slider_is_linked_in_the_browser():
 
 
 def test_replan_live_shows_the_message_for_invalid_values():
-    box = vt.replan_live()
+    box = vrp.replan_live()
     sliders = {s.description: s for s in box.controls.values()}
     assert {"accel fraction", "decel fraction"} <= set(sliders)
-    assert {f"advance {i} [%]" for i in vt.VIA_POINTS} <= set(sliders)
+    assert {f"advance {i} [%]" for i in vrp.VIA_POINTS} <= set(sliders)
     # accel + decel > 1 is refused by the planner; the message shows, the figure keeps its lines
     from scara.trajectory import PlanningError
 
     with pytest.raises(PlanningError, match="must not exceed 1"):
-        vt.replan_figure(0.6, 0.6)
+        vrp.replan_figure(0.6, 0.6)
     speed_axis = box.live.artists["axes"][1]
     sliders["accel fraction"].value = 0.6  # 0.6 + 0.25: plans
     assert box.message.value == ""
@@ -196,14 +197,14 @@ def test_replan_live_shows_the_message_for_invalid_values():
     sliders["decel fraction"].value = 0.6  # 0.6 + 0.6: refused
     assert "must not exceed 1" in box.message.value
     np.testing.assert_array_equal(speed_axis.get_lines()[0].get_ydata(), before)
-    fig = vt.replan_figure(0.3, 0.3, {3: 10.0})
+    fig = vrp.replan_figure(0.3, 0.3, {3: 10.0})
     t, speed = fig.axes[1].get_lines()[0].get_data()
     assert np.allclose(speed, np.linalg.norm(report_trajectory(0.3, 0.3, {3: 10.0}).sample(t).v, axis=-1))
 
 
 
 def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
-    box = vt.replan_live()
+    box = vrp.replan_live()
     arts = box.live.artists
     a1, a2 = arts["axes"]
     path, speed = arts["path"], arts["speed"]
@@ -214,8 +215,8 @@ def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
     assert path in a1.get_lines() and speed in a2.get_lines()  # the same lines, not cleared and redrawn
     assert (len(a1.get_children()), len(a2.get_children())) == n_artists
     t, v = speed.get_data()
-    assert len(t) == vt.LIVE_SAMPLES
-    advances = {i: box.controls[f"adv{i}"].value for i in vt.VIA_POINTS}
+    assert len(t) == vrp.LIVE_SAMPLES
+    advances = {i: box.controls[f"adv{i}"].value for i in vrp.VIA_POINTS}
     traj = report_trajectory(0.4, 0.25, advances)
     s = traj.sample(t)
     np.testing.assert_allclose(v, np.linalg.norm(s.v, axis=-1), rtol=0, atol=1e-12)

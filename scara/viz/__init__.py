@@ -8,8 +8,10 @@ Modules:
 * :mod:`scara.viz.style`: colours, sizes, fonts and slider settings, shared by every module;
 * :mod:`scara.viz.timeseries`: the time plots of every chapter (errors, joints, torques, path, poles);
 * :mod:`scara.viz.ellipses`: ellipses and ellipsoids as drawn (geometry, scales, legends);
-* :mod:`scara.viz.manipulability`: manipulability ellipsoids on the robot (section 2);
-* :mod:`scara.viz.trajectory`: the planned path, its tables, the trip and its widgets (section 3);
+* :mod:`scara.viz.manipulability`: manipulability ellipsoids on the robot, their animations (section 2);
+* :mod:`scara.viz.pose_ellipsoids`: one pose's ellipsoids: figure, live widget, static slider (section 2);
+* :mod:`scara.viz.trajectory`: the planned path, its tables and the trip's animation (section 3);
+* :mod:`scara.viz.replanning`: the trip replanned under sliders (timing fractions, via advances) (section 3);
 * :mod:`scara.viz.timing`: speed profiles and kinematics of the timing laws (section 3);
 * :mod:`scara.viz.curves`: the circle substitution of the report's Appendix B;
 * :mod:`scara.viz.clik`: the CLIK algorithms' runs, error dynamics and stability sliders (section 4);

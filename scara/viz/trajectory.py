@@ -1,6 +1,7 @@
-"""Figures of :mod:`scara.trajectory`: the path, its tables, the trip's animation and the widgets of the chapter.
+"""Figures of :mod:`scara.trajectory`: the path, its tables and the trip's animation.
 
-The timing laws' figures are in :mod:`scara.viz.timing`, the circle substitution in :mod:`scara.viz.curves`.
+The timing laws' figures are in :mod:`scara.viz.timing`, the circle substitution in :mod:`scara.viz.curves`,
+the trip replanned under sliders (the chapter's widgets) in :mod:`scara.viz.replanning`.
 
 Every helper takes a planned :class:`scara.planning.Trajectory` (or builds the report's one) and
 returns a matplotlib ``Figure``, a Markdown string, an HTML video or an ipywidgets container, so a
@@ -13,27 +14,23 @@ import numpy as np
 
 from . import style
 from .tables import markdown_table
-from .timing import speed_axis
 
 style.apply()
 
-__all__ = [
-    "point_table", "segment_table", "plot_path_3d", "plot_path_top", "animate_trip", "replan_figure", "replan_live",
-    "advance_static_slider", "VIA_POINTS",
-]
+__all__ = ["point_table", "segment_table", "plot_path_3d", "plot_path_top", "animate_trip"]
 
-VIA_POINTS = (3, 4, 6, 8)
-"""Indices of the via points of the report's table."""
-
-_KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
-               "via": dict(marker="D", ms=5, mfc=style.OKABE_ITO["orange"], mec="k", mew=0.8)}
+KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
+              "via": dict(marker="D", ms=5, mfc=style.OKABE_ITO["orange"], mec="k", mew=0.8)}
+"""Marker of each kind of point (``"path"``, ``"via"``), keyword arguments of ``Axes.plot``."""
 
 
-def _times(traj, n):
+def sample_times(traj, n):
+    """``n`` evenly spaced times over ``traj``, from its start to its end, s."""
     return np.linspace(traj.start, traj.duration, n)
 
 
-def _label(traj, i):
+def point_label(traj, i):
+    """The label of point ``i`` in the figures: its index and its name if it has one."""
     name = traj.points[i]["name"]
     return f"{i} {name}" if name else str(i)
 
@@ -108,7 +105,7 @@ def segment_table(traj):
 # ----------------------------------------------------------------------------- path figures
 def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMALL_FONT, offset=(4, 4)):
     P = traj.positions
-    for kind, marker in _KIND_STYLE.items():
+    for kind, marker in KIND_STYLE.items():
         idx = [i for i, p in enumerate(traj.points) if p["kind"] == kind]
         if not idx:
             continue
@@ -169,7 +166,7 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
         fig = plt.figure(figsize=figsize)
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
-    p = traj.sample(_times(traj, n)).p
+    p = traj.sample(sample_times(traj, n)).p
     ax.plot(*p.T, color=style.PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=True, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
@@ -230,7 +227,7 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     if ax is None:
         fig, ax = plt.subplots(figsize=figsize)
     fig = ax.figure
-    p = traj.sample(_times(traj, n)).p
+    p = traj.sample(sample_times(traj, n)).p
     ax.plot(p[:, 0], p[:, 1], color=style.PATH_COLOR, lw=1.8, label="path", gid="path")
     _mark_points(ax, traj, three_d=False, labels=labels)
     for k, (_, c) in enumerate(_centres(traj)):
@@ -344,190 +341,3 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate)
-
-
-# ----------------------------------------------------------------------------- widgets
-LIVE_SAMPLES = 400
-"""Samples of the path and the speed in the live replanning figure (the static figures use 1500)."""
-
-LIVE_CHECK_DT = 0.01
-"""Sampling step of the live view's workspace check, s (the planner's default is at most 2 ms)."""
-
-
-def _replan_view(traj, n=1500):
-    """What the replanning figure shows of ``traj``: path (top view), speed, title."""
-    t = _times(traj, n)
-    s = traj.sample(t)
-    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
-    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
-    title = f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s"
-    return {"traj": traj, "t": t, "p": s.p, "speed": np.linalg.norm(s.v, axis=-1), "title": title}
-
-
-def _draw_replan(fig, view):
-    """Both panels, once; returns the artists :func:`_update_replan` changes."""
-    a1, a2 = fig.subplots(1, 2, width_ratios=[1, 1.6])
-    traj = view["traj"]
-    plot_path_top(traj, ax=a1, labels=False, n=len(view["t"]))
-    a1.legend().remove()
-    speed_axis(a2, traj, n=len(view["t"]))
-    arts = {"axes": (a1, a2), "path": a1.get_lines()[0], "speed": a2.get_lines()[0],
-            "title": a2.set_title(view["title"], fontsize=style.SMALL_FONT)}
-    _update_replan(arts, view)
-    return arts
-
-
-def _update_replan(arts, view):
-    """The new path, speed and title in place; the top view's window grows only if the path leaves it."""
-    a1, a2 = arts["axes"]
-    p = view["p"]
-    arts["path"].set_data(p[:, 0], p[:, 1])
-    arts["speed"].set_data(view["t"], view["speed"])
-    arts["title"].set_text(view["title"])
-    a2.set_ylim(0.0, 1.08 * float(view["speed"].max()))
-    (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
-    lo, hi = p[:, :2].min(axis=0), p[:, :2].max(axis=0)
-    if lo[0] < x0 or hi[0] > x1 or lo[1] < y0 or hi[1] > y1:
-        margin = 0.08 * (hi - lo).max()
-        a1.set_xlim(min(lo[0], 0, x0) - margin, max(hi[0], x1) + margin)
-        a1.set_ylim(min(lo[1], y0) - margin, max(hi[1], y1) + margin)
-
-
-def replan_figure(accel=0.25, decel=0.25, advances=None):
-    """Top view and speed ``|v(t)|`` of the report's trip replanned with other timing (one figure).
-
-    Parameters
-    ----------
-    accel, decel : float
-        Acceleration and deceleration fractions of every segment.
-    advances : dict {int: float}, optional
-        Via advances in percent by point index.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    scara.trajectory.PlanningError
-        For invalid values (the message names the field).
-    """
-    import matplotlib.pyplot as plt
-
-    from ..trajectory import report_trajectory
-
-    fig = plt.figure(figsize=style.figsize(0.42), layout="constrained")
-    _draw_replan(fig, _replan_view(report_trajectory(accel, decel, advances)))
-    return fig
-
-
-def replan_live():
-    """Live replanning of the report's trip (needs a running kernel).
-
-    Sliders for the acceleration and deceleration fractions (applied to every segment) and for
-    the advances of the via points 3, 4, 6 and 8; every change replans and updates the top view
-    and the speed in place. Invalid combinations (e.g. ``accel + decel > 1``, or an advance that makes a
-    segment start before the previous one) show the planner's message and keep the last figure.
-    The live view samples the path at :data:`LIVE_SAMPLES` times and checks the workspace every
-    :data:`LIVE_CHECK_DT` s (the book's figures: 1500 samples, the planner's 2 ms check).
-
-    Returns
-    -------
-    ipywidgets.VBox
-        From :func:`scara.viz.widgets.live_figure`.
-    """
-    import ipywidgets as widgets
-
-    from .. import Scara
-    from ..trajectory import report_points, report_trajectory
-    from .widgets import live_figure
-
-    kw = style.slider_layout()
-    controls = {
-        "accel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="accel fraction", **kw),
-        "decel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="decel fraction", **kw),
-    }
-    for i in VIA_POINTS:
-        adv = report_points()[i].advance
-        controls[f"adv{i}"] = widgets.FloatSlider(adv, min=0.0, max=95.0, step=5.0, description=f"advance {i} [%]",
-                                                  **kw)
-
-    reach = Scara().reach
-
-    def compute(accel, decel, **adv):
-        traj = report_trajectory(accel, decel, {int(k[3:]): v for k, v in adv.items()}, reach=None)
-        traj.check_workspace(reach, dt=LIVE_CHECK_DT)
-        return _replan_view(traj, LIVE_SAMPLES)
-
-    return live_figure(compute, _draw_replan, _update_replan, controls, figsize=style.figsize(0.42))
-
-
-def _corner_window(traj, i, half):
-    """The coordinate pair (of x, y, z) that shows the corner at via point ``i`` best, and its window."""
-    lo, hi = traj.laws[i - 1].start, traj.laws[i].end
-    p = traj.sample(np.linspace(lo, hi, 400)).p
-    centre = traj.points[i]["position"]
-    near = p[np.linalg.norm(p - centre, axis=1) < half]
-    spread = np.ptp(near, axis=0)
-    drop = int(np.argmin(spread))
-    dims = [d for d in range(3) if d != drop]
-    return dims, centre
-
-
-def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dpi=72):
-    """A precomputed slider over the via advance, applied to all four via points; works on a static page.
-
-    For each value the report's trip is replanned and one figure drawn: a close-up of each via
-    point's corner, in the coordinate plane that shows it best, with the path as planned (blue),
-    the path without advance (grey) and the closest approach ``traj.via[i]["distance"]`` in the
-    panel's title.
-
-    Parameters
-    ----------
-    values : sequence of float
-        Advances in percent (at least 2).
-    half : float
-        Half-width of each close-up window, m.
-    dpi : int
-        Resolution of the images.
-
-    Returns
-    -------
-    ipywidgets.VBox
-        ``children == (slider, stack)`` from :func:`scara.viz.widgets.static_slider`.
-    """
-    import matplotlib.pyplot as plt
-
-    from ..trajectory import report_trajectory
-    from .widgets import static_slider
-
-    sharp = report_trajectory(advances={i: 0.0 for i in VIA_POINTS})
-    windows = {i: _corner_window(sharp, i, half) for i in VIA_POINTS}
-    t_sharp = np.linspace(sharp.start, sharp.duration, 4000)
-    p_sharp = sharp.sample(t_sharp).p
-
-    def draw(value):
-        traj = report_trajectory(advances={i: float(value) for i in VIA_POINTS})
-        p = traj.sample(t_sharp).p
-        fig, axes = plt.subplots(1, 4, figsize=style.figsize(0.32), layout="constrained")
-        for ax, i in zip(axes, VIA_POINTS):
-            dims, centre = windows[i]
-            ax.plot(p_sharp[:, dims[0]], p_sharp[:, dims[1]], color="0.6", lw=1.0, label="no advance")
-            ax.plot(p[:, dims[0]], p[:, dims[1]], color=style.PATH_COLOR, lw=2.0, label="planned")
-            ax.plot(centre[dims[0]], centre[dims[1]], ls="none", **_KIND_STYLE["via"])
-            info = traj.via[i]
-            near = traj.sample(info["time"]).p
-            ax.plot([centre[dims[0]], near[dims[0]]], [centre[dims[1]], near[dims[1]]], color=style.ADVANCE_COLOR,
-                    lw=1.2)
-            ax.set_xlim(centre[dims[0]] - half, centre[dims[0]] + half)
-            ax.set_ylim(centre[dims[1]] - half, centre[dims[1]] + half)
-            ax.set_aspect("equal")
-            ax.set_xlabel(f"{'xyz'[dims[0]]} [m]", fontsize=style.SMALL_FONT)
-            ax.set_ylabel(f"{'xyz'[dims[1]]} [m]", fontsize=style.SMALL_FONT)
-            ax.tick_params(labelsize=style.TICK_FONT)
-            ax.set_title(f"point {_label(traj, i)}\nclosest {1e3 * info['distance']:.1f} mm", fontsize=style.FONT)
-        axes[0].legend(fontsize=style.SMALL_FONT, loc="lower left")
-        fig.suptitle(f"advance {value:g} % at points 3, 4, 6, 8", fontsize=style.FONT)
-        return fig
-
-    return static_slider(values, draw, description="advance [%]", fmt="{:.0f}", dpi=dpi)
