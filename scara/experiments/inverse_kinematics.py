@@ -12,11 +12,11 @@ from ..clik import DIVERGENCE_LIMIT, METHODS, run_clik, stability, transpose_gai
 from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from ..validate import choice, real_array, real_scalar, show
 from ..robot import Scara
-from ..trajectory import report_trajectory
+from ..trajectory import PathPoint, plan, report_trajectory
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
-    "run_or_partial",
+    "run_or_partial", "line_past_axis",
 ]
 
 BOOK_GAINS = {
@@ -236,3 +236,46 @@ def run_or_partial(run, *args, **kwargs):
         return exc.result, f"diverged at t = {exc.time:.4f} s ({limit}); partial run shown"
     except SingularJacobianError as exc:
         return None, str(exc)
+
+
+def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0, dt=1e-3, height=0.5, robot=None):
+    """CLIK along a straight line that passes the base axis ``x = y = 0`` at a distance ``offset``.
+
+    The line runs from ``(0.3, offset, height)`` to ``(-0.3, offset, height)`` in ``duration`` with a
+    rest-to-rest trapezoidal timing; the orientation is not a task for the line's planner (``phi``
+    follows from the start). At ``offset = 0`` the folded arm (``theta2 = pi``) meets the singularity
+    where ``J`` loses rank.
+
+    Parameters
+    ----------
+    offset : float
+        Distance of the line from the base axis, m.
+    method : str
+        One of :data:`scara.clik.METHODS` (``"inverse"`` or ``"dls"`` in the book).
+    K : float, optional
+        Gain, 1/s (default the method's in :data:`BOOK_GAINS`).
+    damping : float, optional
+        Damped least squares' ``lambda``, m (default :data:`BOOK_GAINS`'s).
+    duration, dt : float
+        Length of the line and step, s.
+    height : float
+        Height ``z`` of the line, m.
+    robot : Scara, optional
+
+    Returns
+    -------
+    scara.clik.ClikResult
+
+    Raises
+    ------
+    SingularJacobianError
+        When ``method`` needs ``J^-1`` at a configuration where it does not exist.
+    """
+    offset = real_scalar(offset, "offset", unit="m")
+    duration = real_scalar(duration, "duration", positive=True, unit="s")
+    gains = _gains("dls", K=K, damping=damping)
+    robot = _robot(robot)
+    traj = plan([PathPoint(0.0, (0.3, offset, height)), PathPoint(duration, (-0.3, offset, height))], [0])
+    t = np.arange(int(round(duration / dt)) + 1) * dt
+    s = traj.sample(t)
+    return run_clik(robot, t, s.x, s.xd, s.xdd, method=method, **gains)

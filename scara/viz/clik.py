@@ -4,7 +4,11 @@ The runs come from :mod:`scara.experiments`; the analysis (verdicts, error model
 :mod:`scara.clik`; the time plots shared by every chapter from :mod:`scara.viz.timeseries`. Here:
 
 * :func:`plot_error_prediction`: the simulated error of one coordinate against the python-control
-  models of its error dynamics, continuous and discrete (report Figs. 8 and 9);
+  models of its error dynamics, continuous and discrete;
+* :func:`plot_second_order_errors`: the same for the position (a) and the orientation (b) error
+  (report Figs. 8 and 9);
+* :func:`plot_model_responses`: python-control error models released from an initial error;
+* :func:`plot_joint_speed`: one joint's speed of several runs (the singularity of the folded arm);
 * :func:`clik_figure`: one run at a glance;
 * :func:`clik_live`: live tuning (needs a kernel);
 * :func:`transpose_gain_slider`, :func:`damping_slider`: precomputed sliders that work on the static page.
@@ -18,11 +22,11 @@ from .. import experiments
 from ..clik import METHODS, damping_ratio, error_responses
 from ..errors import ScaraValueError
 from . import style
-from .timeseries import diverged
+from .timeseries import diverged, legend_above, result_colors, result_labels
 
 style.apply()
 
-__all__ = ["plot_error_prediction", "clik_figure", "clik_live", "transpose_gain_slider", "damping_slider"]
+__all__ = ["plot_error_prediction", "plot_second_order_errors", "plot_model_responses", "plot_joint_speed", "clik_figure", "clik_live", "transpose_gain_slider", "damping_slider"]
 
 _AXES = ("x", "y", "z", "phi")
 _UNITS = ("m", "m", "m", "rad")
@@ -33,6 +37,24 @@ def _new_figure(figsize):
     import matplotlib.pyplot as plt
 
     return plt.figure(figsize=figsize, layout="constrained")
+
+
+def _draw_prediction(ax, result, axis, tmax, labels=True):
+    """Simulated error of one coordinate, its continuous and its Euler model on ``ax``; the title's gains."""
+    t, e, yc, yd = error_responses(result, axis, tmax)
+    lab = (lambda s: s) if labels else (lambda s: "_" + s)
+    ax.plot(t, e, color=style.METHOD_COLORS.get(result.method, "k"), lw=2.4, alpha=0.7, label=lab("simulated CLIK"))
+    ax.plot(t, yc, color=style.REFERENCE_COLOR, lw=1.0, label=lab("continuous model"))
+    ax.plot(t, yd, color=style.ACCENT_COLOR, lw=1.2, ls="--", label=lab(f"Euler map, dt = {1e3 * result.dt:g} ms"))
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    g = result.gains
+    if result.method == "second_order":
+        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        gains = rf"$K_P$ = {kp:g}, $K_D$ = {kd:g}: $\zeta$ = {float(damping_ratio(kp, kd)):.3g}"
+    else:
+        gains = f"K = {float(g['K'][axis]):g} 1/s"
+    ax.set_ylabel(f"$e_{{{_AXES[axis]}}}$ [{_UNITS[axis]}]".replace("{phi}", r"{\varphi}"))
+    return gains
 
 
 def plot_error_prediction(result, axis=0, tmax=0.6, figsize=None):
@@ -55,25 +77,121 @@ def plot_error_prediction(result, axis=0, tmax=0.6, figsize=None):
     Returns
     -------
     matplotlib.figure.Figure
-        Lines in order: simulated, continuous model, discrete model.
+        Lines in order: simulated, continuous model, discrete model; the legend above the axis.
     """
-    t, e, yc, yd = error_responses(result, axis, tmax)
-    fig = _new_figure(figsize or style.figsize(0.42))
+    fig = _new_figure(figsize or style.figsize(0.45))
     ax = fig.add_subplot()
-    ax.plot(t, e, color=style.METHOD_COLORS.get(result.method, "k"), lw=2.4, alpha=0.7, label="simulated CLIK")
-    ax.plot(t, yc, color=style.REFERENCE_COLOR, lw=1.0, label="continuous model")
-    ax.plot(t, yd, color=style.ACCENT_COLOR, lw=1.2, ls="--", label=f"Euler map, dt = {1e3 * result.dt:g} ms")
-    ax.axhline(0.0, color="0.6", lw=0.6)
-    g = result.gains
-    if result.method == "second_order":
-        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
-        title = rf"$K_P$ = {kp:g}, $K_D$ = {kd:g}: $\zeta$ = {float(damping_ratio(kp, kd)):.3g}"
-    else:
-        title = f"K = {float(g['K'][axis]):g} 1/s"
-    ax.set_title(f"{result.method.replace('_', ' ')}, error in {_AXES[axis]}: {title}")
+    gains = _draw_prediction(ax, result, axis, tmax)
+    ax.set_title(f"{result.method.replace('_', ' ')}, error in {_AXES[axis]}: {gains}")
     ax.set_xlabel("t [s]")
-    ax.set_ylabel(f"$e_{{{_AXES[axis]}}}$ [{_UNITS[axis]}]".replace("{phi}", r"{\varphi}"))
-    ax.legend(fontsize=style.SMALL_FONT)
+    legend_above(fig, ax)
+    return fig
+
+
+def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
+    """Position and orientation errors of a run against their models, panels (a) and (b) (report Figs. 8, 9).
+
+    Parameters
+    ----------
+    result : ClikResult
+        As for :func:`plot_error_prediction`.
+    axes : (int, int)
+        The task coordinates of panels (a) and (b) (default ``x`` and ``phi``).
+    tmax : float
+        Length of the window, s.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two stacked axes sharing ``t``; each holds the simulated, continuous-model and Euler-model
+        lines of its coordinate, in that order; one legend above both.
+    """
+    import matplotlib.pyplot as plt
+
+    if len(axes) != 2:
+        raise ScaraValueError(f"axes must name two task coordinates, got {axes!r}")
+    fig, (a, b) = plt.subplots(2, 1, figsize=figsize or style.figsize(0.62), sharex=True, layout="constrained")
+    for panel, ax, axis, first in (("a", a, axes[0], True), ("b", b, axes[1], False)):
+        gains = _draw_prediction(ax, result, axis, tmax, labels=first)
+        kind = "orientation" if axis == 3 else "position"
+        ax.set_title(f"({panel}) {kind} error in {_AXES[axis]}".replace(" phi", r" $\varphi$")
+                     + (f"; {gains}" if first else ""), loc="left")
+        ax.grid(True, alpha=0.3)
+    b.set_xlabel("t [s]")
+    legend_above(fig, a)
+    return fig
+
+
+def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=1e-3, figsize=None):
+    """Responses of python-control error models to an initial error ``e0`` (no input).
+
+    Parameters
+    ----------
+    systems : list of control.StateSpace
+        Continuous models from :func:`scara.clik.error_system`; a second-order model starts at
+        ``(e0, 0)``.
+    labels : list of str
+        One per system.
+    e0 : float
+        Initial error, m.
+    tmax, dt : float
+        Window and sample time of the plot, s.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Line ``i`` is ``control.initial_response(systems[i], t, [e0, 0, ...]).outputs``.
+    """
+    import control
+    import matplotlib.pyplot as plt
+
+    labels = result_labels(list(systems), labels)
+    t = np.arange(0.0, tmax + 0.5 * dt, dt)
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.42), layout="constrained")
+    for s, lab in zip(systems, labels):
+        x0 = [e0] + [0.0] * (s.nstates - 1)
+        ax.plot(t, control.initial_response(s, t, x0).outputs, label=lab)
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set(xlabel="t [s]", ylabel="e [m]")
+    ax.grid(True, alpha=0.3)
+    legend_above(fig, ax)
+    return fig
+
+
+def plot_joint_speed(results, joint=0, floor=1e-3, title=None, figsize=None):
+    """``|qd_joint|`` of several runs on a log axis, clipped at ``floor``.
+
+    Parameters
+    ----------
+    results : list of ClikResult
+    joint : int
+        Joint 0..3.
+    floor : float
+        Speeds below it (the rest at the start and the end of a rest-to-rest motion) are drawn at
+        it, the bottom of the axis; rad/s (m/s for ``d3``).
+    title : str, optional
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Line ``i`` is ``max(|results[i].qd[:, joint]|, floor)``.
+    """
+    import matplotlib.pyplot as plt
+
+    results = list(results)
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.4), layout="constrained")
+    for r, lab, c in zip(results, result_labels(results, None), result_colors(results)):
+        ax.semilogy(r.t, np.maximum(np.abs(r.qd[:, joint]), floor), color=c, label=lab)
+    ax.set_ylim(bottom=floor)
+    names = (r"\dot\theta_1", r"\dot\theta_2", r"\dot d_3", r"\dot\theta_4")
+    ax.set(xlabel="t [s]", ylabel=f"$|{names[joint]}|$ [{'m/s' if joint == 2 else 'rad/s'}]")
+    if title:
+        ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    legend_above(fig, ax)
     return fig
 
 
@@ -234,8 +352,10 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
         ax.set_ylabel("error [m] / [rad]")
         ax.set_ylim(1e-5, 50)
         ax.set_xlim(0, duration)
-        ax.legend(fontsize=style.SMALL_FONT, loc="upper right",
-                  labels=["position error norm [m]", "|orientation error| [rad]"])
+        ax.lines[0].set_label("position error norm [m]")
+        ax.lines[-1].set_label("|orientation error| [rad]")
+        fig.legends.clear()
+        legend_above(fig, ax)
         state = "stable" if verdict.stable else "beyond the bound"
         stop = f"; {note.split(';')[0]}" if note else ""
         ax.set_title(f"K = {K:.0f} 1/s = {K / bound:.2f} x bound ({state}){stop}")

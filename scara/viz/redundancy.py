@@ -10,12 +10,11 @@ import numpy as np
 
 from .. import experiments
 from . import style
-from .timeseries import as_list, result_labels
+from .timeseries import as_list, legend_above, result_labels
 
 style.apply()
 
 __all__ = ["plot_singular_value_ratio", "redundancy_figure", "redundancy_live", "wrist_gain_slider"]
-
 
 
 def _new_figure(figsize):
@@ -58,7 +57,7 @@ def plot_singular_value_ratio(results, labels=None, robot=None, task=None, figsi
     ax.set_ylabel(r"$\sigma_{\min} / \sigma_{\max}$")
     ax.set_ylim(bottom=0)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=style.SMALL_FONT)
+    legend_above(fig, ax)
     return fig
 
 
@@ -76,7 +75,7 @@ def _draw_redundancy(fig, runs):
         "title": a1.set_title("", fontsize=style.SMALL_FONT), "axes": (a1, a2), "robot": robot, "base": base,
     }
     a1.set_ylabel(r"$\theta_4$ [rad]")
-    a1.legend(fontsize=style.SMALL_FONT, loc="upper right")
+    legend_above(fig, a1)
     a2.set_ylabel(r"$\sigma_{\min}/\sigma_{\max}$ of $J_P$")
     a2.set_xlabel("t [s]")
     _update_redundancy(arts, runs)

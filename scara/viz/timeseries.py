@@ -21,7 +21,7 @@ style.apply()
 
 __all__ = [
     "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints",
-    "plot_torques", "plot_poles",
+    "plot_torques", "plot_poles", "legend_above",
 ]
 
 _AXES = ("x", "y", "z", "phi")
@@ -170,7 +170,30 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
     return fig
 
 
-def plot_errors(results, labels=None, kind="position", log=True, per_axis=False, tlim=None, figsize=None):
+def legend_above(fig, ax, **kw):
+    """The legend of ``ax``'s labelled lines, above every axis of ``fig``, where it covers no curve.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure with constrained layout (it makes room for the legend).
+    ax : matplotlib.axes.Axes
+        The axis whose labelled artists the legend lists.
+    **kw
+        More ``Figure.legend`` keywords (e.g. ``ncol``).
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+    """
+    handles, labels = ax.get_legend_handles_labels()
+    kw = {"loc": "outside upper center", "ncol": min(len(labels), 3) or 1, "fontsize": style.SMALL_FONT,
+          "frameon": False, **kw}
+    return fig.legend(handles, labels, **kw)
+
+
+def plot_errors(results, labels=None, kind="position", log=True, per_axis=False, tlim=None, figsize=None,
+                floor=None):
     """Errors of several CLIK runs (report Figs. 6 and 7).
 
     Parameters
@@ -188,11 +211,15 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
     tlim : (float, float), optional
         Time window, s (a close-up such as report Fig. 6b).
     figsize : (float, float), optional
+    floor : float, optional
+        Log axes only: errors below it (round-off, e.g. ``1e-16`` where the Euler step is exact) are
+        drawn at ``floor``, which is the bottom of the axis and is marked; m or rad.
 
     Returns
     -------
     matplotlib.figure.Figure
-        One axis (or three with ``per_axis``); line ``i`` of an axis belongs to ``results[i]``.
+        One axis (or three with ``per_axis``); line ``i`` of an axis belongs to ``results[i]`` (its
+        data clipped at ``floor`` when given). The legend is above the axes (:func:`legend_above`).
     """
     import matplotlib.pyplot as plt
 
@@ -215,17 +242,27 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
         for r, lab, c in zip(results, labels, result_colors(results)):
             e = r.x_d - r.x
             y = e[:, 3] if kind == "orientation" else (_position_error(r) if p is None else e[:, p])
-            ax.plot(r.t, np.abs(y) if log else y, color=c, lw=1.0, label=lab)
+            y = np.abs(y) if log else y
+            if log and floor is not None:
+                y = np.maximum(y, floor)
+            ax.plot(r.t, y, color=c, lw=1.0, label=lab)
             if diverged(r):
                 ax.axvline(r.t[-1], color=c, ls=":", lw=1.0)
         absolute = log and (p is not None or kind == "orientation")
         ax.set_ylabel(f"$|{name}|$ [{unit}]" if absolute else f"${name}$ [{unit}]")
         if log:
             ax.set_yscale("log")
+            if floor is not None:
+                ax.set_ylim(bottom=floor / 50.0)
+                ax.axhline(floor, color="0.5", ls=":", lw=0.8)
+                ax.annotate(f"errors below {floor:.0e} (round-off) drawn at it", (1.0, floor),
+                            xycoords=("axes fraction", "data"), xytext=(-4, -3), textcoords="offset points",
+                            ha="right", va="top",
+                            fontsize=style.SMALL_FONT, color="0.35")
         ax.grid(True, which="major", alpha=0.3)
         if tlim is not None:
             ax.set_xlim(*tlim)
-    axes[0, 0].legend(fontsize=style.SMALL_FONT, loc="upper right")
+    legend_above(fig, axes[0, 0])
     axes[-1, 0].set_xlabel("t [s]")
     return fig
 
@@ -317,7 +354,8 @@ def plot_poles(systems, labels=None, figsize=None):
             j += 1
         if discrete:
             ax.set_aspect("equal", adjustable="datalim")
-        ax.legend(fontsize=style.SMALL_FONT)
+        # below the axis, where it covers no marker and no part of the unit circle
+        ax.legend(fontsize=style.SMALL_FONT, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
     return fig
 
 
