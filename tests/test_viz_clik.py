@@ -142,3 +142,38 @@ def test_redundancy_live_updates_the_wrist_angle():
     assert not box.controls["theta4_pref"].disabled
     run = experiments.redundancy(kc=2.0, theta4_pref=0.5, duration=1.0)
     np.testing.assert_allclose(box.live.artists["q4"].get_ydata(), run.q[:, 3])
+
+
+def test_round_off_floor_clips_and_marks(runs):
+    fig = vts.plot_errors(list(runs), kind="orientation", floor=1e-12)
+    ax = fig.axes[0]
+    inverse = ax.get_lines()[0]
+    np.testing.assert_array_equal(inverse.get_ydata(), np.maximum(np.abs(runs[0].orientation_error), 1e-12))
+    assert ax.get_ylim()[0] < 1e-12 and any(np.allclose(ln.get_ydata(), 1e-12) for ln in ax.get_lines()[2:])
+    plt.close(fig)
+
+
+def test_second_order_panels_are_position_and_orientation():
+    r = experiments.clik("second_order", KP=2500.0, KD=20.0, duration=0.7)
+    fig = vc.plot_second_order_errors(r, tmax=0.6)
+    a, b = fig.axes
+    for ax, axis in ((a, 0), (b, 3)):
+        t, e, yc, yd = clik.error_responses(r, axis, 0.6)
+        sim, cont, disc = ax.get_lines()[:3]
+        np.testing.assert_array_equal(sim.get_ydata(), e)
+        np.testing.assert_allclose(cont.get_ydata(), yc)
+        np.testing.assert_allclose(disc.get_ydata(), yd)
+    assert a.get_title(loc="left").startswith("(a)") and b.get_title(loc="left").startswith("(b)")
+    assert len(fig.legends) == 1 and not a.get_legend()  # one legend, above the panels
+    plt.close(fig)
+
+
+def test_line_past_axis_bounds_the_joint_speed():
+    """Passing the folded arm's singularity at 1 mm: the inverse's joint speeds explode, DLS's do not."""
+    inv = experiments.line_past_axis(1e-3, "inverse")
+    dls = experiments.line_past_axis(1e-3, "dls")
+    assert np.abs(inv.qd).max() > 100.0 > 10.0 > np.abs(dls.qd).max()
+    assert dls.position_error.max() < 5e-3  # the price: a tracking error of millimetres, not more
+    fig = vc.plot_joint_speed([inv, dls])
+    np.testing.assert_array_equal(fig.axes[0].get_lines()[1].get_ydata(), np.maximum(np.abs(dls.qd[:, 0]), 1e-3))
+    plt.close(fig)

@@ -15,14 +15,56 @@ import matplotlib.pyplot as plt
 import pytest
 from matplotlib.text import Text
 
-from scara import Scara
-from scara.viz import schematic
+from scara import Scara, clik, experiments
+from scara.viz import clik as vc
+from scara.viz import redundancy as vr
+from scara.viz import schematic, style
+from scara.viz import timeseries as vts
 
 COLUMN_PX = 688
 MIN_TEXT_PX = 9.0
 
+
+def _runs():
+    """Short runs (1 s) of the CLIK and redundancy chapters, computed once."""
+    if not _RUNS:
+        _RUNS["inverse"] = experiments.clik("inverse", duration=1.0)
+        _RUNS["transpose"] = experiments.clik("transpose", duration=1.0)
+        _RUNS["under"] = experiments.clik("second_order", KP=2500.0, KD=20.0, duration=0.7)
+        _RUNS["plain"] = experiments.redundancy(duration=1.0)
+        _RUNS["wrist"] = experiments.redundancy(kc=1.0, theta4_pref=0.5, duration=1.0)
+        _RUNS["line"] = experiments.line_past_axis(1e-3, "dls", duration=1.0)
+    return _RUNS
+
+
+_RUNS = {}
+
+
+def _SYSTEMS():
+    return [clik.error_system("inverse", K=100.0), clik.error_system("second_order", KP=2500.0, KD=20.0),
+            clik.error_system("inverse", K=1900.0, dt=1e-3)]
+
 FIGURES = {
     "robot_schematic": lambda: schematic.robot_schematic(Scara()),
+    # chapter 4, closed-loop inverse kinematics (the sizes the notebook and its static sliders use)
+    "plot_path": lambda: vts.plot_path(_runs()["transpose"], labels=["transpose, K = 500 1/s"]),
+    "plot_errors": lambda: vts.plot_errors([_runs()["inverse"], _runs()["transpose"]]),
+    "plot_errors_floor": lambda: vts.plot_errors([_runs()["inverse"], _runs()["transpose"]], kind="orientation",
+                                                 floor=1e-12),
+    "plot_errors_per_axis": lambda: vts.plot_errors([_runs()["inverse"], _runs()["transpose"]], per_axis=True,
+                                                    log=False, tlim=(0, 0.5)),
+    "plot_errors_slider_size": lambda: vts.plot_errors(_runs()["transpose"], figsize=style.figsize(0.4)),
+    "plot_poles": lambda: vts.plot_poles(_SYSTEMS(), ["inverse K = 100", "2nd order", "inverse K dt = 1.9"]),
+    "plot_model_responses": lambda: vc.plot_model_responses(_SYSTEMS()[:2], ["first order", "second order"]),
+    "plot_error_prediction": lambda: vc.plot_error_prediction(_runs()["under"], figsize=style.figsize(0.4)),
+    "plot_second_order_errors": lambda: vc.plot_second_order_errors(_runs()["under"]),
+    "plot_joint_speed": lambda: vc.plot_joint_speed([_runs()["line"]], title="line passing the base axis"),
+    "clik_figure": lambda: vc.clik_figure(_runs()["inverse"]),
+    # chapter 5, redundancy
+    "plot_singular_value_ratio": lambda: vr.plot_singular_value_ratio([_runs()["plain"], _runs()["wrist"]]),
+    "plot_joints": lambda: vts.plot_joints([_runs()["plain"], _runs()["wrist"]]),
+    "redundancy_figure": lambda: vr.redundancy_figure(_runs()["plain"], _runs()["wrist"], 0.5,
+                                                      figsize=style.figsize(0.55)),
 }
 """Figure functions checked here, by name; each returns a matplotlib figure."""
 

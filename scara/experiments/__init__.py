@@ -38,8 +38,9 @@ from .joint_control import (
 from .warmup import warm_up
 
 __all__ = [
-    "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial", "line_past_axis",
-    "transpose_gain_bound", "warm_up", "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
+    "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
+    "line_past_axis", "transpose_gain_bound", "warm_up",
+    "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
     "tracking_error_norm",
 ]

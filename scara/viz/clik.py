@@ -26,7 +26,10 @@ from .timeseries import diverged, legend_above, result_colors, result_labels
 
 style.apply()
 
-__all__ = ["plot_error_prediction", "plot_second_order_errors", "plot_model_responses", "plot_joint_speed", "clik_figure", "clik_live", "transpose_gain_slider", "damping_slider"]
+__all__ = [
+    "plot_error_prediction", "plot_second_order_errors", "plot_model_responses", "plot_joint_speed", "clik_figure",
+    "clik_live", "transpose_gain_slider", "damping_slider",
+]
 
 _AXES = ("x", "y", "z", "phi")
 _UNITS = ("m", "m", "m", "rad")
