@@ -20,6 +20,7 @@ from .inverse_kinematics import (
     INITIAL_ERROR,
     clik,
     clik_verdict,
+    line_past_axis,
     redundancy,
     reference,
     run_or_partial,
@@ -42,7 +43,8 @@ from .warmup import warm_up
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
-    "transpose_gain_bound", "warm_up", "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
+    "line_past_axis", "transpose_gain_bound", "warm_up",
+    "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
     "tracking_error_norm", "potential_field", "potential_kinematic", "Chase",
     "impedance_control", "force_control", "parallel_force_position", "TipDrag",
