@@ -24,6 +24,9 @@ parts:
       - file: notebooks/02_trajectory
       - file: notebooks/03_inverse_kinematics
       - file: notebooks/04_redundancy
+  - caption: Dynamics
+    chapters:
+      - file: notebooks/05_robust_control
   - caption: Reference
     chapters:
       - file: book/errata

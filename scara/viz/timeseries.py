@@ -8,6 +8,7 @@ which adds ``tau``, ``qd`` and ``extras``); the task error is ``x_d - x``. A run
 * :func:`plot_path_3d`: the same path in 3-D;
 * :func:`plot_errors`: position or orientation errors of several runs;
 * :func:`plot_joints`: joint trajectories; :func:`plot_torques`: joint torques;
+* :func:`plot_error_norm`: a norm over time (tracking error, uncertainty) against a bound;
 * :func:`plot_poles`: poles of continuous models, eigenvalues of discrete ones with the unit circle.
 
 Colours and sizes come from :mod:`scara.viz.style`.
@@ -21,7 +22,7 @@ style.apply()
 
 __all__ = [
     "as_list", "result_labels", "result_colors", "diverged", "plot_path", "plot_path_3d", "plot_errors", "plot_joints",
-    "plot_torques", "plot_poles",
+    "plot_torques", "plot_poles", "plot_error_norm",
 ]
 
 _AXES = ("x", "y", "z", "phi")
@@ -71,17 +72,26 @@ def result_labels(results, labels):
     return labels
 
 
-def result_colors(results):
+def result_colors(results, colors=None):
     """One colour per result: its method's or controller's for the first run of each, the cycle for repeats.
 
     Parameters
     ----------
     results : list of results
+    colors : list of matplotlib colours, optional
+        One per result, used as given (checked for length).
 
     Returns
     -------
     list of str
     """
+    if colors is not None:
+        colors = as_list(colors)
+        if len(colors) != len(results):
+            from ..errors import ScaraValueError
+
+            raise ScaraValueError(f"colors must hold one entry per result ({len(results)}), got {len(colors)}")
+        return colors
     named = {**style.METHOD_COLORS, **style.CONTROLLER_COLORS}
     cycle = list(style.OKABE_ITO.values())
     seen, out = set(), []
@@ -114,7 +124,7 @@ def _position_error(r):
 
 
 # ----------------------------------------------------------------------------- paths and errors
-def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
+def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colors=None):
     """Desired against actual end-effector path: top view ``x-y`` and height ``z(t)`` (report Fig. 5).
 
     Parameters
@@ -131,6 +141,8 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
         Margin around the desired path, m; an actual path that leaves it is clipped by the axes.
     figsize : (float, float), optional
         Inches (default a full-column figure).
+    colors : list of matplotlib colours, optional
+        One per result (default :func:`result_colors`).
 
     Returns
     -------
@@ -147,7 +159,7 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize, width_ratios=[1, 1.5], layout="constrained")
     a1.plot(x_d[:, 0], x_d[:, 1], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
     a2.plot(t_d, x_d[:, 2], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
-    for r, lab, c in zip(results, labels, result_colors(results)):
+    for r, lab, c in zip(results, labels, result_colors(results, colors)):
         a1.plot(r.x[:, 0], r.x[:, 1], color=c, lw=1.0, label=lab)
         a2.plot(r.t, r.x[:, 2], color=c, lw=1.0, label=lab)
         if diverged(r):
@@ -385,4 +397,71 @@ def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):
     ax.set_zlabel("z [m]")
     ax.view_init(elev=elev, azim=azim)
     ax.legend(fontsize=style.SMALL_FONT, loc="upper left")
+    return fig
+
+
+def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, log=True, bound_label="bound",
+                    ylim=None, figsize=None, colors=None):  # fmt: skip
+    """A norm over time for several runs, each against its bound (a dashed line in the run's colour).
+
+    Parameters
+    ----------
+    results : result or list of results
+        Each with ``t`` (N,).
+    norms : list of (N,) arrays, optional
+        One per result, e.g. ``||[e; ed]||`` or ``||eta||`` (default: the position error ``||p_d - p||``, m).
+    bounds : list of float or None, optional
+        One per result: a level the norm should stay under (``None``: no line).
+    labels : list of str, optional
+    ylabel : str, optional
+        Default: the position error's.
+    log : bool
+        Logarithmic axis.
+    bound_label : str or list of str
+        Legend entry of the bounds: one string for the first bound only (keeps the legend short), or one
+        per result.
+    ylim : (float, float), optional
+        Limits of the norm axis (e.g. to keep an exact zero at ``t = 0`` from stretching a log axis).
+    figsize : (float, float), optional
+    colors : list of matplotlib colours, optional
+        One per result (default :func:`result_colors`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axis; line ``i`` is ``norms[i]`` against ``results[i].t``, the bounds follow as horizontal lines.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..errors import ScaraValueError
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    norms = [_position_error(r) for r in results] if norms is None else [np.asarray(n, dtype=float) for n in norms]
+    bounds = [None] * len(results) if bounds is None else list(bounds)
+    if len(norms) != len(results) or len(bounds) != len(results):
+        raise ScaraValueError(f"norms and bounds must hold one entry per result ({len(results)}), got "
+                              f"{len(norms)} and {len(bounds)}")  # fmt: skip
+    for r, n in zip(results, norms):
+        if n.shape != np.shape(r.t) or not np.all(np.isfinite(n)):
+            raise ScaraValueError(f"each norm must be finite with the shape of its result's t {np.shape(r.t)}, "
+                                  f"got {n.shape}")  # fmt: skip
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.4), layout="constrained")
+    colors = result_colors(results, colors)
+    for r, n, lab, c in zip(results, norms, labels, colors):
+        ax.plot(r.t, np.maximum(n, 1e-12) if log else n, color=c, lw=1.0, label=lab)
+    names = as_list(bound_label) if isinstance(bound_label, (list, tuple)) else [bound_label] + ["_bound"] * len(bounds)
+    drawn = 0
+    for b, c in zip(bounds, colors):
+        if b is not None:
+            ax.axhline(float(b), color=c, ls="--", lw=1.2, label=names[min(drawn, len(names) - 1)])
+            drawn += 1
+    if log:
+        ax.set_yscale("log")
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel or r"$\|p_d - p\|$ [m]")
+    ax.grid(True, which="major", alpha=0.3)
+    ax.legend(fontsize=style.SMALL_FONT, loc="best")
     return fig

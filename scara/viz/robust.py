@@ -1,0 +1,371 @@
+"""Figures, video and widgets of the robust-control chapter (report section 6).
+
+The runs come from :mod:`scara.experiments.joint_control`, the bounds from :mod:`scara.control.robust`,
+the shared time plots (path, error norm against a bound) from :mod:`scara.viz.timeseries`. Here:
+
+* :func:`plot_torque_comparison`: joint torques of several runs, whole run and a close-up (report Fig. 12);
+* :func:`plot_epsilon_tradeoff`: tracking error and chattering against ``epsilon``, one line per sample rate;
+* :func:`animate_robust`: the robot tracking the path, joints coloured by torque (the report's video);
+* :func:`epsilon_slider`: a precomputed slider over ``epsilon`` (works on the static page);
+* :func:`robust_live`: ``epsilon``, ``rho``, ``K_P``, ``K_D`` and the payload, live (needs a kernel).
+"""
+
+import numpy as np
+
+from ..control import robust as _robust
+from ..errors import ScaraValueError, SimulationDiverged
+from ..experiments import joint_control as _jc
+from ..sim import chattering_power_fraction, torque_total_variation
+from . import style
+from .timeseries import as_list, result_colors, result_labels
+
+style.apply()
+
+__all__ = [
+    "EPSILON_COLORS", "TORQUE_CMAP", "plot_torque_comparison", "plot_epsilon_tradeoff", "animate_robust",
+    "epsilon_slider", "robust_live",
+]  # fmt: skip
+
+EPSILON_COLORS = (style.OKABE_ITO["vermillion"], style.OKABE_ITO["blue"])
+"""Colours of a small (chattering) and a large (smooth) boundary layer, in that order."""
+
+TORQUE_CMAP = "cividis"
+"""Sequential colormap of the joints in :func:`animate_robust`: perceptually uniform and readable with the
+common colour-vision deficiencies (the report's green-to-red is not)."""
+
+_TORQUES = (r"$\tau_1$ [N m]", r"$\tau_2$ [N m]", r"$f_3$ [N]", r"$\tau_4$ [N m]")
+_LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
+
+
+def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0, 1, 2, 3), colors=None,
+                           figsize=None):  # fmt: skip
+    """Joint torques of several runs: the whole run (left) and a close-up where switching shows (right).
+
+    Parameters
+    ----------
+    results : SimResult or list of SimResult
+        Drawn in this order (put a chattering run first: the smooth one then lies on top).
+    labels : list of str, optional
+    window : (float, float)
+        Time window of the close-up, s.
+    joints : sequence of int
+        Joints to draw, 0..3.
+    colors : list of matplotlib colours, optional
+        One per result (default :func:`scara.viz.timeseries.result_colors`).
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes row by row, ``[whole, close-up]`` per joint; line ``i`` of each is ``results[i].tau[:, j]``.
+    """
+    import matplotlib.pyplot as plt
+
+    results = as_list(results)
+    labels = result_labels(results, labels)
+    colors = result_colors(results, colors)
+    a, b = (float(w) for w in window)
+    if not a < b:
+        raise ScaraValueError(f"window must be (start, end) with start < end, s, got {window!r}")
+    joints = list(joints)
+    fig, axes = plt.subplots(len(joints), 2, figsize=figsize or style.figsize(0.17 * len(joints) + 0.1),
+                             sharex="col", width_ratios=[1.6, 1], layout="constrained", squeeze=False)  # fmt: skip
+    for row, j in zip(axes, joints):
+        for r, lab, c in zip(results, labels, colors):
+            row[0].plot(r.t, r.tau[:, j], color=c, lw=0.7, label=lab)
+            k = (r.t >= a) & (r.t <= b)
+            row[1].plot(r.t[k], r.tau[k, j], color=c, lw=1.0, drawstyle="steps-post", label=lab)
+        row[0].set_ylabel(_TORQUES[j])
+        for ax in row:
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title("whole run")
+    axes[0, 1].set_title(f"close-up, {a:g} to {b:g} s")
+    axes[0, 1].set_xlim(a, b)
+    axes[0, 1].set_xticks([a, 0.5 * (a + b), b], [f"{v:g}" for v in (a, 0.5 * (a + b), b)])
+    fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside upper center", ncols=len(results),
+               fontsize=style.SMALL_FONT)  # fmt: skip
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    return fig
+
+
+def plot_epsilon_tradeoff(sweeps, epsilon_min=None, colors=None, figsize=None):
+    """Tracking error and chattering against the boundary-layer width, one line per setting (sample rate).
+
+    Parameters
+    ----------
+    sweeps : dict
+        Label -> rows of :func:`scara.experiments.joint_control.robust_epsilon_sweep` (keys ``epsilon``,
+        ``position_rms`` in m, ``total_variation`` in N m/s).
+    epsilon_min : dict, optional
+        Label -> the width below which the sampled law chatters (:func:`scara.control.robust.epsilon_min`),
+        drawn as a dotted vertical line in the setting's colour.
+    colors : list of matplotlib colours, optional
+        One per sweep (default: the Okabe-Ito cycle).
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes ``[position error RMS (mm), torque total variation]``; line ``i`` of each belongs to the
+        ``i``-th sweep.
+    """
+    import matplotlib.pyplot as plt
+
+    if not sweeps:
+        raise ScaraValueError("sweeps must hold at least one labelled sweep")
+    cycle = [style.OKABE_ITO[k] for k in ("blue", "vermillion", "bluish_green", "reddish_purple", "orange")]
+    colors = list(colors) if colors is not None else [cycle[i % len(cycle)] for i in range(len(sweeps))]
+    if len(colors) != len(sweeps):
+        raise ScaraValueError(f"colors must hold one entry per sweep ({len(sweeps)}), got {len(colors)}")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.42), layout="constrained")
+    markers = "osD^v"
+    for i, ((label, rows), c) in enumerate(zip(sweeps.items(), colors)):
+        eps = np.array([r["epsilon"] for r in rows])
+        a1.loglog(eps, [1e3 * r["position_rms"] for r in rows], marker=markers[i % 5], ms=4, color=c, label=label)
+        a2.loglog(eps, [r["total_variation"] for r in rows], marker=markers[i % 5], ms=4, color=c, label=label)
+        if epsilon_min and label in epsilon_min:
+            for ax in (a1, a2):
+                ax.axvline(epsilon_min[label], color=c, ls=":", lw=1.2)
+    a1.set_ylabel("position error RMS [mm]")
+    a2.set_ylabel("torque variation [N m/s]")
+    a1.set_title("tracking")
+    a2.set_title("chattering")
+    for ax in (a1, a2):
+        ax.set_xlabel(r"$\epsilon$")
+        ax.grid(True, which="major", alpha=0.3)
+    a1.legend(fontsize=style.SMALL_FONT, loc="upper left")
+    return fig
+
+
+def _joint_points(robot, q, arm_height):
+    """Where the four joints are drawn, (4, 3): shoulder, elbow, top of the quill, end-effector."""
+    from .robot import robot_geometry
+
+    g = robot_geometry(robot, q, arm_height=arm_height)
+    return np.array([g["shoulder"], g["elbow"], g["wrist"], g["ee"]])
+
+
+def animate_robust(result, robot=None, seconds=12.0, fps=10, frames=None, figsize=(5.6, 4.2), dpi=80,
+                   cmap=TORQUE_CMAP, bitrate=400, elev=30, azim=-55):  # fmt: skip
+    """The robot tracking the path under a run, each joint coloured by its torque: an inline HTML5 video.
+
+    A joint's colour is ``|tau_i(t)| / max_t |tau_i|`` (each joint on its own scale, the maximum taken after
+    the start-up transient :data:`scara.experiments.joint_control.SETTLE`, clipped at 1) on the sequential
+    colormap ``cmap``. The joints are drawn at the shoulder, the elbow, the top of the quill (joint 3) and
+    the end-effector (joint 4); the travelled path over the faint desired path, a 0.2 m grid on the floor.
+
+    Parameters
+    ----------
+    result : SimResult
+    robot : scara.Scara, optional
+        Default: the book's robot.
+    seconds : float
+        Length of the video, s (the run is played faster than real time when shorter).
+    fps : int
+        Frames per second.
+    frames : int, optional
+        Number of frames (default ``seconds * fps``; a handful keeps tests fast).
+    figsize : (float, float)
+        Inches; with ``dpi`` it sets the video's pixel size.
+    dpi : int
+    cmap : str
+        A sequential matplotlib colormap.
+    bitrate : int
+        kbit/s (with ``seconds``, the size of the page).
+    elev, azim : float
+        View angles, degrees.
+
+    Returns
+    -------
+    IPython.display.HTML
+        A ``<video>`` tag with the H.264 video inline.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    from .. import Scara
+    from .animation import to_html
+    from .robot import draw_robot, update_robot
+
+    robot = robot or Scara()
+    frames = int(round(seconds * fps)) if frames is None else int(frames)
+    if frames < 2:
+        raise ScaraValueError(f"frames must be at least 2, got {frames!r}")
+    k = np.round(np.linspace(0, len(result.t) - 1, frames)).astype(int)
+    late = result.t >= min(_jc.SETTLE, 0.5 * float(result.t[-1]))
+    scale = np.abs(result.tau[late]).max(axis=0)
+    level = np.clip(np.abs(result.tau) / np.where(scale > 0, scale, 1.0), 0.0, 1.0)
+    colormap = plt.get_cmap(cmap)
+    p, p_d = result.x[:, :3], result.x_d[:, :3]
+    arm = max(0.8, float(p_d[:, 2].max()) + 0.1)
+    floor = max(0.0, float(p_d[:, 2].min()) - 0.1)
+    fig = plt.figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_axes([-0.08, -0.06, 0.9, 1.06], projection="3d")
+    ax.plot(*p_d[::20].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
+    (trail,) = ax.plot(*p[:1].T, color=style.OKABE_ITO["orange"], lw=1.8)
+    bot = draw_robot(ax, robot, result.q[0], arm_height=arm, floor=floor, linewidth=3.0)
+    bot["joints"].set_visible(False)
+    pts = _joint_points(robot, result.q[0], arm)
+    dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
+    lo, hi = np.minimum(p_d.min(axis=0), 0.0) - 0.05, np.maximum(p_d.max(axis=0), 0.0) + 0.05
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
+    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=1.1)
+    ax.set_axis_off()  # no panes and ticks to redraw in every frame: the floor grid gives the scale
+    for v in np.arange(np.ceil(lo[0] * 5), np.floor(hi[0] * 5) + 1) / 5:
+        ax.plot([v, v], [lo[1], hi[1]], [floor, floor], color="0.85", lw=0.6)
+    for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
+        ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
+    ax.view_init(elev=elev, azim=azim)
+    cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
+    bar = fig.colorbar(ScalarMappable(Normalize(0.0, 1.0), colormap), cax=cax)
+    bar.set_label(r"$|\tau_i|\ /\ \max\ |\tau_i|$", fontsize=style.SMALL_FONT)
+    bar.ax.tick_params(labelsize=style.TICK_FONT)
+    title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
+
+    def frame(n):
+        i = k[n]
+        trail.set_data_3d(*p[: i + 1 : 10].T)
+        moved = update_robot(bot, robot, result.q[i])
+        pts = _joint_points(robot, result.q[i], arm)
+        for j, dot in enumerate(dots):
+            dot.set_data_3d(*pts[j : j + 1].T)
+            dot.set_markerfacecolor(colormap(level[i, j]))
+        title.set_text(f"t = {result.t[i]:5.2f} s")
+        return [trail, title, *moved, *dots]
+
+    anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
+    return to_html(anim, fps=fps, bitrate=bitrate, fig=fig)
+
+
+def _run_summary(r):
+    late = r.t >= min(_jc.SETTLE, 0.5 * float(r.t[-1]))
+    pos = r.position_error[late]
+    tv = float(np.sum(torque_total_variation(r, settle=float(r.t[late][0]))))
+    return float(np.sqrt(np.mean(pos**2))), tv
+
+
+def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, dpi=None):
+    """A precomputed slider over ``epsilon``: error and torque of each run; works on a static page.
+
+    Parameters
+    ----------
+    epsilons : sequence of float
+        Boundary-layer widths (8 to 10 keep the page light).
+    duration, dt : float
+        Length and controller period of each run, s.
+    dpi : int, optional
+        Resolution of the images.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.static_slider`; each image shows the position error norm and the
+        joint-3 force over the run, on the same axes for every value.
+    """
+    import matplotlib.pyplot as plt
+
+    from .widgets import static_slider
+
+    runs = {e: _jc.robust_control(epsilon=e, duration=duration, dt=dt) for e in epsilons}
+    f3 = np.concatenate([r.tau[:, 2] for r in runs.values()])
+    flim = (float(f3.min()) - 5.0, float(f3.max()) + 5.0)
+
+    def draw(eps):
+        r = runs[eps]
+        rms, tv = _run_summary(r)
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=style.figsize(0.36), layout="constrained")
+        a1.semilogy(r.t, np.maximum(r.position_error, 1e-7), color=style.CONTROLLER_COLORS["robust"], lw=0.9)
+        a1.set(ylim=(1e-5, 0.2), xlabel="t [s]", ylabel=r"$\|p_d - p\|$ [m]")
+        a2.plot(r.t, r.tau[:, 2], color=style.OKABE_ITO["vermillion"], lw=0.6)
+        a2.set(ylim=flim, xlabel="t [s]", ylabel=_TORQUES[2])
+        for ax in (a1, a2):
+            ax.grid(True, alpha=0.3)
+        fig.suptitle(f"ε = {eps:.0e}: position error RMS {1e3 * rms:.2f} mm, torque variation {tv:,.0f} N m/s",
+                     fontsize=style.FONT)  # fmt: skip
+        return fig
+
+    return static_slider(list(epsilons), draw, description="ε", fmt="{:.0e}", dpi=dpi)
+
+
+def _draw_live(fig, r):
+    a1, a2 = fig.subplots(1, 2)
+    arts = {"err": a1.semilogy([], [], color=style.CONTROLLER_COLORS["robust"], lw=0.9)[0], "axes": (a1, a2)}
+    a1.set(xlabel="t [s]", ylabel=r"$\|p_d - p\|$ [m]")
+    names = (r"$\tau_1$", r"$\tau_2$", r"$f_3/10$", r"$\tau_4$")
+    arts["tau"] = [a2.plot([], [], lw=0.7, label=lab)[0] for lab in names]
+    a2.set(xlabel="t [s]", ylabel="torque [N m], force / 10 [N]")
+    a2.legend(fontsize=style.SMALL_FONT, loc="upper right", ncols=2)
+    for ax in (a1, a2):
+        ax.grid(True, alpha=0.3)
+    _update_live(arts, r)
+    return arts
+
+
+def _update_live(arts, r):
+    k = slice(None, None, max(1, len(r.t) // _LIVE_POINTS))
+    t = r.t[k]
+    err = np.maximum(r.position_error[k], 1e-7)
+    arts["err"].set_data(t, err)
+    tau = r.tau[k] * np.array([1.0, 1.0, 0.1, 1.0])
+    for line, y in zip(arts["tau"], tau.T):
+        line.set_data(t, y)
+    a1, a2 = arts["axes"]
+    for ax in (a1, a2):
+        ax.set_xlim(0.0, max(float(r.t[-1]), 1e-3))
+    a1.set_ylim(max(1e-7, 0.5 * float(err.min())), 2.0 * float(err.max()))
+    span = float(np.ptp(tau)) or 1.0
+    a2.set_ylim(float(tau.min()) - 0.05 * span, float(tau.max()) + 0.05 * span)
+
+
+def robust_live(duration=30.0):
+    """Live robust control (needs a kernel): ``epsilon``, ``rho``, ``K_P``, ``K_D`` and the payload.
+
+    Each change re-runs :func:`scara.experiments.joint_control.robust_control` on the report's path; the
+    message line gives the position error, the chattering (share of torque power above 50 Hz) and the
+    largest ``||eta||`` of the run against ``rho``. A diverging run shows its partial result.
+
+    Parameters
+    ----------
+    duration : float
+        Length of each run, s (at most 30).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
+    """
+    import ipywidgets as widgets
+
+    from ..params import ScaraParameters
+    from .widgets import live_figure
+
+    g = _robust.Gains()
+    kw = style.slider_layout()
+    controls = {
+        "epsilon": widgets.FloatLogSlider(g.epsilon, base=10, min=-5, max=-1, step=0.1, description="ε", **kw),
+        "rho": widgets.FloatLogSlider(g.rho, base=10, min=-1, max=2, step=0.1, description="ρ", **kw),
+        "KP": widgets.FloatLogSlider(float(g.KP[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
+                                     **kw),  # fmt: skip
+        "KD": widgets.FloatLogSlider(float(g.KD[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]", **kw),
+        "payload": widgets.FloatSlider(4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
+    }
+
+    def compute(epsilon, rho, KP, KD, payload):
+        try:
+            r, note = _jc.robust_control(epsilon=epsilon, rho=rho, KP=KP, KD=KD, payload=payload,
+                                         duration=duration), None  # fmt: skip
+        except SimulationDiverged as exc:
+            if exc.result is None or len(exc.result.t) < 4:
+                raise
+            r, note = exc.result, f"diverged at t = {exc.time:.3f} s; partial run shown"
+        rms, _ = _run_summary(r)
+        chat = float(np.max(chattering_power_fraction(r)))
+        eta = float(_robust.eta_norm(r.q, r.qd, r.tau, ScaraParameters().with_payload(payload)).max())
+        text = (f"position error RMS {1e3 * rms:.2f} mm; torque power above 50 Hz {100 * chat:.1f} %; "
+                f"max ||η|| = {eta:.3g} against ρ = {rho:.3g}")  # fmt: skip
+        return r, text + (f". {note}" if note else "")
+
+    return live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.36))
