@@ -34,9 +34,9 @@ def small_texts(fig, dpi=style.DPI):
     return len(texts), small
 
 
-def assert_legible(fig, dpi=style.DPI):
+def assert_legible(fig, dpi=style.DPI, min_texts=6):
     n, small = small_texts(fig, dpi)
-    assert n > 5, "the figure draws (almost) no text"
+    assert n >= min_texts, f"the figure draws {n} texts, expected at least {min_texts}"
     assert not small, f"texts under {style.MIN_TEXT_PX} px at the shown width: {small}"
 
 
@@ -128,7 +128,7 @@ def test_animation_colours_joints_by_torque(runs, monkeypatch):
     cmap = plt.get_cmap(vr.TORQUE_CMAP)
     for dot, v in zip(dots, level):
         assert to_rgba(dot.get_markerfacecolor()) == pytest.approx(cmap(v))
-    assert_legible(fig, dpi=fig.dpi)
+    assert_legible(fig, dpi=fig.dpi, min_texts=5)  # the title, the scale's three labels and its name
     plt.close(fig)
     with pytest.raises(ScaraValueError, match="frames"):
         vr.animate_robust(r, frames=1)
@@ -147,6 +147,8 @@ def test_epsilon_slider_holds_one_image_per_value():
     assert list(slider.options) == ["1e-04", "1e-02"]
     assert len(stack.children) == 2 and all(im.value[:4] == b"\x89PNG" for im in stack.children)
     assert stack.children[0].value != stack.children[1].value
+    with pytest.raises(ScaraValueError, match="joint"):
+        vr.epsilon_slider(joint=4)
 
 
 def test_live_figure_reruns_on_a_change():

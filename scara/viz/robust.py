@@ -146,7 +146,7 @@ def _joint_points(robot, q, arm_height):
     return np.array([g["shoulder"], g["elbow"], g["wrist"], g["ee"]])
 
 
-def animate_robust(result, robot=None, seconds=12.0, fps=10, frames=None, figsize=(5.6, 4.2), dpi=80,
+def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsize=(5.6, 4.2), dpi=80,
                    cmap=TORQUE_CMAP, bitrate=400, elev=30, azim=-55):  # fmt: skip
     """The robot tracking the path under a run, each joint coloured by its torque: an inline HTML5 video.
 
@@ -183,8 +183,6 @@ def animate_robust(result, robot=None, seconds=12.0, fps=10, frames=None, figsiz
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import Normalize
 
     from .. import Scara
     from .animation import to_html
@@ -219,10 +217,14 @@ def animate_robust(result, robot=None, seconds=12.0, fps=10, frames=None, figsiz
     for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
         ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
     ax.view_init(elev=elev, azim=azim)
+    # the colour scale as an image with three labels: a colorbar's axis would be laid out again in every frame
     cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
-    bar = fig.colorbar(ScalarMappable(Normalize(0.0, 1.0), colormap), cax=cax)
-    bar.set_label(r"$|\tau_i|\ /\ \max\ |\tau_i|$", fontsize=style.SMALL_FONT)
-    bar.ax.tick_params(labelsize=style.TICK_FONT)
+    cax.imshow(np.linspace(0.0, 1.0, 256)[:, None], cmap=colormap, aspect="auto", origin="lower")
+    cax.set_axis_off()
+    for v in (0.0, 0.5, 1.0):
+        fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
+    fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
+             fontsize=style.SMALL_FONT)  # fmt: skip
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
 
     def frame(n):
@@ -247,7 +249,8 @@ def _run_summary(r):
     return float(np.sqrt(np.mean(pos**2))), tv
 
 
-def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, dpi=None):
+def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,
+                   dpi=None):  # fmt: skip
     """A precomputed slider over ``epsilon``: error and torque of each run; works on a static page.
 
     Parameters
@@ -256,6 +259,8 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
         Boundary-layer widths (8 to 10 keep the page light).
     duration, dt : float
         Length and controller period of each run, s.
+    joint : int
+        Whose torque is drawn, 0..3.
     dpi : int, optional
         Resolution of the images.
 
@@ -263,15 +268,19 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
     -------
     ipywidgets.VBox
         From :func:`scara.viz.widgets.static_slider`; each image shows the position error norm and the
-        joint-3 force over the run, on the same axes for every value.
+        torque of ``joint`` over the run, on the same axes for every value (the torque's limits from the
+        samples after the start-up transient).
     """
     import matplotlib.pyplot as plt
 
     from .widgets import static_slider
 
+    if joint not in (0, 1, 2, 3):
+        raise ScaraValueError(f"joint must be 0, 1, 2 or 3, got {joint!r}")
     runs = {e: _jc.robust_control(epsilon=e, duration=duration, dt=dt) for e in epsilons}
-    f3 = np.concatenate([r.tau[:, 2] for r in runs.values()])
-    flim = (float(f3.min()) - 5.0, float(f3.max()) + 5.0)
+    tau = np.concatenate([r.tau[r.t >= min(_jc.SETTLE, 0.5 * duration), joint] for r in runs.values()])
+    span = float(np.ptp(tau)) or 1.0
+    tlim = (float(tau.min()) - 0.05 * span, float(tau.max()) + 0.05 * span)
 
     def draw(eps):
         r = runs[eps]
@@ -279,8 +288,8 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
         fig, (a1, a2) = plt.subplots(1, 2, figsize=style.figsize(0.36), layout="constrained")
         a1.semilogy(r.t, np.maximum(r.position_error, 1e-7), color=style.CONTROLLER_COLORS["robust"], lw=0.9)
         a1.set(ylim=(1e-5, 0.2), xlabel="t [s]", ylabel=r"$\|p_d - p\|$ [m]")
-        a2.plot(r.t, r.tau[:, 2], color=style.OKABE_ITO["vermillion"], lw=0.6)
-        a2.set(ylim=flim, xlabel="t [s]", ylabel=_TORQUES[2])
+        a2.plot(r.t, r.tau[:, joint], color=style.OKABE_ITO["vermillion"], lw=0.6)
+        a2.set(ylim=tlim, xlabel="t [s]", ylabel=_TORQUES[joint])
         for ax in (a1, a2):
             ax.grid(True, alpha=0.3)
         fig.suptitle(f"ε = {eps:.0e}: position error RMS {1e3 * rms:.2f} mm, torque variation {tv:,.0f} N m/s",
