@@ -401,7 +401,7 @@ def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):
 
 
 def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, log=True, bound_label="bound",
-                    ylim=None, figsize=None, colors=None):  # fmt: skip
+                    ylim=None, figsize=None, colors=None, legend_loc="best"):  # fmt: skip
     """A norm over time for several runs, each against its bound (a dashed line in the run's colour).
 
     Parameters
@@ -425,6 +425,8 @@ def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, 
     figsize : (float, float), optional
     colors : list of matplotlib colours, optional
         One per result (default :func:`result_colors`).
+    legend_loc : str
+        Where the legend goes (a matplotlib ``loc``).
 
     Returns
     -------
@@ -463,5 +465,5 @@ def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, 
     ax.set_xlabel("t [s]")
     ax.set_ylabel(ylabel or r"$\|p_d - p\|$ [m]")
     ax.grid(True, which="major", alpha=0.3)
-    ax.legend(fontsize=style.SMALL_FONT, loc="best")
+    ax.legend(fontsize=style.SMALL_FONT, loc=legend_loc)
     return fig
