@@ -128,7 +128,8 @@ def test_animation_colours_joints_by_torque(runs, monkeypatch):
     cmap = plt.get_cmap(vr.TORQUE_CMAP)
     for dot, v in zip(dots, level):
         assert to_rgba(dot.get_markerfacecolor()) == pytest.approx(cmap(v))
-    assert_legible(fig, dpi=fig.dpi, min_texts=5)  # the title, the scale's three labels and its name
+    assert fig.dpi == style.DPI  # the video is saved at savefig.dpi = style.DPI: the size the text is checked at
+    assert_legible(fig, min_texts=5)  # the title, the scale's three labels and its name
     plt.close(fig)
     with pytest.raises(ScaraValueError, match="frames"):
         vr.animate_robust(r, frames=1)

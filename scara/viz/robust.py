@@ -146,8 +146,8 @@ def _joint_points(robot, q, arm_height):
     return np.array([g["shoulder"], g["elbow"], g["wrist"], g["ee"]])
 
 
-def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsize=(5.6, 4.2), dpi=80,
-                   cmap=TORQUE_CMAP, bitrate=400, elev=30, azim=-55):  # fmt: skip
+def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsize=(5.6, 4.2), cmap=TORQUE_CMAP,
+                   bitrate=400, elev=30, azim=-55):  # fmt: skip
     """The robot tracking the path under a run, each joint coloured by its torque: an inline HTML5 video.
 
     A joint's colour is ``|tau_i(t)| / max_t |tau_i|`` (each joint on its own scale, the maximum taken after
@@ -167,8 +167,8 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     frames : int, optional
         Number of frames (default ``seconds * fps``; a handful keeps tests fast).
     figsize : (float, float)
-        Inches; with ``dpi`` it sets the video's pixel size.
-    dpi : int
+        Inches; the video is ``figsize`` times :data:`scara.viz.style.DPI` pixels (the resolution every
+        saved image of the book has).
     cmap : str
         A sequential matplotlib colormap.
     bitrate : int
@@ -200,7 +200,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     p, p_d = result.x[:, :3], result.x_d[:, :3]
     arm = max(0.8, float(p_d[:, 2].max()) + 0.1)
     floor = max(0.0, float(p_d[:, 2].min()) - 0.1)
-    fig = plt.figure(figsize=figsize, dpi=dpi)
+    fig = plt.figure(figsize=figsize, dpi=style.DPI)
     ax = fig.add_axes([-0.08, -0.06, 0.9, 1.06], projection="3d")
     ax.plot(*p_d[::20].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
     (trail,) = ax.plot(*p[:1].T, color=style.OKABE_ITO["orange"], lw=1.8)
