@@ -60,14 +60,24 @@ book: venv npm
 
 # pytest exits non-zero on failures and with 5 when it collects nothing:
 # both stop make.
-# The browser test runs after the rest, on its own, so that page loads do not compete with the
-# notebooks that nbval executes on the two workers.
+# Each notebook executes once per `make test`: in the book build (which fails on any cell error).
+# tests/test_notebook_outputs.py then makes nbval's comparison of the marked cells on the build's
+# executed copies (_build/jupyter_execute) instead of executing every notebook again with
+# `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
+# The browser test runs after the rest, on its own.
 test: venv npm chromium book
-	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests notebooks
+	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests
 	$(PYTHON) -m pytest -p no:randomly tests/browser
 
+# JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
+# listing); the kernels import this checkout's scara. --allow-root when run as root.
 lab: venv
-	$(VENV)/bin/jupyter lab notebooks/
+	@echo "JupyterLab listens on 127.0.0.1 only. Open the http://127.0.0.1:PORT/lab/tree/notebooks?token=..."
+	@echo "URL printed below in a browser on this machine (from elsewhere: ssh -L PORT:127.0.0.1:PORT this-host)."
+	@echo "Stop it with Ctrl-C twice."
+	@JUPYTER_CONFIG_DIR=$(CURDIR)/.jupyter PYTHONPATH=$(CURDIR) $(VENV)/bin/jupyter lab \
+		--ServerApp.root_dir=$(CURDIR) --LabApp.default_url=/lab/tree/notebooks \
+		$$(if [ "$$(id -u)" = 0 ]; then echo --allow-root; fi)
 
 clean:
 	rm -rf _build book/_vendor .jupyter_cache .pytest_cache .hypothesis

@@ -5,19 +5,29 @@ plant is integrated by classical RK4 with ``substeps`` steps per sample. The who
 kernel, compiled once with an explicit signature and cached: the control law and the environment
 come in as first-class functions (``types.FunctionType(LAW_SIG)``, ``types.FunctionType(ENV_SIG)``),
 so every controller and environment runs in the same compiled engine, and gains, masses and the
-reference come in as arrays, so changing them never recompiles.
+reference come in as arrays, so changing them never recompiles. Measured (``benchmarks/bench_sim.py``):
+the engine compiles once per machine and later processes load it from numba's cache (no recompilation
+per process or per controller); a 30 s run at 1 kHz takes about 1.5 times the bare arithmetic of the
+same computation written with direct calls.
 
 One sample ``k`` (time ``t_k = k dt``):
 
 1. measure ``q, qd``; stop if they are not finite or ``|qd_i|`` exceeds the speed limit;
 2. the environment's wrench ``h`` at the measured state, the law ``tau = law(t_k, q, qd, ref_k, h)``;
 3. saturate ``tau`` at the plant's torque limits and log the sample;
-4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held.
+4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held:
+   ``B(q) qdd = tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h(t, q, qd)``
+   (:class:`~scara.sim.Plant`), by ``substeps`` classical RK4 steps.
+
+:data:`SUBSTEPS` = 1: at 1 kHz one RK4 step per sample already agrees with 32 to about 1e-13 rad along
+the report's path with computed torque, eight orders below the zero-order hold's tracking error
+(2e-5 rad); the benchmark prints this convergence study.
 """
 
 import math
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit, types
 
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
@@ -26,12 +36,13 @@ from .environment import ENV_SIG, accepts_signature
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
-from .step import pose_into, rk4_sample
+from .. import compiled as _c
+from .step import add_wrench, pose_into
 
 __all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]
 
 SUBSTEPS = 1
-"""Default RK4 steps per controller sample (see ``benchmarks/bench_sim.py`` for the convergence study)."""
+"""Default RK4 steps per controller sample (the convergence study: module docstring, ``benchmarks/bench_sim.py``)."""
 
 SPEED_LIMIT = (50.0, 50.0, 10.0, 50.0)
 """Default joint speeds (rad/s, rad/s, m/s, rad/s) beyond which a run counts as diverged: some 50 times
@@ -58,16 +69,27 @@ ENGINE_SIG = types.UniTuple(_i, 2)(
 """Signature of the engine kernel (see :func:`_engine`)."""
 
 
-@njit(ENGINE_SIG, cache=True, error_model="numpy")
+@njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
             tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):  # fmt: skip
     """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
     n = ref.shape[0]
     n_state = state.shape[0]
-    mats = np.zeros((3, 4, 4))
+    T = np.zeros((4, 4))
     J = np.zeros((6, 4))
-    vecs = np.zeros((15, 4))
+    B = np.zeros((4, 4))
+    C = np.zeros((4, 4))
+    g = np.zeros(4)
+    rhs = np.zeros(4)
+    net = np.zeros(4)
+    xs = np.zeros(4)
+    xds = np.zeros(4)
     hs = np.zeros(6)
+    q1 = np.zeros(4)
+    qd1 = np.zeros(4)
+    qdd = np.zeros(4)
+    kq = np.zeros((4, 4))
+    kv = np.zeros((4, 4))
     q = q0.copy()
     qd = qd0.copy()
     qm = np.zeros(4)
@@ -76,6 +98,9 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
     xd = np.zeros(4)
     h = np.zeros(6)
     tau = np.zeros(4)
+    step = dt / substeps
+    half = 0.5 * step
+    sixth = step / 6.0
     for k in range(n):
         t = k * dt
         for i in range(4):
@@ -85,7 +110,7 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
                 return 2, k
             qm[i] = q[i]
             qdm[i] = qd[i]
-        pose_into(q, qd, P, mats[0], J, x, xd)
+        pose_into(q, qd, P, T, J, x, xd)
         if with_env:
             env(t, qm, qdm, x, xd, env_params, h)
         law(t, dt, qm, qdm, ref[k], h, gains, model, state, work, tau)
@@ -106,9 +131,33 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
             state_out[k, i] = state[i]
         if k == n - 1:
             break
-        if not rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, mats, J,
-                          vecs, hs):  # fmt: skip
-            return 4, k + 1
+        # RK4 over [t, t + dt] with tau held, written out here: as a called function with two dozen array
+        # arguments it cost a third more (measured, benchmarks/bench_sim.py)
+        for s in range(substeps):
+            ts = t + s * step
+            for stage in range(4):
+                c = 0.0 if stage == 0 else (half if stage < 3 else step)
+                for i in range(4):
+                    if stage == 0:
+                        q1[i] = q[i]
+                        qd1[i] = qd[i]
+                    else:
+                        q1[i] = q[i] + c * kq[stage - 1, i]
+                        qd1[i] = qd[i] + c * kv[stage - 1, i]
+                    kq[stage, i] = qd1[i]
+                    r = tau[i] - viscous[i] * qd1[i]
+                    if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
+                        r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
+                    net[i] = r
+                if with_env:
+                    add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
+                if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
+                    return 4, k + 1
+                for i in range(4):
+                    kv[stage, i] = qdd[i]
+            for i in range(4):
+                q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+                qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
     return 0, n
 
 
@@ -281,8 +330,10 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
 
 def warm_up():
     """Compile, or load from numba's cache, the engine and the controllers of the book with a tiny run."""
-    from ..control import computed_torque, pd_gravity
+    from ..control import adaptive, computed_torque, pd_gravity, robust
 
     reference = joint_reference(dt=1e-3, duration=0.01)
-    for module in (computed_torque, pd_gravity):
-        simulate(module.controller(), reference=reference, duration=0.002)
+    controllers = [m.controller() for m in (computed_torque, pd_gravity, robust)]
+    controllers += [adaptive.controller(parameters=p) for p in ("base", "full")]
+    for controller in controllers:
+        simulate(controller, reference=reference, duration=0.002)

@@ -1,9 +1,9 @@
 """The environment interface of the plant: a compiled function giving the wrench on the end-effector.
 
 An environment (a compliant plane, a potential field, a constant push...) is a module-level numba
-function compiled with the explicit signature :data:`ENV_SIG` (and ``cache=True``)::
+function compiled with the explicit signature :data:`ENV_SIG` (and ``cache=_numba_cache.ENABLED``, see :mod:`scara._numba_cache`)::
 
-    @njit(ENV_SIG, cache=True)
+    @njit(ENV_SIG, cache=_numba_cache.ENABLED)
     def environment(t, q, qd, x, xd, params, h):
         ...
 
@@ -22,6 +22,7 @@ The plant applies it as the joint torques ``J(q)^T h`` (geometric Jacobian, base
 control law measures it as ``h`` (see :mod:`scara.control.law`).
 """
 
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit, types
 
 __all__ = ["ENV_SIG", "no_environment", "accepts_signature"]
@@ -31,7 +32,7 @@ ENV_SIG = types.void(types.float64, _vec, _vec, _vec, _vec, _vec, _vec)
 """numba signature of every environment: ``(t, q, qd, x, xd, params, h)``."""
 
 
-@njit(ENV_SIG, cache=True)
+@njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def no_environment(t, q, qd, x, xd, params, h):
     """Free space: the wrench is zero."""
     for i in range(6):
