@@ -35,6 +35,7 @@ common colour-vision deficiencies (the report's green-to-red is not)."""
 
 _TORQUES = (r"$\tau_1$ [N m]", r"$\tau_2$ [N m]", r"$f_3$ [N]", r"$\tau_4$ [N m]")
 _LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
+_ETA_STRIDE = 5  # the live message's max ||eta|| over every 5th sample: a fifth of the cost, same peak to a few %
 
 
 def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0, 1, 2, 3), colors=None,
@@ -193,7 +194,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     if frames < 2:
         raise ScaraValueError(f"frames must be at least 2, got {frames!r}")
     k = np.round(np.linspace(0, len(result.t) - 1, frames)).astype(int)
-    late = result.t >= min(_jc.SETTLE, 0.5 * float(result.t[-1]))
+    late = result.t >= result.t[0] + _settle(result)
     scale = np.abs(result.tau[late]).max(axis=0)
     level = np.clip(np.abs(result.tau) / np.where(scale > 0, scale, 1.0), 0.0, 1.0)
     colormap = plt.get_cmap(cmap)
@@ -242,10 +243,16 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     return to_html(anim, fps=fps, bitrate=bitrate, fig=fig)
 
 
+def _settle(r):
+    """The start-up time left out of a run's summary: :data:`scara.experiments.joint_control.SETTLE`, at most
+    half the run."""
+    return min(_jc.SETTLE, 0.5 * float(r.t[-1] - r.t[0]))
+
+
 def _run_summary(r):
-    late = r.t >= min(_jc.SETTLE, 0.5 * float(r.t[-1]))
+    late = r.t >= r.t[0] + _settle(r)
     pos = r.position_error[late]
-    tv = float(np.sum(torque_total_variation(r, settle=float(r.t[late][0]))))
+    tv = float(np.sum(torque_total_variation(r, settle=_settle(r))))
     return float(np.sqrt(np.mean(pos**2))), tv
 
 
@@ -278,7 +285,7 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
     if joint not in (0, 1, 2, 3):
         raise ScaraValueError(f"joint must be 0, 1, 2 or 3, got {joint!r}")
     runs = {e: _jc.robust_control(epsilon=e, duration=duration, dt=dt) for e in epsilons}
-    tau = np.concatenate([r.tau[r.t >= min(_jc.SETTLE, 0.5 * duration), joint] for r in runs.values()])
+    tau = np.concatenate([r.tau[r.t >= r.t[0] + _settle(r), joint] for r in runs.values()])
     span = float(np.ptp(tau)) or 1.0
     tlim = (float(tau.min()) - 0.05 * span, float(tau.max()) + 0.05 * span)
 
@@ -333,8 +340,9 @@ def robust_live(duration=30.0):
     """Live robust control (needs a kernel): ``epsilon``, ``rho``, ``K_P``, ``K_D`` and the payload.
 
     Each change re-runs :func:`scara.experiments.joint_control.robust_control` on the report's path; the
-    message line gives the position error, the chattering (share of torque power above 50 Hz) and the
-    largest ``||eta||`` of the run against ``rho``. A diverging run shows its partial result.
+    message line gives the position error and the chattering (share of torque power above 50 Hz), both after
+    the start-up transient, and the largest ``||eta||`` of the run (over every fifth sample) against ``rho``.
+    A diverging run shows its partial result.
 
     Parameters
     ----------
@@ -371,8 +379,9 @@ def robust_live(duration=30.0):
                 raise
             r, note = exc.result, f"diverged at t = {exc.time:.3f} s; partial run shown"
         rms, _ = _run_summary(r)
-        chat = float(np.max(chattering_power_fraction(r)))
-        eta = float(_robust.eta_norm(r.q, r.qd, r.tau, ScaraParameters().with_payload(payload)).max())
+        chat = float(np.max(chattering_power_fraction(r, settle=_settle(r))))
+        k = slice(None, None, _ETA_STRIDE)
+        eta = float(_robust.eta_norm(r.q[k], r.qd[k], r.tau[k], ScaraParameters().with_payload(payload)).max())
         text = (f"position error RMS {1e3 * rms:.2f} mm; torque power above 50 Hz {100 * chat:.1f} %; "
                 f"max ||η|| = {eta:.3g} against ρ = {rho:.3g}")  # fmt: skip
         return r, text + (f". {note}" if note else "")
