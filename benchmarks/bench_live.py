@@ -66,7 +66,7 @@ def bench_notebook(browser: lab.LabBrowser, path: str, moves: int) -> list[dict]
                 if lat else float("nan"),
                 "blank": sum(r["blank_frames"] > 0 for r in results),
                 "changes": max((r["changes"] for r in results), default=0),
-            })  # fmt: skip
+            })
     browser.shutdown_kernel()
     return rows
 
@@ -93,7 +93,7 @@ def main(argv=None) -> int:
     print(f"Python {platform.python_version()}, os.cpu_count() = {os.cpu_count()}, headless {lab.CHROMIUM}")
     print()
     header = (f"{'notebook':<24} {'cell':>4} {'kind':<8} {'slider':<26} {'n':>2} {'median ms':>9} {'max ms':>8}"
-              f" {'median/300':>10} {'1st ms':>7} {'blank':>5}")  # fmt: skip
+              f" {'median/300':>10} {'1st ms':>7} {'blank':>5}")
     print(header)
     print("-" * len(header))
     for r in rows:

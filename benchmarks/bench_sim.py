@@ -195,7 +195,7 @@ def compile_times():
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True,
-                                 cwd=ROOT).stdout.split()  # fmt: skip
+                                 cwd=ROOT).stdout.split()
             wall = time.perf_counter() - t0
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -241,22 +241,22 @@ def main():
     for name, seconds in rows:
         print(f"  {name:28s} {seconds * 1e3:9.2f} ms per run  ({seconds / len(t) * 1e6:.3f} µs per sample)")
     print(f"  {'arithmetic bound':28s} {bound_s * 1e3:9.2f} ms per run  (computed torque's arithmetic, direct calls;"
-          f" final |q - q_engine| = {np.abs(q_bound - ct_run.q[-1]).max():.1e})")  # fmt: skip
+          f" final |q - q_engine| = {np.abs(q_bound - ct_run.q[-1]).max():.1e})")
     print(f"  computed torque / arithmetic bound {ct_s / bound_s:6.2f} x")
     for name, seconds, dq, dtau in peers:
         print(f"  {name:28s} {seconds * 1e3:9.1f} ms per run  (timed on {PEER_SECONDS:.0f} s, scaled)"
-              f"  peer / engine {seconds / ct_s:7.1f} x")  # fmt: skip
+              f"  peer / engine {seconds / ct_s:7.1f} x")
         print(f"  {'':28s} same run: max |q_peer - q_engine| = {dq:.1e} rad, max |tau_peer - tau_engine| = {dtau:.1e}")
     ref_q = study[32].q
     zoh = np.abs(study[1].joint_error).max()
     print("  substeps study (computed torque, 30 s, 1 kHz): max |q - q(32 substeps)|, against the ZOH tracking"
-          f" error {zoh:.2e}")  # fmt: skip
+          f" error {zoh:.2e}")
     for s in (1, 2, 4):
         print(f"    substeps = {s}: {np.abs(study[s].q - ref_q).max():.2e}")
     print("  fresh interpreter: import scara.sim + first simulate (wall s); whole process (wall s, CPU s)")
     for label, (imp, run, hits, miss, wall, cpu) in (("empty cache (compile)", cold), ("cache filled (load)", warm)):
         print(f"    {label:22s} {imp:6.2f} + {run:5.2f} s;  process {wall:6.2f} s wall, {cpu:6.2f} s CPU;"
-              f"  engine cache hits {hits}, misses {miss}")  # fmt: skip
+              f"  engine cache hits {hits}, misses {miss}")
 
 
 if __name__ == "__main__":

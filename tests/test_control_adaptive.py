@@ -102,7 +102,7 @@ def test_discrete_gain_bound():
     "field, value",
     [("KD", -1.0), ("KD", float("nan")), ("Lambda", (1.0, 2.0, 3.0)), ("Lambda", 0.0), ("K_pi", 0.0),
      ("K_pi", -2.0), ("K_pi", float("nan")), ("K_pi", (1.0, -1.0))],
-)  # fmt: skip
+)
 def test_bad_gains_name_the_field(field, value):
     with pytest.raises(ScaraValueError, match=field):
         adaptive.Gains(**{field: value})

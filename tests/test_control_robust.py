@@ -31,7 +31,7 @@ def _reference_torque(robot, gains, q, qd, ref):
 def test_law_matches_numpy_reference(epsilon):
     robot = Scara()
     gains = robust.Gains(KP=(90.0, 110.0, 100.0, 80.0), KD=(19.0, 21.0, 20.0, 18.0), rho=7.0, epsilon=epsilon,
-                         P=(1, 2, 1, 3, 1, 1, 2, 1))  # fmt: skip
+                         P=(1, 2, 1, 3, 1, 1, 2, 1))
     c = robust.controller(gains)
     q, qd, qdd = random_states(40, seed=61)
     rng = np.random.default_rng(62)
@@ -102,7 +102,7 @@ def test_epsilon_min_formula():
     "field, value",
     [("KP", -1.0), ("KD", float("nan")), ("KD", (1.0, 2.0)), ("rho", 0.0), ("rho", float("inf")),
      ("epsilon", 0.0), ("epsilon", -1e-3), ("P", (1.0, 2.0, 3.0)), ("KP", "big")],
-)  # fmt: skip
+)
 def test_bad_gains_name_the_field(field, value):
     with pytest.raises(ScaraValueError, match=field):
         robust.Gains(**{field: value})

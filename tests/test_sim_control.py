@@ -100,7 +100,7 @@ def test_pd_gravity_regulates_to_the_set_point():
     assert np.abs(r.joint_error[-1]).max() < 1e-9
     assert np.abs(r.joint_error[0]).max() == pytest.approx(0.05)
     loaded = simulate(pd_gravity.controller(), Plant(payload=PAYLOAD), reference=ref, duration=3.0, q0=q0,
-                      qd0=np.zeros(4))  # fmt: skip
+                      qd0=np.zeros(4))
     kp3 = pd_gravity.Gains().as_array()[2]
     assert loaded.joint_error[-1, 2] == pytest.approx(PAYLOAD * 9.81 / kp3, rel=1e-6)
 

@@ -147,7 +147,7 @@ def test_compiled_step_matches_plain_numpy(with_env):
     applied = np.clip(tau_cmd, -limit, limit)
     np.testing.assert_array_equal(r.tau[0], applied)
     q1, qd1 = python_rk4(Scara(plant.true_params), Q0, QD0, applied, dt / substeps, substeps, viscous, coulomb, v_eps,
-                         env_params)  # fmt: skip
+                         env_params)
     np.testing.assert_allclose(r.q[1], q1, rtol=0, atol=1e-12)
     np.testing.assert_allclose(r.qd[1], qd1, rtol=0, atol=1e-12)
     if with_env:
@@ -192,7 +192,7 @@ def test_negative_damping_diverges_at_the_predicted_time():
     predicted = np.log(limit / qd0[2]) / rate
     with pytest.raises(SimulationDiverged, match="speed") as info:
         simulate(law(velocity_feedback_law, (0.0, 0.0, c, 0.0), "unstable"), plant, dt=1e-3, duration=5.0, q0=Q0,
-                 qd0=qd0, speed_limit=(10.0, 10.0, limit, 10.0))  # fmt: skip
+                 qd0=qd0, speed_limit=(10.0, 10.0, limit, 10.0))
     err = info.value
     assert err.time == pytest.approx(predicted, rel=0.01, abs=2e-3)
     partial = err.result

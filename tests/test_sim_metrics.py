@@ -24,7 +24,7 @@ def make(tau=None, e=None, T=10.0):
     x = x_d - (np.zeros((n, 4)) if e is None else e)
     z = np.zeros((n, 4))
     return SimResult(t=t, q=z, qd=z, tau=np.zeros((n, 4)) if tau is None else tau, x=x, x_d=x_d, q_d=z,
-                     h=np.zeros((n, 6)), dt=DT)  # fmt: skip
+                     h=np.zeros((n, 6)), dt=DT)
 
 
 def test_error_norm_and_stats():
@@ -63,7 +63,7 @@ def test_power_fraction_above_the_cutoff():
 
 
 @pytest.mark.parametrize("kwargs, word", [({"cutoff": 0.0}, "cutoff"), ({"cutoff": 600.0}, "cutoff"),
-                                          ({"settle": -1.0}, "settle"), ({"settle": 20.0}, "settle")])  # fmt: skip
+                                          ({"settle": -1.0}, "settle"), ({"settle": 20.0}, "settle")])
 def test_bad_metric_arguments(kwargs, word):
     with pytest.raises(ScaraValueError, match=word):
         chattering_power_fraction(make(), **kwargs)

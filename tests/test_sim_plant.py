@@ -76,7 +76,7 @@ def test_plant_payload_and_defaults():
      ({"torque_limit": 0.0}, "torque_limit"), ({"torque_limit": (1.0, np.nan, 1.0, 1.0)}, "torque_limit"),
      ({"environment": lambda *a: None}, "environment"), ({"environment_params": [np.nan]}, "environment_params"),
      ({"environment_params": [[1.0]]}, "environment_params")],
-)  # fmt: skip
+)
 def test_bad_plant_fields_are_named(kwargs, word):
     with pytest.raises(ScaraValueError, match=word):
         Plant(**kwargs)
@@ -103,7 +103,7 @@ def _controller(**changes):
      ({"controller": _controller(state0=np.array([np.inf]))}, "state0"),
      ({"controller": _controller(work_size=-1)}, "work_size"),
      ({"controller": _controller(law=lambda *a: None)}, "law")],
-)  # fmt: skip
+)
 def test_bad_simulate_arguments_are_named(kwargs, word):
     args = {"controller": computed_torque.controller(), "duration": 0.1}
     args.update(kwargs)

@@ -100,7 +100,7 @@ def test_a_shorter_reference_is_the_head_of_the_longer(reference):
     [({"dt": 0.0}, "dt"), ({"dt": -1e-3}, "dt"), ({"dt": "x"}, "dt"), ({"duration": 31.0}, "duration"),
      ({"duration": 0.0}, "duration"), ({"elbow": 2}, "elbow"), ({"trajectory": object()}, "trajectory"),
      ({"dt": 1e-6}, "samples")],
-)  # fmt: skip
+)
 def test_bad_arguments_are_named(kwargs, word):
     with pytest.raises(ScaraValueError, match=word):
         joint_reference(**kwargs)

@@ -35,7 +35,7 @@ __all__ = [
     "controller",
     "excitation",
     "initial_estimate",
-]  # fmt: skip
+]
 
 PARAMETERS = {"base": len(_g.BASE_NAMES), "full": len(_g.PI_NAMES)}
 """Number of adapted parameters of each parameter set."""
@@ -247,7 +247,7 @@ def _spectral_radius(c, Y, Binv, gains, kinv, dt):
 
 
 def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, parameters="base", samples=60,
-                          c_max=1e8):  # fmt: skip
+                          c_max=1e8):
     """Largest factor ``c`` on the adaptation (``K_pi -> K_pi / c``) keeping the sampled loop stable.
 
     A discrete-time bound: at ``samples`` points of the path the loop is linearised with the

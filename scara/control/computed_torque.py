@@ -123,4 +123,4 @@ def controller(gains=None, model=None):
     return Controller(
         name="computed_torque", law=computed_torque_law, gains=gains.as_array(),
         model=np.array(model.as_array()), state0=np.zeros(0), work_size=WORK_SIZE,
-    )  # fmt: skip
+    )

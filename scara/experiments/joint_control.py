@@ -26,7 +26,7 @@ from ..sim import (
 __all__ = [
     "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
     "robust_epsilon_sweep", "robust_rho_sweep", "adaptive_payload_sweep", "adaptation_gain_bisection",
-]  # fmt: skip
+]
 
 FRICTION = {"viscous": (2.0, 1.0, 5.0, 0.01), "coulomb": (1.0, 0.5, 5.0, 0.005)}
 """Joint friction of the runs with ``friction=True``: viscous N m s/rad (N s/m), Coulomb N m (N)."""
@@ -45,7 +45,7 @@ def _changes(**values):
 
 
 def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0, duration=30.0, dt=1e-3,
-                   friction=False, model=None):  # fmt: skip
+                   friction=False, model=None):
     """The report's robust control (Fig. 11-12): diagonal model without payload, unit-vector term.
 
     Parameters
@@ -68,7 +68,7 @@ def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0
     gains = _robust.Gains(**_changes(epsilon=epsilon, rho=rho, KP=KP, KD=KD, P=P))
     _, ref = joint_reference(dt, duration)
     return simulate(_robust.controller(gains, model), _plant(payload, friction), dt=dt, duration=duration,
-                    reference=(np.arange(len(ref)) * dt, ref))  # fmt: skip
+                    reference=(np.arange(len(ref)) * dt, ref))
 
 
 def _adaptive_gains(K_pi, KD, Lambda, parameters):
@@ -81,7 +81,7 @@ def _adaptive_gains(K_pi, KD, Lambda, parameters):
 
 
 def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0, dt=1e-3, parameters="base",
-                     friction=False, model=None):  # fmt: skip
+                     friction=False, model=None):
     """The report's adaptive control (Fig. 13-14): Slotine-Li, estimate started from the model without payload.
 
     Parameters
@@ -128,7 +128,7 @@ def _summary(result, settle=SETTLE):
         "torque_rms": tuple(float(v) for v in torque_rms(result, settle)),
         "chattering": float(np.max(chattering_power_fraction(result, settle=settle))),
         "total_variation": tuple(float(v) for v in torque_total_variation(result, settle)),
-    }  # fmt: skip
+    }
 
 
 def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, dt=1e-3):
@@ -189,7 +189,7 @@ def _robust_rows(settings, payload, duration, dt, gains):
             "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, plant).max()),
             "chattering": s["chattering"], "total_variation": float(np.sum(s["total_variation"])),
             "position_rms": s["position_rms"],
-        })  # fmt: skip
+        })
     return rows
 
 
@@ -221,7 +221,7 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
 
 
 def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30.0, dt=1e-3, parameters="base",
-                           **gains):  # fmt: skip
+                           **gains):
     """Final estimate of the payload-carrying parameter against its true value, per payload.
 
     Returns
@@ -257,14 +257,14 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     g = _adaptive_gains(K_pi, gains.get("KD"), gains.get("Lambda"), parameters)
     _, ref = joint_reference(dt, duration)
     c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=ScaraParameters().with_payload(payload),
-                                            parameters=parameters)  # fmt: skip
+                                            parameters=parameters)
     base = np.asarray(g.K_pi, dtype=float)
 
     def stable(c):
         k = base / c
         try:
             adaptive_control(K_pi=float(k) if k.ndim == 0 else tuple(k), KD=g.KD, Lambda=g.Lambda, payload=payload,
-                             duration=duration, dt=dt, parameters=parameters)  # fmt: skip
+                             duration=duration, dt=dt, parameters=parameters)
         except SimulationDiverged:
             return False
         return True

@@ -25,4 +25,4 @@ __all__ = [
     "simulate", "Plant", "SimResult", "SimulationDiverged", "joint_reference", "warm_up", "ENV_SIG",
     "no_environment", "SUBSTEPS", "SPEED_LIMIT", "COULOMB_SPEED", "position_error", "error_stats",
     "torque_rms", "torque_total_variation", "chattering_power_fraction",
-]  # fmt: skip
+]

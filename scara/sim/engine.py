@@ -64,13 +64,13 @@ ENV_TYPE = types.FunctionType(ENV_SIG)
 ENGINE_SIG = types.UniTuple(_i, 2)(
     LAW_TYPE, ENV_TYPE, types.boolean, _m, _f, _i, _v, _v, _v, _v, _v, _v, _v, _v, _v, _f, _v, _v, _v,
     _m, _m, _m, _m, _m, _m,
-)  # fmt: skip
+)
 """Signature of the engine kernel (see :func:`_engine`)."""
 
 
 @njit(ENGINE_SIG, cache=True, error_model="numpy")
 def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
-            tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):  # fmt: skip
+            tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):
     """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
     n = ref.shape[0]
     n_state = state.shape[0]
@@ -235,7 +235,7 @@ def _check_stiffness(plant, P, q0, h):
 
 
 def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS, duration=30.0, q0=None, qd0=None,
-             speed_limit=SPEED_LIMIT):  # fmt: skip
+             speed_limit=SPEED_LIMIT):
     """Run a controller on the plant along a reference.
 
     Parameters
@@ -314,14 +314,14 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, int(substeps), q0, qd0,
                         gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
                         plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
-                        q_out, qd_out, tau_out, x_out, h_out, state_out)  # fmt: skip
+                        q_out, qd_out, tau_out, x_out, h_out, state_out)
     m = n if status == _OK else k
     result = SimResult(
         t=t[:m], q=q_out[:m], qd=qd_out[:m], tau=tau_out[:m], x=x_out[:m],
         x_d=ref[:m, REF_X : REF_X + 4].copy(), q_d=ref[:m, REF_Q : REF_Q + 4].copy(), h=h_out[:m],
         extras=controller.extras(state_out[:m]), controller=controller.name,
         status="ok" if status == _OK else f"diverged at t = {t[min(k, n - 1)]:.4f} s: {_REASONS[status]}", dt=dt,
-    )  # fmt: skip
+    )
     if status != _OK:
         raise SimulationDiverged(f"{controller.name} simulation {result.status}", float(t[min(k, n - 1)]), result)
     return result

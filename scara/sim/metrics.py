@@ -20,7 +20,7 @@ from ..errors import ScaraValueError
 __all__ = [
     "CHATTER_CUTOFF", "position_error", "error_stats", "torque_rms", "torque_total_variation",
     "chattering_power_fraction",
-]  # fmt: skip
+]
 
 CHATTER_CUTOFF = 50.0
 """Default cut-off frequency of :func:`chattering_power_fraction`, Hz."""
@@ -68,7 +68,7 @@ def error_stats(result, settle=0.0):
         "position_rms": float(np.sqrt(np.mean(p**2))), "position_max": float(p.max()),
         "orientation_rms": float(np.sqrt(np.mean(o**2))), "orientation_max": float(o.max()),
         "z_max": float(z.max()),
-    }  # fmt: skip
+    }
 
 
 def torque_rms(result, settle=0.0):

@@ -90,7 +90,7 @@ def lab_command(port: int, token: str, root_dir: Path, settings_dir: Path, works
         f"--LabApp.user_settings_dir={settings_dir}",
         f"--LabApp.workspaces_dir={workspaces_dir}",
         "--LabApp.expose_app_in_browser=True",  # window.jupyterapp: run all, kernel status
-    ]  # fmt: skip
+    ]
     if hasattr(os, "geteuid") and os.geteuid() == 0:
         cmd.append("--allow-root")
     return cmd
@@ -163,7 +163,7 @@ class LabServer:
             lab_command(self.port, self.token, self.root_dir, settings, self._tmp / "workspaces"),
             cwd=self.root_dir, env=env, stdin=subprocess.DEVNULL, stdout=self._log, stderr=subprocess.STDOUT,
             start_new_session=True,  # its own process group: stop() reaches the kernels too
-        )  # fmt: skip
+        )
         deadline = time.monotonic() + self.start_timeout
         status = f"{self.url}/api/status?token={self.token}"
         while True:
