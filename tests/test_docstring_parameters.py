@@ -25,7 +25,7 @@ KNOWN_GAPS = {
     "scara.Scara.kinetic_energy", "scara.Scara.manipulability", "scara.Scara.pose", "scara.Scara.potential_energy",
     "scara.Scara.regressor_base", "scara.Scara.singular_value_ratio", "scara.Scara.task_jacobian",
     "scara.ScaraParameters.replace", "scara.ScaraParameters.with_payload", "scara.clik.damping_ratio",
-    "scara.clik.predicted_overshoot", "scara.clik.transpose_gain_eigenvalue", "scara.control.Controller.extras",
+    "scara.clik.predicted_overshoot", "scara.clik.transpose_gain_eigenvalue",
     "scara.planning.Trajectory.sample", "scara.planning.Trajectory.segment_at", "scara.planning.Trapezoid.evaluate",
     "scara.planning.curves.Circle.evaluate", "scara.planning.curves.Line.evaluate",
     "scara.planning.curves.SplinePiece.evaluate", "scara.planning.curves.SplinePiece.parameter",

@@ -53,6 +53,18 @@ WRENCH_SIZE = 6
 
 
 def _no_extras(state_log):
+    """The default ``Controller.extras``: a law with no state to report gives no named arrays.
+
+    Parameters
+    ----------
+    state_log : ndarray, shape (N, S)
+        The controller state logged at every step (unused).
+
+    Returns
+    -------
+    dict
+        Empty.
+    """
     return {}
 
 
