@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import _generated as _g
@@ -146,7 +147,7 @@ def _pi_hat_extras(state_log):
     return {"pi_hat": np.asarray(state_log)}
 
 
-@njit(cache=True)
+@njit(cache=_numba_cache.ENABLED)
 def _references(q, qd, ref, gains, qd_r, qdd_r, sigma):
     for i in range(4):
         lam = gains[G_LAMBDA + i]
@@ -157,7 +158,7 @@ def _references(q, qd, ref, gains, qd_r, qdd_r, sigma):
         sigma[i] = ed + lam * e
 
 
-@njit(cache=True)
+@njit(cache=_numba_cache.ENABLED)
 def _apply(dt, Y, gains, sigma, state, tau):
     n = state.shape[0]
     for i in range(4):
@@ -172,7 +173,7 @@ def _apply(dt, Y, gains, sigma, state, tau):
         state[j] += dt * gains[G_KPI_INV + j] * s
 
 
-@njit(LAW_SIG, cache=True)
+@njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,)."""
     n = state.shape[0]
@@ -183,7 +184,7 @@ def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     _apply(dt, Y, gains, sigma, state, tau)
 
 
-@njit(LAW_SIG, cache=True)
+@njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,)."""
     n = state.shape[0]

@@ -21,6 +21,7 @@ stays far below the discrete stability limit.
 from dataclasses import dataclass
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import compiled as _c
@@ -67,7 +68,7 @@ class Gains:
         return np.concatenate(out)
 
 
-@njit(LAW_SIG, cache=True, error_model="numpy")
+@njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def pd_gravity_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """``tau = KP e + KD ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``)."""
     g = work[0:4]

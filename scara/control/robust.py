@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 from scipy.linalg import solve_continuous_lyapunov
 
@@ -119,7 +120,7 @@ def controller(gains=None, model=None):
     return Controller("robust", robust_law, flat, P, np.zeros(0), WORK_SIZE)
 
 
-@njit(LAW_SIG, cache=True)
+@njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def robust_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Approximate (diagonal) inverse dynamics with the unit-vector term; see the module docstring."""
     B = work[0:16].reshape((4, 4))
