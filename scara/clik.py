@@ -76,7 +76,7 @@ def _manipulability(q, P, J, a):
                 s += J[i, k] * J[j, k]
             a[i, j] = s
     det = (a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]) - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-           + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))  # fmt: skip
+           + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
     return np.sqrt(max(det, 0.0))
 
 
@@ -117,7 +117,7 @@ def _weighted_solve(J, m, lam2, r, y, A, work):
 
 @_jit
 def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0, kc, q_pref, P, dt,
-                 q_out, qd_out, x_out):  # fmt: skip
+                 q_out, qd_out, x_out):
     n = x_ref.shape[0]
     T = np.empty((4, 4))
     J = np.empty((4, 4))
@@ -356,7 +356,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         rho = max(abs(1.0 - dt * jjt_max), abs(1.0 - dt * jjt_min))
         ok = dt * jjt_max < 2.0
         msg = (f"Jacobian transpose: dt * lambda_max(K^1/2 J J^T K^1/2) = {dt * jjt_max:.4g} along the path; "
-               f"stable below 2")  # fmt: skip
+               f"stable below 2")
         return Stability(bool(ok), float(rho), msg + ("" if ok else ": the error grows, expect divergence"))
     if method == "second_order":
         for name, g in (("KP", KP), ("KD", KD)):
@@ -364,12 +364,15 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
                 raise ScaraValueError(f"method {method!r} needs the gain {name}")
         KP, KD = (np.atleast_1d(real_array(g, n)) for g, n in ((KP, "KP"), (KD, "KD")))
         if KP.ndim != 1 or KD.ndim != 1 or (KP.shape != KD.shape and 1 not in (KP.size, KD.size)):
-            raise ScaraValueError(f"KP and KD must be numbers or 1-D arrays of one length, got shapes {KP.shape}, {KD.shape}")
+            raise ScaraValueError(
+                f"KP and KD must be numbers or 1-D arrays of one length, got shapes {KP.shape}, {KD.shape}"
+            )
         KP, KD = np.broadcast_arrays(KP, KD)
         rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, KP=kp, KD=kd)))) for kp, kd in zip(KP, KD))
         ok = rho < 1.0
         msg = f"second order: spectral radius of the Euler error map {rho:.6f}"
-        return Stability(bool(ok), float(rho), msg + (" < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"))
+        verdict = " < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"
+        return Stability(bool(ok), float(rho), msg + verdict)
     if K is None:
         raise ScaraValueError(f"method {method!r} needs the gain K")
     Kdt = K * dt
@@ -408,7 +411,7 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
 
 
 def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, qd0=None, task="xyzphi",
-             K=100.0, KP=2500.0, KD=100.0, damping=0.05, k0=0.0, kc=0.0, q_pref=None, check=True):  # fmt: skip
+             K=100.0, KP=2500.0, KD=100.0, damping=0.05, k0=0.0, kc=0.0, q_pref=None, check=True):
     """Run a CLIK algorithm along a sampled reference.
 
     Parameters
@@ -455,13 +458,17 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     check = flag(check, "check")
     m = TASK_SIZE[task]
     if method in ("inverse", "second_order") and m != 4:
-        raise ScaraValueError(f"method {method!r} needs the square task 'xyzphi'; use 'pseudoinverse' for task {task!r}")
+        raise ScaraValueError(
+            f"method {method!r} needs the square task 'xyzphi'; use 'pseudoinverse' for task {task!r}"
+        )
     t = real_array(t, "t", unit="s")
     if t.ndim != 1 or len(t) < 2:
         raise ScaraValueError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
     dt = float(t[1] - t[0])
     if not dt > 0 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=1e-12):
-        raise ScaraValueError(f"t must be uniformly increasing (dt > 0), got steps from {np.diff(t).min()!r} to {np.diff(t).max()!r}")
+        raise ScaraValueError(
+            f"t must be uniformly increasing (dt > 0), got steps from {np.diff(t).min()!r} to {np.diff(t).max()!r}"
+        )
     n = len(t)
     x_ref = np.ascontiguousarray(real_array(x_ref, "x_ref"))
     xd_ref = np.ascontiguousarray(real_array(xd_ref, "xd_ref"))
@@ -481,7 +488,9 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         raise ScaraValueError(f"kc must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
     kcv = np.broadcast_to(kcv, (4,)).copy()
     if (k0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
-        raise ScaraValueError(f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}")
+        raise ScaraValueError(
+            f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
+        )
     q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
     qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
     q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
@@ -491,13 +500,15 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         jjt = transpose_gain_eigenvalue(robot, x_ref, Kv, m) if method == "transpose" else None
         verdict = stability(method, dt, Kv[:m], KPv[:m], KDv[:m], jjt_max=jjt)
         if not verdict.stable:
-            raise ScaraValueError(f"gains outside the discrete-time stability bound: {verdict.message} (pass check=False to run anyway)")
+            raise ScaraValueError(
+                f"gains outside the discrete-time stability bound: {verdict.message} (pass check=False to run anyway)"
+            )
     q_out = np.zeros((n, 4))
     qd_out = np.zeros((n, 4))
     x_out = np.zeros((n, 4))
     code = METHODS.index(method)
     status, k = _clik_kernel(code, m, x_ref, xd_ref, xdd_ref, q0, qd0, Kv, KPv, KDv, float(damping), float(k0),
-                             kcv, q_pref, robot.P, dt, q_out, qd_out, x_out)  # fmt: skip
+                             kcv, q_pref, robot.P, dt, q_out, qd_out, x_out)
     result = ClikResult(t, q_out, qd_out, x_out, x_ref.copy(), method, task, gains, dt)
     if status == _STATUS_SINGULAR:
         raise SingularJacobianError(
@@ -510,7 +521,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         raise SimulationDiverged(
             f"{method} CLIK diverged at t = {t[k]:.4f} s: the task error exceeded {DIVERGENCE_LIMIT} (m or rad)",
             float(t[k]), partial,
-        )  # fmt: skip
+        )
     return result
 
 
@@ -526,7 +537,10 @@ def damping_ratio(KP, KD):
 
 
 def predicted_overshoot(KP, KD):
-    """Overshoot of ``e`` released from rest, as a fraction of the initial error: ``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``."""
+    """Overshoot of ``e`` released from rest, as a fraction of the initial error.
+
+    ``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``.
+    """
     zeta = damping_ratio(KP, KD)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(zeta < 1, np.exp(-zeta * np.pi / np.sqrt(np.clip(1 - zeta**2, 1e-300, None))), 0.0)

@@ -22,19 +22,18 @@ shipped ``__pycache__``; set ``NUMBA_CACHE_DIR`` to choose another folder (see
 """
 
 import numpy as np
+from numba import njit
 
-from . import _numba_cache  # first: chooses numba's cache folder before anything compiles
-from numba import njit  # noqa: E402
-
-from . import _generated as _g  # noqa: E402
-from .smallmat import solve_spd4  # noqa: E402
+from . import _generated as _g
+from . import _numba_cache  # chooses numba's cache folder before anything compiles
+from .smallmat import solve_spd4
 
 __all__ = [
     "fkine", "jacobian", "analytic_jacobian", "analytic_jacobian_dot", "inertia", "coriolis",
     "gravity", "kinetic_energy", "potential_energy", "regressor", "regressor_base",
     "dynamic_parameters", "base_parameters", "solve_spd4", "forward_dynamics_into",
     "forward_dynamics", "inverse_dynamics_into", "warm_up",
-]  # fmt: skip
+]
 
 _jit = njit(cache=_numba_cache.ENABLED, fastmath=False, error_model="numpy")
 
@@ -53,7 +52,7 @@ dynamic_parameters = _jit(_g.dynamic_parameters)
 base_parameters = _jit(_g.base_parameters)
 
 for _kernel in (fkine, jacobian, analytic_jacobian, analytic_jacobian_dot, inertia, coriolis, gravity, kinetic_energy,
-                potential_energy, regressor, regressor_base, dynamic_parameters, base_parameters):  # fmt: skip
+                potential_energy, regressor, regressor_base, dynamic_parameters, base_parameters):
     _kernel.__doc__ = (
         f"{_kernel.py_func.__doc__}\n\n"
         f"Compiled :func:`scara._generated.{_kernel.py_func.__name__}`: fills ``out`` and checks nothing (no shapes, "
@@ -111,7 +110,10 @@ def forward_dynamics(q, qd, tau, P):
 
 @_jit
 def inverse_dynamics_into(q, qd, qdd, P, B, C, g, tau):
-    """``tau = B(q) qdd + C(q, qd) qd + g(q)`` into ``tau`` (4,), with work buffers ``B``, ``C``, ``g``. Checks nothing."""
+    """``tau = B(q) qdd + C(q, qd) qd + g(q)`` into ``tau`` (4,), with work buffers ``B``, ``C``, ``g``.
+
+    Checks nothing.
+    """
     inertia(q, P, B)
     coriolis(q, qd, P, C)
     gravity(q, P, g)

@@ -151,9 +151,11 @@ class ScaraParameters:
 
     def __post_init__(self):
         for name in ("a1", "a2"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=LENGTH_MIN, high=LENGTH_MAX, unit="m"))
+            length = real_scalar(getattr(self, name), name, low=LENGTH_MIN, high=LENGTH_MAX, unit="m")
+            object.__setattr__(self, name, length)
         for name in ("l1", "l2", "l3", "l4"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=-LENGTH_MAX, high=LENGTH_MAX, unit="m"))
+            offset = real_scalar(getattr(self, name), name, low=-LENGTH_MAX, high=LENGTH_MAX, unit="m")
+            object.__setattr__(self, name, offset)
         object.__setattr__(self, "g0", real_scalar(self.g0, "g0", nonnegative=True, high=G0_MAX, unit="m/s^2"))
         for name, top in _FOURS.items():
             values = real_array(getattr(self, name), name, shape=(4,), nonnegative=True, high=top)

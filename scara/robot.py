@@ -14,8 +14,8 @@ import numpy as np
 
 from . import _generated as _g
 from .errors import ScaraValueError, UnreachableError
-from .validate import choice, real_array, real_scalar, stack_shapes
 from .params import ScaraParameters
+from .validate import choice, real_array, real_scalar, stack_shapes
 
 __all__ = ["Scara", "TASKS"]
 
@@ -221,7 +221,7 @@ class Scara:
 
     # ----------------------------------------------------------------- regressor
     def regressor(self, q, qd, qd_r, qdd_r):
-        """Slotine--Li regressor ``Y`` with ``Y @ dynamic_parameters() == B qdd_r + C(q, qd) qd_r + g``, ``(..., 4, 20)``.
+        """Slotine--Li regressor ``Y``, ``(..., 4, 20)``: ``Y @ dynamic_parameters() == B qdd_r + C(q, qd) qd_r + g``.
 
         Parameters
         ----------
@@ -235,7 +235,7 @@ class Scara:
         return _model(self, "regressor", (4, 20), *args)
 
     def regressor_base(self, q, qd, qd_r, qdd_r):
-        """Regressor of the base parameters: ``Y_b @ base_parameters() == Y @ dynamic_parameters()``, ``(..., 4, 8)``."""
+        """Base-parameter regressor, ``(..., 4, 8)``: ``Y_b @ base_parameters() == Y @ dynamic_parameters()``."""
         args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor_base", (4, len(_g.BASE_NAMES)), *args)
 

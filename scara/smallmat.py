@@ -7,9 +7,9 @@ the documented shapes.
 """
 
 import numpy as np
+from numba import njit
 
-from . import _numba_cache  # first: chooses numba's cache folder
-from numba import njit  # noqa: E402
+from . import _numba_cache  # chooses numba's cache folder (before anything compiles)
 
 __all__ = ["solve_spd4", "solve_spd3", "solve4"]
 

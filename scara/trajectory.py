@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from .validate import int_index, real_array, real_scalar, show
 from .planning import PathPoint, PathSegment, PlanningError, Trajectory, TrajectorySample, Trapezoid, plan
+from .validate import int_index, real_array, real_scalar, show
 
 __all__ = [
     "report_points", "report_segments", "report_trajectory", "PLACES",

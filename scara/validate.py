@@ -152,11 +152,12 @@ def _shape_ok(shape, spec):
 
 
 def _spec_text(spec):
-    return "(" + ", ".join("..." if s is Ellipsis else "N" if s is None else str(s) for s in spec) + ("," if len(spec) == 1 else "") + ")"
+    items = ", ".join("..." if s is Ellipsis else "N" if s is None else str(s) for s in spec)
+    return "(" + items + ("," if len(spec) == 1 else "") + ")"
 
 
 def real_array(value, name, shape=None, *, positive=False, nonnegative=False, low=None, high=None, allow_bool=False,
-               unit="", min_size=None):  # fmt: skip
+               unit="", min_size=None):
     """``value`` as a finite float ``ndarray`` of the given shape, else :class:`ScaraValueError`.
 
     Parameters
@@ -187,12 +188,15 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     try:
         a = np.asarray(value)
     except (TypeError, ValueError, OverflowError):
-        raise ScaraValueError(f"{name} must be an array of real numbers (a regular nest of lists), {_got(value)}") from None
+        raise ScaraValueError(
+            f"{name} must be an array of real numbers (a regular nest of lists), {_got(value)}"
+        ) from None
     kind = a.dtype.kind
     if kind == "O":
         flat = a.ravel().tolist() if a.ndim else [a[()]]
         for v in flat:
-            if isinstance(v, (bool, np.bool_)) and not allow_bool or not isinstance(v, (numbers.Real, np.integer, np.floating)):
+            real = isinstance(v, (numbers.Real, np.integer, np.floating))
+            if isinstance(v, (bool, np.bool_)) and not allow_bool or not real:
                 raise ScaraValueError(f"{name} must contain only real numbers, found {show(v)} ({type(v).__name__})")
         try:
             a = a.astype(float)

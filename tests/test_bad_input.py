@@ -14,8 +14,15 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from scara import Scara, ScaraParameters, ScaraValueError, experiments
-from scara.clik import damping_ratio, error_dynamics, error_system, predicted_overshoot, run_clik, stability
-from scara.clik import transpose_gain_eigenvalue
+from scara.clik import (
+    damping_ratio,
+    error_dynamics,
+    error_system,
+    predicted_overshoot,
+    run_clik,
+    stability,
+    transpose_gain_eigenvalue,
+)
 from scara.manipulability import ellipsoid
 from scara.planning import PathPoint, PathSegment, plan
 from scara.trajectory import report_points, report_segments, report_trajectory
@@ -95,7 +102,8 @@ ISSUE_EXAMPLES = [
     ("bool elbow", "elbow", lambda: Scara().ikine([0.7, 0.2, 0.5, 0.3], elbow=True)),
     ("mismatched stacks", "qd", lambda: Scara().coriolis(np.zeros((3, 4)), np.zeros((2, 4)))),
     ("mismatched regressor stacks", "qdd_r", lambda: Scara().regressor(*[np.zeros((3, 4))] * 3, np.zeros((2, 4)))),
-    ("massless robot", "inertia matrix", lambda: ScaraParameters(m_l=(0,) * 4, I_l=(0,) * 4, m_m=(0,) * 4, I_m=(0,) * 4)),
+    ("massless robot", "inertia matrix",
+     lambda: ScaraParameters(m_l=(0,) * 4, I_l=(0,) * 4, m_m=(0,) * 4, I_m=(0,) * 4)),
     ("link of 1e200 m", "a1", lambda: ScaraParameters(a1=1e200)),
     ("unknown stability method", "method", lambda: stability("foo", 1e-3, K=[100.0])),
     ("NaN step", "dt", lambda: stability("inverse", math.nan, K=[100.0])),
@@ -139,7 +147,8 @@ def test_long_segment_workspace_check_is_cheap():
     circle = traj.curves[0]
     d = np.linalg.norm(circle.centre[:2])
     theta = np.linspace(0, circle.angle, 100001)
-    r = np.linalg.norm((circle.centre + 0.5 * (np.cos(theta)[:, None] * circle.e1 + np.sin(theta)[:, None] * circle.e2))[:, :2], axis=1)
+    arc = circle.centre + 0.5 * (np.cos(theta)[:, None] * circle.e1 + np.sin(theta)[:, None] * circle.e2)
+    r = np.linalg.norm(arc[:, :2], axis=1)
     assert r_hi == pytest.approx(r.max(), abs=1e-9) and r_lo == pytest.approx(r.min(), abs=1e-9)
     assert r_hi <= d + 0.5 + 1e-12
 
@@ -188,7 +197,7 @@ METHODS = {
     "forward_dynamics": ("q", "qd", "tau"), "regressor": ("q", "qd", "qd_r", "qdd_r"),
     "regressor_base": ("q", "qd", "qd_r", "qdd_r"), "ikine": ("x",), "task_jacobian": ("q",),
     "manipulability": ("q",), "singular_value_ratio": ("q",),
-}  # fmt: skip
+}
 SLOTS = [(m, i) for m, names in METHODS.items() for i in range(len(names))]
 
 
@@ -257,7 +266,7 @@ def test_path_point(field, value):
 
 @SETTINGS
 @given(field=st.sampled_from(["curvature", "accel", "decel", "plane"]), value=st.one_of(bad_scalar, absurd),
-       small=st.one_of(st.floats(1e-300, 9e-4), st.floats(-0.99, -1e-6)), use_small=st.booleans())  # fmt: skip
+       small=st.one_of(st.floats(1e-300, 9e-4), st.floats(-0.99, -1e-6)), use_small=st.booleans())
 def test_path_segment(field, value, small, use_small):
     if use_small:  # curvatures below the threshold or not -1; fractions not in (0, 1]
         value = small if field == "curvature" else (abs(small) + 1.001 if field != "plane" else (small, 0, 0))
@@ -294,13 +303,14 @@ def test_trajectory_sample_far_times_rest_at_the_ends():
     st.integers(-3, 12).filter(lambda i: i not in (3, 4, 6, 8)).map(lambda i: {i: 10.0}),
     bad_scalar.map(lambda v: {3: v}),
     st.sampled_from([{3.0: 10.0}, {"3": 10.0}, {3: 100.0}, {3: -1.0}, [10.0], "3"]),
-))  # fmt: skip
+))
 def test_report_advances(advances):
     refused("advances", report_points, advances)
 
 
 @SETTINGS
-@given(which=st.sampled_from(["accel", "decel"]), value=st.one_of(not_numbers, non_finite, st.just([0.25] * 8), st.just(0.0)))
+@given(which=st.sampled_from(["accel", "decel"]),
+       value=st.one_of(not_numbers, non_finite, st.just([0.25] * 8), st.just(0.0)))
 def test_report_fractions(which, value):
     with pytest.raises(ScaraValueError, match=which):
         plan(report_points(), report_segments(**{which: value}))
@@ -327,15 +337,16 @@ def test_run_clik_arrays(which, value):
 
 @SETTINGS
 @given(which=st.sampled_from(["K", "KP", "KD", "damping", "k0", "kc", "method", "task", "check"]),
-       value=st.one_of(bad_scalar, unknown_name))  # fmt: skip
+       value=st.one_of(bad_scalar, unknown_name))
 def test_run_clik_scalars(which, value):
     method = {"KP": "second_order", "KD": "second_order", "damping": "dls", "k0": "pseudoinverse",
-              "kc": "pseudoinverse"}.get(which, "inverse")  # fmt: skip
+              "kc": "pseudoinverse"}.get(which, "inverse")
     if which in ("K", "KP", "KD", "kc") and isinstance(value, (list, np.ndarray)) and np.shape(value) in ((4,),):
         return  # one gain per coordinate is valid
     if which == "check" and isinstance(value, bool):
         return  # a flag
-    if which not in ("method", "task", "check") and type(value) is int and (value > 0 or which in ("damping", "k0", "kc")):
+    valid_int = type(value) is int and (value > 0 or which in ("damping", "k0", "kc"))
+    if which not in ("method", "task", "check") and valid_int:
         if which != "kc" or value >= 0:
             return  # a valid gain (k0 of any sign; damping and kc >= 0)
     kwargs = dict(RUN_ARGS, method=method)
@@ -369,14 +380,14 @@ def test_damping_ratio_and_overshoot(which, value):
 
 @SETTINGS
 @given(fn=st.sampled_from([error_dynamics, error_system]), which=st.sampled_from(["method", "dt", "K", "KP", "KD"]),
-       value=st.one_of(bad_scalar, unknown_name))  # fmt: skip
+       value=st.one_of(bad_scalar, unknown_name))
 def test_error_maps(fn, which, value):
     if fn is error_system and which == "dt" and value is None:
         return  # continuous time
     if which != "method" and type(value) is int and (value > 0 or which != "dt"):
         return  # an integer is a valid gain or step
     kwargs = {"method": "second_order" if which in ("KP", "KD") else "inverse", "dt": 1e-3, "K": 10.0,
-              "KP": 100.0, "KD": 20.0, which: value}  # fmt: skip
+              "KP": 100.0, "KD": 20.0, which: value}
     refused(which, fn, **kwargs)
 
 
@@ -390,13 +401,14 @@ def test_transpose_gain_eigenvalue(which, value):
 # ------------------------------------------------------------------------------------------ experiments
 @SETTINGS
 @given(which=st.sampled_from(["method", "K", "dt", "duration", "initial_error", "robot", "check"]),
-       value=st.one_of(bad_positive, unknown_name, absurd))  # fmt: skip
+       value=st.one_of(bad_positive, unknown_name, absurd))
 def test_experiment_clik(which, value):
     if which == "K" and isinstance(value, (list, np.ndarray)) and len(value) == 4:
         return  # four gains are valid
     if which in ("K", "robot") and value is None or which == "check" and isinstance(value, bool):
         return  # None means the default; check is a flag
-    if which == "K" and type(value) is int and value > 0 or which == "duration" and type(value) is int and 0 < value <= 30:
+    integer = type(value) is int
+    if which == "K" and integer and value > 0 or which == "duration" and integer and 0 < value <= 30:
         return  # valid numbers
     if which == "initial_error" and isinstance(value, (list, np.ndarray)) and np.shape(value) == (4,):
         return
@@ -407,7 +419,8 @@ def test_experiment_clik(which, value):
 
 
 @SETTINGS
-@given(which=st.sampled_from(["k0", "kc", "theta4_pref", "K", "dt", "duration"]), value=st.one_of(not_numbers, non_finite))
+@given(which=st.sampled_from(["k0", "kc", "theta4_pref", "K", "dt", "duration"]),
+       value=st.one_of(not_numbers, non_finite))
 def test_experiment_redundancy(which, value):
     if which == "K" and value is None:
         return  # None means the book's gain

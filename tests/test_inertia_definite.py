@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from states import parameter_sets
 
 from scara import ScaraParameters, ScaraValueError
 from scara import _generated as _g
 from scara.params import CONDITION_MAX
-from states import parameter_sets
 
 # theta2 over a full turn, 0 and +-pi included exactly (B depends on q only through theta2)
 THETA2 = np.concatenate([np.linspace(-np.pi, np.pi, 721), [0.0]])
@@ -79,7 +79,7 @@ def test_singular_only_at_the_extremes_is_refused():
     """A point mass on link 2 at l2 = a2 (where the quill's mass sits) and nothing else turning about
     joints 1 and 2: B is singular at theta2 = 0 and pi only, so a grid without them would miss it."""
     fields = {"m_l": (0.0, 2.0, 1.0, 0.0), "I_l": (0.0, 0.0, 0.0, 0.01), "m_m": (0.0,) * 4, "I_m": (0.0,) * 4,
-              "l2": 0.5}  # fmt: skip
+              "l2": 0.5}
     lam = grid_eigenvalues(flat(**fields))
     ratio = lam[:, 0] / lam[:, -1]
     at_ends = np.isin(THETA2, (0.0, np.pi, -np.pi))

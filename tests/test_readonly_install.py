@@ -58,9 +58,9 @@ def _runner():
 
 def _run(prefix, pkg_parent, home, cwd):
     env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": str(home), "PYTHONPATH": str(pkg_parent),
-           "PYTHONDONTWRITEBYTECODE": "1"}  # fmt: skip
+           "PYTHONDONTWRITEBYTECODE": "1"}
     out = subprocess.run(prefix + [sys.executable, "-c", PROBE], capture_output=True, text=True, env=env, cwd=cwd,
-                         timeout=600)  # fmt: skip
+                         timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
 

@@ -17,10 +17,10 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import _generated as _g
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import regressor, regressor_base
 from ..errors import ScaraValueError
 from ._checks import check_model, positive_vector

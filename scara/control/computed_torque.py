@@ -22,9 +22,9 @@ adaptive controllers remove.
 from dataclasses import dataclass
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
 from ..errors import ScaraValueError
 from ..params import ScaraParameters

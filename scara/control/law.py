@@ -1,8 +1,8 @@
 """The one interface between the simulation engine and every controller.
 
 A control law is a module-level numba function compiled with the explicit signature
-:data:`LAW_SIG` (and ``cache=_numba_cache.ENABLED``, see :mod:`scara._numba_cache`), so that the engine can take it as a first-class function
-argument without recompiling in every process::
+:data:`LAW_SIG` (and ``cache=_numba_cache.ENABLED``, see :mod:`scara._numba_cache`), so that the engine can
+take it as a first-class function argument without recompiling in every process::
 
     @njit(LAW_SIG, cache=_numba_cache.ENABLED)
     def law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
@@ -31,8 +31,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import types
+
+from .. import _numba_cache  # noqa: F401 - chooses where numba caches (before anything compiles)
 
 __all__ = [
     "LAW_SIG", "Controller", "REF_Q", "REF_QD", "REF_QDD", "REF_X", "REF_XD", "REF_XDD", "REF_SIZE",

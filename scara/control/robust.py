@@ -19,11 +19,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 from scipy.linalg import solve_continuous_lyapunov
 
 from .. import _generated as _g
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import coriolis, gravity, inertia
 from ..errors import ScaraValueError
 from ._checks import check_model, positive_scalar, positive_vector

@@ -10,9 +10,9 @@ import numpy as np
 
 from ..clik import DIVERGENCE_LIMIT, METHODS, run_clik, stability, transpose_gain_eigenvalue
 from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
-from ..validate import choice, real_array, real_scalar, show
 from ..robot import Scara
 from ..trajectory import report_trajectory
+from ..validate import choice, real_array, real_scalar, show
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",

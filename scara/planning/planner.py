@@ -235,7 +235,9 @@ def _validate(points, segments):
         elif adv != 0:
             raise PlanningError(f"points[{i}].advance must be 0 for a path point, got {adv!r}")
         if i > 0 and not time > checked[-1]["time"]:
-            raise PlanningError(f"points[{i}].time must be later than points[{i - 1}].time ({checked[-1]['time']!r}), got {time!r}")
+            raise PlanningError(
+                f"points[{i}].time must be later than points[{i - 1}].time ({checked[-1]['time']!r}), got {time!r}"
+            )
         if i > 0 and time - checked[-1]["time"] < DURATION_MIN:
             raise PlanningError(
                 f"points[{i}].time must be at least {DURATION_MIN:g} s after points[{i - 1}].time "
@@ -262,14 +264,18 @@ def _validate(points, segments):
         plane = None
         if sg.plane is not None:
             if k <= 0:
-                raise PlanningError(f"segments[{j}].plane is only for circular segments (curvature 1/radius > 0), got curvature {k!r}")
+                raise PlanningError(
+                    f"segments[{j}].plane is only for circular segments (curvature 1/radius > 0), got curvature {k!r}"
+                )
             plane = _vector(sg.plane, f"segments[{j}].plane")
             if np.linalg.norm(plane) == 0:
                 raise PlanningError(f"segments[{j}].plane must be a non-zero vector, got {sg.plane!r}")
         p0, p1 = checked[j]["position"], checked[j + 1]["position"]
         chord = float(np.linalg.norm(p1 - p0))
         if k != 0 and chord == 0:
-            raise PlanningError(f"segments[{j}]: a {sg.kind} needs distinct end points, but points[{j}] and points[{j + 1}] coincide")
+            raise PlanningError(
+                f"segments[{j}]: a {sg.kind} needs distinct end points, but points[{j}] and points[{j + 1}] coincide"
+            )
         if k > 0 and 1 / k < chord / 2 * (1 - 1e-12):
             raise PlanningError(
                 f"segments[{j}].curvature: radius {1 / k!r} m is shorter than half the chord ({chord / 2!r} m) "
@@ -413,7 +419,7 @@ class Trajectory:
         k = int(np.argmin(dist))
         a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
         res = minimize_scalar(lambda x: float(np.linalg.norm(self.sample(x).p - target)), bounds=(a, b),
-                              method="bounded", options={"xatol": 1e-10})  # fmt: skip
+                              method="bounded", options={"xatol": 1e-10})
         if res.fun < dist[k]:
             return {"distance": float(res.fun), "time": float(res.x)}
         return {"distance": float(dist[k]), "time": float(grid[k])}
@@ -457,7 +463,7 @@ class Trajectory:
             lo, hi = np.maximum(grid[rows, k] - step, lo), np.minimum(grid[rows, k] + step, hi)
         best_r = sign * best_r
         return [((float(best_r[2 * i]), float(best_t[2 * i])), (float(best_r[2 * i + 1]), float(best_t[2 * i + 1])))
-                for i in range(len(windows))]  # fmt: skip
+                for i in range(len(windows))]
 
     def _pieces(self):
         """Horizontal-distance extremes piece by piece, in time order: a list of

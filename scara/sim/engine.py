@@ -27,9 +27,9 @@ the report's path with computed torque, eight orders below the zero-order hold's
 import math
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit, types
 
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
 from ..errors import ScaraValueError, SimulationDiverged

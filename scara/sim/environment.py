@@ -1,7 +1,8 @@
 """The environment interface of the plant: a compiled function giving the wrench on the end-effector.
 
 An environment (a compliant plane, a potential field, a constant push...) is a module-level numba
-function compiled with the explicit signature :data:`ENV_SIG` (and ``cache=_numba_cache.ENABLED``, see :mod:`scara._numba_cache`)::
+function compiled with the explicit signature :data:`ENV_SIG` (and ``cache=_numba_cache.ENABLED``, see
+:mod:`scara._numba_cache`)::
 
     @njit(ENV_SIG, cache=_numba_cache.ENABLED)
     def environment(t, q, qd, x, xd, params, h):
@@ -22,8 +23,9 @@ The plant applies it as the joint torques ``J(q)^T h`` (geometric Jacobian, base
 control law measures it as ``h`` (see :mod:`scara.control.law`).
 """
 
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit, types
+
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 
 __all__ = ["ENV_SIG", "no_environment", "accepts_signature"]
 

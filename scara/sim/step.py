@@ -9,9 +9,9 @@ with ``h = env(t, q, qd, x, xd, env_params)`` added by :func:`add_wrench` only w
 attached (free space costs nothing).
 """
 
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
 
 __all__ = ["add_wrench", "pose_into", "wrench_into"]
