@@ -36,13 +36,24 @@ from .smallmat import solve4, solve_spd3, solve_spd4
 from .validate import choice, flag, int_index, real_array, real_scalar, show
 
 __all__ = [
-    "METHODS", "ClikResult", "Stability", "SimulationDiverged", "run_clik", "stability", "error_dynamics",
+    "METHODS", "BOOK_GAINS", "book_gains", "ClikResult", "Stability", "SimulationDiverged", "run_clik", "stability",
+    "error_dynamics",
     "error_system", "damping_ratio", "predicted_overshoot", "transpose_gain_eigenvalue",
     "STATUS_OK", "STATUS_SINGULAR", "STATUS_DIVERGED", "channel_models", "error_responses", "overshoot_comparison",
 ]
 
 METHODS = ("inverse", "transpose", "pseudoinverse", "dls", "second_order")
 TASK_SIZE = {"xyz": 3, "xyzphi": 4}
+BOOK_GAINS = {
+    "inverse": {"K": 100.0},
+    "transpose": {"K": 100.0},
+    "pseudoinverse": {"K": 100.0},
+    "dls": {"K": 100.0, "damping": 0.05},
+    "second_order": {"KP": 2500.0, "KD": 100.0},
+}
+"""The book's gains per method, the only place they are written: K in 1/s; KP = 2500 1/s^2 with
+KD = 2 sqrt(KP) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
+GAIN_NAMES = ("K", "KP", "KD", "damping")
 STATUS_OK = 0
 """Kernel status: the run reached the end of the reference."""
 STATUS_SINGULAR = 1
@@ -410,8 +421,40 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
     return float(np.linalg.eigvalsh(M).max())
 
 
+def book_gains(method, **given):
+    """Every gain of :func:`run_clik` for ``method``: the given ones, the book's (:data:`BOOK_GAINS`) for the rest.
+
+    A gain the method does not use takes the book's value of a method that does (``K`` of the
+    first-order methods, ``KP``, ``KD`` of the second-order one, ``damping`` of ``"dls"``), so that a
+    result records numbers only.
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`METHODS`.
+    **given
+        ``K``, ``KP``, ``KD``, ``damping``: a value, or ``None`` for the book's.
+
+    Returns
+    -------
+    dict
+        ``{"K": ..., "KP": ..., "KD": ..., "damping": ...}``.
+    """
+    method = choice(method, "method", METHODS)
+    unknown = sorted(set(given) - set(GAIN_NAMES))
+    if unknown:
+        raise ScaraValueError(f"the gains are {GAIN_NAMES}, got {unknown}")
+    gains = {}
+    for name in GAIN_NAMES:
+        if given.get(name) is not None:
+            gains[name] = given[name]
+        else:
+            gains[name] = next(t[name] for t in (BOOK_GAINS[method], *BOOK_GAINS.values()) if name in t)
+    return gains
+
+
 def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, qd0=None, task="xyzphi",
-             K=100.0, KP=2500.0, KD=100.0, damping=0.05, k0=0.0, kc=0.0, q_pref=None, check=True):
+             K=None, KP=None, KD=None, damping=None, k0=0.0, kc=0.0, q_pref=None, check=True):
     """Run a CLIK algorithm along a sampled reference.
 
     Parameters
@@ -427,10 +470,10 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     q0, qd0 : (4,) arrays
         Initial joint positions (default: inverse kinematics of ``x_ref[0]``) and velocities.
     task : {"xyzphi", "xyz"}
-    K, KP, KD : float or (m,) array
-        Gains, 1/s (``K``, ``KD``) and 1/s^2 (``KP``).
-    damping : float
-        ``lambda`` of damped least squares, m.
+    K, KP, KD : float or (m,) array, optional
+        Gains, 1/s (``K``, ``KD``) and 1/s^2 (``KP``); ``None``: the book's (:func:`book_gains`).
+    damping : float, optional
+        ``lambda`` of damped least squares, m; ``None``: the book's.
     k0 : float
         Gain of the manipulability gradient in the null space (pseudoinverse only).
     kc : float or (4,) array
@@ -456,6 +499,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     method = choice(method, "method", METHODS)
     task = choice(task, "task", TASK_SIZE)
     check = flag(check, "check")
+    K, KP, KD, damping = book_gains(method, K=K, KP=KP, KD=KD, damping=damping).values()
     m = TASK_SIZE[task]
     if method in ("inverse", "second_order") and m != 4:
         raise ScaraValueError(

@@ -345,6 +345,8 @@ def test_run_clik_scalars(which, value):
         return  # one gain per coordinate is valid
     if which == "check" and isinstance(value, bool):
         return  # a flag
+    if value is None and which in ("K", "KP", "KD", "damping"):
+        return  # the book's gain
     valid_int = type(value) is int and (value > 0 or which in ("damping", "k0", "kc"))
     if which not in ("method", "task", "check") and valid_int:
         if which != "kc" or value >= 0:

@@ -191,3 +191,23 @@ def test_bad_run_clik_input(robot):
         run_clik(robot, t[::-1], s.x, s.xd)
     with pytest.raises(ScaraValueError, match=r"x_ref must have shape \(4001, 4\)"):
         run_clik(robot, t, s.x[:10], s.xd)
+
+
+@pytest.mark.parametrize("method", ["dls", "second_order"])
+def test_gains_left_none_are_the_books_table(robot, method):
+    """One default per gain: run_clik's None is BOOK_GAINS, and the run equals one with the table's numbers."""
+    from scara.clik import BOOK_GAINS, book_gains
+
+    assert experiments.BOOK_GAINS is BOOK_GAINS
+    gains = book_gains(method)
+    assert {k: gains[k] for k in BOOK_GAINS[method]} == BOOK_GAINS[method]
+    assert gains == {"K": BOOK_GAINS["inverse"]["K"], "KP": BOOK_GAINS["second_order"]["KP"],
+                     "KD": BOOK_GAINS["second_order"]["KD"], "damping": BOOK_GAINS["dls"]["damping"]}
+    t, x, xd, xdd = experiments.reference(DT, 0.2)
+    q0 = robot.ikine(x[0] - np.array(experiments.INITIAL_ERROR))
+    implicit = run_clik(robot, t, x, xd, xdd, method=method, q0=q0)
+    explicit = run_clik(robot, t, x, xd, xdd, method=method, q0=q0, **gains)
+    np.testing.assert_array_equal(implicit.q, explicit.q)
+    assert book_gains(method, K=7.0)["K"] == 7.0
+    with pytest.raises(ScaraValueError, match="Kp"):
+        book_gains(method, Kp=1.0)

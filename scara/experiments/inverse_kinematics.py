@@ -1,33 +1,24 @@
 """Inverse-kinematics experiments: closed-loop inverse kinematics (section 4) and redundancy (section 5).
 
-Every gain's default is in :data:`BOOK_GAINS`; the runs, the stability verdicts and the widgets of
-the chapters read it from there.
+Every gain's default is in :data:`scara.clik.BOOK_GAINS` (also reachable as ``experiments.BOOK_GAINS``): a
+gain left ``None`` here is the book's (:func:`scara.clik.book_gains`); the runs, the stability verdicts and the
+widgets of the chapters read it from there.
 """
 
 from functools import lru_cache
 
 import numpy as np
 
-from ..clik import DIVERGENCE_LIMIT, METHODS, run_clik, stability, transpose_gain_eigenvalue
+from ..clik import BOOK_GAINS, DIVERGENCE_LIMIT, book_gains, run_clik, stability, transpose_gain_eigenvalue
 from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from ..robot import Scara
 from ..trajectory import report_trajectory
-from ..validate import choice, real_array, real_scalar, show
+from ..validate import real_array, real_scalar, show
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
     "run_or_partial",
 ]
-
-BOOK_GAINS = {
-    "inverse": {"K": 100.0},
-    "transpose": {"K": 100.0},
-    "pseudoinverse": {"K": 100.0},
-    "dls": {"K": 100.0, "damping": 0.05},
-    "second_order": {"KP": 2500.0, "KD": 100.0},
-}
-"""Default gains per method: K in 1/s; KP = 2500 1/s^2 with KD = 2 sqrt(KP) = 100 1/s (coincident
-poles at -50 1/s, critically damped); damping in m."""
 
 INITIAL_ERROR = (0.02, -0.02, 0.01, 0.1)
 """Initial task error ``x_d(0) - x(0)`` of the book's CLIK runs (m, m, m, rad)."""
@@ -84,14 +75,6 @@ def _start(robot, x0, initial_error):
     return q0
 
 
-def _gains(method, **given):
-    """The book's gains of ``method`` with the given (not ``None``) ones in their place."""
-    method = choice(method, "method", METHODS)
-    gains = dict(BOOK_GAINS[method])
-    gains.update({k: v for k, v in given.items() if v is not None})
-    return gains
-
-
 def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, duration=30.0,
          initial_error=INITIAL_ERROR, check=True, robot=None):
     """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
@@ -121,7 +104,7 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     scara.clik.ClikResult
         With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
     """
-    gains = _gains(method, K=K, KP=KP, KD=KD, damping=damping)
+    gains = book_gains(method, K=K, KP=KP, KD=KD, damping=damping)
     robot = _robot(robot)
     t, x, xd, xdd = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
@@ -152,7 +135,7 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
     -------
     scara.clik.ClikResult
     """
-    K = _gains("pseudoinverse", K=K)["K"]
+    K = book_gains("pseudoinverse", K=K)["K"]
     robot = _robot(robot)
     kc = real_scalar(kc, "kc", nonnegative=True, unit="1/s")
     theta4_pref = real_scalar(theta4_pref, "theta4_pref", unit="rad")
@@ -183,7 +166,7 @@ def clik_verdict(method, K=None, KP=None, KD=None, dt=1e-3, duration=30.0, robot
         From :func:`scara.clik.stability`; for the transpose with the path's largest eigenvalue of
         ``K^1/2 J J^T K^1/2`` (:func:`scara.clik.transpose_gain_eigenvalue`).
     """
-    gains = {**BOOK_GAINS["inverse"], **BOOK_GAINS["second_order"], **_gains(method, K=K, KP=KP, KD=KD)}
+    gains = book_gains(method, K=K, KP=KP, KD=KD)
     Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "KP", "KD"))
     jjt = None
     if method == "transpose":
