@@ -404,6 +404,10 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
     K : (m,) array
     m : int
         Task size.
+    elbow : int
+        Elbow branch of the inverse kinematics (+1 or -1).
+    samples : int
+        Number of reference rows evaluated, evenly spread along it.
     """
     if not isinstance(robot, Scara):
         raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
@@ -574,6 +578,11 @@ def damping_ratio(KP, KD):
 
     ``KP`` (1/s^2) and ``KD`` (1/s) are positive numbers or arrays; zero or negative gains are
     refused (:class:`ScaraValueError`).
+
+    Parameters
+    ----------
+    KP, KD : float or array_like
+        Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
     """
     KP = real_array(KP, "KP", positive=True, unit="1/s^2")
     KD = real_array(KD, "KD", positive=True, unit="1/s")
@@ -584,6 +593,11 @@ def predicted_overshoot(KP, KD):
     """Overshoot of ``e`` released from rest, as a fraction of the initial error.
 
     ``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``.
+
+    Parameters
+    ----------
+    KP, KD : float or array_like
+        Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
     """
     zeta = damping_ratio(KP, KD)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -179,7 +179,13 @@ class ScaraParameters:
         return self._array
 
     def replace(self, **changes):
-        """A copy with some fields changed, e.g. ``p.replace(g0=0.0)``."""
+        """A copy with some fields changed, e.g. ``p.replace(g0=0.0)``.
+
+        Parameters
+        ----------
+        **changes
+            Field names of :class:`ScaraParameters` and their new values (validated as by the constructor).
+        """
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
             raise ScaraValueError(f"unknown ScaraParameters field(s) {unknown}; fields are {self.field_names()}")
@@ -190,6 +196,11 @@ class ScaraParameters:
 
         A point mass on the joint-4 axis adds to the wrist's mass and, on that axis, nothing to its
         inertia. The report's experiments hang an unknown 4 kg payload this way.
+
+        Parameters
+        ----------
+        mass : float
+            Payload mass, kg (>= 0).
         """
         mass = real_scalar(mass, "mass", nonnegative=True, high=MASS_MAX, unit="kg")
         m_l = self.m_l[:3] + (self.m_l[3] + mass,)

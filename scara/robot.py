@@ -114,21 +114,47 @@ class Scara:
         return _model(self, "fkine", (4, 4), _joint_array(q, "q"))
 
     def pose(self, q):
-        """Task coordinates ``[x, y, z, phi]`` (m, m, m, rad), ``(..., 4)``; ``phi`` is the yaw about ``z0``."""
+        """Task coordinates ``[x, y, z, phi]`` (m, m, m, rad), ``(..., 4)``; ``phi`` is the yaw about ``z0``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         q = _joint_array(q, "q")
         T = _model(self, "fkine", (4, 4), q)
         return np.concatenate([T[..., :3, 3], (q[..., 0] + q[..., 1] + q[..., 3])[..., None]], axis=-1)
 
     def jacobian(self, q):
-        """Geometric Jacobian ``[v; omega] = J(q) qd`` in the base frame, ``(..., 6, 4)`` (report Eq. 17)."""
+        """Geometric Jacobian ``[v; omega] = J(q) qd`` in the base frame, ``(..., 6, 4)`` (report Eq. 17).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         return _model(self, "jacobian", (6, 4), _joint_array(q, "q"))
 
     def analytic_jacobian(self, q):
-        """Analytic Jacobian ``d[x, y, z, phi]/dq``, ``(..., 4, 4)``."""
+        """Analytic Jacobian ``d[x, y, z, phi]/dq``, ``(..., 4, 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         return _model(self, "analytic_jacobian", (4, 4), _joint_array(q, "q"))
 
     def analytic_jacobian_dot(self, q, qd):
-        """Time derivative of the analytic Jacobian along ``qd`` (rad/s, m/s), ``(..., 4, 4)``."""
+        """Time derivative of the analytic Jacobian along ``qd`` (rad/s, m/s), ``(..., 4, 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        qd : array_like, shape (..., 4)
+            Joint velocities (rad/s, rad/s, m/s, rad/s).
+        """
         return _model(self, "analytic_jacobian_dot", (4, 4), *_states((q, "q"), (qd, "qd")))
 
     def ikine(self, x, elbow=1):
@@ -175,27 +201,71 @@ class Scara:
 
     # ----------------------------------------------------------------- dynamics
     def inertia(self, q):
-        """Inertia matrix ``B(q)`` (kg, kg m, kg m^2 entries), ``(..., 4, 4)``."""
+        """Inertia matrix ``B(q)`` (kg, kg m, kg m^2 entries), ``(..., 4, 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         return _model(self, "inertia", (4, 4), _joint_array(q, "q"))
 
     def coriolis(self, q, qd):
-        """Coriolis/centrifugal matrix ``C(q, qd)`` (Christoffel symbols), ``(..., 4, 4)``."""
+        """Coriolis/centrifugal matrix ``C(q, qd)`` (Christoffel symbols), ``(..., 4, 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        qd : array_like, shape (..., 4)
+            Joint velocities (rad/s, rad/s, m/s, rad/s).
+        """
         return _model(self, "coriolis", (4, 4), *_states((q, "q"), (qd, "qd")))
 
     def gravity(self, q):
-        """Gravity torques/forces ``g(q)`` (N m, N), ``(..., 4)``."""
+        """Gravity torques/forces ``g(q)`` (N m, N), ``(..., 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         return _model(self, "gravity", (4,), _joint_array(q, "q"))
 
     def kinetic_energy(self, q, qd):
-        """Kinetic energy ``qd^T B(q) qd / 2``, J, ``(...)``."""
+        """Kinetic energy ``qd^T B(q) qd / 2``, J, ``(...)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        qd : array_like, shape (..., 4)
+            Joint velocities (rad/s, rad/s, m/s, rad/s).
+        """
         return _model(self, "kinetic_energy", (1,), *_states((q, "q"), (qd, "qd")))[..., 0]
 
     def potential_energy(self, q):
-        """Gravitational potential energy (zero at ``z = 0``), J, ``(...)``."""
+        """Gravitational potential energy (zero at ``z = 0``), J, ``(...)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        """
         return _model(self, "potential_energy", (1,), _joint_array(q, "q"))[..., 0]
 
     def inverse_dynamics(self, q, qd, qdd):
-        """Joint torques/forces ``tau = B qdd + C qd + g`` (N m, N), ``(..., 4)``."""
+        """Joint torques/forces ``tau = B qdd + C qd + g`` (N m, N), ``(..., 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        qd : array_like, shape (..., 4)
+            Joint velocities (rad/s, rad/s, m/s, rad/s).
+        qdd : array_like, shape (..., 4)
+            Joint accelerations (rad/s^2, rad/s^2, m/s^2, rad/s^2).
+        """
         q, qd, qdd = _states((q, "q"), (qd, "qd"), (qdd, "qdd"))
         q, qd, qdd = np.broadcast_arrays(q, qd, qdd)
         B = _model(self, "inertia", (4, 4), q)
@@ -235,7 +305,17 @@ class Scara:
         return _model(self, "regressor", (4, 20), *args)
 
     def regressor_base(self, q, qd, qd_r, qdd_r):
-        """Base-parameter regressor, ``(..., 4, 8)``: ``Y_b @ base_parameters() == Y @ dynamic_parameters()``."""
+        """Base-parameter regressor, ``(..., 4, 8)``: ``Y_b @ base_parameters() == Y @ dynamic_parameters()``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        qd : array_like, shape (..., 4)
+            Joint velocities (rad/s, rad/s, m/s, rad/s).
+        qd_r, qdd_r : array_like, shape (..., 4)
+            Reference velocities and accelerations of the Slotine-Li law (units of ``qd``, ``qdd``).
+        """
         args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor_base", (4, len(_g.BASE_NAMES)), *args)
 
@@ -255,6 +335,8 @@ class Scara:
         ----------
         task : {"xy", "xyz", "xyzphi"}
             Planar position (m = 2), position (m = 3), or position and yaw (m = 4).
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
         """
         task = choice(task, "task", TASKS)
         return self.jacobian(q)[..., TASKS[task], :]
@@ -264,11 +346,26 @@ class Scara:
 
         For this robot ``w = a1 a2 |sin(theta2)|`` for every task (the prismatic and wrist columns
         contribute unit, decoupled directions).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        task : {"xy", "xyz", "xyzphi"}
+            Rows of the Jacobian: planar position, position, or position and yaw.
         """
         J = self.task_jacobian(q, task)
         return np.sqrt(np.clip(np.linalg.det(J @ np.swapaxes(J, -1, -2)), 0.0, None))
 
     def singular_value_ratio(self, q, task="xyz"):
-        """Ratio of the smallest to the largest singular value of the task Jacobian (0 at a singularity), ``(...)``."""
+        """Ratio of the smallest to the largest singular value of the task Jacobian (0 at a singularity), ``(...)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+            Joint positions (rad, rad, m, rad).
+        task : {"xy", "xyz", "xyzphi"}
+            Rows of the Jacobian: planar position, position, or position and yaw.
+        """
         s = np.linalg.svd(self.task_jacobian(q, task), compute_uv=False)
         return s[..., -1] / s[..., 0]

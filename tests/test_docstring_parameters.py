@@ -17,20 +17,9 @@ import scara
 
 EXEMPT_MODULES = {"scara.compiled", "scara._generated"}
 
-KNOWN_GAPS = {
-    # Modules under concurrent change (input validation, the control layer); documented there, then
-    # removed from this list: the test is a strict xfail, so a fixed entry fails until it is removed.
-    "scara.Scara.analytic_jacobian", "scara.Scara.analytic_jacobian_dot", "scara.Scara.coriolis",
-    "scara.Scara.gravity", "scara.Scara.inertia", "scara.Scara.inverse_dynamics", "scara.Scara.jacobian",
-    "scara.Scara.kinetic_energy", "scara.Scara.manipulability", "scara.Scara.pose", "scara.Scara.potential_energy",
-    "scara.Scara.regressor_base", "scara.Scara.singular_value_ratio", "scara.Scara.task_jacobian",
-    "scara.ScaraParameters.replace", "scara.ScaraParameters.with_payload", "scara.clik.damping_ratio",
-    "scara.clik.predicted_overshoot", "scara.clik.transpose_gain_eigenvalue",
-    "scara.planning.Trajectory.sample", "scara.planning.Trajectory.segment_at", "scara.planning.Trapezoid.evaluate",
-    "scara.planning.curves.Circle.evaluate", "scara.planning.curves.Line.evaluate",
-    "scara.planning.curves.SplinePiece.evaluate", "scara.planning.curves.SplinePiece.parameter",
-    "scara.planning.curves.spline_runs", "scara.planning.curves.spline_through",
-}
+KNOWN_GAPS: set[str] = set()
+"""Public callables whose parameters are not documented yet; the test is a strict xfail for them, so
+a fixed entry fails until it is removed from here."""
 
 
 def _public_modules():

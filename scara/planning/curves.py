@@ -27,6 +27,13 @@ class Line:
         self.direction = chord / self.length if self.length > 0 else np.zeros(3)
 
     def evaluate(self, sigma):
+        """Point, unit tangent and curvature vector ``d^2 p / d sigma^2`` at arc lengths ``sigma``, each ``(..., 3)``.
+
+        Parameters
+        ----------
+        sigma : array_like
+            Arc lengths from the start of the curve, m (any shape).
+        """
         sigma = np.asarray(sigma, dtype=float)[..., None]
         p = self.p0 + sigma * self.direction
         return p, np.broadcast_to(self.direction, p.shape), np.zeros_like(p)
@@ -68,6 +75,13 @@ class Circle:
         self.length = self.radius * self.angle
 
     def evaluate(self, sigma):
+        """Point, unit tangent and curvature vector ``d^2 p / d sigma^2`` at arc lengths ``sigma``, each ``(..., 3)``.
+
+        Parameters
+        ----------
+        sigma : array_like
+            Arc lengths from the start of the curve, m (any shape).
+        """
         theta = np.asarray(sigma, dtype=float)[..., None] / self.radius
         c, s = np.cos(theta), np.sin(theta)
         radial = c * self.e1 + s * self.e2
@@ -146,7 +160,13 @@ class SplinePiece:
         return half * (self._speed(nodes) * _GL_W).sum(axis=-1)
 
     def parameter(self, sigma):
-        """Spline parameter ``u`` at arc lengths ``sigma`` (Newton's method on the arc-length integral)."""
+        """Spline parameter ``u`` at arc lengths ``sigma`` (Newton's method on the arc-length integral).
+
+        Parameters
+        ----------
+        sigma : array_like
+            Arc lengths from the start of the curve, m (any shape).
+        """
         sigma = np.clip(np.asarray(sigma, dtype=float), 0.0, self.length)
         k = np.clip(np.searchsorted(self._s, sigma, side="right") - 1, 0, len(self._s) - 2)
         ua, sa = self._u[k], self._s[k]
@@ -161,6 +181,13 @@ class SplinePiece:
         return u
 
     def evaluate(self, sigma):
+        """Point, unit tangent and curvature vector ``d^2 p / d sigma^2`` at arc lengths ``sigma``, each ``(..., 3)``.
+
+        Parameters
+        ----------
+        sigma : array_like
+            Arc lengths from the start of the curve, m (any shape).
+        """
         u = self.parameter(sigma)
         d1, d2 = self.d1(u), self.d2(u)
         speed = np.linalg.norm(d1, axis=-1)[..., None]
@@ -171,7 +198,13 @@ class SplinePiece:
 
 
 def spline_runs(kinds):
-    """Group consecutive spline segments: list of ``(first, last)`` segment indices (inclusive)."""
+    """Group consecutive spline segments: list of ``(first, last)`` segment indices (inclusive).
+
+    Parameters
+    ----------
+    kinds : sequence of str
+        The segments' kinds in order (``"spline"`` for a spline segment).
+    """
     runs, start = [], None
     for j, kind in enumerate(list(kinds) + [None]):
         if kind == "spline" and start is None:
@@ -186,6 +219,13 @@ def spline_through(points, parameter=None):
     """Natural cubic spline through ``points`` (n, 3), parameterised by cumulative chord length.
 
     Returns ``(spline, knots)``.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Points to pass through, m.
+    parameter : array_like, shape (n,), optional
+        The spline parameter at each point (default: cumulative chord length, m).
     """
     points = np.asarray(points, dtype=float)
     if parameter is None:

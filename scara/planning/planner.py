@@ -372,6 +372,11 @@ class Trajectory:
 
         Before the first point's time and after the last one the end-effector rests at its ends
         (any finite time is accepted).
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s (any shape, finite).
+
 
         Returns
         -------
@@ -404,7 +409,13 @@ class Trajectory:
         return TrajectorySample(t=t, p=p, v=v, a=a, phi=phi, phid=phid, phidd=phidd)
 
     def segment_at(self, t):
-        """Index of the segment whose nominal interval holds time ``t`` (float), for error messages."""
+        """Index of the segment whose nominal interval holds time ``t`` (float), for error messages.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        """
         return int(np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.segments) - 1))
 
     def _closest_approach(self, i):
