@@ -39,6 +39,11 @@ def inertia_extremes(P):
     """``B`` at ``cos(theta2) = 1`` and ``-1``: the two matrices that decide definiteness, (2, 4, 4).
 
     ``B(q)`` depends on ``q`` only through ``c = cos(theta2)``, affinely: ``B = B_0 + c B_1``.
+
+    Parameters
+    ----------
+    P : sequence of float
+        The parameter vector of the generated code (:meth:`ScaraParameters.as_array`).
     """
     from . import _generated as _g
 

@@ -42,7 +42,15 @@ _NUMERIC_KINDS = "iuf"
 
 
 def show(value, limit=120):
-    """A short ``repr`` of ``value`` for error messages (long ones cut to ``limit`` characters)."""
+    """A short ``repr`` of ``value`` for error messages (long ones cut to ``limit`` characters).
+
+    Parameters
+    ----------
+    value
+        Any object.
+    limit : int
+        Longest text returned, characters.
+    """
     try:
         text = repr(value)
     except Exception:  # a hostile __repr__ must not hide the real error
@@ -225,6 +233,15 @@ def choice(value, name, options):
 
     Only hashable values of the options' types are compared, so ``1`` never matches ``True`` and
     an array never reaches ``==``.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    options : iterable
+        The accepted values.
     """
     options = tuple(options)
     types = {type(o) for o in options}
@@ -236,7 +253,17 @@ def choice(value, name, options):
 
 
 def int_index(value, name, low=None, high=None):
-    """``value`` as an ``int`` (Python or numpy integer; not bool, not float), optionally in ``[low, high]``."""
+    """``value`` as an ``int`` (Python or numpy integer; not bool, not float), optionally in ``[low, high]``.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    low, high : int, optional
+        Inclusive bounds.
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
         raise ScaraValueError(f"{name} must be an integer, {_got(value)}")
     out = int(value)
@@ -248,7 +275,15 @@ def int_index(value, name, low=None, high=None):
 
 
 def flag(value, name):
-    """``value`` if it is a ``bool`` (or numpy bool), else :class:`ScaraValueError`."""
+    """``value`` if it is a ``bool`` (or numpy bool), else :class:`ScaraValueError`.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise ScaraValueError(f"{name} must be True or False, {_got(value)}")

@@ -171,7 +171,15 @@ def _vector(value, where):
 
 
 def check_reach(reach, name="reach"):
-    """``reach`` as ``(r_min, r_max)`` floats, m: finite, ``0 <= r_min < r_max <= 200``; else PlanningError."""
+    """``reach`` as ``(r_min, r_max)`` floats, m: finite, ``0 <= r_min < r_max <= 200``; else PlanningError.
+
+    Parameters
+    ----------
+    reach : (float, float)
+        The annulus of horizontal distances from the base axis, m.
+    name : str
+        The argument's name in the error message.
+    """
     try:
         r = real_array(reach, name, shape=(2,), nonnegative=True, high=2 * COORD_MAX, unit="m")
     except ScaraValueError as exc:

@@ -218,7 +218,13 @@ def show(lhs, expr, width=DEFAULT_WIDTH, entry="m"):
 
 
 def show_matrix(lhs, matrix, entry="m", width=DEFAULT_WIDTH):
-    """Display :func:`matrix_equations`, one display equation each (a notebook helper)."""
+    """Display :func:`matrix_equations`, one display equation each (a notebook helper).
+
+    Parameters
+    ----------
+    lhs, matrix, entry, width
+        As in :func:`matrix_equations`.
+    """
     from IPython.display import Math, display
 
     for tex in matrix_equations(lhs, matrix, entry, width):

@@ -17,7 +17,13 @@ SHORT = 36
 
 
 def entry_latex(label):
-    """LaTeX of an entry label of :func:`scara.symbolic.report.compare`: ``"b11"`` -> ``b_{11}``."""
+    """LaTeX of an entry label of :func:`scara.symbolic.report.compare`: ``"b11"`` -> ``b_{11}``.
+
+    Parameters
+    ----------
+    label : str
+        A letter and the entry's indices, e.g. ``"b11"``.
+    """
     name, index = label[0], label[1:]
     return f"{name}_{{{index}}}"
 
