@@ -54,6 +54,12 @@ def report_poses(robot, traj, times=REPORT_TIMES):
     return robot.ikine(traj.sample(np.asarray(times, dtype=float)).x)
 
 
+def _at_poses(robot, poses, kinds, scales, task):
+    """Poses as ``(n, 4)``, their ellipsoids for ``task`` and the drawing scales with the defaults filled in."""
+    q = np.atleast_2d(np.asarray(poses, float))
+    return q, ellipsoids_at(robot, q, kinds, task), merged_scales(scales)
+
+
 def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, arm_height=0.8,
                        floor=0.3, elev=28, azim=-120, figsize=style.figsize(0.8), ax=None, robot_alpha=0.45):
     """The manipulability ellipsoids of the positional Jacobian drawn on the robot at several poses (3D).
@@ -91,13 +97,11 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
 
     from .robot import draw_robot
 
-    scales = merged_scales(scales)
-    q = np.atleast_2d(np.asarray(poses, float))
+    q, ells, scales = _at_poses(robot, poses, kinds, scales, "xyz")
     if ax is None:
         fig = plt.figure(figsize=figsize)
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
-    ells = ellipsoids_at(robot, q, kinds, "xyz")
     if traj is not None:
         path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
         ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
@@ -145,12 +149,10 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
 
     from .robot import draw_robot_top, workspace_circle
 
-    scales = merged_scales(scales)
-    q = np.atleast_2d(np.asarray(poses, float))
+    q, ells, scales = _at_poses(robot, poses, kinds, scales, "xy")
     if ax is None:
         fig, ax = plt.subplots(figsize=figsize)
     fig = ax.figure
-    ells = ellipsoids_at(robot, q, kinds, "xy")
     if workspace:
         workspace_circle(ax, robot)
     if traj is not None:
