@@ -143,3 +143,23 @@ def test_an_unexpected_failure_is_a_message_and_the_widget_stays_responsive():
     box.controls["a"].value = 2.0
     assert box.message.value == "" and calls[-1][0] == 2.0
     np.testing.assert_allclose(box.live.artists.get_ydata(), 2.0 * np.linspace(0, 1, 11))
+
+
+def test_no_image_is_sent_before_the_browser_canvas_is_initialized(monkeypatch):
+    """ipympl 0.10 sends the raw RGBA buffer, not a PNG, as an image sent before the browser's model says
+    'initialized'; the browser's image then breaks and the canvas stays 0x0. The helper must send none."""
+    from ipympl import backend_nbagg
+
+    sent = []
+    monkeypatch.setattr(backend_nbagg.Canvas, "send_binary", lambda self, data: sent.append(len(data)))
+    box = live_figure(*_parts([]), threaded=False)
+    box.controls["a"].value = 2.0  # a change before any browser view: a draw request only
+    assert sent == []
+    assert box.live.canvas.syncing_data_url  # still no browser: ipympl's own flag agrees
+    # the constrained layout was computed once anyway: the axes moved from the default subplot box
+    left, bottom, width, height = box.figure.axes[0].get_position().bounds
+    assert left < matplotlib.rcParams["figure.subplot.left"] - 0.01
+    # once the browser has said 'initialized' and asks for a draw, the image goes out
+    box.live.canvas._handle_message(box.live.canvas, {"type": "initialized"}, [])
+    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
+    assert len(sent) == 1 and sent[0] > 0
