@@ -147,10 +147,12 @@ def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
     robot = Scara()
     base = experiments.redundancy(duration=duration, robot=robot)
     kw = style.slider_layout()
+    # k0 last: with the position task its gradient has no null-space component, so moving it changes
+    # nothing (the chapter's point); the controls that change the figure come first
     controls = {
-        "k0": widgets.FloatSlider(k0, min=0.0, max=50.0, step=1.0, description="k0", **kw),
         "kc": widgets.FloatSlider(kc, min=0.0, max=10.0, step=0.1, description="kc [1/s]", **kw),
         "theta4_pref": widgets.FloatSlider(theta4_pref, min=-3.0, max=3.0, step=0.1, description="θ4 pref [rad]", **kw),
+        "k0": widgets.FloatSlider(k0, min=0.0, max=50.0, step=1.0, description="k0", **kw),
     }
 
     def compute(k0, kc, theta4_pref):
