@@ -50,7 +50,7 @@ __all__ = [
     "Goal", "Obstacle", "Field", "GOAL_TOLERANCE", "field_potential", "field_gradient", "check_reachable",
     "stationary_point", "KinematicResult", "run_kinematic", "KINEMATIC_METHODS", "KINEMATIC_GAIN",
     "DLS_DAMPING",
-]  # fmt: skip
+]
 
 GOAL_TOLERANCE = 0.01
 """Distance from the goal within which it counts as reached, m."""
@@ -223,7 +223,7 @@ class Field:
         why = "the goal is no longer a minimum of the field" if not ok else (
             f"the field's minimum moves {shift:.3g} m from the goal (more than GOAL_TOLERANCE / 2 = "
             f"{GOAL_TOLERANCE / 2:g} m)"
-        )  # fmt: skip
+        )
         raise ScaraValueError(
             f"obstacles[{i}] = {self.obstacles[i]!r} sits on the goal {self.goal.position}: at {d[i]:.3g} m from it, "
             f"{why}; move it away or make it narrower"
@@ -348,7 +348,7 @@ def stationary_point(fld, p0, iterations=50, tol=1e-12):
 # --------------------------------------------------------------------------- kinematic planner
 @_jit
 def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q_out, qd_out, x_out,
-                      g_out, w_out):  # fmt: skip
+                      g_out, w_out):
     """The planner's loop; returns ``(status, k)``: 0 done, 1 singular inverse, 2 non-finite, at sample ``k``."""
     n = q_out.shape[0]
     T = np.empty((4, 4))
@@ -481,7 +481,7 @@ class KinematicResult:
 
 
 def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gain=KINEMATIC_GAIN, mass=1.0,
-                  damping=0.0, dls_damping=DLS_DAMPING, switch=0.0, qd0=None):  # fmt: skip
+                  damping=0.0, dls_damping=DLS_DAMPING, switch=0.0, qd0=None):
     """Move the joints along the field without dynamics (module docstring: gradient flow or point mass).
 
     Parameters
@@ -542,7 +542,7 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
     g, w = np.zeros((n, 2)), np.zeros(n)
     P = np.ascontiguousarray(P, dtype=float)
     status, k = _kinematic_kernel(order, np.array(fld.as_array()), q0, qd0, P, dt, gain, mass, damping, lam,
-                                  switch if method == "dls" else 0.0, q, qd, x, g, w)  # fmt: skip
+                                  switch if method == "dls" else 0.0, q, qd, x, g, w)
     m = n if status == 0 else k
     t = np.arange(m) * dt
     msg = "ok"
@@ -552,4 +552,4 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
         msg = f"diverged at t = {k * dt:.4f} s: the state became non-finite"
     x_d = np.tile([*fld.goal.position, x[0, 2], x[0, 3]], (m, 1))
     return KinematicResult(t=t, q=q[:m], qd=qd[:m], x=x[:m], x_d=x_d, gradient=g[:m], manipulability=w[:m],
-                           method=method, order=order, status=msg, dt=dt)  # fmt: skip
+                           method=method, order=order, status=msg, dt=dt)

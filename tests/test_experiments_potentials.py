@@ -16,7 +16,7 @@ from scara.experiments.potentials import (
     obstacle_clearance,
     potential_field,
     potential_kinematic,
-)  # fmt: skip
+)
 from scara.potentials import GOAL_TOLERANCE, stationary_point
 
 
@@ -132,7 +132,7 @@ def test_compensated_gravity_keeps_the_height():
     ({"tolerance": 0.0}, ScaraValueError, "tolerance"),
     ({"duration": -1.0}, ScaraValueError, "duration"),
     ({"q0": [0.0, 1.0]}, ScaraValueError, "q0"),
-])  # fmt: skip
+])
 def test_bad_input_refused(kwargs, error, match):
     with pytest.raises(error, match=match):
         potential_field(**kwargs)

@@ -16,7 +16,7 @@ from scara.potentials import (
     field_potential,
     run_kinematic,
     stationary_point,
-)  # fmt: skip
+)
 from scara.sim.fields import environment_params, potential_environment
 
 FIELD = Field(Goal((-0.5, 0.55)), (Obstacle((0.45, 0.05), 0.15, 15.0), Obstacle((0.05, 0.4), 0.12, 15.0)))
@@ -30,7 +30,7 @@ def points():
 def test_gradient_matches_central_differences(points):
     h = 1e-6
     fd = np.stack([(FIELD.potential(points + h * e) - FIELD.potential(points - h * e)) / (2 * h) for e in np.eye(2)],
-                  axis=-1)  # fmt: skip
+                  axis=-1)
     # central differences: truncation ~ h^2 |U'''| (< 1e-8 N here) plus round-off ~ 1e-16 |U| / h (< 1e-8 N)
     assert np.abs(FIELD.gradient(points) - fd).max() < 1e-7
     assert np.abs(FIELD.gradient(points)).max() > 1.0  # the points do feel the field
@@ -39,7 +39,7 @@ def test_gradient_matches_central_differences(points):
 def test_hessian_matches_differences_of_the_gradient(points):
     h = 1e-6
     fd = np.stack([(FIELD.gradient(points + h * e) - FIELD.gradient(points - h * e)) / (2 * h) for e in np.eye(2)],
-                  axis=-1)  # fmt: skip
+                  axis=-1)
     H = FIELD.hessian(points)
     assert np.abs(H - fd).max() < 1e-5
     assert np.abs(H - np.swapaxes(H, -1, -2)).max() < 1e-12
@@ -73,7 +73,7 @@ def test_force_is_minus_gradient_minus_damping():
 
 @pytest.mark.parametrize("kind", [Goal, Obstacle])
 @pytest.mark.parametrize("field_name, value", [("spread", 0.0), ("spread", -0.1), ("height", 0.0), ("height", -2.0),
-                                                ("spread", float("nan"))])  # fmt: skip
+                                                ("spread", float("nan"))])
 def test_non_positive_spread_or_height_refused(kind, field_name, value):
     with pytest.raises(ScaraValueError, match=rf"{kind.__name__}\.{field_name}.*{value!r}"):
         kind((0.0, 0.5), **{field_name: value})
@@ -169,6 +169,6 @@ def test_plain_inverse_stops_at_an_exact_singularity(robot):
 def test_kinematic_bad_input(robot):
     q0 = robot.ikine([0.6, 0.0, 0.5, 0.0])
     for kw, name in (({"method": "pinv"}, "method"), ({"order": 3}, "order"), ({"gain": 0.0}, "gain"),
-                     ({"dls_damping": -1.0}, "dls_damping"), ({"damping": -1.0}, "damping")):  # fmt: skip
+                     ({"dls_damping": -1.0}, "dls_damping"), ({"damping": -1.0}, "damping")):
         with pytest.raises(ScaraValueError, match=name):
             run_kinematic(FIELD, q0, robot.P, **kw)

@@ -19,7 +19,7 @@ def test_plane_validation():
     assert Plane(normal=(0, 3, 4)).normal == pytest.approx((0.0, 0.6, 0.8))
     for kw, word in [({"stiffness": 0.0}, "stiffness"), ({"stiffness": -5.0}, "stiffness"),
                      ({"normal": (0, 0, 0)}, "normal"), ({"damping": -1.0}, "damping"),
-                     ({"point": (1, 2)}, "point"), ({"stiffness": np.nan}, "stiffness")]:  # fmt: skip
+                     ({"point": (1, 2)}, "point"), ({"stiffness": np.nan}, "stiffness")]:
         with pytest.raises(ScaraValueError, match=word):
             Plane(**kw)
 

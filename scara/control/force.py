@@ -55,7 +55,7 @@ __all__ = [
     "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
     "normal_loop", "closed_loop", "closed_loop_poles", "design_pi", "design_velocity_gain",
     "payload_force_error", "predicted_force", "WORK_SIZE", "LOOPS",
-]  # fmt: skip
+]
 
 WORK_SIZE = CORE_WORK + 4
 """Scratch of the laws: the core's and the task acceleration (4)."""
@@ -216,11 +216,11 @@ def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
         return Controller(
             name="force_position_loop", law=position_loop_law, gains=flat, model=_model(model),
             state0=np.zeros(5), work_size=WORK_SIZE, extras=_x_i,
-        )  # fmt: skip
+        )
     return Controller(
         name="force_velocity_loop", law=velocity_loop_law, gains=flat, model=_model(model), state0=np.zeros(0),
         work_size=WORK_SIZE,
-    )  # fmt: skip
+    )
 
 
 def _axis_values(gains, plane):

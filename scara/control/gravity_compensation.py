@@ -48,4 +48,4 @@ def controller(model=None):
     return Controller(
         name="gravity_compensation", law=gravity_compensation_law, gains=np.zeros(0),
         model=np.array(model.as_array()), state0=np.zeros(0), work_size=WORK_SIZE,
-    )  # fmt: skip
+    )

@@ -36,7 +36,7 @@ from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
 __all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
-           "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]  # fmt: skip
+           "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]
 
 WORK_SIZE = CORE_WORK + 4
 """Scratch of the law: the core's and the task acceleration (4)."""
@@ -106,7 +106,7 @@ def controller(gains=None, model=None):
     return Controller(
         name="impedance", law=impedance_law, gains=gains.as_array(), model=np.array(model.as_array()),
         state0=np.zeros(0), work_size=WORK_SIZE,
-    )  # fmt: skip
+    )
 
 
 def normal_axis(plane):
@@ -181,7 +181,7 @@ def contact_step_info(gains=None, plane=None, depth=0.01):
         "final": float(control.dcgain(tf) * depth), "rise_time": float(info["RiseTime"]),
         "overshoot": float(info["Overshoot"]), "peak_time": float(info["PeakTime"]), "omega_n": float(wn),
         "zeta": float(den[1] / (2 * np.sqrt(den[0] * den[2]))), "poles": np.roots(den),
-    }  # fmt: skip
+    }
 
 
 def closed_loop_energy(gains, x_d, x, xd, plane=None):

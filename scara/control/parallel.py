@@ -115,4 +115,4 @@ def controller(gains=None, f_d=(0.0, 0.0, 40.0), model=None, feedforward=False):
     return Controller(
         name="parallel", law=parallel_law, gains=flat, model=_model(model), state0=np.zeros(4),
         work_size=WORK_SIZE, extras=_x_i,
-    )  # fmt: skip
+    )

@@ -15,6 +15,7 @@ algorithms); the functions return results and never draw.
 ((2001, 4), (2001, 4))
 """
 
+from .force_control import TipDrag, force_control, impedance_control, parallel_force_position
 from .inverse_kinematics import (
     BOOK_GAINS,
     INITIAL_ERROR,
@@ -36,7 +37,6 @@ from .joint_control import (
     robust_rho_sweep,
     tracking_error_norm,
 )
-from .force_control import TipDrag, force_control, impedance_control, parallel_force_position
 from .potentials import Chase, potential_field, potential_kinematic
 from .warmup import warm_up
 

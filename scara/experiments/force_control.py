@@ -50,7 +50,7 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
         point=d.point if plane_point is None else plane_point,
         normal=d.normal if plane_normal is None else plane_normal,
         stiffness=d.stiffness if K_e is None else K_e, damping=d.damping if D_e is None else D_e,
-    )  # fmt: skip
+    )
 
 
 def contact_plant(plane, payload=0.0):
@@ -158,7 +158,7 @@ def _run(ctrl, plane, payload, dt, duration, reference, q0, qd0):
     if q0 is None:
         q0 = surface_start(reference[1], plane)
     r = simulate(ctrl, contact_plant(plane, payload), reference=reference, dt=dt, duration=duration, q0=q0,
-                 qd0=qd0)  # fmt: skip
+                 qd0=qd0)
     return replace(r, extras={**r.extras, "f_e": contact_force(r)})
 
 
@@ -168,7 +168,7 @@ def _pick(cls, **given):
 
 
 def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_normal=None, K_e=None, D_e=None,
-                      payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):  # fmt: skip
+                      payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):
     """Impedance control along the report's path against the plane (report Fig. 15 and its video).
 
     Parameters
@@ -204,7 +204,7 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
 
 def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
                   K_F=None, plane_point=None, plane_normal=None, K_e=None, D_e=None, payload=0.0, dt=1e-3,
-                  duration=30.0, reference=None, q0=None, qd0=None, check=True):  # fmt: skip
+                  duration=30.0, reference=None, q0=None, qd0=None, check=True):
     """Direct force control against the plane, inner position or velocity loop (report Figs. 16-17).
 
     Parameters
@@ -250,7 +250,7 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
 
 def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
                             feedforward=False, project=True, plane_point=None, plane_normal=None, K_e=None, D_e=None,
-                            payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):  # fmt: skip
+                            payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):
     """Parallel force/position control: the force along the normal, the path along the plane (Figs. 18-19).
 
     Parameters
@@ -319,7 +319,7 @@ class TipDrag:
     """Annulus (m) the hand's point is kept in, inside the workspace and away from its singular rims."""
 
     def __init__(self, M_d=None, K_D=None, K_P=None, spring=2000.0, max_force=150.0, dt=1e-3, chunk=0.04,
-                 rest=None):  # fmt: skip
+                 rest=None):
         for name, v in (("spring", spring), ("max_force", max_force), ("dt", dt), ("chunk", chunk)):
             if not (np.isfinite(v) and v > 0):
                 raise ScaraValueError(f"{name} must be finite and > 0, got {v!r}")
@@ -405,7 +405,7 @@ class TipDrag:
         p = np.zeros(5) if self.target is None else np.r_[self.target, self.spring, self.max_force]
         plant = Plant(environment=point_spring, environment_params=p)
         r = simulate(self._controller, plant, reference=reference, dt=self.dt, duration=float(reference[0][-1]),
-                     q0=self.q, qd0=self.qd)  # fmt: skip
+                     q0=self.q, qd0=self.qd)
         self.q = r.q[-1].copy()
         self.qd = r.qd[-1].copy()
         t0 = self.t

@@ -40,7 +40,7 @@ from ..potentials import (
     check_reachable,
     run_kinematic,
     stationary_point,
-)  # fmt: skip
+)
 from ..robot import Scara
 from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
@@ -181,7 +181,7 @@ def _derived(robot, fld, q, qd, x):
 def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], damping=DAMPING, goal_spread=None,
                     goal_height=None, start=START, elbow=1, q0=None, qd0=None, duration=20.0, dt=1e-3,
                     substeps=SUBSTEPS, gravity="compensated", stop=True, tolerance=GOAL_TOLERANCE,
-                    local_minimum=None, payload=0.0, robot=None):  # fmt: skip
+                    local_minimum=None, payload=0.0, robot=None):
     """The robot in a potential field: gravity compensated, pushed by ``-grad U - D pd`` through ``J^T``.
 
     Parameters
@@ -276,7 +276,7 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
         ref[:, 12:16] = x_goal
         try:
             r = simulate(ctrl, plant, (np.arange(n) * dt, ref), dt=dt, substeps=substeps, duration=length, q0=q,
-                         qd0=qd)  # fmt: skip
+                         qd0=qd)
         except SimulationDiverged as err:
             parts.append((t0, err.result))
             status = f"diverged at t = {t0 + err.time:.4f} s" + err.result.status.partition(":")[2]
@@ -306,7 +306,7 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
                 status = (f"stopped at t = {stop_k * dt:.3f} s: {what} at ({p[0]:.3f}, {p[1]:.3f}) m, "
                           f"{d['goal_distance'][i]:.3f} m from the goal; the gradient's norm "
                           f"({d['gradient_norm'][i]:.3g} N) and the speed stayed below "
-                          f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")  # fmt: skip
+                          f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")
             break
         carry = run[-1] - 1 if trapped[-1] else 0  # the last sample is the next chunk's first
         first += n - 1
@@ -329,7 +329,7 @@ def _assemble(robot, fld, parts, plant, gravity, name, status, outcome, stop_k, 
     extras["potential"] = fld.potential(cat["x"][:, :2])
     extras["kinetic"] = np.reshape(heavy.kinetic_energy(cat["q"], cat["qd"]), m)
     extras["gravity_energy"] = (np.reshape(heavy.potential_energy(cat["q"]), m) if gravity == "felt"
-                                else np.zeros(m))  # fmt: skip
+                                else np.zeros(m))
     extras["energy"] = extras["kinetic"] + extras["potential"] + extras["gravity_energy"]
     c = np.array([o.position for o in fld.obstacles]).reshape(-1, 2)
     extras["obstacle_distance"] = np.linalg.norm(cat["x"][:, None, :2] - c[None], axis=2)
@@ -362,7 +362,7 @@ def obstacle_clearance(result):
 def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], method="dls", order=1,
                         goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, duration=10.0, dt=1e-3,
                         gain=KINEMATIC_GAIN, mass=1.0, damping=0.0, dls_damping=DLS_DAMPING, switch=0.0,
-                        robot=None):  # fmt: skip
+                        robot=None):
     """The kinematic variant: joints moved by ``J^#`` of the field's velocity (or acceleration) command.
 
     Parameters as :func:`potential_field` and :func:`scara.potentials.run_kinematic` (``method``
@@ -378,7 +378,7 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     check_reachable(fld.goal.position, robot.reach, "goal")
     q = _start(robot, start, elbow, q0)
     return run_kinematic(fld, q, robot.P, method=method, order=order, dt=dt, duration=duration, gain=gain,
-                         mass=mass, damping=damping, dls_damping=dls_damping, switch=switch)  # fmt: skip
+                         mass=mass, damping=damping, dls_damping=dls_damping, switch=switch)
 
 
 CHASE_MASS = 10.0
@@ -443,7 +443,7 @@ class Chase:
 
     def __init__(self, goal=(0.3, 0.6), obstacles=(), model="kinematic", damping=0.0, dls=True, mass=CHASE_MASS,
                  switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, dt=1e-3,
-                 robot=None):  # fmt: skip
+                 robot=None):
         if model not in CHASE_MODELS:
             raise ScaraValueError(f"model must be one of {CHASE_MODELS}, got {model!r}")
         self.robot = Scara() if robot is None else robot
@@ -484,12 +484,12 @@ class Chase:
             plant = field_plant(self.field, self.damping, params=self.robot.params)
             ref = np.zeros((n + 1, 24))
             r = simulate(self.ctrl, plant, (np.arange(n + 1) * self.dt, ref), dt=self.dt, duration=n * self.dt,
-                         q0=self.q, qd0=self.qd)  # fmt: skip
+                         q0=self.q, qd0=self.qd)
             q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
         else:
             r = run_kinematic(self.field, self.q, self.robot.P, method="dls" if self.dls else "inverse", order=2,
                               dt=self.dt, duration=n * self.dt, mass=self.mass, damping=self.damping,
-                              switch=self.switch, qd0=self.qd)  # fmt: skip
+                              switch=self.switch, qd0=self.qd)
             q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
             if r.status != "ok":
                 self.message = r.status

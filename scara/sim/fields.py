@@ -57,4 +57,4 @@ def environment_params(fld, damping=0.0):
 def field_plant(fld, damping=0.0, **plant_args):
     """A :class:`Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``."""
     return Plant(environment=potential_environment, environment_params=environment_params(fld, damping),
-                 **plant_args)  # fmt: skip
+                 **plant_args)

@@ -17,7 +17,7 @@ __all__ = [
     "TORQUE_CMAP", "plot_contact_force", "plot_force_tracking", "plot_free_directions", "impedance_animation",
     "drag_animation", "impedance_live", "force_live", "stiffness_slider", "integral_gain_slider", "drag_live",
     "TipDragFigure",
-]  # fmt: skip
+]
 
 TORQUE_CMAP = "cividis"
 """Colormap of the joints' torque magnitude (sequential, colour-blind safe)."""
@@ -44,7 +44,7 @@ def plot_contact_force(result, tlim=None, prediction=None, figsize=None):
 
     fig, ax = plt.subplots(figsize=figsize or style.figsize(0.36), layout="constrained")
     ax.plot(result.t, np.linalg.norm(result.extras["f_e"], axis=1), color=style.CONTROLLER_COLORS["impedance"],
-            label="simulation")  # fmt: skip
+            label="simulation")
     if prediction is not None:
         ax.plot(*prediction, "--", color=style.REFERENCE_COLOR, lw=1.0, label="second-order prediction")
         ax.legend(fontsize=style.SMALL_FONT)
@@ -86,7 +86,7 @@ def plot_force_tracking(results, labels=None, f_d=40.0, tlim=None, predictions=N
         ax.plot(r.t, _fz(r), color=c, label=lab)
         if predictions is not None and predictions[i] is not None:
             ax.plot(*predictions[i], "--", color=style.REFERENCE_COLOR, lw=0.9,
-                    label="python-control step response" if i == 0 else None)  # fmt: skip
+                    label="python-control step response" if i == 0 else None)
     ax.set(xlabel="t [s]", ylabel=r"$f_{e,z}$ [N]")
     if tlim is not None:
         ax.set_xlim(*tlim)
@@ -180,9 +180,9 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     arm["joints"].set_visible(False)  # the torque-coloured markers below take their place
     pts = _joint_points(robot, result.q[0])
     joints = ax.scatter(*pts.T, c=tau[0], cmap=TORQUE_CMAP, vmin=0, vmax=1, s=90, depthshade=False, zorder=10,
-                        edgecolors=style.ROBOT_COLOR)  # fmt: skip
+                        edgecolors=style.ROBOT_COLOR)
     fig.colorbar(joints, ax=ax, shrink=0.5, location="bottom", pad=0.02,
-                 label=r"joint torque $|\tau_i| / \max_t|\tau_i|$")  # fmt: skip
+                 label=r"joint torque $|\tau_i| / \max_t|\tau_i|$")
     ax.set(xlim=(0, 0.9), ylim=(-0.6, 0.7), zlim=(0.3, 0.9), xlabel="x [m]", ylabel="y [m]", zlabel="z [m]",
            xticks=(0, 0.4, 0.8), yticks=(-0.5, 0, 0.5), zticks=(0.4, 0.6, 0.8))  # few labels: faster frames
     ax.view_init(elev=18, azim=-60)
@@ -265,9 +265,9 @@ def _slider(kind, description, value, lo, hi, step=None):
     kw = style.slider_layout()
     if kind == "log":
         return widgets.FloatLogSlider(value=value, min=np.log10(lo), max=np.log10(hi), description=description,
-                                      readout_format=".3g", **kw)  # fmt: skip
+                                      readout_format=".3g", **kw)
     return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=description, readout_format=".3f",
-                               **kw)  # fmt: skip
+                               **kw)
 
 
 def _decimate(t, y):
@@ -293,7 +293,7 @@ def impedance_live(duration=30.0):
         "K_P": _slider("log", "K_P [N/m]", g.K_P, 100.0, 20000.0),
         "K_e": _slider("log", "K_e [N/m]", p.stiffness, 500.0, 100000.0),
         "height": _slider("lin", "plane z [m]", p.point[2], 0.45, 0.66, 0.005),
-    }  # fmt: skip
+    }
 
     def compute(M_d, K_D, K_P, K_e, height):
         point = (p.point[0], p.point[1], height)
@@ -337,9 +337,9 @@ def force_live(duration=3.0):
         "K_F": _slider("log", "K_F [m/N]", vg.K_F, 1e-5, 2e-3),
         "K_e": _slider("log", "K_e [N/m]", p.stiffness, 500.0, 100000.0),
         "payload": _slider("lin", "payload [kg]", 0.0, 0.0, 8.0, 0.5),
-    }  # fmt: skip
+    }
     applies = {"k_F": lambda v: v["loop"] == "position", "k_I": lambda v: v["loop"] == "position",
-               "K_F": lambda v: v["loop"] == "velocity"}  # fmt: skip
+               "K_F": lambda v: v["loop"] == "velocity"}
 
     def compute(loop, k_F, k_I, K_F, K_e, payload):
         gains = dict(k_F=k_F, k_I=k_I) if loop == "position" else dict(K_F=K_F)
@@ -447,11 +447,11 @@ class TipDragFigure:
         controls = {
             "M_d": _slider("log", "M_d [kg]", g.M_d, 1.0, 100.0), "K_D": _slider("log", "K_D [N s/m]", g.K_D, 10, 3000),
             "K_P": _slider("log", "K_P [N/m]", g.K_P, 50.0, 20000.0),
-        }  # fmt: skip
+        }
         self.tip_text = widgets.HTML(value="")
         self.tip_text.add_class("scara-drag-tip")
         self.live = live_figure(self._compute, self._draw, self._update, controls, figsize=(5.0, 4.4),
-                                title="drag the tip: press, move, release")  # fmt: skip
+                                title="drag the tip: press, move, release")
         self.widget = widgets.VBox([self.live, self.tip_text])
         self.widget.add_class("scara-drag")
         canvas = self.live.figure.canvas
@@ -488,7 +488,7 @@ class TipDragFigure:
         zeta = g[4] / (2 * np.sqrt(g[0] * K))
         self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
                              f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
-                             f"tip goes {drag.spring / K:.0%} of the way")  # fmt: skip
+                             f"tip goes {drag.spring / K:.0%} of the way")
         self._redraw()
 
     def _redraw(self):

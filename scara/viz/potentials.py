@@ -289,16 +289,16 @@ def field_live(config=0):
         "goal_spread": widgets.FloatSlider(g0.spread, min=0.2, max=1.2, step=0.05, description="goal spread [m]", **kw),
         "goal_height": widgets.FloatSlider(g0.height, min=5.0, max=100.0, step=5.0, description="goal depth [J]", **kw),
         "obstacle_spread": widgets.FloatSlider(1.0, min=0.5, max=2.0, step=0.1, description="obstacle spreads ×",
-                                               **kw),  # fmt: skip
+                                               **kw),
         "obstacle_height": widgets.FloatSlider(1.0, min=0.2, max=3.0, step=0.1, description="obstacle heights ×",
-                                               **kw),  # fmt: skip
+                                               **kw),
         "damping": widgets.FloatSlider(ep.DAMPING, min=0.0, max=80.0, step=5.0, description="damping [N s/m]", **kw),
     }
 
     def compute(goal_spread, goal_height, obstacle_spread, obstacle_height, damping):
         obstacles = [(x, y, s * obstacle_spread, h * obstacle_height) for x, y, s, h in c["obstacles"]]
         r = ep.potential_field(goal=c["goal"], obstacles=obstacles, start=c["start"], goal_spread=goal_spread,
-                               goal_height=goal_height, damping=damping, dt=2e-3)  # fmt: skip
+                               goal_height=goal_height, damping=damping, dt=2e-3)
         return r, r.status
 
     return _ready(live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45)))
@@ -398,7 +398,7 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
     kw = style.slider_layout()
     controls = {
         "model": widgets.Dropdown(options=list(ep.CHASE_MODELS), value="kinematic", description="model",
-                                  style=style.SLIDER_STYLE),  # fmt: skip
+                                  style=style.SLIDER_STYLE),
         "dls": widgets.Checkbox(value=True, description="DLS switch near singularities"),
         "damping": widgets.FloatSlider(0.0, min=0.0, max=40.0, step=2.0, description="damping [N s/m]", **kw),
     }
@@ -407,7 +407,7 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
         return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
 
     box = live_figure(compute, _draw_chase, _update_chase, controls,
-                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))  # fmt: skip
+                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
     arts = box.live.artists
     canvas = box.figure.canvas
     timer = canvas.new_timer(interval=int(round(1000 * piece)))
@@ -425,7 +425,7 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
         update_robot(arts["robot"], chase.robot, chase.q)
         d = float(np.hypot(*(x[-1, :2] - chase.goal)))
         text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
-                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")  # fmt: skip
+                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
         if chase.message:
             text += f"; {chase.message}"
         box.message.value = f"<span>{html.escape(text)}</span>"

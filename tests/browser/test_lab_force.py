@@ -35,7 +35,7 @@ def _state(page, box):
     t = re.search(rf"t = {_NUMBER} s", text)
     assert tip and t, f"unexpected text in the drag line: {text!r}"
     return (np.array([float(tip[1]), float(tip[2])]), None if hand is None else np.array([float(hand[1]),
-            float(hand[2])]), float(t[1]))  # fmt: skip
+            float(hand[2])]), float(t[1]))
 
 
 def _wait_settled(page, box, timeout=20.0):
