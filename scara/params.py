@@ -39,6 +39,11 @@ def inertia_extremes(P):
     """``B`` at ``cos(theta2) = 1`` and ``-1``: the two matrices that decide definiteness, (2, 4, 4).
 
     ``B(q)`` depends on ``q`` only through ``c = cos(theta2)``, affinely: ``B = B_0 + c B_1``.
+
+    Parameters
+    ----------
+    P : sequence of float
+        The parameter vector of the generated code (:meth:`ScaraParameters.as_array`).
     """
     from . import _generated as _g
 
@@ -151,9 +156,11 @@ class ScaraParameters:
 
     def __post_init__(self):
         for name in ("a1", "a2"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=LENGTH_MIN, high=LENGTH_MAX, unit="m"))
+            length = real_scalar(getattr(self, name), name, low=LENGTH_MIN, high=LENGTH_MAX, unit="m")
+            object.__setattr__(self, name, length)
         for name in ("l1", "l2", "l3", "l4"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name, low=-LENGTH_MAX, high=LENGTH_MAX, unit="m"))
+            offset = real_scalar(getattr(self, name), name, low=-LENGTH_MAX, high=LENGTH_MAX, unit="m")
+            object.__setattr__(self, name, offset)
         object.__setattr__(self, "g0", real_scalar(self.g0, "g0", nonnegative=True, high=G0_MAX, unit="m/s^2"))
         for name, top in _FOURS.items():
             values = real_array(getattr(self, name), name, shape=(4,), nonnegative=True, high=top)
@@ -177,7 +184,13 @@ class ScaraParameters:
         return self._array
 
     def replace(self, **changes):
-        """A copy with some fields changed, e.g. ``p.replace(g0=0.0)``."""
+        """A copy with some fields changed, e.g. ``p.replace(g0=0.0)``.
+
+        Parameters
+        ----------
+        **changes
+            Field names of :class:`ScaraParameters` and their new values (validated as by the constructor).
+        """
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
             raise ScaraValueError(f"unknown ScaraParameters field(s) {unknown}; fields are {self.field_names()}")
@@ -188,6 +201,11 @@ class ScaraParameters:
 
         A point mass on the joint-4 axis adds to the wrist's mass and, on that axis, nothing to its
         inertia. The report's experiments hang an unknown 4 kg payload this way.
+
+        Parameters
+        ----------
+        mass : float
+            Payload mass, kg (>= 0).
         """
         mass = real_scalar(mass, "mass", nonnegative=True, high=MASS_MAX, unit="kg")
         m_l = self.m_l[:3] + (self.m_l[3] + mass,)

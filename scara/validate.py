@@ -42,7 +42,15 @@ _NUMERIC_KINDS = "iuf"
 
 
 def show(value, limit=120):
-    """A short ``repr`` of ``value`` for error messages (long ones cut to ``limit`` characters)."""
+    """A short ``repr`` of ``value`` for error messages (long ones cut to ``limit`` characters).
+
+    Parameters
+    ----------
+    value
+        Any object.
+    limit : int
+        Longest text returned, characters.
+    """
     try:
         text = repr(value)
     except Exception:  # a hostile __repr__ must not hide the real error
@@ -152,11 +160,12 @@ def _shape_ok(shape, spec):
 
 
 def _spec_text(spec):
-    return "(" + ", ".join("..." if s is Ellipsis else "N" if s is None else str(s) for s in spec) + ("," if len(spec) == 1 else "") + ")"
+    items = ", ".join("..." if s is Ellipsis else "N" if s is None else str(s) for s in spec)
+    return "(" + items + ("," if len(spec) == 1 else "") + ")"
 
 
 def real_array(value, name, shape=None, *, positive=False, nonnegative=False, low=None, high=None, allow_bool=False,
-               unit="", min_size=None):  # fmt: skip
+               unit="", min_size=None):
     """``value`` as a finite float ``ndarray`` of the given shape, else :class:`ScaraValueError`.
 
     Parameters
@@ -187,12 +196,15 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     try:
         a = np.asarray(value)
     except (TypeError, ValueError, OverflowError):
-        raise ScaraValueError(f"{name} must be an array of real numbers (a regular nest of lists), {_got(value)}") from None
+        raise ScaraValueError(
+            f"{name} must be an array of real numbers (a regular nest of lists), {_got(value)}"
+        ) from None
     kind = a.dtype.kind
     if kind == "O":
         flat = a.ravel().tolist() if a.ndim else [a[()]]
         for v in flat:
-            if isinstance(v, (bool, np.bool_)) and not allow_bool or not isinstance(v, (numbers.Real, np.integer, np.floating)):
+            real = isinstance(v, (numbers.Real, np.integer, np.floating))
+            if isinstance(v, (bool, np.bool_)) and not allow_bool or not real:
                 raise ScaraValueError(f"{name} must contain only real numbers, found {show(v)} ({type(v).__name__})")
         try:
             a = a.astype(float)
@@ -221,6 +233,15 @@ def choice(value, name, options):
 
     Only hashable values of the options' types are compared, so ``1`` never matches ``True`` and
     an array never reaches ``==``.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    options : iterable
+        The accepted values.
     """
     options = tuple(options)
     types = {type(o) for o in options}
@@ -232,7 +253,17 @@ def choice(value, name, options):
 
 
 def int_index(value, name, low=None, high=None):
-    """``value`` as an ``int`` (Python or numpy integer; not bool, not float), optionally in ``[low, high]``."""
+    """``value`` as an ``int`` (Python or numpy integer; not bool, not float), optionally in ``[low, high]``.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    low, high : int, optional
+        Inclusive bounds.
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
         raise ScaraValueError(f"{name} must be an integer, {_got(value)}")
     out = int(value)
@@ -244,7 +275,15 @@ def int_index(value, name, low=None, high=None):
 
 
 def flag(value, name):
-    """``value`` if it is a ``bool`` (or numpy bool), else :class:`ScaraValueError`."""
+    """``value`` if it is a ``bool`` (or numpy bool), else :class:`ScaraValueError`.
+
+    Parameters
+    ----------
+    value
+        The argument as given.
+    name : str
+        Its name, for the error message.
+    """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise ScaraValueError(f"{name} must be True or False, {_got(value)}")

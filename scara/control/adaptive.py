@@ -17,10 +17,10 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from .. import _numba_cache  # first: chooses where numba caches
 from numba import njit
 
 from .. import _generated as _g
+from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import regressor, regressor_base
 from ..errors import ScaraValueError
 from ._checks import check_model, positive_vector
@@ -36,7 +36,7 @@ __all__ = [
     "controller",
     "excitation",
     "initial_estimate",
-]  # fmt: skip
+]
 
 PARAMETERS = {"base": len(_g.BASE_NAMES), "full": len(_g.PI_NAMES)}
 """Number of adapted parameters of each parameter set."""
@@ -248,7 +248,7 @@ def _spectral_radius(c, Y, Binv, gains, kinv, dt):
 
 
 def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, parameters="base", samples=60,
-                          c_max=1e8):  # fmt: skip
+                          c_max=1e8):
     """Largest factor ``c`` on the adaptation (``K_pi -> K_pi / c``) keeping the sampled loop stable.
 
     A discrete-time bound: at ``samples`` points of the path the loop is linearised with the
