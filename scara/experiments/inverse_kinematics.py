@@ -256,7 +256,7 @@ def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0,
     """
     offset = real_scalar(offset, "offset", unit="m")
     duration = real_scalar(duration, "duration", positive=True, unit="s")
-    gains = _gains("dls", K=K, damping=damping)
+    gains = book_gains("dls", K=K, damping=damping)
     robot = _robot(robot)
     traj = plan([PathPoint(0.0, (0.3, offset, height)), PathPoint(duration, (-0.3, offset, height))], [0])
     t = np.arange(int(round(duration / dt)) + 1) * dt
