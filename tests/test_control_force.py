@@ -5,7 +5,7 @@ import pytest
 
 from scara.control import force, impedance, parallel
 from scara.errors import ScaraValueError
-from scara.experiments import force_control as fc
+from scara.experiments import interaction as fc
 from scara.robot import Scara
 from scara.sim import simulate
 from scara.sim.contact import Plane

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from scara.errors import ScaraValueError
-from scara.experiments import force_control as fc
+from scara.experiments import interaction as fc
 from scara.sim.contact import Plane, plane_environment, plane_force
 
 

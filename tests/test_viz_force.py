@@ -9,7 +9,7 @@ from types import SimpleNamespace  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from scara.experiments import force_control as fc  # noqa: E402
+from scara.experiments import interaction as fc  # noqa: E402
 from scara.viz import force as vf  # noqa: E402
 
 

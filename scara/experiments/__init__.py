@@ -5,7 +5,7 @@ algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
-* :mod:`scara.experiments.force_control`: impedance, direct force and parallel force/position control;
+* :mod:`scara.experiments.interaction`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
 * :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
 
@@ -15,7 +15,7 @@ algorithms); the functions return results and never draw.
 ((2001, 4), (2001, 4))
 """
 
-from .force_control import TipDrag, force_control, impedance_control, parallel_force_position
+from .interaction import TipDrag, force_control, impedance_control, parallel_force_position
 from .inverse_kinematics import (
     BOOK_GAINS,
     INITIAL_ERROR,

@@ -32,7 +32,7 @@ def warm_up():
     run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
     from .. import sim
     from . import potentials
-    from .force_control import force_control, impedance_control, parallel_force_position
+    from .interaction import force_control, impedance_control, parallel_force_position
 
     sim.warm_up()
     for loop in ("position", "velocity"):

@@ -1,6 +1,6 @@
 """Figures of the force-control chapter (report section 8): contact forces, the video, widgets, the drag.
 
-Draws what :mod:`scara.experiments.force_control` returns; computes nothing a test should check. The
+Draws what :mod:`scara.experiments.interaction` returns; computes nothing a test should check. The
 joints of the animations are coloured by the magnitude of their torque with ``cividis``, a sequential
 colormap readable with the common colour-vision deficiencies (dark blue for little, yellow for much;
 no green-to-red scale).
@@ -145,7 +145,7 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     Parameters
     ----------
     result : SimResult
-        An :func:`~scara.experiments.force_control.impedance_control` run.
+        An :func:`~scara.experiments.interaction.impedance_control` run.
     plane : scara.sim.contact.Plane
     every : float
         Time between frames, s.
@@ -217,7 +217,7 @@ def drag_animation(record, rest, fps=20, figsize=None):
     Parameters
     ----------
     record : dict
-        From :func:`scara.experiments.force_control.recorded_drag`.
+        From :func:`scara.experiments.interaction.recorded_drag`.
     rest : 4 floats
         The rest pose held by the impedance, m and rad.
     fps : int
@@ -284,7 +284,7 @@ def impedance_live(duration=30.0):
         Simulated time, s.
     """
     from ..control import impedance
-    from ..experiments import force_control as fc
+    from ..experiments import interaction as fc
     from .widgets import live_figure
 
     g, p = impedance.Gains(), fc.make_plane()
@@ -326,7 +326,7 @@ def force_live(duration=3.0):
     import ipywidgets as widgets
 
     from ..control import force
-    from ..experiments import force_control as fc
+    from ..experiments import interaction as fc
     from .widgets import live_figure
 
     pg, vg, p = force.PositionLoopGains(), force.VelocityLoopGains(), fc.make_plane()
@@ -378,7 +378,7 @@ def stiffness_slider(values=(1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 50000.0),
         Time shown, s.
     """
     from ..control import impedance
-    from ..experiments import force_control as fc
+    from ..experiments import interaction as fc
     from .widgets import static_slider
 
     def draw(K_e):
@@ -403,7 +403,7 @@ def integral_gain_slider(values=(0.0, 3e-4, 1e-3, 2.4e-3, 5e-3, 1e-2), duration=
         Time shown, s.
     """
     from ..control import force
-    from ..experiments import force_control as fc
+    from ..experiments import interaction as fc
     from .widgets import static_slider
 
     def draw(k_I):
@@ -420,7 +420,7 @@ def integral_gain_slider(values=(0.0, 3e-4, 1e-3, 2.4e-3, 5e-3, 1e-2), duration=
 class TipDragFigure:
     """Drag the tip with the mouse in a live figure (Jupyter with ipympl); sliders change the impedance.
 
-    Press anywhere in the top view: a rubber band (:class:`~scara.experiments.force_control.TipDrag`'s
+    Press anywhere in the top view: a rubber band (:class:`~scara.experiments.interaction.TipDrag`'s
     spring) ties the tip to the pointer while the robot under impedance control is simulated, a chunk for
     the wall-clock time since the last one; release, and the impedance brings the tip back to rest.
     ``widget`` holds the live figure (class ``scara-live``) and, below it, the tip's position in an HTML line
@@ -436,7 +436,7 @@ class TipDragFigure:
         import ipywidgets as widgets
 
         from ..control import impedance
-        from ..experiments import force_control as fc
+        from ..experiments import interaction as fc
         from ..robot import Scara
         from .widgets import live_figure
 

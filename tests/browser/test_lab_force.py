@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from lab import ROOT, LabBrowser, LabServer
 
-from scara.experiments.force_control import TipDrag
+from scara.experiments.interaction import TipDrag
 
 pytestmark = pytest.mark.browser
 
