@@ -15,16 +15,68 @@ import matplotlib.pyplot as plt
 import pytest
 from matplotlib.text import Text
 
+from dataclasses import replace
+
 from scara import Scara
-from scara.viz import schematic
+from scara.trajectory import PathPoint, PathSegment, report_points, report_segments, report_trajectory
+from scara.viz import curves, manipulability, pose_ellipsoids, replanning, schematic, timing, trajectory
 
 COLUMN_PX = 688
 MIN_TEXT_PX = 9.0
 
+
+def _poses():
+    robot, traj = Scara(), report_trajectory()
+    return robot, traj, manipulability.report_poses(robot, traj)
+
+
+def _slider_frame(make_slider, value_index):
+    """The figure a precomputed slider draws for one of its values, at the resolution it is saved with."""
+    from scara.viz import widgets
+
+    captured = {}
+
+    def capture(values, draw, dpi=None, **kwargs):
+        captured.update(values=list(values), draw=draw, dpi=dpi)
+
+    original = widgets.static_slider
+    widgets.static_slider = capture
+    try:
+        make_slider()
+    finally:
+        widgets.static_slider = original
+    fig = captured["draw"](captured["values"][value_index])
+    assert fig.dpi == (captured["dpi"] or 96), "a slider frame is drawn at the dpi it is saved with"
+    return fig
+
+
+def _appendix_b():
+    segments = report_segments()
+    segments[7] = replace(segments[7], plane=None)
+    return curves.plot_circle_substitution(report_points(), segments)
+
+
 FIGURES = {
     "robot_schematic": lambda: schematic.robot_schematic(Scara()),
+    "ellipsoids_3d": lambda: (lambda r, t, q: manipulability.plot_ellipsoids_3d(
+        r, q, traj=t, times=manipulability.REPORT_TIMES))(*_poses()),
+    "ellipsoids_top": lambda: (lambda r, t, q: manipulability.plot_ellipsoids_top(
+        r, q, traj=t, times=manipulability.REPORT_TIMES))(*_poses()),
+    "reciprocity": lambda: (lambda r, t, q: manipulability.plot_reciprocity(r, q[3]))(*_poses()),
+    "limiting_cases": lambda: manipulability.plot_limiting_cases(Scara(), theta1=0.3),
+    "pose_static_slider": lambda: _slider_frame(lambda: pose_ellipsoids.pose_static_slider(Scara()), 4),
+    "path_3d": lambda: trajectory.plot_path_3d(report_trajectory()),
+    "path_top": lambda: trajectory.plot_path_top(report_trajectory(), Scara(), figsize=(5.5, 6)),
+    "speed_profiles": lambda: timing.plot_speed_profiles(report_trajectory()),
+    "kinematics": lambda: timing.plot_kinematics(report_trajectory()),
+    "advance_static_slider": lambda: _slider_frame(lambda: replanning.advance_static_slider(values=(0.0, 70.0)), 1),
+    "circle_substitution": lambda: curves.plot_circle_substitution(
+        [PathPoint(0, (0.5, 0.0, 0.3)), PathPoint(2, (0.6, 0.3, 0.3)), PathPoint(4, (0.3, 0.5, 0.45)),
+         PathPoint(6, (0.0, 0.6, 0.4))], [0, PathSegment(1 / 0.2), 0]),
+    "circle_substitution_report": _appendix_b,
 }
-"""Figure functions checked here, by name; each returns a matplotlib figure."""
+"""Figure functions checked here, by name; each returns a matplotlib figure (a precomputed slider's
+frame at the resolution the slider saves it with)."""
 
 
 def shown_font_px(fig, fontsize_pt):

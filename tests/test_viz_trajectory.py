@@ -103,20 +103,37 @@ def test_3d_view_marks_points_by_kind_and_circle_centres(traj):
 
 def test_speed_profiles_peak_is_the_segment_top_speed(traj):
     fig = vti.plot_speed_profiles(traj)
-    assert len(fig.axes) == len(traj.segments) + 1
+    assert len(fig.axes) == 2
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.texts]
+    assert labels == [str(j + 1) for j in range(len(traj.segments))]  # every trapezoid numbered
     for j, (curve, law) in enumerate(zip(traj.curves, traj.laws)):
-        ax = fig.axes[j]
-        line = _line(ax, label="planned")
+        line = _line(ax, gid=f"planned-{j + 1}")
         t, v = line.get_data()
         assert v.max() == pytest.approx(curve.length * law.peak_speed, rel=1e-12)
         assert t[0] == pytest.approx(law.start) and t[-1] == pytest.approx(law.end)
         advanced = traj.points[j]["kind"] == "via"
         assert (line.get_linestyle() == ":") == advanced
         if advanced:  # the nominal trapezoid without the advance is there too, starting on time
-            tn, _ = _line(ax, label="without advance").get_data()
+            tn, _ = _line(ax, gid=f"nominal-{j + 1}").get_data()
             assert tn[0] == pytest.approx(traj.times[j])
     t, speed = _line(fig.axes[-1], label="|v(t)|").get_data()
     assert np.allclose(speed, np.linalg.norm(traj.sample(t).v, axis=-1))
+
+
+def test_tightest_turn_is_the_bend_at_point_6(traj):
+    """The acceleration peak of the trip: |a|^2 = (v^2 / rho)^2 + a_t^2 at the sample, near via point 6."""
+    turn = vti.tightest_turn(traj)
+    assert abs(turn["time"] - traj.via[6]["time"]) < 0.1
+    s = traj.sample(turn["time"])
+    a_t = float(s.v @ s.a) / turn["speed"]
+    assert turn["acceleration"] ** 2 == pytest.approx(turn["normal"] ** 2 + a_t**2, rel=1e-9)
+    # the radius from central differences of the sampled positions (an independent second method)
+    h = 1e-4
+    p = traj.sample(turn["time"] + np.array([-h, 0.0, h])).p
+    d1, d2 = (p[2] - p[0]) / (2 * h), (p[2] - 2 * p[1] + p[0]) / h**2
+    assert np.linalg.norm(d1) ** 3 / np.linalg.norm(np.cross(d1, d2)) == pytest.approx(turn["radius"], rel=1e-3)
+    assert turn["radius"] < 0.05  # a tight bend, far under the arcs' radii of 0.08 to 0.18 m
 
 
 def test_kinematics_figure_holds_p_v_a_and_phi(traj):

@@ -11,7 +11,7 @@ style.apply()
 __all__ = ["plot_circle_substitution"]
 
 
-def plot_circle_substitution(points, segments, segment=None, n=400, figsize=style.figsize(0.48), title=None):
+def plot_circle_substitution(points, segments, segment=None, n=400, figsize=style.figsize(0.55), title=None):
     """How a circle without a plane vector is placed (report Appendix B, Fig. 20).
 
     The planner fits a cubic spline through all the points (parameterised by time), takes its
@@ -37,6 +37,7 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     matplotlib.figure.Figure
     """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     from ..planning import plan
     from ..planning.curves import spline_through
@@ -62,7 +63,9 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     arc = c.evaluate(np.linspace(0, c.length, n))[0]
 
     fig = plt.figure(figsize=figsize, layout="constrained")
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    fig.get_layout_engine().set(wspace=0.12)
+    grid = fig.add_gridspec(1, 2, width_ratios=(1.1, 1.0))
+    ax = fig.add_subplot(grid[0], projection="3d")
     ax.plot(*sp.T, color="0.45", ls="--", lw=1.2, label="spline through all points")
     ax.plot(*path.T, color=style.PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
     ax.plot(*full.T, color=style.CENTRE_COLOR, ls=":", lw=1.0)
@@ -73,20 +76,25 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     ax.plot(*np.array([c.centre, tip]).T, color=style.OKABE_ITO["reddish_purple"], lw=2, label="plane normal")
     P = traj.positions
     ax.plot(*P.T, ls="none", marker="o", mfc="w", mec="k", ms=5)
-    for i, pt in enumerate(P):
-        ax.text(*pt, f" {i}", fontsize=style.SMALL_FONT)
+    shared = {}
+    for i, pt in enumerate(P):  # coincident points share one label ("2, 6")
+        shared.setdefault(tuple(np.round(pt, 6)), []).append(str(i))
+    for key, names in shared.items():
+        ax.text(*key, " " + ", ".join(names), fontsize=style.SMALL_FONT)
     span = np.ptp(np.vstack([sp, full]), axis=0)
     ax.set_box_aspect(np.maximum(span, 0.25 * span.max()))
     ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
     ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
+    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT, labelpad=6)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(3))
     ax.tick_params(labelsize=style.TICK_FONT)
 
     def plane(xyz):
         r = np.asarray(xyz) - c.centre
         return r @ c.e1, r @ c.e2
 
-    ax2 = fig.add_subplot(1, 2, 2)
+    ax2 = fig.add_subplot(grid[1])
     ax2.plot(*plane(sp), color="0.45", ls="--", lw=1.2)
     ax2.plot(*plane(full), color=style.CENTRE_COLOR, ls=":", lw=1.0)
     ax2.plot(*plane(arc), color=style.CENTRE_COLOR, lw=2.5)
@@ -106,7 +114,7 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     ax2.set_xlabel("along e1 [m]", fontsize=style.SMALL_FONT)
     ax2.set_ylabel("along e2 [m]", fontsize=style.SMALL_FONT)
     ax2.tick_params(labelsize=style.TICK_FONT)
-    ax2.set_title("in the circle's plane (curves projected onto it)", fontsize=style.FONT)
+    ax2.set_title("projected on the circle's plane", fontsize=style.FONT)
     handles = [h for a in (ax, ax2) for h in a.get_legend_handles_labels()[0]]
     fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=style.SMALL_FONT)
     ax2.grid(alpha=0.3)

@@ -199,6 +199,8 @@ def ellipsoids_at(robot, q, kinds, task):
 
 
 def equal_3d(ax, lo, hi):
+    from matplotlib.ticker import MaxNLocator
+
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
@@ -206,6 +208,7 @@ def equal_3d(ax, lo, hi):
     ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
     ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
     ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
+    ax.zaxis.set_major_locator(MaxNLocator(4))  # a short vertical axis: few ticks, none overlapping
     ax.tick_params(labelsize=style.TICK_FONT)
 
 

@@ -35,6 +35,18 @@ REPORT_TIMES = (0.0, 5.0, 8.0, 12.0, 19.0, 24.0, 30.0)
 """Times (s) of the seven poses of the book's Figures 2 and 3: points 0, 1, 2, 3, 5, 7, 9 of the report's path."""
 
 
+_LABEL_BOX = dict(boxstyle="round,pad=0.2", fc="w", ec="0.6", lw=0.6, alpha=0.9)
+
+
+def _checked_times(times, n):
+    from ..errors import ScaraValueError
+
+    times = [float(t) for t in times]
+    if len(times) != n:
+        raise ScaraValueError(f"times: {len(times)} values for {n} poses")
+    return times
+
+
 def report_poses(robot, traj, times=REPORT_TIMES):
     """Joint positions at given times of a trajectory, from the closed-form inverse kinematics.
 
@@ -55,7 +67,8 @@ def report_poses(robot, traj, times=REPORT_TIMES):
 
 
 def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, arm_height=0.8,
-                       floor=0.3, elev=28, azim=-120, figsize=style.figsize(0.8), ax=None, robot_alpha=0.45):
+                       floor=0.3, elev=50, azim=-100, figsize=style.figsize(0.8), ax=None, robot_alpha=0.45,
+                       times=None):
     """The manipulability ellipsoids of the positional Jacobian drawn on the robot at several poses (3D).
 
     Parameters
@@ -82,6 +95,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         Draw there instead of a new figure.
     robot_alpha : float
         Opacity of the drawn robots.
+    times : sequence of float, optional
+        Time of each pose, s; each pose is then labelled ``"<t> s"`` above its end-effector.
 
     Returns
     -------
@@ -105,6 +120,11 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         draw_robot(ax, robot, q[k], arm_height=arm_height, floor=floor, linewidth=2.0, alpha=robot_alpha,
                    frame_length=0.05)
         draw_3d_ellipsoids(ax, ells, k, scales, clip)
+    if times is not None:
+        ee = robot.fkine(q)[:, :3, 3]
+        for k, (p, t) in enumerate(zip(ee, _checked_times(times, len(q)))):
+            ax.text(p[0], p[1], p[2] + 0.13, f"{t:g} s", ha="center", va="bottom", fontsize=style.SMALL_FONT,
+                    zorder=20, bbox=_LABEL_BOX)
     lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
     equal_3d(ax, lo, hi)
     ax.view_init(elev=elev, azim=azim)
@@ -114,7 +134,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
 
 
 def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=None, workspace=True,
-                        figsize=(7, 7), ax=None, xlim=None, ylim=None, robot_alpha=0.4):
+                        figsize=(6.2, 6.2), ax=None, xlim=None, ylim=None, robot_alpha=0.4, times=None):
     """The same ellipsoids seen from above: the ellipses of the planar (``task="xy"``) Jacobian.
 
     The SCARA's planar Jacobian rows are those of the two-link planar arm, so these are that arm's
@@ -136,6 +156,9 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         View limits, m (default: the poses with a margin).
     robot_alpha : float
         Opacity of the drawn robots.
+    times : sequence of float, optional
+        Time of each pose, s; each pose is then labelled ``"<t> s"`` beside its end-effector, on the
+        side away from the base.
 
     Returns
     -------
@@ -159,6 +182,12 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     for k in range(len(q)):
         draw_robot_top(ax, robot, q[k], linewidth=2.0, alpha=robot_alpha, frame_length=0.05)
         draw_top_ellipses(ax, ells, k, scales, clip)
+    if times is not None:
+        ee = robot.fkine(q)[:, :2, 3]
+        for p, t in zip(ee, _checked_times(times, len(q))):
+            out = p / max(np.linalg.norm(p), 1e-9)
+            ax.annotate(f"{t:g} s", p, xytext=tuple(26 * out), textcoords="offset points", ha="center", va="center",
+                        fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
     ax.set_aspect("equal")
     if xlim is None or ylim is None:
         lo, hi = pose_bounds(robot, q, pad=0.25)
@@ -237,6 +266,7 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
         their product (black diamonds, 1 on every axis) and each number written on its bar.
     """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     v = ellipsoid(robot, q, "velocity", task)
     f = ellipsoid(robot, q, "force", task)
@@ -260,6 +290,7 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
     ax.tick_params(axis="y", which="both", labelsize=style.TICK_FONT)
     ticks = [f"axis {i + 1}\n[{', '.join(f'{c:+.2f}' for c in v.axes[:, i])}]" for i in range(m)]
     ax.set_xticks(x, ticks, fontsize=style.SMALL_FONT)
+    ax.yaxis.set_minor_formatter(NullFormatter())  # the minor ticks' labels would crowd the axis
     ax.set_ylabel("semi-axis (per unit-norm joint vector)")
     ax.set_ylim(min(sv.min(), sf.min()) / 2, max(sv.max(), sf.max()) * 3)
     qq = np.asarray(q, float)

@@ -163,7 +163,7 @@ STATIC_SCALES = {"velocity": 0.2, "force": 0.03, "dynamic": 1.0}
 
 
 def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), theta1=-0.6, d3=0.5, kinds=KINDS,
-                       scales=None, clip=0.25, dpi=72, initial=4):
+                       scales=None, clip=0.25, dpi=style.DPI, initial=4):
     """Precomputed slider over ``theta2``: the top view of the three ellipses, semi-axes in the title.
 
     Works on a static page (images in an ipywidgets ``Stack`` linked in the browser).
@@ -204,7 +204,7 @@ def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), the
     ylim = (min(p[:, 1].min(), 0.0) - pad, max(p[:, 1].max(), 0.0) + pad)
 
     def draw(theta2):
-        fig, ax = plt.subplots(figsize=(5.5, 5.2))
+        fig, ax = plt.subplots(figsize=(5.5, 5.2), dpi=dpi)
         q = [theta1, theta2, d3, 0.0]
         plot_ellipsoids_top(robot, q, kinds, scales, clip, ax=ax, xlim=xlim, ylim=ylim, robot_alpha=1.0)
         semi = _semi_axes_text(robot, q, kinds)

@@ -145,7 +145,7 @@ def _corner_window(traj, i, half):
     return dims, centre
 
 
-def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dpi=72):
+def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dpi=style.DPI):
     """A precomputed slider over the via advance, applied to all four via points; works on a static page.
 
     For each value the report's trip is replanned and one figure drawn: a close-up of each via
@@ -168,6 +168,7 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
         ``children == (slider, stack)`` from :func:`scara.viz.widgets.static_slider`.
     """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     from ..trajectory import report_trajectory
     from .widgets import static_slider
@@ -180,7 +181,7 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
     def draw(value):
         traj = report_trajectory(advances={i: float(value) for i in VIA_POINTS})
         p = traj.sample(t_sharp).p
-        fig, axes = plt.subplots(1, 4, figsize=style.figsize(0.32), layout="constrained")
+        fig, axes = plt.subplots(1, 4, figsize=style.figsize(0.36), layout="constrained", dpi=dpi)
         for ax, i in zip(axes, VIA_POINTS):
             dims, centre = windows[i]
             ax.plot(p_sharp[:, dims[0]], p_sharp[:, dims[1]], color="0.6", lw=1.0, label="no advance")
@@ -196,6 +197,8 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
             ax.set_xlabel(f"{'xyz'[dims[0]]} [m]", fontsize=style.SMALL_FONT)
             ax.set_ylabel(f"{'xyz'[dims[1]]} [m]", fontsize=style.SMALL_FONT)
             ax.tick_params(labelsize=style.TICK_FONT)
+            ax.xaxis.set_major_locator(MaxNLocator(3))
+            ax.yaxis.set_major_locator(MaxNLocator(3))
             ax.set_title(f"point {point_label(traj, i)}\nclosest {1e3 * info['distance']:.1f} mm", fontsize=style.FONT)
         axes[0].legend(fontsize=style.SMALL_FONT, loc="lower left")
         fig.suptitle(f"advance {value:g} % at points 3, 4, 6, 8", fontsize=style.FONT)

@@ -49,6 +49,12 @@ def _group_label(traj, idx):
     return ", ".join(str(i) for i in idx) + (" " + ", ".join(named) if named else "")
 
 
+def _plane_label(v):
+    unit = {(1.0, 0.0, 0.0): "x₀", (0.0, 1.0, 0.0): "y₀", (0.0, 0.0, 1.0): "z₀"}
+    key = tuple(float(c) for c in np.asarray(v, float) / np.linalg.norm(v))
+    return unit.get(key, "[" + ", ".join(_fmt_number(c) for c in v) + "]")
+
+
 def _fmt_number(x):
     return f"{x:.4f}".rstrip("0").rstrip(".") if x != 0 else "0"
 
@@ -87,18 +93,17 @@ def segment_table(traj):
     -------
     str
         Columns: segment number (1-based, as in the report), points, curvature code, kind, plane
-        vector, length (m), accel and decel fractions, start and end of the timing law (s), top
-        speed ``L * peak_speed`` (m/s).
+        vector (``z₀`` for the base frame's z axis), length ``L`` (m), accel and decel fractions
+        ``f_a``, ``f_d``, start and end of the timing law (s), top speed ``L * peak_speed`` (m/s).
     """
-    header = ("#", "points", "curvature", "kind", "plane", "length [m]", "accel", "decel", "start [s]", "end [s]",
-              "top speed [m/s]")
+    header = ("#", "points", "code", "kind", "plane", "L [m]", "f_a", "f_d", "start [s]", "end [s]", "top [m/s]")
     rows = []
     for j, (seg, curve, law) in enumerate(zip(traj.segments, traj.curves, traj.laws)):
         k = seg["curvature"]
         code = "-1" if k == -1 else "0" if k == 0 else f"1/{1 / k:g}"
-        plane = "—" if seg["plane"] is None else "[" + ", ".join(_fmt_number(v) for v in seg["plane"]) + "]"
-        rows.append((j + 1, f"{j} → {j + 1}", code, seg["kind"], plane, f"{curve.length:.4f}", f"{seg['accel']:g}",
-                     f"{seg['decel']:g}", f"{law.start:g}", f"{law.end:g}", f"{curve.length * law.peak_speed:.4f}"))
+        plane = "—" if seg["plane"] is None else _plane_label(seg["plane"])
+        rows.append((j + 1, f"{j} → {j + 1}", code, seg["kind"], plane, f"{curve.length:.3f}", f"{seg['accel']:g}",
+                     f"{seg['decel']:g}", f"{law.start:g}", f"{law.end:g}", f"{curve.length * law.peak_speed:.3f}"))
     return markdown_table(header, rows)
 
 
@@ -115,8 +120,16 @@ def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMA
         return
     groups = _groups(traj, (0, 1, 2) if three_d else dims)
     if three_d:
-        for idx in groups:
-            ax.text(*P[idx[0]], "  " + _group_label(traj, idx), fontsize=fontsize, zorder=10)
+        # a label goes to the left of its point when a labelled point lies within 0.2 m,
+        # or when the point is in the right third of the path's x-y extent
+        xy = np.array([P[idx[0], :2] for idx in groups])
+        lo, hi = P[:, :2].min(axis=0), P[:, :2].max(axis=0)
+        for g, idx in enumerate(groups):
+            near = [h for h in range(len(groups)) if h != g and np.linalg.norm(P[groups[h][0]] - P[idx[0]]) < 0.2]
+            left = (bool(near) and g > min(near)) or (xy[g, 1] - lo[1] > 0.75 * (hi[1] - lo[1]))
+            text = _group_label(traj, idx)
+            ax.text(*P[idx[0]], text + "  " if left else "  " + text, fontsize=fontsize, zorder=10,
+                    ha="right" if left else "left", va="bottom" if left else "center")
         return
     # 2D: a label goes below its point when a neighbour close by on the left already sits above
     xy = np.array([P[idx[0], list(dims)] for idx in groups])
@@ -125,10 +138,15 @@ def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMA
     for g in np.argsort(xy[:, 0], kind="stable"):
         close = [h for h in below if abs(xy[h, 0] - xy[g, 0]) < 0.15 * span and abs(xy[h, 1] - xy[g, 1]) < 0.04 * span]
         below[g] = bool(close) and not below[close[-1]]
+    right_edge = xy[:, 0].min() + 0.8 * np.ptp(xy[:, 0])
     for g, idx in enumerate(groups):
+        left = xy[g, 0] > right_edge  # near the right edge the label goes to the left of its point
         off = (offset[0], -offset[1] - fontsize) if below[g] else offset
+        if left:
+            off = (-off[0], off[1])
         ax.annotate(_group_label(traj, idx), xy[g], xytext=off, textcoords="offset points", fontsize=fontsize,
-                    zorder=10, bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))
+                    zorder=10, ha="right" if left else "left",
+                    bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))
 
 
 def _centres(traj):
@@ -161,6 +179,7 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     matplotlib.figure.Figure
     """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     if ax is None:
         fig = plt.figure(figsize=figsize)
@@ -171,7 +190,9 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     _mark_points(ax, traj, three_d=True, labels=labels)
     for k, (j, c) in enumerate(_centres(traj)):
         ax.plot(*c, ls="none", marker="x", color=style.CENTRE_COLOR, ms=6, label="circle centre" if k == 0 else None)
-        ax.text(*c, f" C{j + 1}", fontsize=style.SMALL_FONT, color=style.CENTRE_COLOR)
+        left = k % 2 == 1  # neighbouring centres' labels on opposite sides
+        ax.text(*c, f"C{j + 1} " if left else f" C{j + 1}", fontsize=style.SMALL_FONT, color=style.CENTRE_COLOR,
+                ha="right" if left else "left", va="top")
     if robot is not None and q is not None:
         draw_args = dict(arm_height=max(0.8, p[:, 2].max() + 0.1))
         from .robot import draw_robot
@@ -188,7 +209,9 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
         ax.set_box_aspect((span[0], span[1], max(span[2], 0.35 * max(span[:2]))))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    ax.set_zlabel("z [m]", labelpad=8)
+    ax.zaxis.set_major_locator(MaxNLocator(4))
+    ax.tick_params(labelsize=style.TICK_FONT)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=style.SMALL_FONT)
     return fig
