@@ -11,11 +11,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+from dataclasses import replace
+
 import matplotlib.pyplot as plt
 import pytest
 from matplotlib.text import Text
-
-from dataclasses import replace
 
 from scara import Scara
 from scara.trajectory import PathPoint, PathSegment, report_points, report_segments, report_trajectory

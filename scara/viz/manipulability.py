@@ -122,7 +122,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         draw_3d_ellipsoids(ax, ells, k, scales, clip)
     if times is not None:
         ee = robot.fkine(q)[:, :3, 3]
-        for k, (p, t) in enumerate(zip(ee, _checked_times(times, len(q)))):
+        for p, t in zip(ee, _checked_times(times, len(q))):
             ax.text(p[0], p[1], p[2] + 0.13, f"{t:g} s", ha="center", va="bottom", fontsize=style.SMALL_FONT,
                     zorder=20, bbox=_LABEL_BOX)
     lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
