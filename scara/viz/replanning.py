@@ -13,16 +13,13 @@ from .trajectory import KIND_STYLE, plot_path_top, point_label, sample_times
 
 style.apply()
 
-__all__ = ["VIA_POINTS", "LIVE_SAMPLES", "LIVE_CHECK_DT", "replan_figure", "replan_live", "advance_static_slider"]
+__all__ = ["VIA_POINTS", "LIVE_SAMPLES", "replan_figure", "replan_live", "advance_static_slider"]
 
 VIA_POINTS = (3, 4, 6, 8)
 """Indices of the via points of the report's table."""
 
 LIVE_SAMPLES = 400
 """Samples of the path and the speed in the live replanning figure (the static figures use 1500)."""
-
-LIVE_CHECK_DT = 0.01
-"""Sampling step of the live view's workspace check, s (the planner's default is at most 2 ms)."""
 
 
 def _replan_view(traj, n=1500):
@@ -99,8 +96,8 @@ def replan_live():
     the advances of the via points 3, 4, 6 and 8; every change replans and updates the top view
     and the speed in place. Invalid combinations (e.g. ``accel + decel > 1``, or an advance that makes a
     segment start before the previous one) show the planner's message and keep the last figure.
-    The live view samples the path at :data:`LIVE_SAMPLES` times and checks the workspace every
-    :data:`LIVE_CHECK_DT` s (the book's figures: 1500 samples, the planner's 2 ms check).
+    The live view samples the path at :data:`LIVE_SAMPLES` times (the book's figures: 1500) and checks
+    the workspace with the planner's exact per-segment extremes (:meth:`Trajectory.check_workspace`).
 
     Returns
     -------
@@ -127,7 +124,7 @@ def replan_live():
 
     def compute(accel, decel, **adv):
         traj = report_trajectory(accel, decel, {int(k[3:]): v for k, v in adv.items()}, reach=None)
-        traj.check_workspace(reach, dt=LIVE_CHECK_DT)
+        traj.check_workspace(reach)
         return _replan_view(traj, LIVE_SAMPLES)
 
     return live_figure(compute, _draw_replan, _update_replan, controls, figsize=style.figsize(0.42))

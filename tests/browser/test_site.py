@@ -37,8 +37,6 @@ WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 WIDGET_VIEW = ".widget-slider, .jupyter-widgets"
 
 PENDING_PAGES = {
-    "notebooks/01_manipulability.html": "being rewritten to the standard (wide code cells, captions, markers)",
-    "notebooks/02_trajectory.html": "being rewritten to the standard (wide code cells, captions, markers)",
     "notebooks/03_inverse_kinematics.html": "being rewritten to the standard (raw TeX, captions, markers)",
     "notebooks/04_redundancy.html": "being rewritten to the standard (wide code cells, captions, markers)",
     "book/api.html": "docstring examples of scara.planning wider than the column",
