@@ -99,7 +99,7 @@ def test_3d_figure_draws_a_robot_and_three_wireframes_per_pose(robot, traj):
     box = ax.get_box_aspect()
     spans = np.array([np.diff(ax.get_xlim())[0], np.diff(ax.get_ylim())[0], np.diff(ax.get_zlim())[0]])
     assert np.allclose(box / box[0], spans / spans[0])  # equal scales on the three axes
-    assert [t.get_text().split(" ×")[0] for t in ax.get_legend().get_texts()] == list(vel.COLORS)
+    assert [t.get_text().split(" ×")[0] for t in fig.legends[0].get_texts()] == list(vel.COLORS)
 
 
 def test_reciprocity_figure_bars_and_products(robot):

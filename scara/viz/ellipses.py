@@ -198,13 +198,13 @@ def ellipsoids_at(robot, q, kinds, task):
     return {k: ellipsoid(robot, q, k, task) for k in kinds}
 
 
-def equal_3d(ax, lo, hi):
+def equal_3d(ax, lo, hi, zoom=1.0):
     from matplotlib.ticker import MaxNLocator
 
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(np.asarray(hi) - np.asarray(lo))
+    ax.set_box_aspect(np.asarray(hi) - np.asarray(lo), zoom=zoom)
     ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
     ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
     ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)

@@ -108,7 +108,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
 
     scales = merged_scales(scales)
     q = np.atleast_2d(np.asarray(poses, float))
-    if ax is None:
+    own_figure = ax is None
+    if own_figure:
         fig = plt.figure(figsize=figsize)
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
@@ -126,10 +127,13 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
             ax.text(p[0], p[1], p[2] + 0.13, f"{t:g} s", ha="center", va="bottom", fontsize=style.SMALL_FONT,
                     zorder=20, bbox=_LABEL_BOX)
     lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
-    equal_3d(ax, lo, hi)
+    equal_3d(ax, lo, hi, zoom=1.12 if own_figure else 1.0)  # a 3-D axes alone leaves wide margins
     ax.view_init(elev=elev, azim=azim)
     handles = legend_handles(kinds, scales, any_unbounded(ells), clip)
-    ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
+    if own_figure:  # above the axes, clear of the ticks
+        fig.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper center", ncols=len(handles), frameon=False)
+    else:
+        ax.legend(handles=handles, fontsize=style.SMALL_FONT, loc="upper left")
     return fig
 
 

@@ -206,7 +206,7 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
     else:
         lo, hi = p.min(axis=0), p.max(axis=0)
         span = hi - lo
-        ax.set_box_aspect((span[0], span[1], max(span[2], 0.35 * max(span[:2]))))
+        ax.set_box_aspect((span[0], span[1], max(span[2], 0.35 * max(span[:2]))), zoom=1.15)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]", labelpad=8)
