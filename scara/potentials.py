@@ -239,14 +239,26 @@ class Field:
         return (self.goal, *self.obstacles)
 
     def potential(self, p):
-        """``U(p)``, J, shape ``(...)`` for points ``p`` of shape ``(..., 2)`` (m)."""
+        """``U(p)``, J, shape ``(...)`` for points ``p`` of shape ``(..., 2)`` (m).
+
+        Parameters
+        ----------
+        p : (..., 2) array_like
+            Points ``(x, y)`` in the plane of the arm, base frame, m.
+        """
         p = np.asarray(p, dtype=float)
         c, s, a = _arrays(self._array)
         d = p[..., None, :] - c
         return np.sum(a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)), axis=-1)
 
     def gradient(self, p):
-        """``grad U(p)``, N, shape ``(..., 2)``; the force on the end-effector is its negative."""
+        """``grad U(p)``, N, shape ``(..., 2)``; the force on the end-effector is its negative.
+
+        Parameters
+        ----------
+        p : (..., 2) array_like
+            Points ``(x, y)`` in the plane of the arm, base frame, m.
+        """
         p = np.asarray(p, dtype=float)
         c, s, a = _arrays(self._array)
         d = p[..., None, :] - c
@@ -254,7 +266,13 @@ class Field:
         return -np.sum(e[..., None] * d, axis=-2)
 
     def hessian(self, p):
-        """Hessian of ``U``, N/m, shape ``(..., 2, 2)``."""
+        """Hessian of ``U``, N/m, shape ``(..., 2, 2)``.
+
+        Parameters
+        ----------
+        p : (..., 2) array_like
+            Points ``(x, y)`` in the plane of the arm, base frame, m.
+        """
         p = np.asarray(p, dtype=float)
         c, s, a = _arrays(self._array)
         d = p[..., None, :] - c
@@ -306,7 +324,18 @@ def field_gradient(x, y, F):
 
 
 def check_reachable(point, reach, name="goal"):
-    """Raise :class:`UnreachableError` if a point ``(x, y)`` lies outside the annulus ``reach = (r_min, r_max)``."""
+    """Raise :class:`UnreachableError` if a point ``(x, y)`` lies outside the annulus ``reach = (r_min, r_max)``.
+
+    Parameters
+    ----------
+    point : (2,) array_like
+        ``(x, y)``, base frame, m; must be finite (else :class:`ScaraValueError`).
+    reach : (2,) sequence of float
+        ``(r_min, r_max)``, m, the horizontal reach of the arm (:attr:`scara.Scara.reach`,
+        ``(|a1 - a2|, a1 + a2)``); the bounds are inclusive, within 1e-12 m.
+    name : str
+        Name of the point quoted in the error message for a malformed point. Default ``"goal"``.
+    """
     x, y = _point(name, point)
     r = math.hypot(x, y)
     if not (reach[0] - 1e-12 <= r <= reach[1] + 1e-12):

@@ -10,7 +10,17 @@ __all__ = ["positive_scalar", "positive_vector", "check_model"]
 
 
 def positive_scalar(name, value, allow_inf=False):
-    """``value`` as a float > 0 (finite unless ``allow_inf``), else :class:`ScaraValueError`."""
+    """``value`` as a float > 0 (finite unless ``allow_inf``), else :class:`ScaraValueError`.
+
+    Parameters
+    ----------
+    name : str
+        Name of the argument being checked, quoted in the error message.
+    value : float-like
+        The value to check, in whatever unit the argument has (the check is unit-free).
+    allow_inf : bool
+        Accept ``inf`` (e.g. "no limit"). Default False: finite only.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -21,7 +31,19 @@ def positive_scalar(name, value, allow_inf=False):
 
 
 def positive_vector(name, value, size=4, allow_inf=False):
-    """A scalar (repeated) or ``size`` entries, each > 0, as a tuple of floats."""
+    """A scalar (repeated) or ``size`` entries, each > 0, as a tuple of floats.
+
+    Parameters
+    ----------
+    name : str
+        Name of the argument being checked, quoted in the error message (with the index of a bad entry).
+    value : float or (size,) array-like
+        A scalar, repeated ``size`` times, or one entry per joint, in the argument's unit (unit-free check).
+    size : int
+        Number of entries expected. Default 4 (one per joint).
+    allow_inf : bool
+        Accept ``inf`` entries. Default False: finite only.
+    """
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -38,7 +60,20 @@ def positive_vector(name, value, size=4, allow_inf=False):
 
 
 def check_model(model):
-    """The parameters a controller believes: a :class:`scara.ScaraParameters` (default) -> its array copy."""
+    """The parameters a controller believes: a :class:`scara.ScaraParameters` (default) -> its array copy.
+
+    Parameters
+    ----------
+    model : ScaraParameters or None
+        Geometry, masses, inertias and gear ratios the controller believes (SI units, see
+        :class:`scara.ScaraParameters`); ``None`` means the book's robot, ``ScaraParameters()``.
+
+    Returns
+    -------
+    model : ScaraParameters
+    array : 1-D float array
+        ``model.as_array()``, a copy.
+    """
     from ..params import ScaraParameters
 
     if model is None:

@@ -98,7 +98,16 @@ def _n_parameters(parameters):
 
 
 def initial_estimate(model=None, parameters="base"):
-    """The parameter vector of ``model`` (default: the robot without payload), (n,)."""
+    """The parameter vector of ``model`` (default: the robot without payload), (n,).
+
+    Parameters
+    ----------
+    model : ScaraParameters, optional
+        The parameters believed (SI units); default ``ScaraParameters()``, the book's robot without payload.
+    parameters : {"base", "full"}
+        ``"base"``: the 8 identifiable base parameters (``scara._generated.BASE_NAMES``); ``"full"``: the
+        report's 20 of Eq. 23 (``scara._generated.PI_NAMES``). Default ``"base"``.
+    """
     _, P = check_model(model)
     n = _n_parameters(parameters)
     return (_g.base_parameters_v(P) if parameters == "base" else _g.dynamic_parameters_v(P)).reshape(n)
@@ -216,6 +225,10 @@ def excitation(reference, dt, model=None, parameters="base"):
         Joint reference rows sampled every ``dt`` s.
     dt : float
         Sample period, s.
+    model : ScaraParameters, optional
+        Geometry and gear ratios of the regressor (SI units); default ``ScaraParameters()``.
+    parameters : {"base", "full"}
+        The 8 base parameters or the report's 20 (Eq. 23), as in :func:`controller`. Default ``"base"``.
     """
     _, P = check_model(model)
     _n_parameters(parameters)
@@ -261,6 +274,28 @@ def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, par
     bisection on simulation (:func:`scara.experiments.joint_control.adaptation_gain_bisection`) within
     1 %; with equal gains the rotor-inertia estimates grow and the simulated limit is about 90 times
     lower.
+
+    Parameters
+    ----------
+    reference : (N, 24) array
+        Joint reference rows (layout of the ``REF_*`` offsets of :mod:`scara.control.law`: ``q_d``
+        (rad, m), ``qd_d``, ``qdd_d``, then the task columns, unused here), finite.
+    dt : float
+        Controller sample period, s (the period of the Euler update of ``pi_hat`` and of the held torque).
+    gains : Gains, optional
+        The adaptive gains ``K_D``, ``Lambda`` and ``K_pi`` to scale; default ``Gains()``.
+    plant : ScaraParameters, optional
+        Parameters of the robot actually driven, whose inertia ``B(q_d)`` closes the loop (not a
+        :class:`scara.sim.Plant`: e.g. ``ScaraParameters().with_payload(4.0)``); default
+        ``ScaraParameters()``, no payload.
+    model : ScaraParameters, optional
+        What the controller believes, for the regressor; default ``ScaraParameters()``.
+    parameters : {"base", "full"}
+        The 8 base parameters or the report's 20 (Eq. 23). Default ``"base"``.
+    samples : int
+        Number of reference rows, evenly spaced over the path, at which the loop is linearised. Default 60.
+    c_max : float
+        Largest factor tried (upper end of the bisection), dimensionless. Default 1e8.
 
     Returns
     -------

@@ -84,6 +84,12 @@ def lyapunov(gains=None):
 
     ``H = [[0, I], [-K_P, -K_D]]`` is the closed-loop matrix of ``xi = [e; ed]`` without uncertainty;
     Hurwitz for positive gains, so ``Q`` is symmetric positive definite.
+
+    Parameters
+    ----------
+    gains : Gains, optional
+        Its ``KP`` (1/s^2), ``KD`` (1/s) build ``H`` and its ``P`` is the right-hand side; default
+        ``Gains()``.
     """
     gains = Gains() if gains is None else gains
     H = np.zeros((8, 8))

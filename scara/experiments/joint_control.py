@@ -114,7 +114,15 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
 
 
 def tracking_error_norm(result):
-    """``||xi|| = ||[q_d - q; qd_d - qd]||`` of a run on the report's path, (N,) (mixed rad, m, rad/s, m/s)."""
+    """``||xi|| = ||[q_d - q; qd_d - qd]||`` of a run on the report's path, (N,) (mixed rad, m, rad/s, m/s).
+
+    Parameters
+    ----------
+    result : scara.sim.SimResult
+        A run that followed the report's joint path (:func:`scara.sim.joint_reference`) from ``t = 0``,
+        e.g. of :func:`robust_control` or :func:`adaptive_control`; the reference is rebuilt at its
+        ``result.dt`` (s) up to ``result.t[-1]`` (s) and compared with ``result.q``, ``result.qd``.
+    """
     _, ref = joint_reference(result.dt, float(result.t[-1]))
     n = len(result.t)
     return np.linalg.norm(np.hstack([ref[:n, 0:4] - result.q, ref[:n, 4:8] - result.qd]), axis=1)
@@ -216,13 +224,45 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
 
 
 def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duration=30.0, dt=1e-3, **gains):
-    """The same rows as :func:`robust_epsilon_sweep`, over ``rho`` (key ``rho``): which rho works."""
+    """The same rows as :func:`robust_epsilon_sweep`, over ``rho`` (key ``rho``): which rho works.
+
+    Parameters
+    ----------
+    rhos : sequence of float
+        Amplitudes ``rho`` of the unit-vector term to run, rad/s^2 (m/s^2 for joint 3), each > 0.
+        Default ``(0.25, 0.5, 1.0, 2.0, 5.0, 10.0)``; the book's default is ``Gains().rho`` = 10.
+    payload : float
+        Mass at the end-effector the controller does not know, kg. Default 4.
+    duration, dt : float
+        Simulated time and controller period, s. Default 30 s and 1 ms.
+    **gains
+        Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``KP``
+        (1/s^2), ``KD`` (1/s), ``P``; omitted or ``None``, the default of
+        :class:`scara.control.robust.Gains`.
+    """
     return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, gains)
 
 
 def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30.0, dt=1e-3, parameters="base",
                            **gains):
     """Final estimate of the payload-carrying parameter against its true value, per payload.
+
+    Parameters
+    ----------
+    payloads : sequence of float
+        Masses at the end-effector, kg, one run each. Default ``(1.0, 4.0, 7.0)``.
+    K_pi : float, n floats, "payload" or None
+        Adaptation gains as for :func:`adaptive_control`. Default ``"payload"``: only the
+        payload-carrying parameter adapts (:meth:`scara.control.adaptive.Gains.payload_only`).
+    duration, dt : float
+        Simulated time and controller period, s. Default 30 s and 1 ms.
+    parameters : {"base", "full"}
+        The 8 base parameters (the estimate compared is the vertical-stage mass, kg) or the report's 20
+        (``m_l4``, kg); :data:`scara.control.adaptive.PAYLOAD_INDEX`. Default ``"base"``.
+    **gains
+        Other keywords forwarded to :func:`adaptive_control`: the gains ``KD`` (N m s/rad, N s/m for
+        joint 3) and ``Lambda`` (1/s), omitted or ``None`` for the default of
+        :class:`scara.control.adaptive.Gains` (also ``friction`` and ``model``, as there).
 
     Returns
     -------
@@ -248,6 +288,24 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     A run counts as stable when it finishes without :class:`SimulationDiverged`. The bracket starts from the
     frozen-regressor bound :func:`scara.control.adaptive.adaptation_gain_limit` (``c_lin``), widened by
     factors of 10 until it holds a stable and an unstable factor.
+
+    Parameters
+    ----------
+    K_pi : float, n floats, "payload" or None
+        Adaptation gains the factor ``c`` scales, as for :func:`adaptive_control`. Default ``None``:
+        equal eigenvalues, ``Gains().K_pi``.
+    parameters : {"base", "full"}
+        The 8 base parameters or the report's 20. Default ``"base"``.
+    payload : float
+        Mass at the end-effector the controller does not know, kg. Default 4.
+    duration, dt : float
+        Simulated time of each trial run and controller period, s. Default 10 s and 1 ms.
+    steps : int
+        Bisection steps (on a log scale) once the bracket holds. Default 12.
+    **gains
+        The gains ``KD`` (N m s/rad, N s/m for joint 3) and ``Lambda`` (1/s), kept fixed while ``K_pi``
+        is scaled; omitted or ``None``, the default of :class:`scara.control.adaptive.Gains`. Other
+        keywords are not used.
 
     Returns
     -------

@@ -355,7 +355,14 @@ def energy_drift(result):
 
 
 def obstacle_clearance(result):
-    """Smallest distance from the end-effector to each obstacle's centre over the run, m, (n_obstacles,)."""
+    """Smallest distance from the end-effector to each obstacle's centre over the run, m, (n_obstacles,).
+
+    Parameters
+    ----------
+    result : SimResult
+        From :func:`potential_field` (its ``extras["obstacle_distance"]``, (N, n_obstacles), m: the
+        horizontal distance of the end-effector to each obstacle's centre at every sample).
+    """
     return result.extras["obstacle_distance"].min(axis=0)
 
 
@@ -368,6 +375,42 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     Parameters as :func:`potential_field` and :func:`scara.potentials.run_kinematic` (``method``
     ``"inverse"`` or ``"dls"``, ``order`` 1 or 2, ``gain`` (m/s)/N, ``mass`` kg, ``damping`` N s/m,
     ``dls_damping`` m, ``switch`` m^2).
+
+    Parameters
+    ----------
+    goal : (x, y) or Goal
+        The goal, m, inside the workspace. Default the first slalom's, ``SLALOMS[0]["goal"]``.
+    obstacles : sequence
+        :class:`Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, m, J). Default the first slalom's.
+    method : {"inverse", "dls"}
+        Plain inverse of the analytic Jacobian, or damped least squares. Default ``"dls"``.
+    order : {1, 2}
+        Gradient flow ``qd = J^# [-k grad U, 0, 0]`` (1) or a point mass in the field (2). Default 1.
+    goal_spread, goal_height : float, optional
+        The goal's spread (m) and depth (J), default :class:`Goal`'s.
+    start : (x, y)
+        Start of the end-effector, m (at height :data:`START_Z`, yaw 0), ignored when ``q0`` is given.
+        Default :data:`START`.
+    elbow : {1, -1}
+        Arm configuration of the inverse kinematics at ``start``. Default 1.
+    q0 : (4,) array, optional
+        Initial joints (rad, rad, m, rad), in place of ``start`` and ``elbow``. The run starts at rest.
+    duration, dt : float
+        Length of the run and step, s. Default 10 s and 1 ms.
+    gain : float
+        ``k`` of the gradient flow (``order=1``), (m/s)/N, > 0. Default :data:`scara.potentials.KINEMATIC_GAIN`.
+    mass : float
+        ``m`` of the point mass (``order=2``), kg, > 0. Default 1.
+    damping : float
+        ``D`` of the point mass (``order=2``), N s/m, >= 0. Default 0.
+    dls_damping : float
+        ``lambda_0`` of damped least squares, m, > 0 (``method="dls"`` only). Default
+        :data:`scara.potentials.DLS_DAMPING`.
+    switch : float
+        ``w0``, m^2: with ``"dls"``, damp only where the manipulability ``a1 a2 |sin theta2|`` is below
+        ``w0``; 0 (default) damps everywhere.
+    robot : Scara, optional
+        Geometry of the arm, its reach and parameters. Default ``Scara()``.
 
     Returns
     -------
@@ -476,6 +519,15 @@ class Chase:
 
         ``n = round(duration / dt)`` samples, the first one after the current state; fewer when the
         piece stopped early (see :attr:`message`).
+
+        Parameters
+        ----------
+        goal : (x, y)
+            Goal held over this piece, m, base frame; farther from the base than the reach less 1 mm it is
+            scaled radially back to that distance (:attr:`goal`). It replaces the previous goal, with the
+            spread, height and obstacles given at construction.
+        duration : float
+            Length of the piece, s; at least one step ``dt`` is taken.
         """
         self.field = self._field(goal)
         n = max(1, int(round(float(duration) / self.dt)))

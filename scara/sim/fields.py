@@ -55,6 +55,18 @@ def environment_params(fld, damping=0.0):
 
 
 def field_plant(fld, damping=0.0, **plant_args):
-    """A :class:`Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``."""
+    """A :class:`Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``.
+
+    Parameters
+    ----------
+    fld : scara.potentials.Field
+        The potential field whose force ``-grad U(x, y)`` (N) acts on the end-effector.
+    damping : float
+        ``D``, N s/m (>= 0), on the end-effector's horizontal velocity. Default 0.
+    **plant_args
+        Keywords of :class:`Plant` (``params``, ``payload`` in kg, ``viscous``, ``coulomb``,
+        ``coulomb_speed``, ``torque_limit``), with ``Plant``'s defaults; not ``environment`` or
+        ``environment_params``, which this function sets.
+    """
     return Plant(environment=potential_environment, environment_params=environment_params(fld, damping),
                  **plant_args)

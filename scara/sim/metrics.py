@@ -41,7 +41,14 @@ def _after(result, settle):
 
 
 def position_error(result):
-    """Norm of the position error ``|p_d - p|`` over time, m, (N,)."""
+    """Norm of the position error ``|p_d - p|`` over time, m, (N,).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run; its task error ``result.e = x_d - x`` (N, 4) gives ``p_d - p`` in its first three columns
+        (x, y, z in m).
+    """
     return np.linalg.norm(np.asarray(result.e)[:, :3], axis=1)
 
 
@@ -72,13 +79,30 @@ def error_stats(result, settle=0.0):
 
 
 def torque_rms(result, settle=0.0):
-    """RMS of each joint's torque after ``settle`` s, (4,) (N m, N for joint 3)."""
+    """RMS of each joint's torque after ``settle`` s, (4,) (N m, N for joint 3).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run; its applied torques ``result.tau`` (N, 4) (N m, N for joint 3) are used.
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out, >= 0. Default 0: the whole run.
+    """
     mask = _after(result, settle)
     return np.sqrt(np.mean(np.asarray(result.tau)[mask] ** 2, axis=0))
 
 
 def torque_total_variation(result, settle=0.0):
-    """Total variation of each joint's torque per second, ``sum |tau_{k+1} - tau_k| / T``, (4,) (N m/s, N/s)."""
+    """Total variation of each joint's torque per second, ``sum |tau_{k+1} - tau_k| / T``, (4,) (N m/s, N/s).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run; its applied torques ``result.tau`` (N, 4) (N m, N for joint 3) and times ``result.t`` (s).
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out, >= 0; ``T`` is the duration of the samples
+        kept. Default 0: the whole run.
+    """
     mask = _after(result, settle)
     tau = np.asarray(result.tau)[mask]
     t = np.asarray(result.t)[mask]
