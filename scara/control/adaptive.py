@@ -58,9 +58,9 @@ class Gains:
     Lambda : float or 4 floats
         ``Lambda``, 1/s: ``e`` decays like ``exp(-Lambda t)`` once ``sigma = 0``.
     K_pi : float or n floats
-        Diagonal of ``K_pi`` (units of parameter^-2 times N m s): a scalar gives equal eigenvalues on
-        every parameter; ``inf`` freezes a parameter at its initial estimate. Default 1e5, equal: the
-        rotor-inertia columns of the regressor carry ``k_r^2`` (about 1e5 for the ball screw), and with
+        Diagonal of ``K_pi`` (N m per parameter unit squared, e.g. N m/kg^2 for a mass): a scalar gives equal
+        eigenvalues on every parameter; ``inf`` freezes a parameter at its initial estimate. Default 1e5, equal:
+        the rotor-inertia columns of the regressor carry ``k_r^2`` (about 1e5 for the ball screw), and with
         equal gains below about 2.5e4 the sampled loop diverges on the report's path.
 
     The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
@@ -71,7 +71,7 @@ class Gains:
     Lambda: object = 10.0
     K_pi: object = 1e5
     K_PI_PAYLOAD: ClassVar[float] = 0.05
-    """``K_pi`` entry of the payload parameter in :meth:`payload_only` (kg^-2 N m s; the sampled loop
+    """``K_pi`` entry of the payload parameter in :meth:`payload_only` (N m/kg^2; the sampled loop
     diverges below about 2.4e-4): the estimate settles within 2 % in about half a second."""
 
     def __post_init__(self):
