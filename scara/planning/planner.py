@@ -577,7 +577,9 @@ def plan(points, segments, reach=None):
 
     Examples
     --------
-    >>> traj = plan([PathPoint(0.0, (0.5, 0.0, 0.3)), PathPoint(2.0, (0.7, 0.2, 0.3), phi=1.0)], [0])
+    >>> points = [PathPoint(0.0, (0.5, 0.0, 0.3)),
+    ...           PathPoint(2.0, (0.7, 0.2, 0.3), phi=1.0)]
+    >>> traj = plan(points, [0])
     >>> s = traj.sample(2.0)
     >>> s.p.round(12).tolist(), float(s.phi)
     ([0.7, 0.2, 0.3], 1.0)

@@ -40,7 +40,8 @@ class Trapezoid:
     >>> law = Trapezoid(start=0.0, duration=2.0, accel=0.25, decel=0.25)
     >>> law.peak_speed, law.acceleration
     (0.6666666666666666, 1.3333333333333333)
-    >>> [round(float(x), 6) for x in law.evaluate(np.array([0.0, 1.0, 2.0]))[0]]
+    >>> s = law.evaluate(np.array([0.0, 1.0, 2.0]))[0]
+    >>> [round(float(x), 6) for x in s]
     [0.0, 0.5, 1.0]
     """
 

@@ -57,11 +57,6 @@ def lab_browser():
         yield browser
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the live-figure helper's ipympl canvas stays 0x0 in JupyterLab ('drawImage ... broken' on setting "
-    "state; benchmarks/README.md, 'The live-figure helper'): no figure to drag on yet",
-)
 def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
     lab_browser.open_and_run(NOTEBOOK, timeout=600.0)
     page = lab_browser.page
