@@ -257,7 +257,7 @@ def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), pa
     Parameters
     ----------
     gains : sequence of float
-        ``K_pi`` entries of the stage mass, kg^-2 N m s (the book's default is
+        ``K_pi`` entries of the stage mass, N m/kg^2 (the book's default is
         ``scara.control.adaptive.Gains.K_PI_PAYLOAD``).
     payload : float
         kg.
