@@ -6,7 +6,16 @@ import numpy as np
 
 from ..errors import ScaraValueError
 
-__all__ = ["positive_scalar", "positive_vector", "check_model"]
+__all__ = ["positive_scalar", "positive_vector", "check_gains", "check_model"]
+
+
+def _number_like(name, value):
+    """``value`` unless it is text or a bool (which numpy and ``float`` would quietly turn into numbers)."""
+    items = value if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    for v in np.asarray(items, dtype=object).ravel():
+        if isinstance(v, (str, bytes, bool, np.bool_)):
+            raise ScaraValueError(f"{name} must be a number or numbers, got {value!r} ({type(v).__name__})")
+    return value
 
 
 def positive_scalar(name, value, allow_inf=False):
@@ -22,7 +31,7 @@ def positive_scalar(name, value, allow_inf=False):
         Accept ``inf`` (e.g. "no limit"). Default False: finite only.
     """
     try:
-        v = float(value)
+        v = float(_number_like(name, value))
     except (TypeError, ValueError):
         raise ScaraValueError(f"{name} must be a positive number, got {value!r}") from None
     if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
@@ -45,7 +54,7 @@ def positive_vector(name, value, size=4, allow_inf=False):
         Accept ``inf`` entries. Default False: finite only.
     """
     try:
-        a = np.asarray(value, dtype=float)
+        a = np.asarray(_number_like(name, value), dtype=float)
     except (TypeError, ValueError):
         raise ScaraValueError(f"{name} must be a positive number or {size} of them, got {value!r}") from None
     if a.ndim == 0:
@@ -81,3 +90,23 @@ def check_model(model):
     if not isinstance(model, ScaraParameters):
         raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
     return model, np.array(model.as_array(), dtype=float)
+
+
+def check_gains(gains, cls, what=None):
+    """``gains`` if it is a ``cls`` (``None`` means ``cls()``, the book's defaults), else :class:`ScaraValueError`.
+
+    Parameters
+    ----------
+    gains : cls instance or None
+        The gains given to a controller factory.
+    cls : type
+        The family's frozen ``Gains`` dataclass (it validates its own fields when built).
+    what : str, optional
+        How the message names the expected type (default ``<module>.<class>``, e.g. ``robust.Gains``).
+    """
+    if gains is None:
+        return cls()
+    if not isinstance(gains, cls):
+        what = what or f"{cls.__module__.rsplit('.', 1)[-1]}.{cls.__name__}"
+        raise ScaraValueError(f"gains must be a {what}, got {type(gains).__name__}")
+    return gains

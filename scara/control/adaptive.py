@@ -23,7 +23,7 @@ from .. import _generated as _g
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import regressor, regressor_base
 from ..errors import ScaraValueError
-from ._checks import check_model, positive_vector
+from ._checks import check_gains, check_model, positive_vector
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = [
@@ -137,9 +137,7 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
 
     The result's ``extras`` hold ``pi_hat`` (N, n).
     """
-    gains = Gains() if gains is None else gains
-    if not isinstance(gains, Gains):
-        raise ScaraValueError(f"gains must be an adaptive.Gains, got {type(gains).__name__}")
+    gains = check_gains(gains, Gains)
     n = _n_parameters(parameters)
     model, P = check_model(model)
     if pi0 is None:

@@ -26,8 +26,7 @@ from numba import njit
 
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
-from ..errors import ScaraValueError
-from ..params import ScaraParameters
+from ._checks import check_gains, check_model, positive_vector
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = ["Gains", "controller", "computed_torque_law", "closed_loop_poles", "WORK_SIZE"]
@@ -51,22 +50,13 @@ class Gains:
     KP: object = 400.0
     KD: object = 40.0
 
+    def __post_init__(self):
+        object.__setattr__(self, "KP", positive_vector("KP", self.KP))
+        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+
     def as_array(self):
-        """Flat gains ``[KP (4), KD (4)]`` (8,), validated."""
-        out = []
-        for name in ("KP", "KD"):
-            value = getattr(self, name)
-            try:
-                a = np.asarray(value, dtype=float)
-            except (TypeError, ValueError):
-                raise ScaraValueError(f"{name} must be a number or 4 numbers, got {value!r}") from None
-            a = np.full(4, float(a)) if a.ndim == 0 else a
-            if a.shape != (4,):
-                raise ScaraValueError(f"{name} must be a number or 4 numbers (one per joint), got {value!r}")
-            if not (np.all(np.isfinite(a)) and np.all(a > 0)):
-                raise ScaraValueError(f"{name} must be finite and > 0, got {value!r}")
-            out.append(a)
-        return np.concatenate(out)
+        """Flat gains ``[KP (4), KD (4)]`` (8,)."""
+        return np.array(self.KP + self.KD)
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
@@ -115,13 +105,9 @@ def controller(gains=None, model=None):
     >>> c.gains.tolist()
     [900.0, 900.0, 900.0, 900.0, 60.0, 60.0, 60.0, 60.0]
     """
-    gains = Gains() if gains is None else gains
-    if not isinstance(gains, Gains):
-        raise ScaraValueError(f"gains must be a computed_torque.Gains, got {type(gains).__name__}")
-    model = ScaraParameters() if model is None else model
-    if not isinstance(model, ScaraParameters):
-        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    gains = check_gains(gains, Gains)
+    _, model = check_model(model)
     return Controller(
         name="computed_torque", law=computed_torque_law, gains=gains.as_array(),
-        model=np.array(model.as_array()), state0=np.zeros(0), work_size=WORK_SIZE,
+        model=model, state0=np.zeros(0), work_size=WORK_SIZE,
     )

@@ -48,6 +48,7 @@ from numba import njit
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
+from ._checks import check_gains, check_model
 from .law import LAW_SIG, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
@@ -169,10 +170,7 @@ def _force(f_d):
 
 
 def _model(model):
-    model = ScaraParameters() if model is None else model
-    if not isinstance(model, ScaraParameters):
-        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
-    return np.array(model.as_array())
+    return check_model(model)[1]
 
 
 def _x_i(state_log):
@@ -208,9 +206,7 @@ def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
     if loop not in LOOPS:
         raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
     cls = PositionLoopGains if loop == "position" else VelocityLoopGains
-    gains = cls() if gains is None else gains
-    if not isinstance(gains, cls):
-        raise ScaraValueError(f"gains for loop={loop!r} must be a force.{cls.__name__}, got {type(gains).__name__}")
+    gains = check_gains(gains, cls, what=f"force.{cls.__name__} (loop={loop!r})")
     flat = np.concatenate([gains.as_array(), _force(f_d)])
     if loop == "position":
         return Controller(

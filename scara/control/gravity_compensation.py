@@ -14,8 +14,7 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from .. import compiled as _c
-from ..errors import ScaraValueError
-from ..params import ScaraParameters
+from ._checks import check_model
 from .law import LAW_SIG, Controller
 
 __all__ = ["controller", "gravity_compensation_law", "WORK_SIZE"]
@@ -42,10 +41,8 @@ def controller(model=None):
     -------
     scara.control.law.Controller
     """
-    model = ScaraParameters() if model is None else model
-    if not isinstance(model, ScaraParameters):
-        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    _, model = check_model(model)
     return Controller(
         name="gravity_compensation", law=gravity_compensation_law, gains=np.zeros(0),
-        model=np.array(model.as_array()), state0=np.zeros(0), work_size=WORK_SIZE,
+        model=model, state0=np.zeros(0), work_size=WORK_SIZE,
     )

@@ -31,7 +31,7 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
-from ..params import ScaraParameters
+from ._checks import check_gains, check_model
 from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
@@ -97,14 +97,10 @@ def controller(gains=None, model=None):
     >>> controller(Gains(K_P=500.0)).gains[8:].tolist()
     [500.0, 500.0, 500.0, 500.0]
     """
-    gains = Gains() if gains is None else gains
-    if not isinstance(gains, Gains):
-        raise ScaraValueError(f"gains must be an impedance.Gains, got {type(gains).__name__}")
-    model = ScaraParameters() if model is None else model
-    if not isinstance(model, ScaraParameters):
-        raise ScaraValueError(f"model must be a ScaraParameters, got {type(model).__name__}")
+    gains = check_gains(gains, Gains)
+    _, model = check_model(model)
     return Controller(
-        name="impedance", law=impedance_law, gains=gains.as_array(), model=np.array(model.as_array()),
+        name="impedance", law=impedance_law, gains=gains.as_array(), model=model,
         state0=np.zeros(0), work_size=WORK_SIZE,
     )
 

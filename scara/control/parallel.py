@@ -25,6 +25,7 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ._checks import check_gains
 from .force import PositionLoopGains, _force, _model
 from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, contact_wrench_A, task_space_torque, task_state
@@ -106,9 +107,7 @@ def controller(gains=None, f_d=(0.0, 0.0, 40.0), model=None, feedforward=False):
     >>> controller().gains.shape
     (24,)
     """
-    gains = Gains() if gains is None else gains
-    if not isinstance(gains, Gains):
-        raise ScaraValueError(f"gains must be a parallel.Gains, got {type(gains).__name__}")
+    gains = check_gains(gains, Gains)
     if not isinstance(feedforward, (bool, np.bool_)):
         raise ScaraValueError(f"feedforward must be True or False, got {feedforward!r}")
     flat = np.concatenate([gains.as_array(), _force(f_d), [1.0 if feedforward else 0.0]])

@@ -26,7 +26,7 @@ from .. import _generated as _g
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import coriolis, gravity, inertia
 from ..errors import ScaraValueError
-from ._checks import check_model, positive_scalar, positive_vector
+from ._checks import check_gains, check_model, positive_scalar, positive_vector
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = [
@@ -112,9 +112,7 @@ def controller(gains=None, model=None):
         What the controller believes (default: the robot without payload); only the diagonals of its
         ``B`` and ``C`` and its ``g`` are used.
     """
-    gains = Gains() if gains is None else gains
-    if not isinstance(gains, Gains):
-        raise ScaraValueError(f"gains must be a robust.Gains, got {type(gains).__name__}")
+    gains = check_gains(gains, Gains)
     _, P = check_model(model)
     _, _, Q = lyapunov(gains)
     flat = np.empty(GAINS_SIZE)

@@ -22,6 +22,7 @@ from ..sim import (
     torque_rms,
     torque_total_variation,
 )
+from ..validate import flag
 
 __all__ = [
     "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
@@ -35,8 +36,7 @@ SETTLE = 1.0
 
 
 def _plant(payload, friction):
-    if friction not in (False, True):
-        raise ScaraValueError(f"friction must be True or False, got {friction!r}")
+    flag(friction, "friction")
     return Plant(payload=payload, **(FRICTION if friction else {}))
 
 
@@ -180,12 +180,20 @@ def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, d
     return rows
 
 
-def _robust_rows(settings, payload, duration, dt, gains):
+ROBUST_GAINS = ("epsilon", "rho", "KP", "KD", "P")
+"""Keywords of :func:`robust_control` that are gains (the fields of :class:`scara.control.robust.Gains`)."""
+
+
+def _robust_rows(settings, payload, duration, dt, friction, model, gains, swept):
+    unknown = sorted(set(gains) - set(ROBUST_GAINS) | set(gains) & {swept})
+    if unknown:
+        allowed = [g for g in ROBUST_GAINS if g != swept]
+        raise ScaraValueError(f"unknown keyword {unknown[0]!r} for a sweep over {swept}: the gains are {allowed}")
     rows = []
     plant = ScaraParameters().with_payload(payload)
     for setting in settings:
         kw = {**_changes(**gains), **setting}
-        r = robust_control(payload=payload, duration=duration, dt=dt, **kw)
+        r = robust_control(payload=payload, duration=duration, dt=dt, friction=friction, model=model, **kw)
         xi = tracking_error_norm(r)
         late = r.t >= SETTLE
         s = _summary(r)
@@ -201,16 +209,18 @@ def _robust_rows(settings, payload, duration, dt, gains):
     return rows
 
 
-def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duration=30.0, dt=1e-3, **gains):
+def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duration=30.0, dt=1e-3, friction=False,
+                         model=None, **gains):
     """The boundary-layer trade-off: tracking error against chattering for several ``epsilon``.
 
     Parameters
     ----------
     epsilons : sequence of float
-    payload, duration, dt
+        Boundary-layer widths to run (units of ``z``), each > 0.
+    payload, duration, dt, friction, model
         As for :func:`robust_control`.
     **gains
-        Other robust gains (``rho``, ``KP``, ``KD``, ``P``).
+        Other robust gains (``rho``, ``KP``, ``KD``, ``P``); any other keyword is refused.
 
     Returns
     -------
@@ -220,10 +230,11 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
         of the run), ``chattering`` (largest fraction of torque power above 50 Hz), ``total_variation`` (sum
         over joints, per second), ``position_rms`` (m).
     """
-    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, gains)
+    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, friction, model, gains, "epsilon")
 
 
-def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duration=30.0, dt=1e-3, **gains):
+def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duration=30.0, dt=1e-3, friction=False,
+                     model=None, **gains):
     """The same rows as :func:`robust_epsilon_sweep`, over ``rho`` (key ``rho``): which rho works.
 
     Parameters
@@ -235,12 +246,16 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
         Mass at the end-effector the controller does not know, kg. Default 4.
     duration, dt : float
         Simulated time and controller period, s. Default 30 s and 1 ms.
+    friction : bool
+        Add the joint friction :data:`FRICTION` to the plant.
+    model : ScaraParameters, optional
+        The controller's model (default: the robot without payload).
     **gains
         Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``KP``
         (1/s^2), ``KD`` (1/s), ``P``; omitted or ``None``, the default of
-        :class:`scara.control.robust.Gains`.
+        :class:`scara.control.robust.Gains`. Any other keyword is refused.
     """
-    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, gains)
+    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, gains, "rho")
 
 
 def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30.0, dt=1e-3, parameters="base",
@@ -282,7 +297,8 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
     return rows
 
 
-def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, **gains):
+def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, KD=None,
+                              Lambda=None):
     """Largest stable adaptation found by simulation: bisect the factor ``c`` (``K_pi -> K_pi / c``).
 
     A run counts as stable when it finishes without :class:`SimulationDiverged`. The bracket starts from the
@@ -302,17 +318,16 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
         Simulated time of each trial run and controller period, s. Default 10 s and 1 ms.
     steps : int
         Bisection steps (on a log scale) once the bracket holds. Default 12.
-    **gains
+    KD, Lambda : float or 4 floats, optional
         The gains ``KD`` (N m s/rad, N s/m for joint 3) and ``Lambda`` (1/s), kept fixed while ``K_pi``
-        is scaled; omitted or ``None``, the default of :class:`scara.control.adaptive.Gains`. Other
-        keywords are not used.
+        is scaled; ``None``, the default of :class:`scara.control.adaptive.Gains`.
 
     Returns
     -------
     dict
         ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
     """
-    g = _adaptive_gains(K_pi, gains.get("KD"), gains.get("Lambda"), parameters)
+    g = _adaptive_gains(K_pi, KD, Lambda, parameters)
     _, ref = joint_reference(dt, duration)
     c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=ScaraParameters().with_payload(payload),
                                             parameters=parameters)

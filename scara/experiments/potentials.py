@@ -44,6 +44,7 @@ from ..potentials import (
 from ..robot import Scara
 from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
+from ..validate import int_index, real_scalar
 
 __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
@@ -253,9 +254,9 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     qd = np.zeros(4) if qd0 is None else np.array(qd0, dtype=float)
     if qd.shape != (4,) or not np.all(np.isfinite(qd)):
         raise ScaraValueError(f"qd0 must be 4 finite numbers, got {qd0!r}")
-    duration = float(duration)
-    if not (math.isfinite(duration) and duration > 0):
-        raise ScaraValueError(f"duration must be a positive time in s, got {duration!r}")
+    duration = real_scalar(duration, "duration", positive=True, unit="s")
+    dt = real_scalar(dt, "dt", positive=True, high=duration, unit="s")
+    substeps = int_index(substeps, "substeps", low=1)
     plant = field_plant(fld, damping, params=robot.params, payload=payload)
     model = plant.true_params if gravity == "compensated" else robot.params.replace(g0=0.0)
     ctrl = gravity_compensation.controller(model)

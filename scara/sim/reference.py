@@ -22,6 +22,7 @@ from ..control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_X
 from ..errors import ScaraValueError, SingularJacobianError
 from ..robot import Scara
 from ..trajectory import report_trajectory
+from ..validate import real_scalar
 
 __all__ = ["joint_reference", "MAX_SAMPLES"]
 
@@ -30,17 +31,9 @@ MAX_SAMPLES = 3_000_000
 
 
 def _check(dt, duration, total):
-    try:
-        dt = float(dt)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"dt must be a positive step in s, got {dt!r}") from None
-    if not (np.isfinite(dt) and dt > 0):
-        raise ScaraValueError(f"dt must be a positive step in s, got {dt!r}")
-    try:
-        duration = float(duration)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"duration must be a time in s, got {duration!r}") from None
-    if not (np.isfinite(duration) and 0 < duration <= total + 1e-12):
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
+    duration = real_scalar(duration, "duration", positive=True, unit="s")
+    if duration > total + 1e-12:
         raise ScaraValueError(f"duration must be in (0, {total:g}] s (the trajectory's length), got {duration!r}")
     n = int(round(duration / dt)) + 1
     if n > MAX_SAMPLES:
