@@ -33,6 +33,7 @@ from . import compiled as _c
 from .errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from .robot import Scara
 from .smallmat import solve4, solve_spd3, solve_spd4
+from .task_error import TaskError
 from .validate import choice, flag, int_index, real_array, real_scalar, show
 
 __all__ = [
@@ -234,7 +235,7 @@ def _channel_gain(value, name, method):
 
 
 @dataclass
-class ClikResult:
+class ClikResult(TaskError):
     """One CLIK run.
 
     Attributes
@@ -259,20 +260,6 @@ class ClikResult:
     gains: dict = field(default_factory=dict)
     dt: float = 1e-3
 
-    @property
-    def e(self):
-        """Task error ``x_d - x``, (N, 4)."""
-        return self.x_d - self.x
-
-    @property
-    def position_error(self):
-        """Norm of the position error, m, (N,)."""
-        return np.linalg.norm(self.e[:, :3], axis=1)
-
-    @property
-    def orientation_error(self):
-        """Orientation (yaw) error, rad, (N,)."""
-        return self.e[:, 3]
 
 
 @dataclass(frozen=True)

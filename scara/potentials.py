@@ -45,6 +45,7 @@ from . import _numba_cache  # first: chooses where numba caches
 from . import compiled as _c
 from .errors import ScaraValueError, UnreachableError
 from .smallmat import solve4, solve_spd4
+from .task_error import TaskError
 
 __all__ = [
     "Goal", "Obstacle", "Field", "GOAL_TOLERANCE", "field_potential", "field_gradient", "check_reachable",
@@ -463,7 +464,7 @@ def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q
 
 
 @dataclass(frozen=True, eq=False)
-class KinematicResult:
+class KinematicResult(TaskError):
     """One run of :func:`run_kinematic`, with the CLIK result's field names.
 
     Attributes
@@ -497,11 +498,6 @@ class KinematicResult:
     order: int
     status: str = "ok"
     dt: float = 1e-3
-
-    @property
-    def e(self):
-        """``x_d - x``, (N, 4)."""
-        return self.x_d - self.x
 
     @property
     def goal_distance(self):

@@ -4,11 +4,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..task_error import TaskError
+
 __all__ = ["SimResult"]
 
 
 @dataclass(frozen=True, eq=False)
-class SimResult:
+class SimResult(TaskError):
     """One run of :func:`scara.sim.simulate`, sampled at the controller's period.
 
     Row ``k`` holds the measurement at ``t[k] = k dt`` and the torque the plant received from
@@ -52,24 +54,9 @@ class SimResult:
     dt: float = 1e-3
 
     @property
-    def e(self):
-        """Task error ``x_d - x``, (N, 4)."""
-        return self.x_d - self.x
-
-    @property
     def joint_error(self):
         """Joint error ``q_d - q``, (N, 4)."""
         return self.q_d - self.q
-
-    @property
-    def position_error(self):
-        """Norm of the position error, m, (N,)."""
-        return np.linalg.norm(self.e[:, :3], axis=1)
-
-    @property
-    def orientation_error(self):
-        """Orientation (yaw) error, rad, (N,)."""
-        return self.e[:, 3]
 
     def __len__(self):
         return len(self.t)
