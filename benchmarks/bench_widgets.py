@@ -3,10 +3,12 @@
 Run ``MPLBACKEND=Agg python benchmarks/bench_widgets.py`` (about a minute). For each live widget it
 moves one control several times from Python and prints, median and largest:
 
-* *move*: from setting the control's ``value`` to ``canvas.draw_idle()`` returning (compute, the
-  in-place update of the artists, the message), with no event loop, so every move runs at once;
-* *render*: what the browser's request for the new image then costs in the kernel: ``canvas.draw()``
-  and the PNG difference image ipympl sends.
+* *move*: from setting the control's ``value`` to the repaint returning (compute, the in-place update
+  of the artists, the message, and for a blit the redrawn artists and the difference image ipympl
+  sends), with no event loop, so every move runs at once;
+* *render*: for a move that could not blit (an axes changed its limits), what the browser's request for
+  the new image then costs in the kernel: ``canvas.draw()`` and the PNG difference image;
+* *blitted*: how many of the moves repainted by blitting (:class:`scara.viz.blitting.Blitter`).
 
 The browser-measured latency (slider release to repainted figure in JupyterLab) is measured by
 ``benchmarks/bench_live.py``. Nothing is asserted: the machine may be noisy.
@@ -28,20 +30,30 @@ from scara.viz import replanning as vrp  # noqa: E402
 
 def measure(box, moves):
     live = box.live
-    draw_idle = live.canvas.draw_idle
-    stamps = []
-    live.canvas.draw_idle = lambda: (draw_idle(), stamps.append(time.perf_counter()))
+    refresh = live.refresh
+    stamps, blitted = [], []
+
+    def timed_refresh():
+        blitted.append(refresh())
+        stamps.append(time.perf_counter())
+        return blitted[-1]
+
+    live.refresh = timed_refresh
+    # the first image, as the browser's request makes it: saves the frame the blits restore
+    live.canvas.draw()
     move, render = [], []
     for name, value in moves:
         t0 = time.perf_counter()
         live.controls[name].value = value
         move.append(1e3 * (stamps[-1] - t0))
-        t0 = time.perf_counter()
-        live.canvas.draw()
-        live.canvas.get_diff_image()
-        render.append(1e3 * (time.perf_counter() - t0))
-    return (f"move {statistics.median(move):6.1f} ms (max {max(move):6.1f}), "
-            f"render {statistics.median(render):6.1f} ms (max {max(render):6.1f})")
+        if not blitted[-1]:  # a full image: what the browser's request then costs in the kernel
+            t0 = time.perf_counter()
+            live.canvas.draw()
+            live.canvas.get_diff_image()
+            render.append(1e3 * (time.perf_counter() - t0))
+    full = f"render {statistics.median(render):6.1f} ms (max {max(render):6.1f})" if render else "render  none"
+    return (f"move {statistics.median(move):6.1f} ms (max {max(move):6.1f}), {full}, "
+            f"blitted {sum(blitted)} of {len(blitted)}")
 
 
 def main():
@@ -51,8 +63,8 @@ def main():
     cases = [
         ("clik_live, transpose K", vc.clik_live(), [("K", v) for v in (50.0, 80.0, 120.0, 200.0, 300.0)]),
         ("clik_live, second-order ζ", second, [("zeta", v) for v in (0.3, 0.5, 0.7, 1.2, 1.5)]),
-        ("redundancy_live, k0/kc/θ4", vr.redundancy_live(),
-         [("k0", 10.0), ("kc", 2.0), ("theta4_pref", 0.3), ("kc", 0.5), ("k0", 20.0)]),
+        ("redundancy_live, kc/θ4", vr.redundancy_live(),
+         [("kc", 2.0), ("theta4_pref", 0.3), ("kc", 0.5), ("theta4_pref", -0.4), ("kc", 3.0)]),
         ("pose_live, θ2", vp.pose_live(), [("theta2", v) for v in (0.5, 1.0, 1.5, 2.0, 2.5)]),
         ("replan_live, accel", vrp.replan_live(), [("accel", v) for v in (0.2, 0.3, 0.35, 0.4, 0.15)]),
     ]

@@ -163,3 +163,148 @@ def test_no_image_is_sent_before_the_browser_canvas_is_initialized(monkeypatch):
     box.live.canvas._handle_message(box.live.canvas, {"type": "initialized"}, [])
     box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
     assert len(sent) == 1 and sent[0] > 0
+
+
+# --- repainting: blit when the frame is unchanged ----------------------------------------------------
+
+
+def _two_axes_parts():
+    def compute(a):
+        t = np.linspace(0.0, 10.0, 501)
+        return t, np.sin(a * t), np.cos(a * t) * np.exp(-0.1 * t)
+
+    def draw(fig, result):
+        t, y1, y2 = result
+        a1, a2 = fig.subplots(2, 1, sharex=True)
+        lines = (a1.plot(t, y1, label="sin")[0], a2.plot(t, y2, ls="--", label="decay")[0])
+        a1.legend(loc="upper right")
+        a1.set(ylim=(-1.2, 1.2), ylabel="y1")
+        a2.set(ylim=(-1.2, 1.2), xlabel="t [s]", ylabel="y2")
+        a1.set_title("a = ?")
+        return lines, a1
+
+    def update(arts, result):
+        (l1, l2), a1 = arts
+        t, y1, y2 = result
+        l1.set_data(t, y1)
+        l2.set_data(t, y2)
+        a1.set_title(f"a = {y1[10]:.3f}")
+
+    return compute, draw, update
+
+
+def _browser_draw(box, monkeypatch, sent):
+    from ipympl import backend_nbagg
+
+    monkeypatch.setattr(backend_nbagg.Canvas, "send_binary", lambda self, data: sent.append(len(data)))
+    canvas = box.live.canvas
+    canvas._handle_message(canvas, {"type": "initialized"}, [])
+    canvas._handle_message(canvas, {"type": "draw"}, [])
+
+
+def _pixels(canvas):
+    return np.asarray(canvas.get_renderer().buffer_rgba()).copy()
+
+
+def test_unchanged_frame_blits_and_the_image_matches_a_full_draw(monkeypatch):
+    """Same limits: the repaint restores the saved frame and redraws the curves and title over it, and
+    sends one image at once. The image equals a conventional full draw of the same figure, except where
+    a curve crosses the frame (it is now drawn over the spines and ticks instead of under them)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    compute, draw, update = _two_axes_parts()
+    controls = {"a": widgets.FloatSlider(1.0, min=0.5, max=3.0)}
+    box = live_figure(compute, draw, update, controls, threaded=False, figsize=(6.0, 4.0))
+    sent = []
+    _browser_draw(box, monkeypatch, sent)
+    live = box.live
+    assert live.blitter.enabled and len(sent) == 1
+    box.controls["a"].value = 2.5
+    assert live.blitter.blits == 1 and live.blitter.full_draws == 0 and len(sent) == 2
+    blitted = _pixels(live.canvas)
+
+    ref = Figure(figsize=(6.0, 4.0), dpi=style.LIVE_DPI)
+    FigureCanvasAgg(ref)
+    ref_arts = draw(ref, compute(1.0))
+    update(ref_arts, compute(2.5))
+    for ax, live_ax in zip(ref.axes, box.figure.axes):
+        ax.set_position(live_ax.get_position())
+    ref.canvas.draw()
+    full = np.asarray(ref.canvas.buffer_rgba())
+    assert blitted.shape == full.shape
+    differ = np.any(blitted != full, axis=2)
+    frame = np.zeros_like(differ)  # within 6 px of a spine (ticks are 3.5 pt = 4.7 px long)
+    h = differ.shape[0]
+    for ax in box.figure.axes:
+        x0, y0, x1, y1 = np.round(ax.bbox.extents).astype(int)
+        for x in (x0, x1):
+            frame[h - y1 - 6:h - y0 + 6, max(x - 6, 0):x + 6] = True
+        for y in (y0, y1):
+            frame[max(h - y - 6, 0):h - y + 6, x0 - 6:x1 + 6] = True
+    assert not np.any(differ & ~frame), f"{np.sum(differ & ~frame)} pixels away from the frame differ"
+    # and a blit of different data did change the image
+    box.controls["a"].value = 1.5
+    assert np.any(_pixels(live.canvas) != blitted)
+
+
+def test_changed_limits_or_a_new_artist_redraw_in_full(monkeypatch):
+    compute, draw, update = _two_axes_parts()
+
+    def update_scaled(arts, result):
+        update(arts, result)
+        arts[1].set_ylim(-2.0, 2.0) if result[1][10] > 0.15 else None
+
+    controls = {"a": widgets.FloatSlider(1.0, min=0.1, max=3.0)}
+    box = live_figure(compute, draw, update_scaled, controls, threaded=False)
+    sent = []
+    _browser_draw(box, monkeypatch, sent)
+    blitter = box.live.blitter
+    box.controls["a"].value = 2.0  # y1[10] = sin(0.4) > 0.15: new limits
+    assert blitter.full_draws == 1 and blitter.blits == 0
+    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])  # the browser's request
+    box.controls["a"].value = 2.5  # same limits again: blit
+    assert blitter.blits == 1
+    ax = box.figure.axes[1]
+    ax.axhline(0.0)  # a new artist is not in the saved frame's list
+    assert not box.live.refresh() and blitter.full_draws == 2
+    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
+    assert ax.lines[-1].get_animated()  # marked on that draw
+    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
+    assert box.live.refresh()
+
+
+def test_three_d_figures_are_always_drawn_in_full():
+    def draw(fig, result):
+        ax = fig.add_subplot(projection="3d")
+        return ax.plot(*result)[0]
+
+    def update(line, result):
+        line.set_data_3d(*result)
+
+    compute = lambda a: (np.linspace(0, 1, 5), a * np.ones(5), np.zeros(5))  # noqa: E731
+    box = live_figure(compute, draw, update, {"a": widgets.FloatSlider(1.0)}, threaded=False)
+    assert not box.live.blitter.enabled
+    box.controls["a"].value = 0.5
+    assert box.live.blitter.full_draws == 1 and not box.figure.axes[0].lines[0].get_animated()
+
+
+def test_steady_limits_keep_a_view_that_still_fits():
+    from matplotlib.figure import Figure
+
+    from scara.viz.blitting import steady_limits
+
+    ax = Figure().add_subplot()
+    assert steady_limits(ax, 2.0, 4.0)  # (0, 1) does not hold the data
+    np.testing.assert_allclose(ax.get_ylim(), (1.9, 4.1))
+    assert not steady_limits(ax, 2.2, 3.9)  # fits, unused ends 0.3 and 0.2 of 2.2: kept
+    assert steady_limits(ax, 2.2, 3.0)  # 1.1 of 2.2 unused at the top: shrinks
+    np.testing.assert_allclose(ax.get_ylim(), (2.16, 3.04))
+    assert steady_limits(ax, 2.0, 3.0)  # below the view: grows
+    ax.set_yscale("log")
+    assert steady_limits(ax, 1e-12, 1e-2)
+    np.testing.assert_allclose(np.log10(ax.get_ylim()), (-12.5, -1.5))
+    assert not steady_limits(ax, 1e-12, 1e-4)  # 2.5 of 11 decades unused at the top: kept
+    assert steady_limits(ax, 1e-12, 1e-6)  # 4.5 decades unused: shrinks
+    assert steady_limits(ax, 0.5, 0.5, axis="x")  # a constant on (0, 1): the view closes in, pad 0.05
+    np.testing.assert_allclose(ax.get_xlim(), (0.45, 0.55))

@@ -22,6 +22,7 @@ from .. import experiments
 from ..clik import METHODS, damping_ratio, error_responses
 from ..errors import ScaraValueError
 from . import style
+from .blitting import steady_limits
 from .timeseries import diverged, legend_above, result_colors, result_labels
 
 style.apply()
@@ -211,7 +212,6 @@ def _draw_clik(fig, result):
     a1.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), xlabel="x [m]", ylabel="y [m]")
     a1.set_aspect("equal")
     arts = {"path": a1.plot([], [], lw=1.0, label="actual")[0], "axes": (a2, a3), "end": []}
-    a1.legend(fontsize=style.SMALL_FONT, loc="lower left")
     arts["pos"] = a2.semilogy([], [], lw=1.0)[0]
     arts["ori"] = a3.semilogy([], [], lw=1.0)[0]
     a2.set_ylabel(r"$\|p_d - p\|$ [m]")
@@ -223,6 +223,7 @@ def _draw_clik(fig, result):
         ax.minorticks_off()
         arts["end"].append(ax.axvline(0.0, color="k", ls=":", lw=1.0, visible=False))
     _update_clik(arts, result)
+    a1.legend(fontsize=style.SMALL_FONT, loc="lower left")  # after the update: "actual" in the method's colour
     return arts
 
 
@@ -242,7 +243,9 @@ def _update_clik(arts, result):
         line.set_visible(bool(stopped))
         ax.set_xlim(result.t[0], arts["t_end"])
         y = line.axes.get_lines()[0].get_ydata()
-        ax.set_ylim(max(_FLOOR, 0.5 * float(np.min(y))), 2.0 * float(np.max(y)))
+        # a view twice the data's decades, kept while the curve stays inside: a gain change of a few
+        # times moves the curve within the view, which a reader compares against (and it blits)
+        steady_limits(ax, max(_FLOOR, float(np.min(y))), float(np.max(y)), slack=0.5, pad=0.5)
 
 
 def clik_figure(result, figsize=None):

@@ -7,9 +7,11 @@
 """
 
 import numpy as np
+from matplotlib.ticker import FormatStrFormatter
 
 from .. import experiments
 from . import style
+from .blitting import steady_limits
 from .timeseries import as_list, legend_above, result_labels
 
 style.apply()
@@ -78,6 +80,12 @@ def _draw_redundancy(fig, runs):
     legend_above(fig, a1)
     a2.set_ylabel(r"$\sigma_{\min}/\sigma_{\max}$ of $J_P$")
     a2.set_xlabel("t [s]")
+    a2.set_xlim(base.t[0], base.t[-1])
+    # the layout is computed once: tick labels of one width and labels at a fixed place keep the
+    # axis labels inside the figure whatever range a later run needs
+    for ax in (a1, a2):
+        ax.yaxis.set_major_formatter(FormatStrFormatter("%.2f"))
+        ax.yaxis.set_label_coords(-0.1, 0.5)
     _update_redundancy(arts, runs)
     return arts
 
@@ -94,8 +102,8 @@ def _update_redundancy(arts, runs):
     arts["title"].set_text(f"max |Δθ1|, |Δθ2|, |Δd3|, |Δθ4| = {', '.join(f'{v:.2g}' for v in dq)}; "
                            f"max end-effector difference {dp:.2g} m")
     for ax in arts["axes"]:
-        ax.relim()
-        ax.autoscale_view()
+        y = np.concatenate([line.get_ydata() for line in ax.get_lines() if line.get_visible()])
+        steady_limits(ax, float(y.min()), float(y.max()))
 
 
 def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
@@ -124,12 +132,18 @@ def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
 
 
 def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
-    """Live null-space tuning (needs a kernel): ``k0``, the wrist gain ``kc`` and ``theta4_pref``.
+    """Live null-space tuning (needs a kernel): the wrist gain ``kc`` and ``theta4_pref``.
+
+    The manipulability gain ``k0`` is not a control: with the position task the null space of ``J_P``
+    is the wrist axis, along which the manipulability gradient is zero, so ``k0`` cannot change the
+    figure (the chapter shows this to round-off); it is kept at its given value.
 
     Parameters
     ----------
-    k0, kc, theta4_pref : float
-        Initial values of the controls (see :func:`scara.experiments.redundancy`).
+    k0 : float
+        Manipulability-gradient gain of every run (see :func:`scara.experiments.redundancy`).
+    kc, theta4_pref : float
+        Initial values of the controls: wrist gain, 1/s, and preferred wrist angle, rad.
     duration : float
         Length of the runs, s.
 
@@ -146,15 +160,12 @@ def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
     robot = Scara()
     base = experiments.redundancy(duration=duration, robot=robot)
     kw = style.slider_layout()
-    # k0 last: with the position task its gradient has no null-space component, so moving it changes
-    # nothing (the chapter's point); the controls that change the figure come first
     controls = {
         "kc": widgets.FloatSlider(kc, min=0.0, max=10.0, step=0.1, description="kc [1/s]", **kw),
         "theta4_pref": widgets.FloatSlider(theta4_pref, min=-3.0, max=3.0, step=0.1, description="θ4 pref [rad]", **kw),
-        "k0": widgets.FloatSlider(k0, min=0.0, max=50.0, step=1.0, description="k0", **kw),
     }
 
-    def compute(k0, kc, theta4_pref):
+    def compute(kc, theta4_pref):
         run = experiments.redundancy(k0=k0, kc=kc, theta4_pref=theta4_pref, duration=duration, robot=robot)
         return base, run, theta4_pref, robot
 

@@ -12,9 +12,11 @@ How a live figure stays fast. The figure is a plain :class:`matplotlib.figure.Fi
 ipympl ``Canvas`` (no ``pyplot``, so the global backend stays inline). A change records the latest
 values; if no run is in progress, one starts: ``compute`` runs in a worker thread while the kernel's
 event loop goes on receiving widget messages, which only overwrite the recorded values. When the
-run ends, its result updates the artists (``update``), ``draw_idle`` asks the browser for a new
-image (the layout is computed once, when the figure is made, and kept), and if the values moved
-meanwhile exactly one more run follows with the latest ones. With no
+run ends, its result updates the artists (``update``) and the figure is repainted (the layout is
+computed once, when the figure is made, and kept): when every axes kept its limits, only the changing
+artists are redrawn over the saved frame and the image sent at once (:class:`~scara.viz.blitting.Blitter`),
+otherwise ``draw_idle`` asks the browser for a new full image. If the values moved meanwhile exactly
+one more run follows with the latest ones. With no
 running event loop (a script, a test) each change runs at once. A failure of ``compute`` (our
 :class:`~scara.errors.ScaraValueError`, a diverged simulation) goes to the message line; the figure keeps
 the last good result.
@@ -25,6 +27,7 @@ import itertools
 import threading
 
 from ..errors import ScaraValueError
+from .blitting import Blitter
 
 __all__ = ["static_slider", "figure_png", "live_figure", "LiveFigure"]
 
@@ -162,6 +165,8 @@ class LiveFigure:
     canvas : ipympl.backend_nbagg.Canvas
     message : ipywidgets.HTML
     controls : dict
+    blitter : scara.viz.blitting.Blitter
+        Repaints the figure (:meth:`refresh`).
     artists : object
         What ``draw`` returned, handed to ``update``.
     runs : int
@@ -206,6 +211,7 @@ class LiveFigure:
         # would send an image before the browser's model is initialized (see :func:`_canvas`).
         self.figure.draw_without_rendering()
         self.figure.set_layout_engine("none")
+        self.blitter = Blitter(self.figure)
         self._say(error)
         self.runs = 1
         self.canvas.draw_idle()
@@ -223,6 +229,16 @@ class LiveFigure:
         dict
         """
         return {name: c.value for name, c in self.controls.items()}
+
+    def refresh(self):
+        """Repaint after artists changed in place (a blit when no axes changed its frame, else a full draw).
+
+        Returns
+        -------
+        bool
+            True if it blitted.
+        """
+        return self.blitter.refresh()
 
     def _set_enabled(self, values):
         for name, rule in self._applies.items():
@@ -275,7 +291,7 @@ class LiveFigure:
             error = f"{type(exc).__name__}: {exc}"
         self._say(error)
         self.runs += 1
-        self.canvas.draw_idle()
+        self.refresh()
         with self._lock:
             latest = self._latest
             if latest == values:

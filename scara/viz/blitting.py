@@ -1,0 +1,161 @@
+"""Repaint a live figure by redrawing only what changes (blitting), when its axes stay the same.
+
+Most of the cost of redrawing a small matplotlib figure is not its curves but its frame: tick labels,
+axis labels and legends are laid out and rasterised again on every ``draw``. When a live figure's
+update changes only line data, collections and texts while every axes keeps its view limits, the
+frame of the new image is the frame of the old one. :class:`Blitter` keeps that frame as a background
+and, on such an update, restores it and draws the changing artists over it (matplotlib's blitting:
+``copy_from_bbox``, ``restore_region``, ``Axes.draw_artist``). On an ipympl canvas ``blit`` then sends
+the difference image at once, without the round trip through the browser that ``draw_idle`` makes.
+
+Which artists change: every line, collection, patch, image and text of each axes, its titles and
+legend, and the figure's own texts and legends other than its title; the axes frame, grid, ticks and
+labels are the background. These artists are marked ``animated``: a full ``draw`` (the browser's
+first request, a resize, or an update that changed limits, scales, labels or added an artist) skips
+them, and the ``draw_event`` handler then saves the background and draws them on top, so every image
+shows the whole figure. Figures with 3-D axes are always drawn in full (their artists are ordered by
+depth at draw time).
+
+The difference from a full draw is only the stacking order with the frame: the changing artists are
+drawn over the ticks and spines instead of under them (``tests/test_viz_widgets.py`` compares the two
+images).
+"""
+
+__all__ = ["Blitter", "steady_limits"]
+
+
+def _changing(fig):
+    """The artists of ``fig`` that an update may change, in drawing order (per axes, by zorder)."""
+    out = []
+    for ax in fig.axes:
+        arts = [*ax.lines, *ax.collections, *ax.patches, *ax.images, *ax.texts, ax.title, ax._left_title,
+                ax._right_title]
+        if ax.legend_ is not None:
+            arts.append(ax.legend_)
+        out.extend(sorted(arts, key=lambda a: a.get_zorder()))
+    title = getattr(fig, "_suptitle", None)
+    out.extend(t for t in fig.texts if t is not title)
+    out.extend(fig.legends)
+    return out
+
+
+def _frame(fig):
+    """What the background depends on: size, and per axes its view, scales, labels and visibility."""
+    frame = [tuple(fig.bbox.bounds), fig.dpi]
+    for ax in fig.axes:
+        frame.append((tuple(ax.viewLim.bounds), tuple(ax.get_position().bounds), ax.get_xscale(), ax.get_yscale(),
+                      ax.get_xlabel(), ax.get_ylabel(), ax.get_visible(), ax.xaxis.get_visible(),
+                      ax.yaxis.get_visible()))
+    return frame
+
+
+class Blitter:
+    """Repaint ``fig`` on its Agg-based canvas, blitting when the frame is unchanged.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A laid-out figure whose canvas has ``copy_from_bbox``, ``restore_region`` and ``blit`` (Agg,
+        ipympl). Connect it after the layout: it listens to the canvas's ``draw_event``.
+
+    Attributes
+    ----------
+    enabled : bool
+        False for a figure with 3-D axes (every repaint is a full draw).
+    blits, full_draws : int
+        How many repaints took each path (for tests and benchmarks).
+    """
+
+    def __init__(self, fig):
+        self.figure = fig
+        self.canvas = fig.canvas
+        self.enabled = not any(getattr(ax, "name", "") == "3d" for ax in fig.axes)
+        self.blits = 0
+        self.full_draws = 0
+        self._background = None
+        self._frame = None
+        self._marked = []
+        if self.enabled:
+            self._mark()
+            self.canvas.mpl_connect("draw_event", self._on_draw)
+
+    def _mark(self):
+        self._marked = _changing(self.figure)
+        for a in self._marked:
+            a.set_animated(True)
+
+    def _draw_changing(self):
+        for a in self._marked:
+            if a.get_visible():
+                (a.axes or self.figure).draw_artist(a)
+
+    def _on_draw(self, event):
+        """After a full draw (which skipped the changing artists): keep the background, draw them on top."""
+        if _changing(self.figure) != self._marked:  # an artist was added or removed since
+            self._mark()
+            self._background = None
+            self.canvas.draw_idle()
+            return
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+        self._frame = _frame(self.figure)
+        self._draw_changing()
+
+    def refresh(self):
+        """Show the figure's current state: a blit if only the changing artists changed, else ``draw_idle``.
+
+        Returns
+        -------
+        bool
+            True if it blitted.
+        """
+        if (self.enabled and self._background is not None and _frame(self.figure) == self._frame
+                and _changing(self.figure) == self._marked):
+            self.canvas.restore_region(self._background)
+            self._draw_changing()
+            self.canvas.blit(self.figure.bbox)
+            self.blits += 1
+            return True
+        self.full_draws += 1
+        self.canvas.draw_idle()
+        return False
+
+
+def steady_limits(ax, lo, hi, axis="y", slack=0.25, pad=0.05):
+    """Set ``ax``'s view on one axis to hold ``[lo, hi]``, keeping the current view while it still fits.
+
+    A live figure whose limits follow every run redraws its frame on every move (no blit), and the
+    reader loses the scale to compare against. The view is kept when it contains the data and leaves at
+    most ``slack`` of its span unused at either end (in decades on a log axis); otherwise it becomes the
+    data's range widened by ``pad`` of it at each end.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    lo, hi : float
+        Smallest and largest value to show, in data units (> 0 on a log axis); ``lo <= hi``.
+    axis : {"x", "y"}
+        Which axis.
+    slack : float
+        Largest unused fraction of the view at either end before it shrinks, in [0, 1).
+    pad : float
+        Margin added at each end when the view is reset, as a fraction of the data's span (of 1 decade
+        on a log axis when the data are a single value, of 1 for a constant on a linear axis).
+
+    Returns
+    -------
+    bool
+        True if the limits changed.
+    """
+    import math
+
+    log = (ax.get_yscale() if axis == "y" else ax.get_xscale()) == "log"
+    get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
+    f, inv = (math.log10, lambda v: 10.0**v) if log else (float, float)
+    a, b = sorted(f(v) for v in get())
+    lo, hi = f(lo), f(hi)
+    span = b - a
+    if a <= lo and hi <= b and lo - a <= slack * span and b - hi <= slack * span:
+        return False
+    margin = pad * (hi - lo) if hi > lo else pad
+    set_(inv(lo - margin), inv(hi + margin))
+    return True
