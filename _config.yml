@@ -130,4 +130,7 @@ sphinx:
     napoleon_use_param: false
     autodoc_member_order: bysource
     autodoc_typehints: description
+    # types only where a parameter is documented (a grouped "a1, a2 : float" entry
+    # would otherwise be followed by a second, undocumented list of the same names)
+    autodoc_typehints_description_target: documented
     autosummary_generate: false

@@ -183,7 +183,7 @@ class Field:
     >>> f = Field(Goal((0.5, 0.5)), [Obstacle((0.0, 0.7))])
     >>> round(float(f.potential([0.5, 0.5])), 4)
     -40.0
-    >>> f.gradient([0.5, 0.5]).round(4).tolist()  # the obstacle's push at the goal, N
+    >>> f.gradient([0.5, 0.5]).round(4).tolist()  # the obstacle's push, N
     [-0.0001, 0.0]
     """
 

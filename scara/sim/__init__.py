@@ -2,7 +2,8 @@
 
 >>> from scara.sim import simulate, Plant
 >>> from scara.control import computed_torque
->>> r = simulate(computed_torque.controller(), Plant(payload=4.0), duration=0.1)
+>>> ctrl = computed_torque.controller()
+>>> r = simulate(ctrl, Plant(payload=4.0), duration=0.1)
 >>> r.q.shape
 (101, 4)
 """

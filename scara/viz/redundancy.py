@@ -101,9 +101,10 @@ def _update_redundancy(arts, runs):
     dp = np.linalg.norm(run.x[:, :3] - base.x[:, :3], axis=1).max()
     arts["title"].set_text(f"max |Δθ1|, |Δθ2|, |Δd3|, |Δθ4| = {', '.join(f'{v:.2g}' for v in dq)}; "
                            f"max end-effector difference {dp:.2g} m")
-    for ax in arts["axes"]:
-        y = np.concatenate([line.get_ydata() for line in ax.get_lines() if line.get_visible()])
-        steady_limits(ax, float(y.min()), float(y.max()))
+    for ax, fixed in zip(arts["axes"], (arts.get("theta4_range"), None)):
+        if fixed is None:
+            y = np.concatenate([line.get_ydata() for line in ax.get_lines() if line.get_visible()])
+            steady_limits(ax, float(y.min()), float(y.max()))
 
 
 def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
@@ -169,8 +170,16 @@ def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
         run = experiments.redundancy(k0=k0, kc=kc, theta4_pref=theta4_pref, duration=duration, robot=robot)
         return base, run, theta4_pref, robot
 
-    return live_figure(compute, _draw_redundancy, _update_redundancy, controls,
-                       applies={"theta4_pref": lambda v: v["kc"] > 0}, figsize=style.figsize(0.6))
+    box = live_figure(compute, _draw_redundancy, _update_redundancy, controls,
+                      applies={"theta4_pref": lambda v: v["kc"] > 0}, figsize=style.figsize(0.6))
+    # the wrist panel keeps the preferred angle's whole range: the curve and the target move in one frame
+    pref = controls["theta4_pref"]
+    lo, hi = min(pref.min, float(base.q[:, 3].min())), max(pref.max, float(base.q[:, 3].max()))
+    box.live.artists["theta4_range"] = (lo - 0.1, hi + 0.1)
+    wrist = box.live.artists["axes"][0]
+    wrist.set_ylim(lo - 0.1, hi + 0.1)
+    wrist.yaxis.set_major_formatter(FormatStrFormatter("%.1f"))
+    return box
 
 
 def wrist_gain_slider(gains=(0.0, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0), theta4_pref=0.5, dpi=None):

@@ -223,7 +223,8 @@ def errata_table(rows):
     --------
     >>> import sympy as sp
     >>> x = sp.Symbol("x")
-    >>> row = {"entry": "b11", "i": 1, "j": 1, "printed": 2 * x, "derived": x, "difference": x}
+    >>> row = {"entry": "b11", "i": 1, "j": 1, "printed": 2 * x,
+    ...        "derived": x, "difference": x}
     >>> print(errata_table([row]).splitlines()[2])
     | $b_{11}$ | $2 x$ | $x$ | $x$ |
     """
