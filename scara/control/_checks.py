@@ -1,12 +1,13 @@
 """Validation of controller gains: every failure names the field and the value."""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ScaraValueError
 
-__all__ = ["positive_scalar", "positive_vector", "check_gains", "check_model"]
+__all__ = ["positive_scalar", "positive_vector", "check_gains", "check_model", "JointPD"]
 
 
 def _number_like(name, value):
@@ -110,3 +111,27 @@ def check_gains(gains, cls, what=None):
         what = what or f"{cls.__module__.rsplit('.', 1)[-1]}.{cls.__name__}"
         raise ScaraValueError(f"gains must be a {what}, got {type(gains).__name__}")
     return gains
+
+
+@dataclass(frozen=True)
+class JointPD:
+    """Per-joint ``KP`` and ``KD`` gains, each a positive number or 4 of them, checked when built.
+
+    The base of the joint-space families' ``Gains`` (each subclass sets its defaults and units).
+
+    Parameters
+    ----------
+    KP, KD : float or 4-tuple
+        Proportional and derivative gains per joint (units of the subclass), > 0 and finite.
+    """
+
+    KP: object
+    KD: object
+
+    def __post_init__(self):
+        object.__setattr__(self, "KP", positive_vector("KP", self.KP))
+        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+
+    def as_array(self):
+        """Flat gains ``[KP (4), KD (4)]`` (8,)."""
+        return np.array(self.KP + self.KD)

@@ -26,7 +26,7 @@ from numba import njit
 
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
-from ._checks import check_gains, check_model, positive_vector
+from ._checks import JointPD, check_gains, check_model
 from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = ["Gains", "controller", "computed_torque_law", "closed_loop_poles", "WORK_SIZE"]
@@ -36,7 +36,7 @@ WORK_SIZE = 40
 
 
 @dataclass(frozen=True)
-class Gains:
+class Gains(JointPD):
     """Gains of computed torque, the book's defaults.
 
     Parameters
@@ -49,14 +49,6 @@ class Gains:
 
     KP: object = 400.0
     KD: object = 40.0
-
-    def __post_init__(self):
-        object.__setattr__(self, "KP", positive_vector("KP", self.KP))
-        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
-
-    def as_array(self):
-        """Flat gains ``[KP (4), KD (4)]`` (8,)."""
-        return np.array(self.KP + self.KD)
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
