@@ -91,9 +91,12 @@ class Blitter:
 
     def _on_draw(self, event):
         """After a full draw (which skipped the changing artists): keep the background, draw them on top."""
-        if _changing(self.figure) != self._marked:  # an artist was added or removed since
+        if _changing(self.figure) != self._marked:
+            # an artist was added or removed since: the new ones are in this background, so complete this
+            # image, save no background, and ask for one more draw that leaves them all out of it
             self._mark()
             self._background = None
+            self._draw_changing()
             self.canvas.draw_idle()
             return
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
