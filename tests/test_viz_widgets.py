@@ -308,3 +308,19 @@ def test_steady_limits_keep_a_view_that_still_fits():
     assert steady_limits(ax, 1e-12, 1e-6)  # 4.5 decades unused: shrinks
     assert steady_limits(ax, 0.5, 0.5, axis="x")  # a constant on (0, 1): the view closes in, pad 0.05
     np.testing.assert_allclose(ax.get_xlim(), (0.45, 0.55))
+
+
+@pytest.mark.parametrize("lo, hi, log", [(2.0, 1.0, False), (float("nan"), 1.0, False), (0.0, 1.0, True),
+                                         (1.0, float("inf"), False)])
+def test_steady_limits_refuses_a_range_it_cannot_show(lo, hi, log):
+    from matplotlib.figure import Figure
+
+    from scara.viz.blitting import steady_limits
+
+    ax = Figure().add_subplot()
+    if log:
+        ax.set_yscale("log")
+    with pytest.raises(ScaraValueError, match="lo, hi"):
+        steady_limits(ax, lo, hi)
+    with pytest.raises(ScaraValueError, match="axis"):
+        steady_limits(ax, 1.0, 2.0, axis="z")

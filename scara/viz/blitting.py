@@ -21,6 +21,8 @@ drawn over the ticks and spines instead of under them (``tests/test_viz_widgets.
 images).
 """
 
+from ..errors import ScaraValueError
+
 __all__ = ["Blitter", "steady_limits"]
 
 
@@ -151,7 +153,11 @@ def steady_limits(ax, lo, hi, axis="y", slack=0.25, pad=0.05):
     """
     import math
 
+    if axis not in ("x", "y"):
+        raise ScaraValueError(f"axis must be 'x' or 'y', got {axis!r}")
     log = (ax.get_yscale() if axis == "y" else ax.get_xscale()) == "log"
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi and (lo > 0 or not log)):
+        raise ScaraValueError(f"lo, hi must be finite with lo <= hi (and lo > 0 on a log axis), got {lo!r}, {hi!r}")
     get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
     f, inv = (math.log10, lambda v: 10.0**v) if log else (float, float)
     a, b = sorted(f(v) for v in get())
