@@ -18,7 +18,7 @@ class TaskError:
 
     @property
     def e(self):
-        """Task error ``x_d - x``, (N, 4): m for ``x, y, z``, rad for the yaw ``phi``."""
+        """Task error ``x_d - x``, (N, 4), in m for ``x, y, z`` and in rad for the yaw ``phi``."""
         return self.x_d - self.x
 
     @property
