@@ -6,6 +6,7 @@ import pytest
 
 from scara import Scara, ScaraValueError, UnreachableError
 from scara.experiments.potentials import (
+    CHASE_MARGIN,
     LOCAL_MINIMUM,
     SLALOMS,
     SPEED_TOLERANCE,
@@ -17,6 +18,7 @@ from scara.experiments.potentials import (
     potential_field,
     potential_kinematic,
 )
+from scara.params import ScaraParameters
 from scara.potentials import GOAL_TOLERANCE, stationary_point
 
 
@@ -182,6 +184,46 @@ def test_chase_dls_switch_near_the_workspace_boundary():
     assert runs[False][1] and "diverged" in runs[False][1][0]
     assert not runs[True][1]
     assert runs[True][0] < 40.0 < runs[False][0]  # rad/s; measured 22 against 394
+
+
+@pytest.mark.parametrize("model", ["kinematic", "dynamic"])
+def test_chase_keeps_a_goal_in_the_inner_hole_out_of_it(model):
+    """Links 0.6 and 0.4 m leave a hole of radius 0.2 m round the base axis. A goal dragged into it goes
+    radially out to r_min + margin (on the axis itself: along the last goal) and stays put while the robot
+    moves. The damped point mass settles on it. The damped robot gets there too, but keeps swinging slowly
+    through the folded arm: there the Jacobian loses the radial direction, so a joint motion that barely
+    moves the end-effector is barely damped by the Cartesian ``D``."""
+    robot = Scara(ScaraParameters(a1=0.6, a2=0.4))
+    r_min, r_max = robot.reach
+    assert r_min == pytest.approx(0.2) and r_max == pytest.approx(1.0)
+    c = Chase((0.4, -0.3), start=(0.5, 0.3), model=model, damping=40.0, robot=robot)
+    assert c.goal == (0.4, -0.3)  # inside the annulus: as given
+    x = np.concatenate([c.step((0.05, 0.05), 0.1) for _ in range(80)])
+    np.testing.assert_allclose(c.goal, (r_min + CHASE_MARGIN) * np.array([1.0, 1.0]) / np.sqrt(2.0), rtol=1e-12)
+    before = c.goal
+    x = np.concatenate([x] + [c.step((0.0, 0.0), 0.1) for _ in range(20)])
+    np.testing.assert_allclose(c.goal, before, rtol=1e-12)
+    d = np.hypot(x[:, 0] - c.goal[0], x[:, 1] - c.goal[1])
+    assert d[0] > 0.35 and d.min() < GOAL_TOLERANCE  # from 0.39 m away
+    if model == "kinematic":
+        assert d[-300:].max() < GOAL_TOLERANCE  # settled over the last 0.3 s
+    assert np.hypot(x[:, 0], x[:, 1]).min() > r_min - 1e-6  # the arm cannot enter the hole either
+    c.step((1.3, 0.8), 0.01)
+    assert np.hypot(*c.goal) == pytest.approx(r_max - CHASE_MARGIN, rel=1e-12)
+
+
+def test_chase_keeps_the_book_robots_goal_off_the_base_axis():
+    """The book's robot (a1 = a2) reaches the axis, a singular point; a goal within the margin of it goes out
+    to the margin, on the axis itself along the end-effector's direction at the start."""
+    c = Chase((0.0, 0.0), start=(0.6, 0.8))
+    np.testing.assert_allclose(c.goal, (CHASE_MARGIN * 0.6, CHASE_MARGIN * 0.8), rtol=1e-9)
+    c.step((-4e-4, 0.0), 0.01)
+    np.testing.assert_allclose(c.goal, (-CHASE_MARGIN, 0.0), rtol=1e-12)
+    c.step((0.3, 0.6), 0.01)
+    assert c.goal == (0.3, 0.6)
+    for bad in [(np.nan, 0.0), (0.1, 0.2, 0.3), "goal"]:
+        with pytest.raises(ScaraValueError, match="goal"):
+            c.step(bad, 0.01)
 
 
 def test_chase_bad_model():

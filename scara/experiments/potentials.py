@@ -48,7 +48,7 @@ from ..sim.fields import field_plant
 __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
     "LocalMinimumRule", "DAMPING", "START", "CHUNK", "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift",
-    "obstacle_clearance", "START_Z", "CHASE_MODELS",
+    "obstacle_clearance", "START_Z", "CHASE_MODELS", "CHASE_MARGIN",
 ]
 
 DAMPING = 30.0
@@ -432,6 +432,9 @@ CHASE_SWITCH = 0.05
 
 CHASE_MODELS = ("kinematic", "dynamic")
 
+CHASE_MARGIN = 1e-3
+"""How far inside the workspace's rims a chased goal beyond them is put back, m."""
+
 
 class Chase:
     """The robot chasing a goal that moves (the report's phone-driven goal), simulated piece by piece.
@@ -443,7 +446,7 @@ class Chase:
     Parameters
     ----------
     goal : (x, y)
-        First goal, m.
+        First goal, m (kept in the workspace as in :meth:`step`).
     obstacles : sequence
         As in :func:`potential_field`.
     model : {"kinematic", "dynamic"}
@@ -465,6 +468,8 @@ class Chase:
     start, elbow, q0 : as in :func:`potential_field`.
     dt : float
         Step, s.
+    robot : scara.Scara, optional
+        The robot chasing (default ``Scara()``); its link lengths set the reach ``(|a1 - a2|, a1 + a2)``.
 
     Attributes
     ----------
@@ -493,20 +498,36 @@ class Chase:
         self.model, self.damping, self.dls, self.mass, self.switch = model, damping, bool(dls), mass, switch
         self.obstacles, self.goal_spread, self.goal_height = obstacles, goal_spread, goal_height
         self.dt = float(dt)
-        self.field = self._field(goal)
         self.q = _start(self.robot, start, elbow, q0)
+        self.field = self._field(goal)
         self.qd = np.zeros(4)
         self.t = 0.0
         self.message = ""
         self.ctrl = gravity_compensation.controller(self.robot.params)
 
     def _field(self, goal):
-        x, y = float(goal[0]), float(goal[1])
+        """The field with ``goal`` kept in the workspace: radially onto the annulus
+        ``r_min + CHASE_MARGIN <= r <= r_max - CHASE_MARGIN``; a goal on the base axis (``r = 0``) goes
+        out along the last goal's direction (the first one along the end-effector's, or ``x`` if that is
+        on the axis too), so that the goal stays put while the robot moves."""
+        try:
+            x, y = (float(v) for v in goal)
+        except (TypeError, ValueError):
+            raise ScaraValueError(f"goal must be a point (x, y) in m, got {goal!r}") from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ScaraValueError(f"goal must be finite, got {goal!r}")
         r_min, r_max = self.robot.reach
+        lo, hi = r_min + CHASE_MARGIN, r_max - CHASE_MARGIN
         r = math.hypot(x, y)
-        if r > r_max - 1e-3 or r < r_min:  # keep the goal inside the workspace: project it on the annulus
-            s = (r_max - 1e-3) / r if r > r_min else 1.0
-            x, y = x * s, y * s
+        if not lo <= r <= hi:
+            if r > 0.0:
+                ux, uy = x / r, y / r
+            else:  # no direction of its own: the last goal's, or the end-effector's at the start, or x
+                ex, ey = self.field.goal.position if hasattr(self, "field") else self.robot.pose(self.q)[:2]
+                e = math.hypot(ex, ey)
+                ux, uy = (ex / e, ey / e) if e > 0.0 else (1.0, 0.0)
+            r = min(max(r, lo), hi)
+            x, y = r * ux, r * uy
         return make_field((x, y), self.obstacles, self.goal_spread, self.goal_height)
 
     @property
@@ -523,9 +544,9 @@ class Chase:
         Parameters
         ----------
         goal : (x, y)
-            Goal held over this piece, m, base frame; farther from the base than the reach less 1 mm it is
-            scaled radially back to that distance (:attr:`goal`). It replaces the previous goal, with the
-            spread, height and obstacles given at construction.
+            Goal held over this piece, m, base frame; outside the annulus of the reach ``(r_min, r_max)``
+            narrowed by :data:`CHASE_MARGIN` on both rims it is moved radially onto it (:attr:`goal`). It
+            replaces the previous goal, with the spread, height and obstacles given at construction.
         duration : float
             Length of the piece, s; at least one step ``dt`` is taken.
         """
