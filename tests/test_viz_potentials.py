@@ -1,4 +1,4 @@
-"""The potentials chapter's figures and widgets build, and the chase follows a goal moved by mouse events."""
+"""The potentials chapter's figures and widgets build (the chase: ``tests/test_viz_chase.py``)."""
 
 import matplotlib
 
@@ -6,7 +6,6 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from matplotlib.backend_bases import MouseEvent
 
 from scara.experiments import potentials as ep
 from scara.viz import potentials as vp
@@ -38,31 +37,3 @@ def test_field_live_reruns_on_a_slider():
     before = box.live.runs
     box.controls["goal_height"].value = 60.0
     assert box.live.runs == before + 1 and "stopped at" in box.message.value
-
-
-def test_chase_live_goal_follows_the_mouse_and_the_robot_the_goal():
-    box = vp.chase_live()
-    try:
-        arts, canvas = box.live.artists, box.figure.canvas
-        canvas.draw()
-
-        def event(name, xy, button=1):
-            x, y = arts["ax"].transData.transform(xy)
-            canvas.callbacks.process(name, MouseEvent(name, canvas, x, y, button=button))
-
-        event("motion_notify_event", (0.0, 0.0), None)  # no button down: ignored
-        assert box.state["goal"] == (0.3, 0.6) and not box.state["running"]
-        event("button_press_event", (0.5, -0.5))
-        event("motion_notify_event", (0.4, -0.3), None)
-        event("button_release_event", (0.4, -0.3))
-        event("motion_notify_event", (-0.5, 0.5), None)  # released: ignored
-        assert box.state["goal"] == pytest.approx((0.4, -0.3)) and box.state["running"]
-        box.controls["damping"].value = 40.0  # restarts the chase with damping, where the robot is
-        tick = box.timer.callbacks[0][0]
-        for _ in range(150):  # 6 s of simulated time
-            tick()
-        x = arts["robot"]["ee"].get_xydata()[-1]
-        assert np.hypot(x[0] - 0.4, x[1] + 0.3) < 0.01
-        assert "m apart; t = 6.00 s" in box.message.value
-    finally:
-        box.timer.stop()

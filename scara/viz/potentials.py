@@ -5,8 +5,9 @@
 * :func:`plot_energy`: kinetic, field and total energy of a run;
 * :func:`animate_run`: the robot moving in its field (in place of the report's videos);
 * :func:`goal_slider`: a precomputed slider over goal positions (works on the static page);
-* :func:`field_live`: the goal's and obstacles' spreads and heights, live;
-* :func:`chase_live`: drag the goal with the mouse while the robot chases it (the report's phone).
+* :func:`field_live`: the goal's and obstacles' spreads and heights, live.
+
+The chase of a goal dragged with the mouse is in :mod:`scara.viz.chase`.
 """
 
 import numpy as np
@@ -17,7 +18,7 @@ from . import style
 
 style.apply()
 
-__all__ = ["plot_field", "plot_run", "plot_energy", "animate_run", "goal_slider", "field_live", "chase_live"]
+__all__ = ["plot_field", "plot_run", "plot_energy", "animate_run", "goal_slider", "field_live"]
 
 GOAL_COLOR = style.OKABE_ITO["bluish_green"]
 OBSTACLE_COLOR = style.OKABE_ITO["vermillion"]
@@ -301,154 +302,4 @@ def field_live(config=0):
                                goal_height=goal_height, damping=damping, dt=2e-3)
         return r, r.status
 
-    return _ready(live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45)))
-
-
-def _ready(box):
-    """Give the live figure's ipympl canvas its first image and size before it is shown.
-
-    ipympl 0.10 sets them only when a canvas is displayed on its own (``_repr_mimebundle_``); inside a
-    container its view starts 0x0 with a broken image (``_data_url`` holds bare base64, no ``data:`` prefix)
-    and never draws. Doing here what that method does works around it until the live-figure helper does.
-    """
-    canvas = box.figure.canvas
-    if hasattr(canvas, "_repr_mimebundle_"):
-        canvas._repr_mimebundle_()
-    return box
-
-
-def _draw_chase(fig, chase):
-    from .robot import draw_robot_top, workspace_circle
-
-    robot = chase.robot
-    ax = fig.subplots()
-    workspace_circle(ax, robot, color="0.3")
-    for o in chase.field.obstacles:
-        ax.add_patch(_circle(o.position, o.spread))
-    arts = {"ax": ax, "chase": chase}
-    arts["spread"] = ax.add_patch(_spread_circle(chase))
-    (arts["goal"],) = ax.plot(*chase.goal, marker="*", ms=16, color=GOAL_COLOR, mec="k", ls="none", zorder=8)
-    (arts["trail"],) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.2, zorder=6)
-    arts["robot"] = draw_robot_top(ax, robot, chase.q, linewidth=3.0, frame_length=0.0)
-    ax.set_aspect("equal")
-    ax.set(xlim=(-_LIM, _LIM), ylim=(-_LIM, _LIM), xlabel="x [m]", ylabel="y [m]")
-    arts["title"] = ax.set_title(_chase_title(chase), fontsize=style.SMALL_FONT)
-    return arts
-
-
-def _chase_title(chase):
-    how = chase.model + (", DLS switch" if chase.model == "kinematic" and chase.dls else "")
-    return f"press and drag the goal (the star); {how}, D = {chase.damping:g} N s/m"
-
-
-def _spread_circle(chase):
-    from matplotlib.patches import Circle
-
-    return Circle(chase.goal, chase.field.goal.spread, fill=False, ec=GOAL_COLOR, ls=":", lw=1.2, zorder=5)
-
-
-def _update_chase(arts, chase):
-    from .robot import update_robot
-
-    arts["chase"] = chase
-    arts["trail"].set_data([], [])
-    arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
-    arts["spread"].center = chase.goal
-    update_robot(arts["robot"], chase.robot, chase.q)
-    arts["title"].set_text(_chase_title(chase))
-
-
-def chase_live(piece=0.04, trail=2.0, idle=60.0):
-    """Drag the goal with the mouse while the robot chases it in real time (needs a kernel and ipympl).
-
-    The report moved the goal with a phone's gyroscope; here a press on the figure puts the goal there
-    and dragging moves it. Every ``piece`` s of wall time a timer advances the
-    :class:`~scara.experiments.potentials.Chase` by ``piece`` s of simulated time with the goal where
-    the mouse left it, and moves the drawn robot. Controls: the model (``kinematic``: a point mass
-    resolved through the Jacobian, or ``dynamic``: the robot pushed through ``J^T``), the DLS switch
-    (kinematic only) and the damping (0: the undamped mass-spring of the report). A change of a
-    control restarts the robot at rest where it is. The message line gives the goal, the
-    end-effector and the simulated time; the timer stops after ``idle`` s without a mouse move.
-
-    Parameters
-    ----------
-    piece : float
-        Timer period and simulated time per tick, s.
-    trail : float
-        Length of the drawn trail, s.
-    idle : float
-        Seconds without a mouse move after which the timer stops (a press starts it again).
-
-    Returns
-    -------
-    ipywidgets.VBox
-        From :func:`scara.viz.widgets.live_figure`, with ``box.state`` (the goal, the running flag,
-        the ticks so far) for tests.
-    """
-    import html
-    import time
-
-    import ipywidgets as widgets
-
-    from .robot import update_robot
-    from .widgets import live_figure
-
-    state = {"goal": (0.3, 0.6), "q": None, "down": False, "running": False, "ticks": 0, "last_move": 0.0,
-             "trail": []}
-    kw = style.slider_layout()
-    controls = {
-        "model": widgets.Dropdown(options=list(ep.CHASE_MODELS), value="kinematic", description="model",
-                                  style=style.SLIDER_STYLE),
-        "dls": widgets.Checkbox(value=True, description="DLS switch near singularities"),
-        "damping": widgets.FloatSlider(0.0, min=0.0, max=40.0, step=2.0, description="damping [N s/m]", **kw),
-    }
-
-    def compute(model, dls, damping):
-        return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
-
-    box = live_figure(compute, _draw_chase, _update_chase, controls,
-                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
-    arts = box.live.artists
-    canvas = box.figure.canvas
-    timer = canvas.new_timer(interval=int(round(1000 * piece)))
-
-    def tick():
-        chase = arts["chase"]
-        x = chase.step(state["goal"], piece)
-        state["ticks"] += 1
-        state["q"] = chase.q.copy()
-        state["trail"] = (state["trail"] + [x[:, :2]])[-int(round(trail / piece)):]
-        path = np.concatenate(state["trail"])
-        arts["trail"].set_data(path[:, 0], path[:, 1])
-        arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
-        arts["spread"].center = chase.goal
-        update_robot(arts["robot"], chase.robot, chase.q)
-        d = float(np.hypot(*(x[-1, :2] - chase.goal)))
-        text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
-                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
-        if chase.message:
-            text += f"; {chase.message}"
-        box.message.value = f"<span>{html.escape(text)}</span>"
-        canvas.draw_idle()
-        if time.monotonic() - state["last_move"] > idle:
-            timer.stop()
-            state["running"] = False
-
-    timer.add_callback(tick)
-
-    def move(event, press=False):
-        if press:
-            state["down"] = True
-        if not state["down"] or event.inaxes is not arts["ax"] or event.xdata is None:
-            return
-        state["goal"] = (float(event.xdata), float(event.ydata))
-        state["last_move"] = time.monotonic()
-        if not state["running"]:
-            state["running"] = True
-            timer.start()
-
-    canvas.mpl_connect("button_press_event", lambda e: move(e, press=True))
-    canvas.mpl_connect("motion_notify_event", move)
-    canvas.mpl_connect("button_release_event", lambda e: state.update(down=False))
-    box.state, box.timer = state, timer
-    return _ready(box)
+    return live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45))

@@ -25,7 +25,7 @@ MESSAGE = re.compile(
     r"(?P<d>[\d.]+) m apart; t = (?P<t>[\d.]+) s"
 )
 START_GOAL = (0.3, 0.6)
-"""The chase's first goal (``scara.viz.potentials.chase_live``)."""
+"""The chase's first goal (``scara.viz.chase.chase_live``)."""
 
 
 def _read(box) -> dict:

@@ -1,0 +1,154 @@
+"""The chase of the artificial-potentials chapter: the robot follows a goal dragged with the mouse.
+
+* :func:`chase_live`: press and drag the goal on the figure while a timer advances a
+  :class:`~scara.experiments.potentials.Chase` (the report's phone-driven goal; needs a kernel and ipympl).
+
+The field's figures are in :mod:`scara.viz.potentials`, whose colours and obstacle circles this module shares.
+"""
+
+import numpy as np
+
+from ..experiments import potentials as ep
+from . import style
+from .potentials import _LIM, GOAL_COLOR, _circle
+
+style.apply()
+
+__all__ = ["chase_live"]
+
+
+def _draw_chase(fig, chase):
+    from .robot import draw_robot_top, workspace_circle
+
+    robot = chase.robot
+    ax = fig.subplots()
+    workspace_circle(ax, robot, color="0.3")
+    for o in chase.field.obstacles:
+        ax.add_patch(_circle(o.position, o.spread))
+    arts = {"ax": ax, "chase": chase}
+    arts["spread"] = ax.add_patch(_spread_circle(chase))
+    (arts["goal"],) = ax.plot(*chase.goal, marker="*", ms=16, color=GOAL_COLOR, mec="k", ls="none", zorder=8)
+    (arts["trail"],) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.2, zorder=6)
+    arts["robot"] = draw_robot_top(ax, robot, chase.q, linewidth=3.0, frame_length=0.0)
+    ax.set_aspect("equal")
+    ax.set(xlim=(-_LIM, _LIM), ylim=(-_LIM, _LIM), xlabel="x [m]", ylabel="y [m]")
+    arts["title"] = ax.set_title(_chase_title(chase), fontsize=style.SMALL_FONT)
+    return arts
+
+
+def _chase_title(chase):
+    how = chase.model + (", DLS switch" if chase.model == "kinematic" and chase.dls else "")
+    return f"press and drag the goal (the star); {how}, D = {chase.damping:g} N s/m"
+
+
+def _spread_circle(chase):
+    from matplotlib.patches import Circle
+
+    return Circle(chase.goal, chase.field.goal.spread, fill=False, ec=GOAL_COLOR, ls=":", lw=1.2, zorder=5)
+
+
+def _update_chase(arts, chase):
+    from .robot import update_robot
+
+    arts["chase"] = chase
+    arts["trail"].set_data([], [])
+    arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
+    arts["spread"].center = chase.goal
+    update_robot(arts["robot"], chase.robot, chase.q)
+    arts["title"].set_text(_chase_title(chase))
+
+
+def chase_live(piece=0.04, trail=2.0, idle=60.0):
+    """Drag the goal with the mouse while the robot chases it in real time (needs a kernel and ipympl).
+
+    The report moved the goal with a phone's gyroscope; here a press on the figure puts the goal there
+    and dragging moves it. Every ``piece`` s of wall time a timer advances the
+    :class:`~scara.experiments.potentials.Chase` by ``piece`` s of simulated time with the goal where
+    the mouse left it, and moves the drawn robot. Controls: the model (``kinematic``: a point mass
+    resolved through the Jacobian, or ``dynamic``: the robot pushed through ``J^T``), the DLS switch
+    (kinematic only) and the damping (0: the undamped mass-spring of the report). A change of a
+    control restarts the robot at rest where it is. The message line gives the goal, the
+    end-effector and the simulated time; the timer stops after ``idle`` s without a mouse move.
+
+    Parameters
+    ----------
+    piece : float
+        Timer period and simulated time per tick, s.
+    trail : float
+        Length of the drawn trail, s.
+    idle : float
+        Seconds without a mouse move after which the timer stops (a press starts it again).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`, with ``box.state`` (the goal, the running flag,
+        the ticks so far) for tests.
+    """
+    import html
+    import time
+
+    import ipywidgets as widgets
+
+    from .robot import update_robot
+    from .widgets import live_figure
+
+    state = {"goal": (0.3, 0.6), "q": None, "down": False, "running": False, "ticks": 0, "last_move": 0.0,
+             "trail": []}
+    kw = style.slider_layout()
+    controls = {
+        "model": widgets.Dropdown(options=list(ep.CHASE_MODELS), value="kinematic", description="model",
+                                  style=style.SLIDER_STYLE),
+        "dls": widgets.Checkbox(value=True, description="DLS switch near singularities"),
+        "damping": widgets.FloatSlider(0.0, min=0.0, max=40.0, step=2.0, description="damping [N s/m]", **kw),
+    }
+
+    def compute(model, dls, damping):
+        return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
+
+    box = live_figure(compute, _draw_chase, _update_chase, controls,
+                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
+    arts = box.live.artists
+    canvas = box.figure.canvas
+    timer = canvas.new_timer(interval=int(round(1000 * piece)))
+
+    def tick():
+        chase = arts["chase"]
+        x = chase.step(state["goal"], piece)
+        state["ticks"] += 1
+        state["q"] = chase.q.copy()
+        state["trail"] = (state["trail"] + [x[:, :2]])[-int(round(trail / piece)):]
+        path = np.concatenate(state["trail"])
+        arts["trail"].set_data(path[:, 0], path[:, 1])
+        arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
+        arts["spread"].center = chase.goal
+        update_robot(arts["robot"], chase.robot, chase.q)
+        d = float(np.hypot(*(x[-1, :2] - chase.goal)))
+        text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
+                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
+        if chase.message:
+            text += f"; {chase.message}"
+        box.message.value = f"<span>{html.escape(text)}</span>"
+        canvas.draw_idle()
+        if time.monotonic() - state["last_move"] > idle:
+            timer.stop()
+            state["running"] = False
+
+    timer.add_callback(tick)
+
+    def move(event, press=False):
+        if press:
+            state["down"] = True
+        if not state["down"] or event.inaxes is not arts["ax"] or event.xdata is None:
+            return
+        state["goal"] = (float(event.xdata), float(event.ydata))
+        state["last_move"] = time.monotonic()
+        if not state["running"]:
+            state["running"] = True
+            timer.start()
+
+    canvas.mpl_connect("button_press_event", lambda e: move(e, press=True))
+    canvas.mpl_connect("motion_notify_event", move)
+    canvas.mpl_connect("button_release_event", lambda e: state.update(down=False))
+    box.state, box.timer = state, timer
+    return box
