@@ -23,6 +23,7 @@ __all__ = ["plot_field", "plot_run", "plot_energy", "animate_run", "goal_slider"
 GOAL_COLOR = style.OKABE_ITO["bluish_green"]
 OBSTACLE_COLOR = style.OKABE_ITO["vermillion"]
 _LIM = 1.08  # half width of the top view, m
+_LIVE_GRID = 81  # samples per side of the live field (its contours half as long to compute as on 161)
 
 
 def _field_of(result):
@@ -33,7 +34,7 @@ def _field_of(result):
     return ep.Field(goal, tuple(ep.Obstacle(tuple(r[:2]), r[2], r[3]) for r in rows[1:]))
 
 
-def plot_field(ax, fld, robot=None, levels=16):
+def plot_field(ax, fld, robot=None, levels=16, points=161):
     """Draw ``fld`` on a top-view axis: ``U`` (J) shaded with contour lines, the goal, obstacles at one spread.
 
     Parameters
@@ -44,6 +45,8 @@ def plot_field(ax, fld, robot=None, levels=16):
         Its reach is outlined (default ``Scara()``).
     levels : int
         Number of contour lines (0: the shaded image alone, quick to redraw).
+    points : int
+        Samples of ``U`` per side of the ``2.16 m`` square drawn (fewer: quicker contours).
 
     Returns
     -------
@@ -55,11 +58,11 @@ def plot_field(ax, fld, robot=None, levels=16):
     workspace_circle(ax, robot or Scara(), color="0.3")
     ax.set_aspect("equal")
     ax.set(xlim=(-_LIM, _LIM), ylim=(-_LIM, _LIM), xlabel="x [m]", ylabel="y [m]")
-    return _field_artists(ax, fld, levels)
+    return _field_artists(ax, fld, levels, points)
 
 
-def _field_artists(ax, fld, levels):
-    g = np.linspace(-_LIM, _LIM, 161)
+def _field_artists(ax, fld, levels, points):
+    g = np.linspace(-_LIM, _LIM, points)
     X, Y = np.meshgrid(g, g)
     U = fld.potential(np.stack([X, Y], axis=-1))
     extent = (-_LIM, _LIM, -_LIM, _LIM)
@@ -238,15 +241,21 @@ def goal_slider(goals=None, config=0, dpi=None):
     return static_slider(labels, draw, description="goal (x, y) [m]", dpi=dpi)
 
 
+def _live_samples(result):
+    """Every k-th sample and the last: at most about :data:`scara.viz.style.LIVE_POINTS` per line."""
+    return np.unique(np.r_[np.arange(0, len(result.t), max(1, len(result.t) // style.LIVE_POINTS)), len(result.t) - 1])
+
+
 def _draw_live(fig, result):
     from .robot import draw_robot_top
 
     robot = Scara()
     ax, ad = fig.subplots(1, 2, width_ratios=[1, 1.3])
-    arts = {"ax": ax, "field": plot_field(ax, _field_of(result), robot)}
-    (arts["path"],) = ax.plot(result.x[:, 0], result.x[:, 1], color=style.PATH_COLOR, lw=1.6, zorder=7)
+    arts = {"ax": ax, "field": plot_field(ax, _field_of(result), robot, points=_LIVE_GRID)}
+    k = _live_samples(result)
+    (arts["path"],) = ax.plot(result.x[k, 0], result.x[k, 1], color=style.PATH_COLOR, lw=1.6, zorder=7)
     arts["robot"] = draw_robot_top(ax, robot, result.q[-1], linewidth=3.0, frame_length=0.0)
-    (arts["dist"],) = ad.semilogy(result.t, result.extras["goal_distance"], color=style.PATH_COLOR)
+    (arts["dist"],) = ad.semilogy(result.t[k], result.extras["goal_distance"][k], color=style.PATH_COLOR)
     ad.axhline(ep.GOAL_TOLERANCE, color="0.5", ls=":", lw=1)
     ad.set(xlabel="t [s]", ylabel="to the goal [m]", ylim=(1e-3, 3.0), xlim=(0, 20))
     arts["title"] = ax.set_title(_outcome(result), fontsize=style.SMALL_FONT)
@@ -259,10 +268,11 @@ def _update_live(arts, result):
     for a in [arts["field"]["image"], arts["field"]["contour"], arts["field"]["goal"], *arts["field"]["obstacles"]]:
         if a is not None:
             a.remove()
-    arts["field"] = _field_artists(arts["ax"], _field_of(result), 16)
-    arts["path"].set_data(result.x[:, 0], result.x[:, 1])
+    arts["field"] = _field_artists(arts["ax"], _field_of(result), 16, _LIVE_GRID)
+    k = _live_samples(result)
+    arts["path"].set_data(result.x[k, 0], result.x[k, 1])
     update_robot(arts["robot"], Scara(), result.q[-1])
-    arts["dist"].set_data(result.t, result.extras["goal_distance"])
+    arts["dist"].set_data(result.t[k], result.extras["goal_distance"][k])
     arts["title"].set_text(_outcome(result))
 
 
@@ -286,12 +296,15 @@ def field_live(config=0):
     c = ep.SLALOMS[config]
     g0 = ep.Goal()
     kw = style.slider_layout()
+    # ranges within which nearly every combination gives a valid field (an obstacle spread wider than
+    # x1.3 moves the goal's minimum off it and the field is refused, the message line says why)
     controls = {
-        "goal_spread": widgets.FloatSlider(g0.spread, min=0.2, max=1.2, step=0.05, description="goal spread [m]", **kw),
-        "goal_height": widgets.FloatSlider(g0.height, min=5.0, max=100.0, step=5.0, description="goal depth [J]", **kw),
-        "obstacle_spread": widgets.FloatSlider(1.0, min=0.5, max=2.0, step=0.1, description="obstacle spreads ×",
+        "goal_spread": widgets.FloatSlider(g0.spread, min=0.2, max=1.0, step=0.05, description="goal spread [m]", **kw),
+        "goal_height": widgets.FloatSlider(g0.height, min=20.0, max=100.0, step=5.0, description="goal depth [J]",
+                                           **kw),
+        "obstacle_spread": widgets.FloatSlider(1.0, min=0.5, max=1.3, step=0.1, description="obstacle spreads ×",
                                                **kw),
-        "obstacle_height": widgets.FloatSlider(1.0, min=0.2, max=3.0, step=0.1, description="obstacle heights ×",
+        "obstacle_height": widgets.FloatSlider(1.0, min=0.2, max=1.5, step=0.1, description="obstacle heights ×",
                                                **kw),
         "damping": widgets.FloatSlider(ep.DAMPING, min=0.0, max=80.0, step=5.0, description="damping [N s/m]", **kw),
     }
