@@ -247,6 +247,8 @@ def _live_samples(result):
 
 
 def _draw_live(fig, result):
+    from matplotlib.ticker import NullLocator
+
     from .robot import draw_robot_top
 
     robot = Scara()
@@ -258,6 +260,10 @@ def _draw_live(fig, result):
     (arts["dist"],) = ad.semilogy(result.t[k], result.extras["goal_distance"][k], color=style.PATH_COLOR)
     ad.axhline(ep.GOAL_TOLERANCE, color="0.5", ls=":", lw=1)
     ad.set(xlabel="t [s]", ylabel="to the goal [m]", ylim=(1e-3, 3.0), xlim=(0, 20))
+    # fewer tick labels than matplotlib's choice: text is most of the time of a redraw
+    ax.set(xticks=[-1, -0.5, 0, 0.5, 1], yticks=[-1, -0.5, 0, 0.5, 1])
+    ad.set_xticks([0, 5, 10, 15, 20])
+    ad.yaxis.set_minor_locator(NullLocator())
     arts["title"] = ax.set_title(_outcome(result), fontsize=style.SMALL_FONT)
     return arts
 
