@@ -5,8 +5,9 @@
 * :func:`plot_energy`: kinetic, field and total energy of a run;
 * :func:`animate_run`: the robot moving in its field (in place of the report's videos);
 * :func:`goal_slider`: a precomputed slider over goal positions (works on the static page);
-* :func:`field_live`: the goal's and obstacles' spreads and heights, live;
-* :func:`chase_live`: drag the goal with the mouse while the robot chases it (the report's phone).
+* :func:`field_live`: the goal's and obstacles' spreads and heights, live.
+
+The chase of a goal dragged with the mouse is in :mod:`scara.viz.chase`.
 """
 
 import numpy as np
@@ -17,11 +18,12 @@ from . import style
 
 style.apply()
 
-__all__ = ["plot_field", "plot_run", "plot_energy", "animate_run", "goal_slider", "field_live", "chase_live"]
+__all__ = ["plot_field", "plot_run", "plot_energy", "animate_run", "goal_slider", "field_live"]
 
 GOAL_COLOR = style.OKABE_ITO["bluish_green"]
 OBSTACLE_COLOR = style.OKABE_ITO["vermillion"]
 _LIM = 1.08  # half width of the top view, m
+_LIVE_GRID = 81  # samples per side of the live field (its contours half as long to compute as on 161)
 
 
 def _field_of(result):
@@ -32,7 +34,7 @@ def _field_of(result):
     return ep.Field(goal, tuple(ep.Obstacle(tuple(r[:2]), r[2], r[3]) for r in rows[1:]))
 
 
-def plot_field(ax, fld, robot=None, levels=16):
+def plot_field(ax, fld, robot=None, levels=16, points=161):
     """Draw ``fld`` on a top-view axis: ``U`` (J) shaded with contour lines, the goal, obstacles at one spread.
 
     Parameters
@@ -43,6 +45,8 @@ def plot_field(ax, fld, robot=None, levels=16):
         Its reach is outlined (default ``Scara()``).
     levels : int
         Number of contour lines (0: the shaded image alone, quick to redraw).
+    points : int
+        Samples of ``U`` per side of the ``2.16 m`` square drawn (fewer: quicker contours).
 
     Returns
     -------
@@ -54,11 +58,11 @@ def plot_field(ax, fld, robot=None, levels=16):
     workspace_circle(ax, robot or Scara(), color="0.3")
     ax.set_aspect("equal")
     ax.set(xlim=(-_LIM, _LIM), ylim=(-_LIM, _LIM), xlabel="x [m]", ylabel="y [m]")
-    return _field_artists(ax, fld, levels)
+    return _field_artists(ax, fld, levels, points)
 
 
-def _field_artists(ax, fld, levels):
-    g = np.linspace(-_LIM, _LIM, 161)
+def _field_artists(ax, fld, levels, points):
+    g = np.linspace(-_LIM, _LIM, points)
     X, Y = np.meshgrid(g, g)
     U = fld.potential(np.stack([X, Y], axis=-1))
     extent = (-_LIM, _LIM, -_LIM, _LIM)
@@ -237,17 +241,29 @@ def goal_slider(goals=None, config=0, dpi=None):
     return static_slider(labels, draw, description="goal (x, y) [m]", dpi=dpi)
 
 
+def _live_samples(result):
+    """Every k-th sample and the last: at most about :data:`scara.viz.style.LIVE_POINTS` per line."""
+    return np.unique(np.r_[np.arange(0, len(result.t), max(1, len(result.t) // style.LIVE_POINTS)), len(result.t) - 1])
+
+
 def _draw_live(fig, result):
+    from matplotlib.ticker import NullLocator
+
     from .robot import draw_robot_top
 
     robot = Scara()
     ax, ad = fig.subplots(1, 2, width_ratios=[1, 1.3])
-    arts = {"ax": ax, "field": plot_field(ax, _field_of(result), robot)}
-    (arts["path"],) = ax.plot(result.x[:, 0], result.x[:, 1], color=style.PATH_COLOR, lw=1.6, zorder=7)
+    arts = {"ax": ax, "field": plot_field(ax, _field_of(result), robot, points=_LIVE_GRID)}
+    k = _live_samples(result)
+    (arts["path"],) = ax.plot(result.x[k, 0], result.x[k, 1], color=style.PATH_COLOR, lw=1.6, zorder=7)
     arts["robot"] = draw_robot_top(ax, robot, result.q[-1], linewidth=3.0, frame_length=0.0)
-    (arts["dist"],) = ad.semilogy(result.t, result.extras["goal_distance"], color=style.PATH_COLOR)
+    (arts["dist"],) = ad.semilogy(result.t[k], result.extras["goal_distance"][k], color=style.PATH_COLOR)
     ad.axhline(ep.GOAL_TOLERANCE, color="0.5", ls=":", lw=1)
     ad.set(xlabel="t [s]", ylabel="to the goal [m]", ylim=(1e-3, 3.0), xlim=(0, 20))
+    # fewer tick labels than matplotlib's choice: text is most of the time of a redraw
+    ax.set(xticks=[-1, -0.5, 0, 0.5, 1], yticks=[-1, -0.5, 0, 0.5, 1])
+    ad.set_xticks([0, 5, 10, 15, 20])
+    ad.yaxis.set_minor_locator(NullLocator())
     arts["title"] = ax.set_title(_outcome(result), fontsize=style.SMALL_FONT)
     return arts
 
@@ -258,10 +274,11 @@ def _update_live(arts, result):
     for a in [arts["field"]["image"], arts["field"]["contour"], arts["field"]["goal"], *arts["field"]["obstacles"]]:
         if a is not None:
             a.remove()
-    arts["field"] = _field_artists(arts["ax"], _field_of(result), 16)
-    arts["path"].set_data(result.x[:, 0], result.x[:, 1])
+    arts["field"] = _field_artists(arts["ax"], _field_of(result), 16, _LIVE_GRID)
+    k = _live_samples(result)
+    arts["path"].set_data(result.x[k, 0], result.x[k, 1])
     update_robot(arts["robot"], Scara(), result.q[-1])
-    arts["dist"].set_data(result.t, result.extras["goal_distance"])
+    arts["dist"].set_data(result.t[k], result.extras["goal_distance"][k])
     arts["title"].set_text(_outcome(result))
 
 
@@ -285,12 +302,15 @@ def field_live(config=0):
     c = ep.SLALOMS[config]
     g0 = ep.Goal()
     kw = style.slider_layout()
+    # ranges within which nearly every combination gives a valid field (an obstacle spread wider than
+    # x1.3 moves the goal's minimum off it and the field is refused, the message line says why)
     controls = {
-        "goal_spread": widgets.FloatSlider(g0.spread, min=0.2, max=1.2, step=0.05, description="goal spread [m]", **kw),
-        "goal_height": widgets.FloatSlider(g0.height, min=5.0, max=100.0, step=5.0, description="goal depth [J]", **kw),
-        "obstacle_spread": widgets.FloatSlider(1.0, min=0.5, max=2.0, step=0.1, description="obstacle spreads ×",
+        "goal_spread": widgets.FloatSlider(g0.spread, min=0.2, max=1.0, step=0.05, description="goal spread [m]", **kw),
+        "goal_height": widgets.FloatSlider(g0.height, min=20.0, max=100.0, step=5.0, description="goal depth [J]",
+                                           **kw),
+        "obstacle_spread": widgets.FloatSlider(1.0, min=0.5, max=1.3, step=0.1, description="obstacle spreads ×",
                                                **kw),
-        "obstacle_height": widgets.FloatSlider(1.0, min=0.2, max=3.0, step=0.1, description="obstacle heights ×",
+        "obstacle_height": widgets.FloatSlider(1.0, min=0.2, max=1.5, step=0.1, description="obstacle heights ×",
                                                **kw),
         "damping": widgets.FloatSlider(ep.DAMPING, min=0.0, max=80.0, step=5.0, description="damping [N s/m]", **kw),
     }
@@ -301,154 +321,4 @@ def field_live(config=0):
                                goal_height=goal_height, damping=damping, dt=2e-3)
         return r, r.status
 
-    return _ready(live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45)))
-
-
-def _ready(box):
-    """Give the live figure's ipympl canvas its first image and size before it is shown.
-
-    ipympl 0.10 sets them only when a canvas is displayed on its own (``_repr_mimebundle_``); inside a
-    container its view starts 0x0 with a broken image (``_data_url`` holds bare base64, no ``data:`` prefix)
-    and never draws. Doing here what that method does works around it until the live-figure helper does.
-    """
-    canvas = box.figure.canvas
-    if hasattr(canvas, "_repr_mimebundle_"):
-        canvas._repr_mimebundle_()
-    return box
-
-
-def _draw_chase(fig, chase):
-    from .robot import draw_robot_top, workspace_circle
-
-    robot = chase.robot
-    ax = fig.subplots()
-    workspace_circle(ax, robot, color="0.3")
-    for o in chase.field.obstacles:
-        ax.add_patch(_circle(o.position, o.spread))
-    arts = {"ax": ax, "chase": chase}
-    arts["spread"] = ax.add_patch(_spread_circle(chase))
-    (arts["goal"],) = ax.plot(*chase.goal, marker="*", ms=16, color=GOAL_COLOR, mec="k", ls="none", zorder=8)
-    (arts["trail"],) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.2, zorder=6)
-    arts["robot"] = draw_robot_top(ax, robot, chase.q, linewidth=3.0, frame_length=0.0)
-    ax.set_aspect("equal")
-    ax.set(xlim=(-_LIM, _LIM), ylim=(-_LIM, _LIM), xlabel="x [m]", ylabel="y [m]")
-    arts["title"] = ax.set_title(_chase_title(chase), fontsize=style.SMALL_FONT)
-    return arts
-
-
-def _chase_title(chase):
-    how = chase.model + (", DLS switch" if chase.model == "kinematic" and chase.dls else "")
-    return f"press and drag the goal (the star); {how}, D = {chase.damping:g} N s/m"
-
-
-def _spread_circle(chase):
-    from matplotlib.patches import Circle
-
-    return Circle(chase.goal, chase.field.goal.spread, fill=False, ec=GOAL_COLOR, ls=":", lw=1.2, zorder=5)
-
-
-def _update_chase(arts, chase):
-    from .robot import update_robot
-
-    arts["chase"] = chase
-    arts["trail"].set_data([], [])
-    arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
-    arts["spread"].center = chase.goal
-    update_robot(arts["robot"], chase.robot, chase.q)
-    arts["title"].set_text(_chase_title(chase))
-
-
-def chase_live(piece=0.04, trail=2.0, idle=60.0):
-    """Drag the goal with the mouse while the robot chases it in real time (needs a kernel and ipympl).
-
-    The report moved the goal with a phone's gyroscope; here a press on the figure puts the goal there
-    and dragging moves it. Every ``piece`` s of wall time a timer advances the
-    :class:`~scara.experiments.potentials.Chase` by ``piece`` s of simulated time with the goal where
-    the mouse left it, and moves the drawn robot. Controls: the model (``kinematic``: a point mass
-    resolved through the Jacobian, or ``dynamic``: the robot pushed through ``J^T``), the DLS switch
-    (kinematic only) and the damping (0: the undamped mass-spring of the report). A change of a
-    control restarts the robot at rest where it is. The message line gives the goal, the
-    end-effector and the simulated time; the timer stops after ``idle`` s without a mouse move.
-
-    Parameters
-    ----------
-    piece : float
-        Timer period and simulated time per tick, s.
-    trail : float
-        Length of the drawn trail, s.
-    idle : float
-        Seconds without a mouse move after which the timer stops (a press starts it again).
-
-    Returns
-    -------
-    ipywidgets.VBox
-        From :func:`scara.viz.widgets.live_figure`, with ``box.state`` (the goal, the running flag,
-        the ticks so far) for tests.
-    """
-    import html
-    import time
-
-    import ipywidgets as widgets
-
-    from .robot import update_robot
-    from .widgets import live_figure
-
-    state = {"goal": (0.3, 0.6), "q": None, "down": False, "running": False, "ticks": 0, "last_move": 0.0,
-             "trail": []}
-    kw = style.slider_layout()
-    controls = {
-        "model": widgets.Dropdown(options=list(ep.CHASE_MODELS), value="kinematic", description="model",
-                                  style=style.SLIDER_STYLE),
-        "dls": widgets.Checkbox(value=True, description="DLS switch near singularities"),
-        "damping": widgets.FloatSlider(0.0, min=0.0, max=40.0, step=2.0, description="damping [N s/m]", **kw),
-    }
-
-    def compute(model, dls, damping):
-        return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
-
-    box = live_figure(compute, _draw_chase, _update_chase, controls,
-                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
-    arts = box.live.artists
-    canvas = box.figure.canvas
-    timer = canvas.new_timer(interval=int(round(1000 * piece)))
-
-    def tick():
-        chase = arts["chase"]
-        x = chase.step(state["goal"], piece)
-        state["ticks"] += 1
-        state["q"] = chase.q.copy()
-        state["trail"] = (state["trail"] + [x[:, :2]])[-int(round(trail / piece)):]
-        path = np.concatenate(state["trail"])
-        arts["trail"].set_data(path[:, 0], path[:, 1])
-        arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
-        arts["spread"].center = chase.goal
-        update_robot(arts["robot"], chase.robot, chase.q)
-        d = float(np.hypot(*(x[-1, :2] - chase.goal)))
-        text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
-                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
-        if chase.message:
-            text += f"; {chase.message}"
-        box.message.value = f"<span>{html.escape(text)}</span>"
-        canvas.draw_idle()
-        if time.monotonic() - state["last_move"] > idle:
-            timer.stop()
-            state["running"] = False
-
-    timer.add_callback(tick)
-
-    def move(event, press=False):
-        if press:
-            state["down"] = True
-        if not state["down"] or event.inaxes is not arts["ax"] or event.xdata is None:
-            return
-        state["goal"] = (float(event.xdata), float(event.ydata))
-        state["last_move"] = time.monotonic()
-        if not state["running"]:
-            state["running"] = True
-            timer.start()
-
-    canvas.mpl_connect("button_press_event", lambda e: move(e, press=True))
-    canvas.mpl_connect("motion_notify_event", move)
-    canvas.mpl_connect("button_release_event", lambda e: state.update(down=False))
-    box.state, box.timer = state, timer
-    return _ready(box)
+    return live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45))
