@@ -247,3 +247,12 @@ def test_a_flat_field_is_not_called_a_local_minimum():
     r = potential_field(**SLALOMS[0], goal_spread=0.3, duration=20.0)
     assert r.extras["outcome"] == "flat" and "flat field" in r.status
     assert r.t[-1] < 1.0 and r.extras["goal_distance"][-1] > 1.5
+
+
+@pytest.mark.parametrize("dt", [4e-3, 3e-3])
+def test_a_step_that_does_not_divide_the_chunk_still_runs_evenly(dt):
+    """The run goes in chunks of 0.25 s: a dt that does not divide it gives chunks of whole steps, evenly
+    spaced samples, and round(duration / dt) steps in all."""
+    r = potential_field(dt=dt, duration=2.0, stop=False)
+    assert r.status == "ok" and len(r.t) == round(2.0 / dt) + 1
+    np.testing.assert_allclose(np.diff(r.t), dt, rtol=1e-9)

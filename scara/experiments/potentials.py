@@ -269,9 +269,11 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     steps_hold = round(rule.hold / dt)
     gtol = rule.gradient * fld.goal.peak_force
     first, carry = 0, 0  # global index of the chunk's first sample; trapped samples in a row before it
-    while t0 < duration - 0.5 * dt:
-        length = min(chunk, duration - t0)
-        n = round(length / dt) + 1
+    steps_total, steps_chunk, done = max(1, round(duration / dt)), max(1, round(chunk / dt)), 0
+    while done < steps_total:  # chunks of whole steps of dt, together round(duration / dt) of them
+        n = min(steps_chunk, steps_total - done) + 1
+        length = (n - 1) * dt
+        done += n - 1
         ref = np.zeros((n, 24))
         ref[:, 0:4] = q_start
         ref[:, 12:16] = x_goal
