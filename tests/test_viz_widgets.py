@@ -248,7 +248,7 @@ def test_unchanged_frame_blits_and_the_image_matches_a_full_draw(monkeypatch):
     assert np.any(_pixels(live.canvas) != blitted)
 
 
-def test_changed_limits_or_a_new_artist_redraw_in_full(monkeypatch):
+def test_changed_limits_redraw_in_full_and_new_artists_are_marked(monkeypatch):
     compute, draw, update = _two_axes_parts()
 
     def update_scaled(arts, result):
@@ -266,11 +266,14 @@ def test_changed_limits_or_a_new_artist_redraw_in_full(monkeypatch):
     box.controls["a"].value = 2.5  # same limits again: blit
     assert blitter.blits == 1
     ax = box.figure.axes[1]
-    ax.axhline(0.0)  # a new artist is not in the saved frame's list
-    assert not box.live.refresh() and blitter.full_draws == 2
+    before = _pixels(box.live.canvas)
+    ax.axhline(0.0, color="red")  # an artist added by an update: marked, and blitted with the others
+    assert box.live.refresh() and blitter.blits == 2 and ax.lines[-1].get_animated()
+    assert np.sum(np.any(_pixels(box.live.canvas) != before, axis=2)) > 100  # the new line is drawn
+    ax.axhline(0.5)  # an artist added and drawn with no refresh (a timer's draw_idle): seen on the draw
     box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
-    assert ax.lines[-1].get_animated()  # marked on that draw
-    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])
+    assert ax.lines[-1].get_animated() and blitter._background is None
+    box.live.canvas._handle_message(box.live.canvas, {"type": "draw"}, [])  # the draw it asked for
     assert box.live.refresh()
 
 

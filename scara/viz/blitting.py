@@ -10,11 +10,11 @@ the difference image at once, without the round trip through the browser that ``
 
 Which artists change: every line, collection, patch, image and text of each axes, its titles and
 legend, and the figure's own texts and legends other than its title; the axes frame, grid, ticks and
-labels are the background. These artists are marked ``animated``: a full ``draw`` (the browser's
-first request, a resize, or an update that changed limits, scales, labels or added an artist) skips
-them, and the ``draw_event`` handler then saves the background and draws them on top, so every image
-shows the whole figure. Figures with 3-D axes are always drawn in full (their artists are ordered by
-depth at draw time).
+labels are the background. These artists are marked ``animated`` (those an update adds, when it is
+repainted): a full ``draw`` (the browser's first request, a resize, or an update that changed
+limits, scales or labels) skips them, and the ``draw_event`` handler then saves the background and
+draws them on top, so every image shows the whole figure. Figures with 3-D axes are always drawn
+in full (their artists are ordered by depth at draw time).
 
 The difference from a full draw is only the stacking order with the frame: the changing artists are
 drawn over the ticks and spines instead of under them (``tests/test_viz_widgets.py`` compares the two
@@ -113,8 +113,11 @@ class Blitter:
         bool
             True if it blitted.
         """
-        if (self.enabled and self._background is not None and _frame(self.figure) == self._frame
-                and _changing(self.figure) == self._marked):
+        if self.enabled and _changing(self.figure) != self._marked:
+            # artists replaced (a contour redrawn) or added: the saved frame holds none of the changing
+            # artists, old or new, so marking the new ones is enough for the blit below to be right
+            self._mark()
+        if self.enabled and self._background is not None and _frame(self.figure) == self._frame:
             self.canvas.restore_region(self._background)
             self._draw_changing()
             self.canvas.blit(self.figure.bbox)
