@@ -10,7 +10,9 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from scara.experiments import interaction as fc  # noqa: E402
+from scara.viz import drag as vd  # noqa: E402
 from scara.viz import force as vf  # noqa: E402
+from scara.viz import impedance as vi  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +22,7 @@ def runs():
 
 def test_force_plots_show_the_results(runs):
     imp, vel = runs
-    fig = vf.plot_contact_force(imp, tlim=(0, 0.5), prediction=(imp.t, imp.t * 0))
+    fig = vi.plot_contact_force(imp, tlim=(0, 0.5), prediction=(imp.t, imp.t * 0))
     line = fig.axes[0].lines[0]
     assert np.array_equal(line.get_ydata(), np.linalg.norm(imp.extras["f_e"], axis=1))
     peak = np.linalg.norm(imp.extras["f_e"][imp.t <= 0.5], axis=1).max()
@@ -33,7 +35,7 @@ def test_force_plots_show_the_results(runs):
 
 
 def test_drag_figure_follows_fake_mouse_events():
-    live = vf.TipDragFigure()
+    live = vd.TipDragFigure()
     rest = live.drag.tip.copy()
     ax = live._ax
     press = SimpleNamespace(inaxes=ax, xdata=0.8, ydata=0.4)

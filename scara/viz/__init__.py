@@ -16,6 +16,10 @@ Modules:
 * :mod:`scara.viz.curves`: the circle substitution of the report's Appendix B;
 * :mod:`scara.viz.clik`: the CLIK algorithms' runs, error dynamics and stability sliders (section 4);
 * :mod:`scara.viz.redundancy`: null-space objectives of the redundant task (section 5);
+* :mod:`scara.viz.impedance`: impedance control's contact force, video, live figure and slider (section 8);
+* :mod:`scara.viz.force`: direct and parallel force control, their live figure and slider (section 8);
+* :mod:`scara.viz.drag`: drag the robot's tip, live and as a recorded video (beyond section 8);
+* :mod:`scara.viz.gain_sliders`: the gain sliders of those live figures;
 * :mod:`scara.viz.widgets`: the live-figure helper (Jupyter) and precomputed sliders for the static book;
 * :mod:`scara.viz.animation`: animations as inline videos.
 

@@ -1,0 +1,197 @@
+"""Drag the robot's tip (beyond the report's section 8): the live figure and its recorded animation.
+
+:class:`TipDragFigure` simulates :class:`scara.experiments.interaction.TipDrag` while the mouse holds the
+tip in a live figure (Jupyter with ipympl); :func:`drag_animation` shows a recorded drag on the static
+page. Computes nothing a test should check.
+"""
+
+import time
+
+import numpy as np
+
+from . import style
+from .gain_sliders import impedance_sliders
+
+__all__ = ["drag_animation", "drag_live", "TipDragFigure"]
+
+
+def _top_axes(ax, robot):
+    from .robot import workspace_circle
+
+    workspace_circle(ax, robot)
+    ax.set(xlim=(-0.2, 1.05), ylim=(-0.3, 1.0), xlabel="x [m]", ylabel="y [m]", aspect="equal")
+
+
+def drag_animation(record, rest, fps=20, figsize=None):
+    """A recorded drag of the tip as a video (the static page's stand-in for :func:`drag_live`).
+
+    Parameters
+    ----------
+    record : dict
+        From :func:`scara.experiments.interaction.recorded_drag`.
+    rest : 4 floats
+        The rest pose held by the impedance, m and rad.
+    fps : int
+    figsize : (float, float), optional
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    from ..robot import Scara
+    from .animation import to_html
+    from .robot import draw_robot_top, update_robot
+
+    robot = Scara()
+    t = record["t"]
+    frames = np.searchsorted(t, np.arange(t[0], t[-1], 1.0 / fps))
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.7, 4.8), layout="constrained")
+    _top_axes(ax, robot)
+    ax.plot(*rest[:2], "+", color=style.REFERENCE_COLOR, ms=10, label="rest pose")
+    (trail,) = ax.plot([], [], color=style.CONTROLLER_COLORS["impedance"], lw=1.0, label="tip")
+    (band,) = ax.plot([], [], color=style.OKABE_ITO["vermillion"], lw=1.0, ls="--")
+    (hand,) = ax.plot([], [], "o", color=style.OKABE_ITO["vermillion"], ms=7, label="hand")
+    arm = draw_robot_top(ax, robot, record["q"][0])
+    ax.legend(fontsize=style.SMALL_FONT, loc="lower left")
+    text = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=style.SMALL_FONT)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
+
+    def frame(k):
+        update_robot(arm, robot, record["q"][k])
+        trail.set_data(record["x"][: k + 1, 0], record["x"][: k + 1, 1])
+        h = record["hand"][k]
+        held = np.all(np.isfinite(h))
+        hand.set_data([h[0]] if held else [], [h[1]] if held else [])
+        band.set_data([h[0], record["x"][k, 0]] if held else [], [h[1], record["x"][k, 1]] if held else [])
+        text.set_text(f"t = {t[k]:.1f} s, |f| = {np.linalg.norm(record['f'][k]):.0f} N")
+        return []
+
+    anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
+    return to_html(anim, fps=fps, fig=fig)
+
+
+class TipDragFigure:
+    """Drag the tip with the mouse in a live figure (Jupyter with ipympl); sliders change the impedance.
+
+    Press anywhere in the top view: a rubber band (:class:`~scara.experiments.interaction.TipDrag`'s
+    spring) ties the tip to the pointer while the robot under impedance control is simulated, a chunk for
+    the wall-clock time since the last one; release, and the impedance brings the tip back to rest.
+    ``widget`` holds the live figure (class ``scara-live``) and, below it, the tip's position in an HTML line
+    of class ``scara-drag-tip`` (the whole: class ``scara-drag``).
+
+    Parameters
+    ----------
+    interval : float
+        Period of the simulation timer, s.
+    """
+
+    def __init__(self, interval=0.04):
+        import ipywidgets as widgets
+
+        from ..experiments import interaction as fc
+        from ..robot import Scara
+        from .widgets import live_figure
+
+        self.drag = fc.TipDrag(chunk=interval)
+        self.robot = Scara()
+        self.interval = float(interval)
+        controls = impedance_sliders(K_P_min=50.0)
+        self.tip_text = widgets.HTML(value="")
+        self.tip_text.add_class("scara-drag-tip")
+        self.live = live_figure(self._compute, self._draw, self._update, controls, figsize=(5.0, 4.4),
+                                title="drag the tip: press, move, release")
+        self.widget = widgets.VBox([self.live, self.tip_text])
+        self.widget.add_class("scara-drag")
+        canvas = self.live.figure.canvas
+        self._held = None
+        self._last = None
+        canvas.mpl_connect("button_press_event", self._press)
+        canvas.mpl_connect("motion_notify_event", self._motion)
+        canvas.mpl_connect("button_release_event", self._release)
+        self._timer = canvas.new_timer(interval=int(1000 * self.interval))
+        self._timer.add_callback(self._tick)
+        self._show()
+
+    def _compute(self, M_d, K_D, K_P):
+        self.drag.set_gains(M_d=M_d, K_D=K_D, K_P=K_P)
+        return self.drag
+
+    def _draw(self, fig, drag):
+        from .robot import draw_robot_top
+
+        ax = fig.subplots()
+        _top_axes(ax, self.robot)
+        ax.plot(*drag.rest[:2], "+", color=style.REFERENCE_COLOR, ms=10)
+        self._arm = draw_robot_top(ax, self.robot, drag.q)
+        (self._band,) = ax.plot([], [], color=style.OKABE_ITO["vermillion"], lw=1.0, ls="--")
+        (self._hand,) = ax.plot([], [], "o", color=style.OKABE_ITO["vermillion"], ms=7)
+        self._gains = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=style.SMALL_FONT)
+        self._ax = ax
+        self._update(ax, drag)
+        return ax
+
+    def _update(self, artists, drag):
+        g = drag.gains.as_array()
+        K = g[8] + drag.spring
+        zeta = g[4] / (2 * np.sqrt(g[0] * K))
+        self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
+                             f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
+                             f"tip goes {drag.spring / K:.0%} of the way")
+        self._redraw()
+
+    def _redraw(self):
+        from .robot import update_robot
+
+        update_robot(self._arm, self.robot, self.drag.q)
+        tip = self.drag.tip
+        h = self.drag.target
+        self._hand.set_data(([h[0]], [h[1]]) if h is not None else ([], []))
+        self._band.set_data(([h[0], tip[0]], [h[1], tip[1]]) if h is not None else ([], []))
+        self._show()
+
+    def _show(self):
+        x, h = self.drag.tip, self.drag.target
+        hand = "released" if h is None else f"hand x = {h[0]:.3f} m, y = {h[1]:.3f} m"
+        self.tip_text.value = f"tip x = {x[0]:.3f} m, y = {x[1]:.3f} m; {hand}; t = {self.drag.t:.2f} s"
+
+    def _advance(self):
+        now = time.monotonic()
+        span = self.interval if self._last is None else min(max(now - self._last, self.drag.dt * 2), 0.2)
+        self._last = now
+        self.drag.step(self._held, duration=span)
+        self._redraw()
+        self.live.figure.canvas.draw_idle()
+
+    def _press(self, event):
+        if event.inaxes is not self._ax or event.xdata is None:
+            return
+        self._held = (event.xdata, event.ydata)
+        self._last = None
+        self._advance()
+        self._timer.start()
+
+    def _motion(self, event):
+        if self._held is not None and event.xdata is not None:
+            self._held = (event.xdata, event.ydata)
+
+    def _release(self, event):
+        self._held = None
+
+    def _tick(self):
+        self._advance()
+        if self._held is None and np.abs(self.drag.qd).max() < 1e-4:
+            self._timer.stop()
+            self._last = None
+
+
+def drag_live(interval=0.04):
+    """The drag-the-tip live figure (:class:`TipDragFigure`); returns its widget.
+
+    Parameters
+    ----------
+    interval : float
+        Period of the simulation timer, s.
+    """
+    fig = TipDragFigure(interval)
+    fig.widget.drag_figure = fig
+    return fig.widget
