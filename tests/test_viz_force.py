@@ -34,8 +34,20 @@ def test_force_plots_show_the_results(runs):
     assert np.array_equal(fig.axes[0].lines[1].get_ydata(), vel.x[:, 0])
 
 
-def test_drag_figure_follows_fake_mouse_events():
+class _Clock:
+    """A stand-in for ``time.monotonic`` that moves on by the timer's period at every reading."""
+
+    def __init__(self, step):
+        self.now, self.step = 0.0, step
+
+    def monotonic(self):
+        self.now += self.step
+        return self.now
+
+
+def test_drag_figure_follows_fake_mouse_events(monkeypatch):
     live = vd.TipDragFigure()
+    monkeypatch.setattr(vd, "time", _Clock(live.interval))  # every tick simulates one timer period
     rest = live.drag.tip.copy()
     ax = live._ax
     press = SimpleNamespace(inaxes=ax, xdata=0.8, ydata=0.4)
@@ -54,3 +66,45 @@ def test_drag_figure_follows_fake_mouse_events():
     # a slider change reaches the simulation
     live.live.controls["K_P"].value = 300.0
     assert live.drag.gains.K_P == pytest.approx(300.0)
+
+
+def _hold(live, hand, seconds, monkeypatch):
+    monkeypatch.setattr(vd, "time", _Clock(live.interval))
+    live._press(SimpleNamespace(inaxes=live._ax, xdata=hand[0], ydata=hand[1]))
+    for _ in range(int(round(seconds / live.interval))):
+        live._tick()
+
+
+@pytest.mark.parametrize("max_force", [300.0, 150.0])
+def test_drag_figure_settles_where_the_springs_balance_under_its_cap(max_force, monkeypatch):
+    live = vd.TipDragFigure(max_force=max_force)
+    drag = live.drag
+    rest = drag.rest[:2]
+    hand = rest + [-0.2, -0.2]  # 28 cm from rest: band force 2/3 kN/m x 0.283 m = 189 N when settled
+    # omega_n = sqrt(3000 / 10) rad/s, zeta = 0.43: the transient decays as exp(-7.5 t), gone after 5 s
+    _hold(live, hand, 5.0, monkeypatch)
+    K_s, K_P = drag.spring, drag.gains.K_P
+    pull = K_s * K_P / (K_s + K_P) * np.linalg.norm(hand - rest)
+    if pull < max_force:
+        expected = (K_s * hand + K_P * rest) / (K_s + K_P)
+    else:  # the band pulls with its cap: K_P |tip - rest| = max_force along the line to the hand
+        expected = rest + max_force / K_P * (hand - rest) / np.linalg.norm(hand - rest)
+    assert drag.tip[:2] == pytest.approx(expected, abs=1e-3)
+    assert live.band_force == pytest.approx(min(pull, max_force), rel=1e-2)
+    assert ("(at its cap)" in live.tip_text.value) == (pull >= max_force)
+
+
+def test_drag_figure_says_a_diverged_simulation_and_goes_back_to_rest(monkeypatch):
+    live = vd.TipDragFigure()
+    live.live.controls["M_d"].value = 1.0
+    live.live.controls["K_D"].value = 3000.0  # K_D / M_d = 3000 1/s: unstable with the 1 ms step
+    rest = live.drag.tip.copy()
+    monkeypatch.setattr(vd, "time", _Clock(live.interval))
+    live._press(SimpleNamespace(inaxes=live._ax, xdata=0.3, ydata=0.2))
+    for _ in range(10):  # it diverges within the first 10 ms
+        if "diverged" in live.live.message.value:
+            break
+        live._tick()
+    assert "diverged" in live.live.message.value
+    assert live.drag.t == 0.0 and live._held is None
+    assert live.drag.tip == pytest.approx(rest)

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from ..errors import SimulationDiverged
 from . import style
 from .gain_sliders import impedance_sliders
 
@@ -76,23 +77,36 @@ class TipDragFigure:
     Press anywhere in the top view: a rubber band (:class:`~scara.experiments.interaction.TipDrag`'s
     spring) ties the tip to the pointer while the robot under impedance control is simulated, a chunk for
     the wall-clock time since the last one; release, and the impedance brings the tip back to rest.
-    ``widget`` holds the live figure (class ``scara-live``) and, below it, the tip's position in an HTML line
-    of class ``scara-drag-tip`` (the whole: class ``scara-drag``).
+    ``widget`` holds the live figure (class ``scara-live``) and, below it, the tip's position, the hand's
+    and the band's force in an HTML line of class ``scara-drag-tip`` (the whole: class ``scara-drag``). A
+    diverged simulation (too little damping for the inertia, or too much for the 1 ms step) puts the robot
+    back at rest and says so in the figure's message line.
+
+    The band's force is capped at ``max_force``. Held still, the tip settles where the band and the
+    impedance balance, ``(K_s hand + K_P rest) / (K_s + K_P)``, only while the band's force there,
+    ``K_s K_P / (K_s + K_P) |hand - rest|``, stays under the cap; beyond it the tip stops at
+    ``max_force / K_P`` from rest. At the book's gains (``K_P`` = 1000 N/m, ``K_s`` = 2000 N/m) the default
+    300 N keeps the balance for a hand up to 45 cm from the rest pose (the 150 N of
+    :class:`~scara.experiments.interaction.TipDrag` only up to 22.5 cm: the tip could not be pulled more than
+    15 cm away).
 
     Parameters
     ----------
     interval : float
         Period of the simulation timer, s.
+    max_force : float
+        Cap of the band's force, N, > 0.
     """
 
-    def __init__(self, interval=0.04):
+    def __init__(self, interval=0.04, max_force=300.0):
         import ipywidgets as widgets
 
         from ..experiments import interaction as fc
         from ..robot import Scara
         from .widgets import live_figure
 
-        self.drag = fc.TipDrag(chunk=interval)
+        self.drag = fc.TipDrag(chunk=interval, max_force=max_force)
+        self.band_force = 0.0
         self.robot = Scara()
         self.interval = float(interval)
         controls = impedance_sliders(K_P_min=50.0)
@@ -136,7 +150,8 @@ class TipDragFigure:
         zeta = g[4] / (2 * np.sqrt(g[0] * K))
         self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
                              f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
-                             f"tip goes {drag.spring / K:.0%} of the way")
+                             f"tip goes {drag.spring / K:.0%} of the way "
+                             f"(band under {drag.max_force:.0f} N)")
         self._redraw()
 
     def _redraw(self):
@@ -151,14 +166,27 @@ class TipDragFigure:
 
     def _show(self):
         x, h = self.drag.tip, self.drag.target
-        hand = "released" if h is None else f"hand x = {h[0]:.3f} m, y = {h[1]:.3f} m"
+        if h is None:
+            hand = "released"
+        else:
+            capped = " (at its cap)" if self.band_force >= self.drag.max_force * (1 - 1e-9) else ""
+            hand = f"hand x = {h[0]:.3f} m, y = {h[1]:.3f} m; band {self.band_force:.0f} N{capped}"
         self.tip_text.value = f"tip x = {x[0]:.3f} m, y = {x[1]:.3f} m; {hand}; t = {self.drag.t:.2f} s"
 
     def _advance(self):
         now = time.monotonic()
         span = self.interval if self._last is None else min(max(now - self._last, self.drag.dt * 2), 0.2)
         self._last = now
-        self.drag.step(self._held, duration=span)
+        try:
+            r = self.drag.step(self._held, duration=span)
+        except SimulationDiverged as exc:
+            self._timer.stop()
+            self._held = self._last = None
+            self.drag.reset()
+            self.band_force = 0.0
+            self.live.live._say(f"{exc}; back at rest (more damping K_D, or a larger M_d)")
+        else:
+            self.band_force = float(np.linalg.norm(r.h[-1, :3]))
         self._redraw()
         self.live.figure.canvas.draw_idle()
 
@@ -184,14 +212,16 @@ class TipDragFigure:
             self._last = None
 
 
-def drag_live(interval=0.04):
+def drag_live(interval=0.04, max_force=300.0):
     """The drag-the-tip live figure (:class:`TipDragFigure`); returns its widget.
 
     Parameters
     ----------
     interval : float
         Period of the simulation timer, s.
+    max_force : float
+        Cap of the band's force, N.
     """
-    fig = TipDragFigure(interval)
+    fig = TipDragFigure(interval, max_force)
     fig.widget.drag_figure = fig
     return fig.widget

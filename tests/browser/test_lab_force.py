@@ -57,11 +57,6 @@ def lab_browser():
         yield browser
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="the figure now draws in JupyterLab, but after the scripted drag the tip is not seen to settle "
-    "within 20 s; the drag logic itself is tested without a browser (tests/test_viz_force.py)",
-)
 def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
     lab_browser.open_and_run(NOTEBOOK, timeout=600.0)
     page = lab_browser.page

@@ -37,7 +37,6 @@ WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 WIDGET_VIEW = ".widget-slider, .jupyter-widgets"
 
 PENDING_PAGES = {
-    "notebooks/07_impedance_force_control.html": "code cells and printed results wrapped at 88, not 76 characters",
     "notebooks/08_potentials.html": "code cells and printed results wrapped at 88, not 76 characters; one wide equation",
     "book/api.html": "docstring examples of scara.planning wider than the column",
 }
