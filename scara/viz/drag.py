@@ -76,7 +76,8 @@ class TipDragFigure:
 
     Press anywhere in the top view: a rubber band (:class:`~scara.experiments.interaction.TipDrag`'s
     spring) ties the tip to the pointer while the robot under impedance control is simulated, a chunk for
-    the wall-clock time since the last one; release, and the impedance brings the tip back to rest.
+    the wall-clock time since the last one; release, and the impedance brings the tip back to rest (the
+    simulation stops once the robot has been at rest for :attr:`REST_TIME`).
     ``widget`` holds the live figure (class ``scara-live``) and, below it, the tip's position, the hand's
     and the band's force in an HTML line of class ``scara-drag-tip`` (the whole: class ``scara-drag``). A
     diverged simulation (too little damping for the inertia, or too much for the 1 ms step) puts the robot
@@ -97,6 +98,11 @@ class TipDragFigure:
     max_force : float
         Cap of the band's force, N, > 0.
     """
+
+    REST_SPEED = 1e-4
+    """Joint speed (rad/s, m/s) under which the released robot counts as at rest."""
+    REST_TIME = 1.5
+    """Simulated time (s) the released robot stays at rest before the timer stops (the kernel idles)."""
 
     def __init__(self, interval=0.04, max_force=300.0):
         import ipywidgets as widgets
@@ -119,6 +125,7 @@ class TipDragFigure:
         canvas = self.live.figure.canvas
         self._held = None
         self._last = None
+        self._still_since = None
         canvas.mpl_connect("button_press_event", self._press)
         canvas.mpl_connect("motion_notify_event", self._motion)
         canvas.mpl_connect("button_release_event", self._release)
@@ -150,8 +157,7 @@ class TipDragFigure:
         zeta = g[4] / (2 * np.sqrt(g[0] * K))
         self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
                              f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
-                             f"tip goes {drag.spring / K:.0%} of the way "
-                             f"(band under {drag.max_force:.0f} N)")
+                             f"tip goes {drag.spring / K:.0%} of the way")
         self._redraw()
 
     def _redraw(self):
@@ -188,7 +194,7 @@ class TipDragFigure:
         else:
             self.band_force = float(np.linalg.norm(r.h[-1, :3]))
         self._redraw()
-        self.live.figure.canvas.draw_idle()
+        self.live.live.refresh()  # the view never changes: only the arm, the band and the hand are redrawn
 
     def _press(self, event):
         if event.inaxes is not self._ax or event.xdata is None:
@@ -207,9 +213,14 @@ class TipDragFigure:
 
     def _tick(self):
         self._advance()
-        if self._held is None and np.abs(self.drag.qd).max() < 1e-4:
+        if self._held is not None or np.abs(self.drag.qd).max() >= self.REST_SPEED:
+            self._still_since = None
+            return
+        if self._still_since is None:
+            self._still_since = self.drag.t
+        elif self.drag.t - self._still_since >= self.REST_TIME:
             self._timer.stop()
-            self._last = None
+            self._last = self._still_since = None
 
 
 def drag_live(interval=0.04, max_force=300.0):

@@ -7,6 +7,7 @@ test should check. The impedance's figures are in :mod:`scara.viz.impedance`, th
 """
 
 from . import style
+from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider
 from .timeseries import as_list, result_colors, result_labels
 
@@ -116,13 +117,14 @@ def force_live(duration=3.0):
         ax.set(xlabel="t [s]", ylabel=r"$f_{e,z}$ [N]")
         ax.legend(fontsize=style.SMALL_FONT, loc="lower right")
         ax.grid(True, alpha=0.3)
+        update((ax, line, pred), res)  # the first view is the one later runs keep
         return ax, line, pred
 
     def update(artists, res):
         ax, line, pred = artists
         line.set_data(*res[0])
         pred.set_data(*res[1])
-        ax.set_ylim(0, 1.1 * max(res[0][1].max(), res[1][1].max(), 45.0))
+        steady_limits(ax, 0.0, max(float(res[0][1].max()), float(res[1][1].max()), 45.0))  # kept while it fits
 
     return live_figure(compute, draw, update, controls, applies=applies, title="direct force control")
 

@@ -9,6 +9,7 @@ no green-to-red scale).
 import numpy as np
 
 from . import style
+from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider, impedance_sliders
 
 __all__ = ["TORQUE_CMAP", "plot_contact_force", "impedance_animation", "impedance_live", "stiffness_slider"]
@@ -136,13 +137,14 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     return to_html(anim, fps=fps, fig=fig)
 
 
-def impedance_live(duration=30.0):
+def impedance_live(duration=20.0):
     """Live impedance control along the path: ``M_d``, ``K_D``, ``K_P``, the plane's stiffness and height.
 
     Parameters
     ----------
     duration : float
-        Simulated time, s.
+        Simulated time, s (the path's two contacts with the book's plate fall in its first 20 s; the
+        last 10 s of the 30 s path are free motion, whose simulation would only delay each repaint).
     """
     from ..experiments import interaction as fc
     from .widgets import live_figure
@@ -164,12 +166,13 @@ def impedance_live(duration=30.0):
         (line,) = ax.plot(*res, color=style.CONTROLLER_COLORS["impedance"])
         ax.set(xlabel="t [s]", ylabel=r"$\|f_e\|$ [N]")
         ax.grid(True, alpha=0.3)
+        update((ax, line), res)  # the first view is the one later runs keep
         return ax, line
 
     def update(artists, res):
         ax, line = artists
         line.set_data(*res)
-        ax.set_ylim(0, 1.1 * max(res[1].max(), 1.0))
+        steady_limits(ax, 0.0, max(float(res[1].max()), 1.0))  # the view kept while the curve fits: a blit
 
     return live_figure(compute, draw, update, controls, title="impedance control: contact force")
 
