@@ -172,7 +172,8 @@ def impedance_live(duration=20.0):
     def update(artists, res):
         ax, line = artists
         line.set_data(*res)
-        steady_limits(ax, 0.0, max(float(res[1].max()), 1.0))  # the view kept while the curve fits: a blit
+        # the view kept while the curve fills half of it (a blit, and a scale to compare against)
+        steady_limits(ax, 0.0, max(float(res[1].max()), 1.0), slack=0.5)
 
     return live_figure(compute, draw, update, controls, title="impedance control: contact force")
 
