@@ -124,7 +124,8 @@ def force_live(duration=3.0):
         ax, line, pred = artists
         line.set_data(*res[0])
         pred.set_data(*res[1])
-        steady_limits(ax, 0.0, max(float(res[0][1].max()), float(res[1][1].max()), 45.0))  # kept while it fits
+        # the view kept while the curves fill half of it (a blit, and a scale to compare against)
+        steady_limits(ax, 0.0, max(float(res[0][1].max()), float(res[1][1].max()), 45.0), slack=0.5)
 
     return live_figure(compute, draw, update, controls, applies=applies, title="direct force control")
 
