@@ -12,6 +12,7 @@ import numpy as np
 from ..errors import SimulationDiverged
 from . import style
 from .gain_sliders import impedance_sliders
+from .impedance import VIDEO_CONTROLS
 
 __all__ = ["drag_animation", "drag_live", "TipDragFigure"]
 
@@ -46,6 +47,7 @@ def drag_animation(record, rest, fps=20, figsize=None):
     t = record["t"]
     frames = np.searchsorted(t, np.arange(t[0], t[-1], 1.0 / fps))
     fig, ax = plt.subplots(figsize=figsize or style.figsize(0.7, 4.8), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
     _top_axes(ax, robot)
     ax.plot(*rest[:2], "+", color=style.REFERENCE_COLOR, ms=10, label="rest pose")
     (trail,) = ax.plot([], [], color=style.CONTROLLER_COLORS["impedance"], lw=1.0, label="tip")

@@ -12,10 +12,15 @@ from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider, impedance_sliders
 
-__all__ = ["TORQUE_CMAP", "plot_contact_force", "impedance_animation", "impedance_live", "stiffness_slider"]
+__all__ = [
+    "TORQUE_CMAP", "VIDEO_CONTROLS", "plot_contact_force", "impedance_animation", "impedance_live", "stiffness_slider",
+]
 
 TORQUE_CMAP = "cividis"
 """Colormap of the joints' torque magnitude (sequential, colour-blind safe)."""
+
+VIDEO_CONTROLS = 0.13
+"""Fraction of a video's height at its bottom left empty: the player's controls cover it while paused."""
 
 
 def plot_contact_force(result, tlim=None, prediction=None, figsize=None):
@@ -104,6 +109,7 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     tau = np.abs(result.tau) / np.maximum(np.abs(result.tau).max(axis=0), 1e-12)
     f = np.linalg.norm(result.extras["f_e"], axis=1)
     fig = plt.figure(figsize=figsize or style.figsize(0.45), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     af = fig.add_subplot(1, 2, 2)
     thin = slice(None, None, max(1, len(result.t) // 600))
