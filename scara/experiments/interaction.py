@@ -194,7 +194,7 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
     Examples
     --------
     >>> r = impedance_control(duration=0.2)
-    >>> round(float(r.extras["f_e"][-1, 2]), 1)  # pushing up into the ceiling, N
+    >>> round(float(r.extras["f_e"][-1, 2]), 1)  # up into the ceiling, N
     8.7
     """
     plane = make_plane(plane_point, plane_normal, K_e, D_e)
@@ -311,7 +311,7 @@ class TipDrag:
     >>> drag = TipDrag()
     >>> for _ in range(25):
     ...     _ = drag.step((0.8, 0.4))
-    >>> drag.tip[:2].round(3).tolist()  # between the hand and the rest pose, 2/3 of the way to the hand
+    >>> drag.tip[:2].round(3).tolist()  # 2/3 of the way from rest to the hand
     [0.789, 0.455]
     """
 

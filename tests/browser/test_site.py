@@ -36,9 +36,7 @@ MODEL = "notebooks/00_model.html"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 WIDGET_VIEW = ".widget-slider, .jupyter-widgets"
 
-PENDING_PAGES = {
-    "book/api.html": "docstring examples of scara.planning wider than the column",
-}
+PENDING_PAGES: dict[str, str] = {}
 """Pages not yet held to the content checks (raw TeX, markers, widths, captions, controls), with why.
 
 Every other page of the book is. Remove a page from here when it has been brought to the standard; a

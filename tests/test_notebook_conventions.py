@@ -1,0 +1,52 @@
+"""The notebooks' conventions (CONTRIBUTING.md), checked on the source without running anything.
+
+The browser test holds the built pages to the reader's standard; these checks catch the same slips
+earlier and say which cell: a live widget (it needs a kernel) must carry the cell tags
+``remove-output`` and ``skip-execution`` (the build then leaves it out of the static page instead of
+storing an ipympl model no page can load), nothing else may skip execution, every code line fits the
+book's 76-character column, and each notebook that runs the compiled kernels (all but the model
+chapter, which derives the model and runs no experiment) warms them in its first code cell.
+"""
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+LIVE_CALL = re.compile(r"\b\w+_live\(")
+LIVE_TAGS = {"remove-output", "skip-execution"}
+COLUMN = 76
+
+
+def _code_cells(path):
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    return [(i, c) for i, c in enumerate(cells) if c["cell_type"] == "code"]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_live_cells_are_tagged_and_only_they_skip_execution(path):
+    wrong = []
+    for i, cell in _code_cells(path):
+        tags = set(cell.get("metadata", {}).get("tags", []))
+        live = bool(LIVE_CALL.search("".join(cell["source"])))
+        if live and not LIVE_TAGS <= tags:
+            wrong.append(f"cell {i} shows a live widget without the tags {sorted(LIVE_TAGS - tags)}")
+        if not live and "skip-execution" in tags:
+            wrong.append(f"cell {i} skips execution but shows no live widget")
+    assert not wrong, "\n".join(wrong)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_code_lines_fit_the_column(path):
+    long = [(i, len(line), line.strip()[:50]) for i, cell in _code_cells(path)
+            for line in "".join(cell["source"]).splitlines() if len(line) > COLUMN]
+    assert not long, f"code lines over {COLUMN} characters (cell, length, start): {long}"
+
+
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if not p.stem.startswith("00_")], ids=lambda p: p.stem)
+def test_first_code_cell_warms_up(path):
+    i, first = _code_cells(path)[0]
+    assert "warm_up()" in "".join(first["source"]), f"cell {i}, the first code cell, does not call warm_up()"
