@@ -9,7 +9,7 @@ test should check. The impedance's figures are in :mod:`scara.viz.impedance`, th
 from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider
-from .timeseries import as_list, result_colors, result_labels
+from .timeseries import as_list, legend_above, result_colors, result_labels
 
 __all__ = ["plot_force_tracking", "plot_free_directions", "force_live", "integral_gain_slider"]
 
@@ -48,7 +48,7 @@ def plot_force_tracking(results, labels=None, f_d=40.0, tlim=None, predictions=N
     if tlim is not None:
         ax.set_xlim(*tlim)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=style.SMALL_FONT, loc="lower right")
+    legend_above(fig, ax)  # inside, it would cover a force that settles low (k_I = 0)
     return fig
 
 
