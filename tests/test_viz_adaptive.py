@@ -119,7 +119,7 @@ def test_plot_estimates_checks_its_input(runs):
 
 def test_comparison_table_has_one_row_per_run():
     rows = [{"controller": "adaptive", "friction": True, "position_rms": 3e-4, "position_max": 5e-4,
-             "torque_rms": (2.0, 1.0, 103.0, 0.007), "chattering": 0.0012}]  # fmt: skip
+             "torque_rms": (2.0, 1.0, 103.0, 0.007), "chattering": 0.0012}]
     table = va.comparison_table(rows).splitlines()
     assert len(table) == 3
     cells = [c.strip() for c in table[2].strip("|").split("|")]

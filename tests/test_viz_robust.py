@@ -30,7 +30,7 @@ def small_texts(fig, dpi=style.DPI):
     texts = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     width = fig.get_figwidth()
     small = sorted({(t.get_text(), round(style.shown_px(t.get_fontsize(), width, dpi), 1)) for t in texts
-                    if style.shown_px(t.get_fontsize(), width, dpi) < style.MIN_TEXT_PX})  # fmt: skip
+                    if style.shown_px(t.get_fontsize(), width, dpi) < style.MIN_TEXT_PX})
     return len(texts), small
 
 
@@ -42,7 +42,7 @@ def assert_legible(fig, dpi=style.DPI, min_texts=6):
 
 def test_torque_comparison_lines_are_the_torques(runs):
     fig = vr.plot_torque_comparison(list(runs), labels=["small", "large"], window=(0.5, 0.53),
-                                    colors=vr.EPSILON_COLORS)  # fmt: skip
+                                    colors=vr.EPSILON_COLORS)
     axes = np.array(fig.axes[:8]).reshape(4, 2)
     for j in range(4):
         whole, close = axes[j]
@@ -63,7 +63,7 @@ def test_error_norm_draws_norms_and_bounds(runs):
     xi = [jc.tracking_error_norm(r) for r in runs]
     bounds = [robust.error_bound(1e-4), robust.error_bound(1e-2)]
     fig = vts.plot_error_norm(list(runs), norms=xi, bounds=bounds, labels=["a", "b"], ylim=(1e-4, 20),
-                              bound_label=["bound a", "bound b"], colors=vr.EPSILON_COLORS)  # fmt: skip
+                              bound_label=["bound a", "bound b"], colors=vr.EPSILON_COLORS)
     ax = fig.axes[0]
     lines = ax.get_lines()
     for line, r, n in zip(lines[:2], runs, xi):

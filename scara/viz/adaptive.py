@@ -16,22 +16,23 @@ import numpy as np
 
 from . import style
 from . import timeseries as vts
+from .blitting import steady_limits
 from .tables import markdown_table
 
 __all__ = [
     "BASE_LABELS", "plot_adaptation", "plot_z_tracking", "plot_excitation", "plot_payload_convergence",
     "comparison_table", "payload_gain_slider", "adaptive_live",
-]  # fmt: skip
+]
 
 BASE_LABELS = (
     r"$\beta_1$ joint-1 inertia", r"$\beta_2$ link-2 inertia", r"$\beta_3 = m_{l2}\, l_2$", r"$\beta_4$ stage mass",
     r"$\beta_5 = I_{l4}$", r"$\beta_6 = I_{m2}$", r"$\beta_7 = I_{m3}$", r"$\beta_8 = I_{m4}$",
-)  # fmt: skip
+)
 """Short legend names of the 8 base parameters, in the order of ``scara._generated.BASE_NAMES``."""
 
 _O = style.OKABE_ITO
 _COLORS = [_O["blue"], _O["sky_blue"], _O["bluish_green"], style.CONTROLLER_COLORS["adaptive"], _O["black"],
-           _O["orange"], _O["reddish_purple"], "0.5"]  # fmt: skip
+           _O["orange"], _O["reddish_purple"], "0.5"]
 """One colour per base parameter (no yellow: it does not show on white)."""
 
 
@@ -76,7 +77,7 @@ def plot_adaptation(equal, payload_only, truth, pi0, labels=BASE_LABELS, tlim=(0
     a.legend(fontsize=style.SMALL_FONT, ncols=2, loc="upper left")
     colors = [style.OKABE_ITO["sky_blue"], style.CONTROLLER_COLORS["adaptive"]]
     vts.plot_estimates([equal, payload_only], i, truth=float(truth[i]), labels=["equal", "payload only"], ax=b,
-                       ylabel=r"$\hat\beta_4$ stage mass [kg]", colors=colors)  # fmt: skip
+                       ylabel=r"$\hat\beta_4$ stage mass [kg]", colors=colors)
     b.set_xlim(*tlim)
     b.set_title(r"(b) only $\beta_4$ adapts")
     b.legend(fontsize=style.SMALL_FONT, loc="center right")
@@ -107,7 +108,7 @@ def plot_z_tracking(results, labels, tlim=(0.0, 3.0), figsize=None):
     results = vts.as_list(results)
     labels = vts.result_labels(results, labels)
     colors = [style.CONTROLLER_COLORS["adaptive"], style.OKABE_ITO["sky_blue"], style.OKABE_ITO["orange"],
-              style.OKABE_ITO["reddish_purple"]][:len(results)]  # fmt: skip
+              style.OKABE_ITO["reddish_purple"]][:len(results)]
     fig, (a, b) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.42), layout="constrained")
     k = (results[0].t >= tlim[0]) & (results[0].t <= tlim[1])
     r0 = results[0]
@@ -152,17 +153,17 @@ def plot_excitation(eig_base, eig_full, column_energy, labels=BASE_LABELS, floor
 
     eb, ef = np.asarray(eig_base, dtype=float), np.asarray(eig_full, dtype=float)
     fig, (a, b) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.48), layout="constrained",
-                               width_ratios=[1, 1.1])  # fmt: skip
+                               width_ratios=[1, 1.1])
     level = floor * ef.max()
     zero = ef < level
     kb, kf = np.arange(1, eb.size + 1), np.arange(1, ef.size + 1)
     a.plot(kb + ef.size - eb.size, eb, "o", color=style.CONTROLLER_COLORS["adaptive"], ms=7, label="8 base")
     a.plot(kf[~zero], ef[~zero], "x", color=style.OKABE_ITO["blue"], ms=7, mew=1.5, label="report's 20")
     a.plot(kf[zero], np.full(zero.sum(), level), "v", mfc="none", color=style.OKABE_ITO["blue"], ms=7,
-           label=f"zero (drawn at {floor:.0e} max)")  # fmt: skip
+           label=f"zero (drawn at {floor:.0e} max)")
     a.set_yscale("log")
     a.set(xlabel="eigenvalue number (ascending)", ylabel=r"eigenvalue of $\int Y^T Y\,dt$",
-          title="(a) eigenvalues along the path")  # fmt: skip
+          title="(a) eigenvalues along the path")
     a.legend(fontsize=style.SMALL_FONT, loc="center left")
     ce = np.asarray(column_energy, dtype=float)
     y = np.arange(ce.size)[::-1]
@@ -197,7 +198,7 @@ def plot_payload_convergence(results, truths, labels, figsize=None):
     fig, ax = plt.subplots(figsize=figsize or style.figsize(0.4), layout="constrained")
     for r, m, lab, c in zip(results, truths, labels, _COLORS):
         vts.plot_estimates(r, _stage_index(), truth=float(m), labels=[lab], relative=True, ax=ax, colors=[c],
-                           ylabel=r"$|\hat\beta_4 - \beta_4| / \beta_4$")  # fmt: skip
+                           ylabel=r"$|\hat\beta_4 - \beta_4| / \beta_4$")
     ax.axhline(0.02, color=style.REFERENCE_COLOR, ls="--", lw=1.0, label="2 %")
     ax.legend(fontsize=style.SMALL_FONT, loc="upper right")
     return fig
@@ -222,10 +223,10 @@ def comparison_table(rows):
         (N m) and force RMS of joint 3 (N), chattering (largest share of torque power above 50 Hz, %).
     """
     header = ["controller", "friction", "error RMS [mm]", "max [mm]", "τ1 / τ2 / τ4 RMS [N m]", "f3 RMS [N]",
-              "chattering [%]"]  # fmt: skip
+              "chattering [%]"]
     body = [[r["controller"], "on" if r["friction"] else "off", _mm(r["position_rms"]), _mm(r["position_max"]),
              " / ".join(f"{r['torque_rms'][j]:.3g}" for j in (0, 1, 3)), f"{r['torque_rms'][2]:.4g}",
-             f"{100 * r['chattering']:.2g}"] for r in rows]  # fmt: skip
+             f"{100 * r['chattering']:.2g}"] for r in rows]
     return markdown_table(header, body)
 
 
@@ -280,7 +281,7 @@ def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), pa
         r, msg = _payload_run(k, payload, duration)
         fig, (a, b) = plt.subplots(1, 2, figsize=style.figsize(0.36), layout="constrained")
         vts.plot_estimates(r, _stage_index(), truth=truth, labels=["estimate"], ax=a, ylabel=r"$\hat\beta_4$ [kg]",
-                           colors=[style.CONTROLLER_COLORS["adaptive"]])  # fmt: skip
+                           colors=[style.CONTROLLER_COLORS["adaptive"]])
         a.set_ylim(truth - 6.0, truth + 6.0)
         a.legend(fontsize=style.SMALL_FONT, loc="upper right", ncols=2)
         b.plot(r.t, np.maximum(np.abs(r.e[:, 2]), 1e-10), color=style.CONTROLLER_COLORS["adaptive"], lw=1.0)
@@ -294,7 +295,7 @@ def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), pa
         return fig
 
     return static_slider(list(gains), draw, description="K_pi of the stage mass", fmt="{:.0e}", dpi=dpi,
-                         initial=list(gains).index(5e-2) if 5e-2 in gains else 0)  # fmt: skip
+                         initial=list(gains).index(5e-2) if 5e-2 in gains else 0)
 
 
 def _draw_live(fig, r):
@@ -302,7 +303,7 @@ def _draw_live(fig, r):
     c = style.CONTROLLER_COLORS["adaptive"]
     arts = {"est": a.plot([], [], color=c, lw=1.2, label="estimate")[0],
             "truth": a.axhline(0.0, color=style.REFERENCE_COLOR, ls="--", lw=1.0, label="true value"),
-            "err": b.semilogy([], [], color=c, lw=0.9)[0], "axes": (a, b)}  # fmt: skip
+            "err": b.semilogy([], [], color=c, lw=0.9)[0], "axes": (a, b)}
     a.set(xlabel="t [s]", ylabel=r"$\hat\beta_4$ stage mass [kg]")
     a.legend(fontsize=style.SMALL_FONT, loc="lower right")
     b.set(xlabel="t [s]", ylabel=r"$|z_d - z|$ [m]")
@@ -321,11 +322,12 @@ def _update_live(arts, r):
     arts["truth"].set_ydata([truth, truth])
     arts["err"].set_data(t, err)
     a, b = arts["axes"]
+    # views kept while the curves fit them (the frame is then not redrawn: the update blits)
     for ax in (a, b):
-        ax.set_xlim(0.0, max(float(r.t[-1]), 1e-3))
+        steady_limits(ax, 0.0, max(float(r.t[-1]), 1e-3), axis="x", slack=0.0, pad=0.0)
     lo, hi = min(float(est.min()), truth), max(float(est.max()), truth)
-    a.set_ylim(lo - 0.1 * (hi - lo) - 0.5, hi + 0.1 * (hi - lo) + 0.5)
-    b.set_ylim(max(1e-10, 0.5 * float(err.min())), 2.0 * float(err.max()))
+    steady_limits(a, lo - 0.5, hi + 0.5)
+    steady_limits(b, float(err.min()), float(err.max()), slack=0.5, pad=0.5)
 
 
 class _Run:
@@ -371,19 +373,19 @@ def adaptive_live(duration=30.0):
         "Lambda": widgets.FloatSlider(value=float(default.Lambda[0]), min=1.0, max=40.0, step=1.0,
                                       description="Λ [1/s]", **kw),
         "payload": widgets.FloatSlider(value=4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
-    }  # fmt: skip
+    }
 
     def compute(K_pi, adapt_others, K_pi_others, KD_scale, Lambda, payload):
         r, msg = _payload_run(K_pi, payload, duration, KD=tuple(KD_scale * np.asarray(default.KD)), Lambda=Lambda,
-                              others=K_pi_others if adapt_others else None)  # fmt: skip
+                              others=K_pi_others if adapt_others else None)
         truth = _truth(payload)
         if msg is None:
             est = r.extras["pi_hat"][-1, _stage_index()]
             settle = min(1.0, 0.5 * float(r.t[-1]))
             rms = error_stats(r, settle)["position_rms"]
             msg = (f"final estimate {est:.4g} kg (true {truth:.4g} kg); position error RMS after {settle:.2g} s: "
-                   f"{1e3 * rms:.3g} mm")  # fmt: skip
+                   f"{1e3 * rms:.3g} mm")
         return _Run(r, truth), msg
 
     return live_figure(compute, _draw_live, _update_live, controls,
-                       applies={"K_pi_others": lambda v: v["adapt_others"]})  # fmt: skip
+                       applies={"K_pi_others": lambda v: v["adapt_others"]})

@@ -17,14 +17,15 @@ from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
 from ..sim import chattering_power_fraction, torque_total_variation
 from . import style
-from .timeseries import as_list, result_colors, result_labels
+from .blitting import steady_limits
+from .timeseries import as_list, legend_above, result_colors, result_labels
 
 style.apply()
 
 __all__ = [
     "EPSILON_COLORS", "TORQUE_CMAP", "plot_torque_comparison", "plot_epsilon_tradeoff", "animate_robust",
     "epsilon_slider", "robust_live",
-]  # fmt: skip
+]
 
 EPSILON_COLORS = (style.OKABE_ITO["vermillion"], style.OKABE_ITO["blue"])
 """Colours of a small (chattering) and a large (smooth) boundary layer, in that order."""
@@ -39,7 +40,7 @@ _ETA_STRIDE = 5  # the live message's max ||eta|| over every 5th sample: a fifth
 
 
 def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0, 1, 2, 3), colors=None,
-                           figsize=None):  # fmt: skip
+                           figsize=None):
     """Joint torques of several runs: the whole run (left) and a close-up where switching shows (right).
 
     Parameters
@@ -70,7 +71,7 @@ def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0
         raise ScaraValueError(f"window must be (start, end) with start < end, s, got {window!r}")
     joints = list(joints)
     fig, axes = plt.subplots(len(joints), 2, figsize=figsize or style.figsize(0.17 * len(joints) + 0.1),
-                             sharex="col", width_ratios=[1.6, 1], layout="constrained", squeeze=False)  # fmt: skip
+                             sharex="col", width_ratios=[1.6, 1], layout="constrained", squeeze=False)
     for row, j in zip(axes, joints):
         for r, lab, c in zip(results, labels, colors):
             row[0].plot(r.t, r.tau[:, j], color=c, lw=0.7, label=lab)
@@ -84,7 +85,7 @@ def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0
     axes[0, 1].set_xlim(a, b)
     axes[0, 1].set_xticks([a, 0.5 * (a + b), b], [f"{v:g}" for v in (a, 0.5 * (a + b), b)])
     fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside upper center", ncols=len(results),
-               fontsize=style.SMALL_FONT)  # fmt: skip
+               fontsize=style.SMALL_FONT)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     return fig
@@ -148,7 +149,7 @@ def _joint_points(robot, q, arm_height):
 
 
 def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsize=(5.6, 4.2), cmap=TORQUE_CMAP,
-                   bitrate=400, elev=30, azim=-55):  # fmt: skip
+                   bitrate=400, elev=30, azim=-55):
     """The robot tracking the path under a run, each joint coloured by its torque: an inline HTML5 video.
 
     A joint's colour is ``|tau_i(t)| / max_t |tau_i|`` (each joint on its own scale, the maximum taken after
@@ -225,7 +226,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     for v in (0.0, 0.5, 1.0):
         fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
     fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
-             fontsize=style.SMALL_FONT)  # fmt: skip
+             fontsize=style.SMALL_FONT)
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
 
     def frame(n):
@@ -257,7 +258,7 @@ def _run_summary(r):
 
 
 def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,
-                   dpi=None):  # fmt: skip
+                   dpi=None):
     """A precomputed slider over ``epsilon``: error and torque of each run; works on a static page.
 
     Parameters
@@ -300,7 +301,7 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
         for ax in (a1, a2):
             ax.grid(True, alpha=0.3)
         fig.suptitle(f"ε = {eps:.0e}: position error RMS {1e3 * rms:.2f} mm, torque variation {tv:,.0f} N m/s",
-                     fontsize=style.FONT)  # fmt: skip
+                     fontsize=style.FONT)
         return fig
 
     return static_slider(list(epsilons), draw, description="ε", fmt="{:.0e}", dpi=dpi)
@@ -313,10 +314,10 @@ def _draw_live(fig, r):
     names = (r"$\tau_1$", r"$\tau_2$", r"$f_3/10$", r"$\tau_4$")
     arts["tau"] = [a2.plot([], [], lw=0.7, label=lab)[0] for lab in names]
     a2.set(xlabel="t [s]", ylabel="torque [N m], force / 10 [N]")
-    a2.legend(fontsize=style.SMALL_FONT, loc="upper right", ncols=2)
     for ax in (a1, a2):
         ax.grid(True, alpha=0.3)
     _update_live(arts, r)
+    legend_above(fig, a2, ncol=4)  # inside, it would cover the vertical force (its level follows the payload)
     return arts
 
 
@@ -329,11 +330,11 @@ def _update_live(arts, r):
     for line, y in zip(arts["tau"], tau.T):
         line.set_data(t, y)
     a1, a2 = arts["axes"]
+    # views kept while the curves fit them (the frame is then not redrawn: the update blits)
     for ax in (a1, a2):
-        ax.set_xlim(0.0, max(float(r.t[-1]), 1e-3))
-    a1.set_ylim(max(1e-7, 0.5 * float(err.min())), 2.0 * float(err.max()))
-    span = float(np.ptp(tau)) or 1.0
-    a2.set_ylim(float(tau.min()) - 0.05 * span, float(tau.max()) + 0.05 * span)
+        steady_limits(ax, 0.0, max(float(r.t[-1]), 1e-3), axis="x", slack=0.0, pad=0.0)
+    steady_limits(a1, float(err.min()), float(err.max()), slack=0.5, pad=0.5)
+    steady_limits(a2, float(tau.min()), float(tau.max()))
 
 
 def robust_live(duration=30.0):
@@ -365,7 +366,7 @@ def robust_live(duration=30.0):
         "epsilon": widgets.FloatLogSlider(g.epsilon, base=10, min=-5, max=-1, step=0.1, description="ε", **kw),
         "rho": widgets.FloatLogSlider(g.rho, base=10, min=-1, max=2, step=0.1, description="ρ", **kw),
         "KP": widgets.FloatLogSlider(float(g.KP[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
-                                     **kw),  # fmt: skip
+                                     **kw),
         "KD": widgets.FloatLogSlider(float(g.KD[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]", **kw),
         "payload": widgets.FloatSlider(4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
     }
@@ -373,7 +374,7 @@ def robust_live(duration=30.0):
     def compute(epsilon, rho, KP, KD, payload):
         try:
             r, note = _jc.robust_control(epsilon=epsilon, rho=rho, KP=KP, KD=KD, payload=payload,
-                                         duration=duration), None  # fmt: skip
+                                         duration=duration), None
         except SimulationDiverged as exc:
             if exc.result is None or len(exc.result.t) < 4:
                 raise
@@ -383,7 +384,7 @@ def robust_live(duration=30.0):
         k = slice(None, None, _ETA_STRIDE)
         eta = float(_robust.eta_norm(r.q[k], r.qd[k], r.tau[k], ScaraParameters().with_payload(payload)).max())
         text = (f"position error RMS {1e3 * rms:.2f} mm; torque power above 50 Hz {100 * chat:.1f} %; "
-                f"max ||η|| = {eta:.3g} against ρ = {rho:.3g}")  # fmt: skip
+                f"max ||η|| = {eta:.3g} against ρ = {rho:.3g}")
         return r, text + (f". {note}" if note else "")
 
     return live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.36))

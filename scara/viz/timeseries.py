@@ -432,7 +432,7 @@ def plot_path_3d(results, labels=None, figsize=None, elev=30, azim=-40):
 
 
 def plot_estimates(results, index, truth=None, labels=None, key="pi_hat", relative=False, log=False, ylabel=None,
-                   ax=None, figsize=None, colors=None):  # fmt: skip
+                   ax=None, figsize=None, colors=None):
     """One logged estimate of several runs over time, against its true value (a dashed line).
 
     Parameters
@@ -497,7 +497,7 @@ def plot_estimates(results, index, truth=None, labels=None, key="pi_hat", relati
 
 
 def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, log=True, bound_label="bound",
-                    ylim=None, figsize=None, colors=None, legend_loc="best"):  # fmt: skip
+                    ylim=None, figsize=None, colors=None, legend_loc="best"):
     """A norm over time for several runs, each against its bound (a dashed line in the run's colour).
 
     Parameters
@@ -539,11 +539,11 @@ def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, 
     bounds = [None] * len(results) if bounds is None else list(bounds)
     if len(norms) != len(results) or len(bounds) != len(results):
         raise ScaraValueError(f"norms and bounds must hold one entry per result ({len(results)}), got "
-                              f"{len(norms)} and {len(bounds)}")  # fmt: skip
+                              f"{len(norms)} and {len(bounds)}")
     for r, n in zip(results, norms):
         if n.shape != np.shape(r.t) or not np.all(np.isfinite(n)):
             raise ScaraValueError(f"each norm must be finite with the shape of its result's t {np.shape(r.t)}, "
-                                  f"got {n.shape}")  # fmt: skip
+                                  f"got {n.shape}")
     fig, ax = plt.subplots(figsize=figsize or style.figsize(0.4), layout="constrained")
     colors = result_colors(results, colors)
     for r, n, lab, c in zip(results, norms, labels, colors):
