@@ -50,3 +50,12 @@ def test_code_lines_fit_the_column(path):
 def test_first_code_cell_warms_up(path):
     i, first = _code_cells(path)[0]
     assert "warm_up()" in "".join(first["source"]), f"cell {i}, the first code cell, does not call warm_up()"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_every_cell_has_a_unique_id(path):
+    """nbformat 4.5 cell ids (the build warns on a missing one; a future nbformat will refuse it)."""
+    ids = [c.get("id") for c in json.loads(path.read_text(encoding="utf-8"))["cells"]]
+    missing = [i for i, v in enumerate(ids) if not v]
+    repeated = len(ids) - len(set(ids))
+    assert not missing and not repeated, f"cells without an id: {missing}; ids repeated: {repeated}"
