@@ -311,7 +311,7 @@ class TipDrag:
     >>> drag = TipDrag()
     >>> for _ in range(25):
     ...     _ = drag.step((0.8, 0.4))
-    >>> drag.tip[:2].round(3).tolist()  # 2/3 of the way from rest to the hand
+    >>> drag.tip[:2].round(3).tolist()  # 2/3 of the way to the hand
     [0.789, 0.455]
     """
 

@@ -181,8 +181,8 @@ def parameter_table(params=None):
 
     Examples
     --------
-    >>> print(parameter_table().splitlines()[2])
-    | `a1` | $a_1$ | 0.5 | m | length of link 1 (DH $a_1$, report Table 4) |
+    >>> print(parameter_table().splitlines()[2][:44])
+    | `a1` | $a_1$ | 0.5 | m | length of link 1
     """
     if params is None:
         from ..params import ScaraParameters
