@@ -239,6 +239,13 @@ class Field:
         """The goal then the obstacles."""
         return (self.goal, *self.obstacles)
 
+    def _terms(self, p):
+        """Offsets ``p - c`` (..., n, 2), Gaussians ``a exp(-|p - c|^2 / (2 s^2))`` (..., n) and ``s^2`` (n,)."""
+        p = np.asarray(p, dtype=float)
+        c, s, a = _arrays(self._array)
+        d = p[..., None, :] - c
+        return d, a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)), s**2
+
     def potential(self, p):
         """``U(p)``, J, shape ``(...)`` for points ``p`` of shape ``(..., 2)`` (m).
 
@@ -247,10 +254,8 @@ class Field:
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
         """
-        p = np.asarray(p, dtype=float)
-        c, s, a = _arrays(self._array)
-        d = p[..., None, :] - c
-        return np.sum(a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)), axis=-1)
+        _, g, _ = self._terms(p)
+        return np.sum(g, axis=-1)
 
     def gradient(self, p):
         """``grad U(p)``, N, shape ``(..., 2)``; the force on the end-effector is its negative.
@@ -260,11 +265,8 @@ class Field:
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
         """
-        p = np.asarray(p, dtype=float)
-        c, s, a = _arrays(self._array)
-        d = p[..., None, :] - c
-        e = a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)) / s**2
-        return -np.sum(e[..., None] * d, axis=-2)
+        d, g, s2 = self._terms(p)
+        return -np.sum((g / s2)[..., None] * d, axis=-2)
 
     def hessian(self, p):
         """Hessian of ``U``, N/m, shape ``(..., 2, 2)``.
@@ -274,12 +276,9 @@ class Field:
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
         """
-        p = np.asarray(p, dtype=float)
-        c, s, a = _arrays(self._array)
-        d = p[..., None, :] - c
-        e = a * np.exp(-np.sum(d * d, axis=-1) / (2 * s**2)) / s**2
-        outer = d[..., :, None] * d[..., None, :] / (s**2)[..., None, None]
-        return np.sum(e[..., None, None] * (outer - np.eye(2)), axis=-3)
+        d, g, s2 = self._terms(p)
+        outer = d[..., :, None] * d[..., None, :] / s2[..., None, None]
+        return np.sum((g / s2)[..., None, None] * (outer - np.eye(2)), axis=-3)
 
     def force(self, p, pd=None, damping=0.0):
         """Force on the end-effector ``f = -grad U(p) - damping pd``, N, shape ``(..., 2)``.

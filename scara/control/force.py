@@ -177,6 +177,14 @@ def _x_i(state_log):
     return {"x_I": state_log[:, 1:5]}
 
 
+def _loop_gains(loop, gains):
+    """``gains`` for the scheme ``loop`` (its class's defaults for ``None``), else :class:`ScaraValueError`."""
+    if loop not in LOOPS:
+        raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
+    cls = PositionLoopGains if loop == "position" else VelocityLoopGains
+    return check_gains(gains, cls, what=f"force.{cls.__name__} (loop={loop!r})")
+
+
 def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
     """Direct force control ready for :func:`scara.sim.simulate`.
 
@@ -203,10 +211,7 @@ def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
     >>> c.name, c.gains[-3:].tolist()
     ('force_velocity_loop', [0.0, 0.0, 40.0])
     """
-    if loop not in LOOPS:
-        raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
-    cls = PositionLoopGains if loop == "position" else VelocityLoopGains
-    gains = check_gains(gains, cls, what=f"force.{cls.__name__} (loop={loop!r})")
+    gains = _loop_gains(loop, gains)
     flat = np.concatenate([gains.as_array(), _force(f_d)])
     if loop == "position":
         return Controller(
@@ -244,9 +249,7 @@ def normal_loop(loop="position", gains=None, plane=None):
     """
     import control
 
-    if loop not in LOOPS:
-        raise ScaraValueError(f"loop must be one of {LOOPS}, got {loop!r}")
-    gains = (PositionLoopGains() if loop == "position" else VelocityLoopGains()) if gains is None else gains
+    gains = _loop_gains(loop, gains)
     plane, v = _axis_values(gains, plane)
     env = control.tf([plane.damping, plane.stiffness], [1.0])
     s = control.tf("s")

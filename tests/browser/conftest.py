@@ -11,33 +11,12 @@ import functools
 import http.server
 import threading
 from pathlib import Path
-from urllib.parse import urlsplit
 
 import pytest
+from lab import CHROMIUM, CHROMIUM_ARGS, LOCAL_HOST, is_local  # one definition, shared with the JupyterLab harness
 
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "_build" / "html"
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
-LOCAL_HOST = "127.0.0.1"
-# Schemes that never reach the network.
-LOCAL_SCHEMES = {"data", "blob", "about"}
-
-
-def is_local(url: str) -> bool:
-    """True if loading ``url`` cannot leave the machine (served by 127.0.0.1, or inline)."""
-    parts = urlsplit(url)
-    if parts.scheme in LOCAL_SCHEMES:
-        return True
-    return parts.scheme in {"http", "https"} and parts.hostname == LOCAL_HOST
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):

@@ -47,7 +47,7 @@ from urllib.parse import quote, urlsplit
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG_DIR = ROOT / ".jupyter"
 CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [  # those of tests/browser/conftest.py
+CHROMIUM_ARGS = [  # also the built site's browser (tests/browser/conftest.py)
     "--no-sandbox",
     "--disable-gpu",
     "--disable-quic",
