@@ -21,6 +21,8 @@ drawn over the ticks and spines instead of under them (``tests/test_viz_widgets.
 images).
 """
 
+import math
+
 from ..errors import ScaraValueError
 
 __all__ = ["Blitter", "steady_limits"]
@@ -154,8 +156,6 @@ def steady_limits(ax, lo, hi, axis="y", slack=0.25, pad=0.05):
     bool
         True if the limits changed.
     """
-    import math
-
     if axis not in ("x", "y"):
         raise ScaraValueError(f"axis must be 'x' or 'y', got {axis!r}")
     log = (ax.get_yscale() if axis == "y" else ax.get_xscale()) == "log"

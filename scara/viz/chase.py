@@ -129,7 +129,7 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
         if chase.message:
             text += f"; {chase.message}"
         box.message.value = f"<span>{html.escape(text)}</span>"
-        canvas.draw_idle()
+        box.live.refresh()  # the view is fixed: a blit of the arm, trail and goal
         if time.monotonic() - state["last_move"] > idle:
             timer.stop()
             state["running"] = False
