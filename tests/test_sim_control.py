@@ -7,7 +7,7 @@ import pytest
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import computed_torque, pd_gravity
-from scara.control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE
+from scara.loop_interface import REF_Q, REF_QD, REF_QDD, REF_SIZE
 from scara.sim import Plant, joint_reference, simulate
 
 PAYLOAD = 4.0

@@ -6,8 +6,8 @@ from numba import njit
 
 from scara import Scara, ScaraParameters
 from scara.control import computed_torque
-from scara.control.law import LAW_SIG, Controller
-from scara.errors import SimulationDiverged
+from scara.errors import ScaraValueError, SimulationDiverged
+from scara.loop_interface import LAW_SIG, Controller
 from scara.sim import ENV_SIG, Plant, joint_reference, simulate
 from scara.sim import engine as _engine_module
 
@@ -226,10 +226,15 @@ def test_changing_gains_never_recompiles():
     assert len(computed_torque.computed_torque_law.signatures) == 1
 
 
-def test_warm_up_leaves_every_kernel_compiled():
+def test_warm_up_runs_the_controllers_it_is_given():
+    """The engine's warm-up knows no controller: it runs those passed, once each, in the one engine."""
     from scara.control import pd_gravity
     from scara.sim import warm_up
 
-    warm_up()
+    assert warm_up([computed_torque.controller(), pd_gravity.controller()]) == 2
+    assert warm_up([]) == 0
     assert len(_engine_module._engine.signatures) == 1
-    assert computed_torque.computed_torque_law.signatures and pd_gravity.pd_gravity_law.signatures
+    with pytest.raises(ScaraValueError, match="controllers must be an iterable"):
+        warm_up(3)
+    with pytest.raises(ScaraValueError, match="controller must be a scara.loop_interface.Controller, got str"):
+        warm_up([computed_torque.controller(), "robust"])

@@ -7,7 +7,7 @@ from test_sim_engine import Q0, QD0, law, zero_law
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import computed_torque
-from scara.control.law import Controller
+from scara.loop_interface import Controller
 from scara.sim import Plant, joint_reference, simulate
 from scara.sim.environment import no_environment
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from scara import ScaraValueError
-from scara.control.law import REF_Q, REF_QD, REF_QDD, REF_X, REF_XD, REF_XDD
+from scara.loop_interface import REF_Q, REF_QD, REF_QDD, REF_X, REF_XD, REF_XDD
 from scara.sim import joint_reference
 
 DT = 1e-3

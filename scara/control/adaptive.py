@@ -23,8 +23,8 @@ from .. import _generated as _g
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import regressor, regressor_base
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 from ._checks import check_gains, check_model, positive_vector
-from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = [
     "PARAMETERS",
@@ -123,7 +123,7 @@ def _kpi_inverse(gains, n):
 
 
 def controller(gains=None, model=None, parameters="base", pi0=None):
-    """The Slotine-Li adaptive controller as a :class:`~scara.control.law.Controller`.
+    """The Slotine-Li adaptive controller as a :class:`~scara.loop_interface.Controller`.
 
     Parameters
     ----------
@@ -276,7 +276,7 @@ def adaptation_gain_limit(reference, dt, gains=None, plant=None, model=None, par
     Parameters
     ----------
     reference : (N, 24) array
-        Joint reference rows (layout of the ``REF_*`` offsets of :mod:`scara.control.law`: ``q_d``
+        Joint reference rows (layout of the ``REF_*`` offsets of :mod:`scara.loop_interface`: ``q_d``
         (rad, m), ``qd_d``, ``qdd_d``, then the task columns, unused here), finite.
     dt : float
         Controller sample period, s (the period of the Euler update of ``pi_hat`` and of the held torque).

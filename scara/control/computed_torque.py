@@ -26,8 +26,8 @@ from numba import njit
 
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
+from ..loop_interface import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 from ._checks import JointPD, check_gains, check_model
-from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = ["Gains", "controller", "computed_torque_law", "closed_loop_poles", "WORK_SIZE"]
 
@@ -89,7 +89,7 @@ def controller(gains=None, model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
 
     Examples
     --------

@@ -47,9 +47,9 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, Controller
 from ..params import ScaraParameters
 from ._checks import check_gains, check_model
-from .law import LAW_SIG, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
 __all__ = [
@@ -203,7 +203,7 @@ def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
 
     Examples
     --------

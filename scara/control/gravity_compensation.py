@@ -14,8 +14,8 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from .. import compiled as _c
+from ..loop_interface import LAW_SIG, Controller
 from ._checks import check_model
-from .law import LAW_SIG, Controller
 
 __all__ = ["controller", "gravity_compensation_law", "WORK_SIZE"]
 
@@ -39,7 +39,7 @@ def controller(model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
     """
     _, model = check_model(model)
     return Controller(

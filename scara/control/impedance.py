@@ -31,8 +31,8 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from ._checks import check_gains, check_model
-from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
 
 __all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
@@ -90,7 +90,7 @@ def controller(gains=None, model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
 
     Examples
     --------

@@ -25,9 +25,9 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from ._checks import check_gains
 from .force import PositionLoopGains, _force, _model
-from .law import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
 from .task_space import CORE_WORK, contact_wrench_A, task_space_torque, task_state
 
 __all__ = ["Gains", "controller", "parallel_law", "WORK_SIZE"]
@@ -100,7 +100,7 @@ def controller(gains=None, f_d=(0.0, 0.0, 40.0), model=None, feedforward=False):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
 
     Examples
     --------

@@ -26,8 +26,8 @@ from numba import njit
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, REF_Q, REF_QD, Controller
 from ._checks import JointPD, check_gains, check_model
-from .law import LAW_SIG, REF_Q, REF_QD, Controller
 
 __all__ = ["Gains", "controller", "pd_gravity_law", "joint_poles", "WORK_SIZE"]
 
@@ -89,7 +89,7 @@ def controller(gains=None, model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
     """
     gains = check_gains(gains, Gains)
     _, model = check_model(model)

@@ -26,8 +26,8 @@ from .. import _generated as _g
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from ..compiled import coriolis, gravity, inertia
 from ..errors import ScaraValueError
+from ..loop_interface import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 from ._checks import check_gains, check_model, positive_scalar, positive_vector
-from .law import LAW_SIG, REF_Q, REF_QD, REF_QDD, Controller
 
 __all__ = [
     "Gains", "controller", "robust_law", "lyapunov", "error_bound", "RhoBound", "rho_bound", "eta_norm", "epsilon_min",
@@ -102,7 +102,7 @@ def lyapunov(gains=None):
 
 
 def controller(gains=None, model=None):
-    """The robust controller as a :class:`~scara.control.law.Controller`.
+    """The robust controller as a :class:`~scara.loop_interface.Controller`.
 
     Parameters
     ----------

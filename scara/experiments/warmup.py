@@ -2,7 +2,22 @@
 
 import numpy as np
 
-__all__ = ["warm_up"]
+__all__ = ["warm_up", "joint_controllers"]
+
+
+def joint_controllers():
+    """The joint-space controllers of the book, with their default gains, as the engine runs them.
+
+    Returns
+    -------
+    list of scara.loop_interface.Controller
+        Computed torque, PD with gravity compensation, robust, and adaptive with the base and the
+        full parameter vector.
+    """
+    from ..control import adaptive, computed_torque, pd_gravity, robust
+
+    controllers = [m.controller() for m in (computed_torque, pd_gravity, robust)]
+    return controllers + [adaptive.controller(parameters=p) for p in ("base", "full")]
 
 
 def warm_up():
@@ -34,7 +49,7 @@ def warm_up():
     from . import potentials
     from .interaction import force_control, impedance_control, parallel_force_position
 
-    sim.warm_up()
+    sim.warm_up(joint_controllers())
     for loop in ("position", "velocity"):
         force_control(loop=loop, duration=0.002)
     impedance_control(duration=0.002)

@@ -9,8 +9,9 @@
 """
 
 from ..errors import SimulationDiverged
+from ..loop_interface import ENV_SIG
 from .engine import SPEED_LIMIT, SUBSTEPS, simulate, warm_up
-from .environment import ENV_SIG, no_environment
+from .environment import no_environment
 from .metrics import (
     chattering_power_fraction,
     error_stats,

@@ -32,7 +32,7 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
-from .environment import ENV_SIG
+from ..loop_interface import ENV_SIG
 
 __all__ = ["Plane", "plane_environment", "plane_force", "PLANE_PARAMS", "point_spring"]
 
@@ -42,7 +42,7 @@ PLANE_PARAMS = 8
 
 @njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def plane_environment(t, q, qd, x, xd, params, h):
-    """Wrench of a compliant plane on the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
+    """Wrench of a compliant plane on the end-effector (signature :data:`~scara.loop_interface.ENV_SIG`).
 
     ``params = [p0_x, p0_y, p0_z, n_x, n_y, n_z, K_e, D_e]`` (m, unit vector, N/m, N s/m).
     """
@@ -63,7 +63,7 @@ def plane_environment(t, q, qd, x, xd, params, h):
 
 @njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def point_spring(t, q, qd, x, xd, params, h):
-    """A spring from a point to the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
+    """A spring from a point to the end-effector (signature :data:`~scara.loop_interface.ENV_SIG`).
 
     ``params = [p_x, p_y, p_z, K_s, f_max]``: the force on the end-effector is ``K_s (p - x)`` (N), its
     magnitude capped at ``f_max``; ``K_s = 0`` releases it. A hand dragging the tip through a rubber band.

@@ -31,9 +31,18 @@ from numba import njit, types
 
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
-from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
 from ..errors import ScaraValueError, SimulationDiverged
-from .environment import ENV_SIG, accepts_signature
+from ..loop_interface import (
+    ENV_SIG,
+    LAW_SIG,
+    REF_Q,
+    REF_QD,
+    REF_SIZE,
+    REF_X,
+    WRENCH_SIZE,
+    Controller,
+    accepts_signature,
+)
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
@@ -176,10 +185,10 @@ def _vector(value, name, size=None, finite=True):
 
 def _check_controller(controller):
     if not isinstance(controller, Controller):
-        raise ScaraValueError(f"controller must be a scara.control.law.Controller, got {type(controller).__name__}")
+        raise ScaraValueError(f"controller must be a scara.loop_interface.Controller, got {type(controller).__name__}")
     if not accepts_signature(controller.law, LAW_SIG):
         raise ScaraValueError(
-            f"controller.law of {controller.name!r} must be compiled with scara.control.law.LAW_SIG, "
+            f"controller.law of {controller.name!r} must be compiled with scara.loop_interface.LAW_SIG, "
             f"got {controller.law!r}"
         )
     gains = _vector(controller.gains, f"controller.gains of {controller.name!r}")
@@ -241,7 +250,7 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
 
     Parameters
     ----------
-    controller : scara.control.law.Controller
+    controller : scara.loop_interface.Controller
         The law, its gains, the model it believes and its initial state (a controller module's
         ``controller()`` factory builds one).
     plant : Plant, optional
@@ -328,12 +337,34 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     return result
 
 
-def warm_up():
-    """Compile, or load from numba's cache, the engine and the controllers of the book with a tiny run."""
-    from ..control import adaptive, computed_torque, pd_gravity, robust
+def warm_up(controllers):
+    """Compile, or load from numba's cache, the engine and the laws of ``controllers`` with a tiny run each.
 
+    The engine knows no controller: the list of what the book runs is kept by
+    :func:`scara.experiments.warm_up`, which calls this.
+
+    Parameters
+    ----------
+    controllers : iterable of scara.loop_interface.Controller
+        The controllers whose laws to compile; each runs 2 ms of the report's path at 1 kHz.
+
+    Returns
+    -------
+    int
+        How many controllers ran.
+
+    Raises
+    ------
+    ScaraValueError
+        If ``controllers`` is not an iterable of controllers (checked before anything runs).
+    """
+    try:
+        controllers = list(controllers)
+    except TypeError:
+        raise ScaraValueError(f"controllers must be an iterable of Controller, got {controllers!r}") from None
+    for c in controllers:
+        _check_controller(c)
     reference = joint_reference(dt=1e-3, duration=0.01)
-    controllers = [m.controller() for m in (computed_torque, pd_gravity, robust)]
-    controllers += [adaptive.controller(parameters=p) for p in ("base", "full")]
     for controller in controllers:
         simulate(controller, reference=reference, duration=0.002)
+    return len(controllers)

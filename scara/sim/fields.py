@@ -17,8 +17,8 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ..loop_interface import ENV_SIG
 from ..potentials import Field, field_gradient
-from .environment import ENV_SIG
 from .plant import Plant
 
 __all__ = ["potential_environment", "environment_params", "field_plant"]

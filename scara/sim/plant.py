@@ -22,8 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ScaraValueError
+from ..loop_interface import ENV_SIG, accepts_signature
 from ..params import ScaraParameters
-from .environment import ENV_SIG, accepts_signature, no_environment
+from .environment import no_environment
 
 __all__ = ["Plant", "COULOMB_SPEED"]
 
@@ -73,7 +74,7 @@ class Plant:
         Saturation of the commanded torques, ``|tau_i| <= limit_i``, N m (N); ``inf`` leaves a joint
         unlimited. Default ``None``: no limits.
     environment : numba dispatcher
-        A function compiled with :data:`scara.sim.environment.ENV_SIG` giving the wrench on the
+        A function compiled with :data:`scara.loop_interface.ENV_SIG` giving the wrench on the
         end-effector. Default :func:`scara.sim.environment.no_environment` (free space).
     environment_params : 1-D float array
         Parameters passed to ``environment`` (any length). Default empty.
@@ -117,7 +118,7 @@ class Plant:
         object.__setattr__(self, "torque_limit", limit)
         if not accepts_signature(self.environment, ENV_SIG):
             raise ScaraValueError(
-                f"environment must be a numba function compiled with scara.sim.environment.ENV_SIG, "
+                f"environment must be a numba function compiled with scara.loop_interface.ENV_SIG, "
                 f"got {self.environment!r}"
             )
         ep = np.zeros(0) if self.environment_params is None else self.environment_params

@@ -1,7 +1,7 @@
 """The joint-space reference of the dynamic chapters, from the report's task-space path.
 
 Every row of the reference holds ``[q_d, qd_d, qdd_d, x_d, xd_d, xdd_d]`` (4 each; offsets
-``REF_*`` of :mod:`scara.control.law`). The task reference ``x_d = [x, y, z, phi]`` and its
+``REF_*`` of :mod:`scara.loop_interface`). The task reference ``x_d = [x, y, z, phi]`` and its
 derivatives are the planner's closed forms (:meth:`scara.planning.Trajectory.sample`); the joint
 reference follows by closed-form inverse kinematics, vectorised over time:
 
@@ -18,8 +18,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_XDD
 from ..errors import ScaraValueError, SingularJacobianError
+from ..loop_interface import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_XDD
 from ..robot import Scara
 from ..trajectory import report_trajectory
 from ..validate import real_scalar
