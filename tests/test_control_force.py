@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from scara.control import force, impedance, parallel
+from scara.control import force, impedance, parallel, transfer
 from scara.errors import ScaraValueError
 from scara.experiments import interaction as fc
 from scara.robot import Scara
@@ -41,7 +41,7 @@ def runs():
 def test_impedance_transient_matches_second_order_on_the_path(runs):
     """Fig. 15b: the first contact follows M_d s^2 + (K_D + D_e) s + K_P + K_e (rise time, overshoot within 10 %)."""
     r = runs["impedance"]
-    pred = impedance.contact_step_info(depth=0.01)  # the path starts 1 cm inside the plane
+    pred = impedance.contact_step_info(Plane(), depth=0.01)  # the path starts 1 cm inside the plane
     f = r.extras["f_e"][:, 2]
     window = r.t < 0.6
     rise, overshoot = _rise_and_overshoot(r.t[window], f[window], pred["final"])
@@ -54,7 +54,7 @@ def test_impedance_step_on_a_held_reference_is_exactly_second_order():
     plane = fc.make_plane()
     x_d = fc.joint_reference(duration=0.01)[1][0, 12:16]
     r = fc.impedance_control(reference=fc.hold_reference(x_d, duration=2.0), duration=2.0)
-    pred = impedance.contact_step_info(depth=float(plane.penetration(x_d[:3])))
+    pred = impedance.contact_step_info(plane, depth=float(plane.penetration(x_d[:3])))
     f = r.extras["f_e"][:, 2]
     rise, overshoot = _rise_and_overshoot(r.t, f, pred["final"])
     assert rise == pytest.approx(pred["rise_time"], rel=0.02)
@@ -106,12 +106,10 @@ def test_direct_schemes_settle_at_40_newton(runs, loop):
 
 
 @pytest.mark.parametrize("loop", ["position", "velocity"])
-def test_python_control_step_response_matches_the_simulation(runs, loop):
-    import control
-
+def test_linear_step_response_matches_the_simulation(runs, loop):
     r = runs[loop]
     T = r.t[r.t <= 2.0]
-    _, y = control.step_response(force.closed_loop(loop) * F_D, T)
+    y = transfer.step_response(force.closed_loop(Plane(), loop), T) * F_D
     f = r.extras["f_e"][: len(T), 2]
     assert np.max(np.abs(f - y)) < 0.01 * F_D
 
@@ -122,9 +120,8 @@ def test_pure_gain_in_the_position_loop_leaves_the_predicted_error():
     r = fc.force_control("position", k_F=kF, k_I=0.0, duration=3.0)
     K_e = fc.make_plane().stiffness
     assert r.extras["f_e"][-1, 2] == pytest.approx(F_D * kF * K_e / (1 + kF * K_e), rel=1e-3)
-    assert force.closed_loop("position", force.PositionLoopGains(k_F=kF, k_I=0.0)).dcgain() == pytest.approx(
-        kF * K_e / (1 + kF * K_e), rel=1e-9
-    )
+    closed = force.closed_loop(Plane(), "position", force.PositionLoopGains(k_F=kF, k_I=0.0))
+    assert transfer.dc_gain(closed) == pytest.approx(kF * K_e / (1 + kF * K_e), rel=1e-9)
 
 
 def test_unknown_payload_integral_action_where(runs):
@@ -141,12 +138,12 @@ def test_design_helpers_give_the_default_gains():
     kF, kI = force.design_pi(Plane(damping=0.0))
     d = force.PositionLoopGains()
     assert d.k_F == pytest.approx(kF, rel=0.01) and d.k_I == pytest.approx(kI, rel=0.02)
-    poles = force.closed_loop_poles("position", force.PositionLoopGains(k_F=kF, k_I=kI), Plane(damping=0.0))
+    poles = force.closed_loop_poles(Plane(damping=0.0), "position", force.PositionLoopGains(k_F=kF, k_I=kI))
     assert np.allclose(poles, -800.0 / 30.0, atol=0.5)  # a triple root, split only by round-off
     assert force.VelocityLoopGains().K_F == pytest.approx(force.design_velocity_gain(Plane(damping=0.0)))
-    poles = force.closed_loop_poles("velocity", plane=Plane(damping=0.0))
+    poles = force.closed_loop_poles(Plane(damping=0.0), "velocity")
     assert np.allclose(poles, -40.0, atol=1e-3)
-    assert np.all(force.closed_loop_poles("velocity").real < 0)
+    assert np.all(force.closed_loop_poles(Plane(), "velocity").real < 0)
 
 
 # --- footnote 2: what a force reference alone does to the free directions --------------------------------
@@ -285,8 +282,8 @@ def test_tip_drag_gains_and_limits():
 
 def test_prediction_helpers_agree_with_the_transfer_functions(runs):
     t = runs["position"].t[:1001]
-    f = force.predicted_force(t, "velocity")
+    f = force.predicted_force(t, Plane(), "velocity")
     assert f[-1] == pytest.approx(F_D, rel=1e-3) and f[0] == pytest.approx(0.0, abs=1e-9)
-    g = impedance.predicted_contact_force(t)
-    info = impedance.contact_step_info()
+    g = impedance.predicted_contact_force(t, Plane())
+    info = impedance.contact_step_info(Plane())
     assert g.max() == pytest.approx(info["final"] * (1 + info["overshoot"] / 100), rel=1e-3)

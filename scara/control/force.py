@@ -49,8 +49,11 @@ from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, Controller
 from ..params import ScaraParameters
+from ..validate import real_scalar
 from ._checks import check_gains, check_model
+from .impedance import contact_axis
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
+from .transfer import feedback, step_response, transfer_function
 
 __all__ = [
     "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
@@ -225,69 +228,96 @@ def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
 
 
 def _axis_values(gains, plane):
-    from ..sim.contact import Plane
-    from .impedance import normal_axis
-
-    plane = Plane() if plane is None else plane
-    i = normal_axis(plane)
-    g = gains.as_array()
-    return plane, g[i::4]
+    i, Ke, De = contact_axis(plane)
+    return Ke, De, gains.as_array()[i::4]
 
 
-def normal_loop(loop="position", gains=None, plane=None):
-    """Open force loop ``L(s)`` along the plane's normal (python-control), from the force error to ``f_e``.
+def normal_loop(plane, loop="position", gains=None):
+    """Open force loop ``L(s)`` along the plane's normal, from the force error to ``f_e``.
 
     Parameters
     ----------
+    plane : scara.sim.contact.Plane
+        The contact (:func:`scara.control.impedance.contact_axis`: its normal, stiffness and damping).
     loop : {"position", "velocity"}
+        The inner loop.
     gains : PositionLoopGains or VelocityLoopGains, optional
-    plane : scara.sim.contact.Plane, optional
+        Default the book's for ``loop``.
 
     Returns
     -------
-    control.TransferFunction
+    scipy.signal.TransferFunction
+        ``(k_F + k_I / s) K_P (K_e + D_e s) / (M_d s^2 + K_D s + K_P)`` (position loop; the integrator
+        dropped when ``k_I = 0``) or ``K_F K_P (K_e + D_e s) / (s (M_d s + K_D))`` (velocity loop).
     """
-    import control
+    num, den = _open_loop(plane, loop, gains)
+    return transfer_function(num, den)
 
+
+def _open_loop(plane, loop, gains):
+    """Coefficients ``(num, den)`` of :func:`normal_loop`."""
     gains = _loop_gains(loop, gains)
-    plane, v = _axis_values(gains, plane)
-    env = control.tf([plane.damping, plane.stiffness], [1.0])
-    s = control.tf("s")
+    Ke, De, v = _axis_values(gains, plane)
+    env = np.array([De, Ke])
     if loop == "position":
         M, KD, KP, kF, kI = v
-        return (kF + kI / s) * KP * env / (M * s**2 + KD * s + KP)
+        inner = np.array([M, KD, KP])
+        if kI == 0.0:
+            return KP * kF * env, inner
+        return KP * np.polymul([kF, kI], env), np.polymul([1.0, 0.0], inner)
     M, KD, KP, KF = v
-    return KF * KP * env / (s * (M * s + KD))
+    return KF * KP * env, np.array([M, KD, 0.0])
 
 
-def closed_loop(loop="position", gains=None, plane=None):
-    """Closed force loop ``f_e / f_d = L / (1 + L)`` along the normal, ``control.TransferFunction``.
-
-    Parameters
-    ----------
-    loop : {"position", "velocity"}
-    gains : PositionLoopGains or VelocityLoopGains, optional
-    plane : scara.sim.contact.Plane, optional
-    """
-    import control
-
-    L = normal_loop(loop, gains, plane)
-    return control.minreal(control.feedback(L, 1), verbose=False)
-
-
-def closed_loop_poles(loop="position", gains=None, plane=None):
-    """Poles of :func:`closed_loop`, complex array, rad/s.
+def closed_loop(plane, loop="position", gains=None):
+    """Closed force loop ``f_e / f_d = L / (1 + L)`` along the normal (:func:`normal_loop`).
 
     Parameters
     ----------
+    plane : scara.sim.contact.Plane
+        The contact.
     loop : {"position", "velocity"}
+        The inner loop.
     gains : PositionLoopGains or VelocityLoopGains, optional
-    plane : scara.sim.contact.Plane, optional
+        Default the book's for ``loop``.
+
+    Returns
+    -------
+    scipy.signal.TransferFunction
+        Coinciding poles and zeros cancelled (:func:`scara.control.transfer.feedback`).
     """
-    return np.sort_complex(np.asarray(closed_loop(loop, gains, plane).poles()))
+    return feedback(*_open_loop(plane, loop, gains))
 
 
-def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
+def closed_loop_poles(plane, loop="position", gains=None):
+    """Poles of :func:`closed_loop`, sorted, rad/s.
+
+    Parameters
+    ----------
+    plane : scara.sim.contact.Plane
+        The contact.
+    loop : {"position", "velocity"}
+        The inner loop.
+    gains : PositionLoopGains or VelocityLoopGains, optional
+        Default the book's for ``loop``.
+
+    Returns
+    -------
+    complex array
+        Two (velocity loop) or three (position loop) poles.
+    """
+    return np.sort_complex(np.asarray(closed_loop(plane, loop, gains).poles, dtype=complex))
+
+
+def _inner_gains(cls, M_d, K_D, K_P):
+    d = cls()
+    M = float(np.ravel(d.M_d)[0]) if M_d is None else real_scalar(M_d, "M_d", positive=True, unit="kg")
+    KD = float(np.ravel(d.K_D)[0]) if K_D is None else real_scalar(K_D, "K_D", positive=True, unit="N s/m")
+    KP = float(np.ravel(d.K_P)[0]) if K_P is None else real_scalar(K_P, "K_P", positive=True, unit="N/m")
+    return M, KD, KP
+
+
+def design_pi(plane, pole=None, M_d=None, K_D=None, K_P=None):
     """PI gains ``(k_F, k_I)`` placing a triple closed-loop pole at ``-pole`` along the normal (``D_e`` neglected).
 
     ``s (M_d s^2 + K_D s + K_P) + K_P K_e (k_F s + k_I) = M_d (s + p)^3`` needs ``p = K_D / (3 M_d)``,
@@ -295,59 +325,66 @@ def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
 
     Parameters
     ----------
-    plane : Plane, optional
+    plane : scara.sim.contact.Plane
+        The contact; only its stiffness ``K_e`` enters.
     pole : float, optional
         Must be ``K_D / (3 M_d)`` (the default); another value needs another ``K_D``.
     M_d, K_D, K_P : float, optional
-        Inner gains along the normal (default :class:`PositionLoopGains`).
+        Inner gains along the normal, kg, N s/m, N/m (default :class:`PositionLoopGains`).
 
     Returns
     -------
     (float, float)
         ``k_F`` (m/N), ``k_I`` (m/(N s)).
-    """
-    from ..sim.contact import Plane
 
-    plane = Plane() if plane is None else plane
-    d = PositionLoopGains()
-    M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
-    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
-    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    Raises
+    ------
+    ScaraValueError
+        If ``pole`` is not ``K_D / (3 M_d)``, or the triple pole needs a negative ``k_F``.
+    """
+    _, Ke, _ = contact_axis(plane)
+    M, KD, KP = _inner_gains(PositionLoopGains, M_d, K_D, K_P)
     p = KD / (3 * M)
-    if pole is not None and abs(float(pole) - p) > 1e-9 * p:
+    if pole is not None and abs(real_scalar(pole, "pole", unit="rad/s") - p) > 1e-9 * p:
         raise ScaraValueError(f"pole must be K_D / (3 M_d) = {p:.6g} rad/s for a triple pole, got {pole!r}")
-    kF = (3 * p**2 * M / KP - 1.0) / plane.stiffness
+    kF = (3 * p**2 * M / KP - 1.0) / Ke
     if kF < 0:
         raise ScaraValueError(
             f"a triple pole at -{p:.4g} rad/s needs 3 p^2 M_d >= K_P; got K_P = {KP!r} > {3 * p**2 * M:.6g}"
         )
-    return kF, p**3 * M / (KP * plane.stiffness)
+    return kF, p**3 * M / (KP * Ke)
 
 
-def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
+def design_velocity_gain(plane, pole=None, M_d=None, K_D=None, K_P=None):
     """``K_F`` (m/N) placing the double root of ``M_d s^2 + K_D s + K_F K_P K_e`` at ``-K_D / (2 M_d)``.
 
     ``D_e`` is neglected (it adds ``K_F K_P D_e`` to the damping).
 
     Parameters
     ----------
-    plane : Plane, optional
+    plane : scara.sim.contact.Plane
+        The contact; only its stiffness ``K_e`` enters.
     pole : float, optional
         Must be ``K_D / (2 M_d)`` (the default).
     M_d, K_D, K_P : float, optional
-        Inner gains along the normal (default :class:`VelocityLoopGains`).
-    """
-    from ..sim.contact import Plane
+        Inner gains along the normal, kg, N s/m, N/m (default :class:`VelocityLoopGains`).
 
-    plane = Plane() if plane is None else plane
-    d = VelocityLoopGains()
-    M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
-    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
-    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    Returns
+    -------
+    float
+        ``K_F``, m/N.
+
+    Raises
+    ------
+    ScaraValueError
+        If ``pole`` is not ``K_D / (2 M_d)``.
+    """
+    _, Ke, _ = contact_axis(plane)
+    M, KD, KP = _inner_gains(VelocityLoopGains, M_d, K_D, K_P)
     p = KD / (2 * M)
-    if pole is not None and abs(float(pole) - p) > 1e-9 * p:
+    if pole is not None and abs(real_scalar(pole, "pole", unit="rad/s") - p) > 1e-9 * p:
         raise ScaraValueError(f"pole must be K_D / (2 M_d) = {p:.6g} rad/s for a double pole, got {pole!r}")
-    return p**2 * M / (KP * plane.stiffness)
+    return p**2 * M / (KP * Ke)
 
 
 def payload_force_error(payload, gains=None, model=None):
@@ -374,23 +411,28 @@ def payload_force_error(payload, gains=None, model=None):
     return float(payload) * model.g0 * g[2] / (B33 * g[10] * g[14])
 
 
-def predicted_force(t, loop="position", gains=None, plane=None, f_d=40.0):
+def predicted_force(t, plane, loop="position", gains=None, f_d=40.0):
     """The linear prediction of the contact force along the normal after a step ``f_d``, N (N,).
 
-    The step response of :func:`closed_loop` (python-control), to lay over a simulation started at rest
-    on the surface.
+    The step response of :func:`closed_loop`, to lay over a simulation started at rest on the surface.
 
     Parameters
     ----------
     t : (N,) array
         Times from the step, s, evenly spaced from 0.
+    plane : scara.sim.contact.Plane
+        The contact.
     loop : {"position", "velocity"}
+        The inner loop.
     gains : PositionLoopGains or VelocityLoopGains, optional
-    plane : scara.sim.contact.Plane, optional
+        Default the book's for ``loop``.
     f_d : float
         Size of the step, N.
-    """
-    import control
 
-    t = np.asarray(t, dtype=float)
-    return np.asarray(control.step_response(closed_loop(loop, gains, plane) * float(f_d), t).outputs).ravel()
+    Returns
+    -------
+    (N,) float array
+        The force the end-effector exerts along the normal, N.
+    """
+    f_d = real_scalar(f_d, "f_d", unit="N")
+    return step_response(closed_loop(plane, loop, gains), t) * f_d

@@ -32,11 +32,13 @@ from numba import njit
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
+from ..validate import real_array, real_scalar
 from ._checks import check_gains, check_model
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
+from .transfer import dc_gain, step_info, step_response, transfer_function
 
 __all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
-           "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]
+           "contact_axis", "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]
 
 WORK_SIZE = CORE_WORK + 4
 """Scratch of the law: the core's and the task acceleration (4)."""
@@ -111,52 +113,79 @@ def normal_axis(plane):
     Parameters
     ----------
     plane : scara.sim.contact.Plane
+        Or any object with a unit ``normal`` (3 floats, base frame).
+
+    Returns
+    -------
+    int
+        0, 1 or 2 for ``x0``, ``y0``, ``z0``.
 
     Raises
     ------
     ScaraValueError
         If the normal is not along ``x0``, ``y0`` or ``z0`` (the axes then couple through the gains).
     """
-    n = np.asarray(plane.normal)
+    try:
+        n = real_array(plane.normal, "plane.normal", shape=(3,))
+    except AttributeError:
+        raise ScaraValueError(f"plane must be a contact plane (e.g. scara.sim.contact.Plane), got {plane!r}") from None
     i = int(np.argmax(np.abs(n)))
     if abs(abs(n[i]) - 1.0) > 1e-12:
         raise ScaraValueError(f"the analysis needs a plane normal along x0, y0 or z0, got {list(plane.normal)}")
     return i
 
 
-def normal_force_tf(gains=None, plane=None):
+def contact_axis(plane):
+    """The plane's normal axis, stiffness and damping: what the linear contact models need of it.
+
+    Parameters
+    ----------
+    plane : scara.sim.contact.Plane
+        Or any object with ``normal`` (3 floats along a base axis), ``stiffness`` (``K_e``, N/m, > 0) and
+        ``damping`` (``D_e``, N s/m, >= 0).
+
+    Returns
+    -------
+    (int, float, float)
+        The axis (:func:`normal_axis`), ``K_e`` (N/m), ``D_e`` (N s/m).
+    """
+    i = normal_axis(plane)
+    Ke = real_scalar(plane.stiffness, "plane.stiffness", positive=True, unit="N/m")
+    De = real_scalar(plane.damping, "plane.damping", nonnegative=True, unit="N s/m")
+    return i, Ke, De
+
+
+def normal_force_tf(plane, gains=None):
     """Transfer function from the reference's depth in the plane (m) to the contact force (N), in contact.
 
     Parameters
     ----------
+    plane : scara.sim.contact.Plane
+        The contact (:func:`contact_axis`: its normal, stiffness and damping).
     gains : Gains, optional
-    plane : scara.sim.contact.Plane, optional
-        Default ``Plane()``.
+        Default the book's.
 
     Returns
     -------
-    control.TransferFunction
-        ``K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)`` along the normal.
+    scipy.signal.TransferFunction
+        ``K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)`` along the normal
+        (see :mod:`scara.control.transfer`).
     """
-    import control
-
-    from ..sim.contact import Plane
-
-    plane = Plane() if plane is None else plane
+    i, Ke, De = contact_axis(plane)
     g = (gains or Gains()).as_array()
-    i = normal_axis(plane)
     M, KD, KP = g[i], g[4 + i], g[8 + i]
-    Ke, De = plane.stiffness, plane.damping
-    return control.tf([KP * De, KP * Ke], [M, KD + De, KP + Ke])
+    return transfer_function([KP * De, KP * Ke], [M, KD + De, KP + Ke])
 
 
-def contact_step_info(gains=None, plane=None, depth=0.01):
+def contact_step_info(plane, gains=None, depth=0.01):
     """Second-order prediction of the contact force for a reference ``depth`` m inside the plane.
 
     Parameters
     ----------
+    plane : scara.sim.contact.Plane
+        The contact.
     gains : Gains, optional
-    plane : scara.sim.contact.Plane, optional
+        Default the book's.
     depth : float
         Depth of the reference inside the plane, m (the step's size).
 
@@ -164,19 +193,19 @@ def contact_step_info(gains=None, plane=None, depth=0.01):
     -------
     dict
         ``final`` (N), ``rise_time`` (10-90 %, s), ``overshoot`` (%), ``peak_time`` (s), ``omega_n``
-        (rad/s), ``zeta``, ``poles`` (complex (2,)), from python-control's ``step_info``.
+        (rad/s), ``zeta``, ``poles`` (complex (2,)), measured on the step response
+        (:func:`scara.control.transfer.step_info`).
     """
-    import control
-
-    tf = normal_force_tf(gains, plane)
-    den = np.asarray(tf.den[0][0], dtype=float)
+    depth = real_scalar(depth, "depth", unit="m")
+    tf = normal_force_tf(plane, gains)
+    den = np.asarray(tf.den, dtype=float)
     wn = np.sqrt(den[2] / den[0])
     T = np.linspace(0.0, 40.0 / wn, 40001)  # fine enough for the 10-90 % times to 1e-3 / omega_n
-    info = control.step_info(tf * depth, T=T, SettlingTimeThreshold=0.02, RiseTimeLimits=(0.1, 0.9))
+    info = step_info(transfer_function(tf.num * depth, tf.den), T, rise_limits=(0.1, 0.9))
     return {
-        "final": float(control.dcgain(tf) * depth), "rise_time": float(info["RiseTime"]),
-        "overshoot": float(info["Overshoot"]), "peak_time": float(info["PeakTime"]), "omega_n": float(wn),
-        "zeta": float(den[1] / (2 * np.sqrt(den[0] * den[2]))), "poles": np.roots(den),
+        "final": float(dc_gain(tf) * depth), "rise_time": info["rise_time"], "overshoot": info["overshoot"],
+        "peak_time": info["peak_time"], "omega_n": float(wn), "zeta": float(den[1] / (2 * np.sqrt(den[0] * den[2]))),
+        "poles": np.roots(den),
     }
 
 
@@ -207,19 +236,24 @@ def closed_loop_energy(gains, x_d, x, xd, plane=None):
     return V
 
 
-def predicted_contact_force(t, gains=None, plane=None, depth=0.01):
+def predicted_contact_force(t, plane, gains=None, depth=0.01):
     """The second-order prediction of the contact force for a reference ``depth`` inside the plane, N (N,).
 
     Parameters
     ----------
     t : (N,) array
         Times from first contact, s, evenly spaced from 0.
+    plane : scara.sim.contact.Plane
+        The contact.
     gains : Gains, optional
-    plane : scara.sim.contact.Plane, optional
+        Default the book's.
     depth : float
         Depth of the reference inside the plane, m.
-    """
-    import control
 
-    t = np.asarray(t, dtype=float)
-    return np.asarray(control.step_response(normal_force_tf(gains, plane) * float(depth), t).outputs).ravel()
+    Returns
+    -------
+    (N,) float array
+        The step response of :func:`normal_force_tf` scaled by ``depth``, N.
+    """
+    depth = real_scalar(depth, "depth", unit="m")
+    return step_response(normal_force_tf(plane, gains), t) * depth

@@ -106,7 +106,7 @@ def force_live(duration=3.0):
         gains = dict(k_F=k_F, k_I=k_I) if loop == "position" else dict(K_F=K_F)
         r = fc.force_control(loop, K_e=K_e, payload=payload, duration=duration, **gains)
         cls = force.PositionLoopGains if loop == "position" else force.VelocityLoopGains
-        pred = force.predicted_force(r.t, loop, cls(**gains), fc.make_plane(K_e=K_e))
+        pred = force.predicted_force(r.t, fc.make_plane(K_e=K_e), loop, cls(**gains))
         return decimate(r.t, _fz(r)), decimate(r.t, pred)
 
     def draw(fig, res):
@@ -146,7 +146,7 @@ def integral_gain_slider(values=(0.0, 3e-4, 1e-3, 2.4e-3, 5e-3, 1e-2), duration=
 
     def draw(k_I):
         r = fc.force_control("position", k_I=k_I, duration=duration)
-        pred = force.predicted_force(r.t, "position", force.PositionLoopGains(k_I=k_I))
+        pred = force.predicted_force(r.t, fc.make_plane(), "position", force.PositionLoopGains(k_I=k_I))
         fig = plot_force_tracking(r, labels=["inner position loop"], predictions=[(r.t, pred)])
         fig.axes[0].set_ylim(0, 60.0)
         fig.axes[0].set_title(f"$k_I$ = {k_I:g} m/(N s)")
