@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from . import _numba_cache
+from . import _numba_cache, lti
 from . import compiled as _c
 from .errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from .robot import Scara
@@ -592,7 +592,7 @@ def predicted_overshoot(KP, KD):
 
 
 def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
-    """python-control state-space model of one channel's error dynamics.
+    """State-space model of one channel's error dynamics (:class:`scara.lti.StateModel`).
 
     Parameters
     ----------
@@ -608,12 +608,11 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
 
     Returns
     -------
-    control.StateSpace
+    scara.lti.StateModel
         Output ``e``; no input (the reference is fed forward exactly): use
-        ``control.initial_response(sys, T, X0)``.
+        :func:`scara.lti.initial_response`; ``.poles()`` are its poles (continuous) or eigenvalues
+        (discrete, ``.dt`` the step).
     """
-    import control
-
     method = choice(method, "method", METHODS)
     JJt = real_scalar(JJt, "JJt", nonnegative=True)
     if dt is not None:
@@ -622,14 +621,11 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
         A = np.array([[0.0, 1.0], [-_channel_gain(KP, "KP", method), -_channel_gain(KD, "KD", method)]])
     else:
         A = np.array([[-_channel_gain(K, "K", method) * (JJt if method == "transpose" else 1.0)]])
-    n = A.shape[0]
-    C = np.zeros((1, n))
-    C[0, 0] = 1.0
-    return control.ss(A, np.zeros((n, 1)), C, np.zeros((1, 1)), *(() if dt is None else (dt,)))
+    return lti.StateModel(A, dt=0.0 if dt is None else dt)
 
 
 def channel_models(result, axis):
-    """Continuous and discrete python-control models of one task coordinate's error, and the state it starts from.
+    """Continuous and discrete linear models of one task coordinate's error, and the state it starts from.
 
     Parameters
     ----------
@@ -641,7 +637,7 @@ def channel_models(result, axis):
 
     Returns
     -------
-    continuous, discrete : control.StateSpace
+    continuous, discrete : scara.lti.StateModel
         :func:`error_system` without and with the run's step.
     x0 : list of float
         Initial state: ``[e(0)]``, or ``[e(0), ed(0)]`` for the second order (``ed(0)`` from the Euler
@@ -679,17 +675,15 @@ def error_responses(result, axis, tmax):
     -------
     t : (n,) array, s
     simulated, continuous, discrete : (n,) arrays
-        ``result.e[:, axis]`` and ``control.initial_response`` of the two models, m or rad.
+        ``result.e[:, axis]`` and :func:`scara.lti.initial_response` of the two models, m or rad.
     """
-    import control
-
     if not (np.isfinite(tmax) and 0 < tmax <= result.t[-1] - result.t[0] + 0.5 * result.dt):
         raise ScaraValueError(f"tmax must be in (0, {result.t[-1] - result.t[0]:g}] s (the run's length), got {tmax!r}")
     cont, disc, x0 = channel_models(result, axis)
     n = int(round(tmax / result.dt)) + 1
     t = np.arange(n) * result.dt
-    yc = control.initial_response(cont, T=t, X0=x0).outputs
-    yd = control.initial_response(disc, T=t, X0=x0).outputs
+    yc = lti.initial_response(cont, t, x0)
+    yd = lti.initial_response(disc, t, x0)
     return t, result.e[:n, axis], yc, yd
 
 

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from scara.control import force, impedance, parallel, transfer
+from scara import lti
+from scara.control import force, impedance, parallel
 from scara.errors import ScaraValueError
 from scara.experiments import interaction as fc
 from scara.robot import Scara
@@ -109,7 +110,7 @@ def test_direct_schemes_settle_at_40_newton(runs, loop):
 def test_linear_step_response_matches_the_simulation(runs, loop):
     r = runs[loop]
     T = r.t[r.t <= 2.0]
-    y = transfer.step_response(force.closed_loop(Plane(), loop), T) * F_D
+    y = lti.step_response(force.closed_loop(Plane(), loop), T) * F_D
     f = r.extras["f_e"][: len(T), 2]
     assert np.max(np.abs(f - y)) < 0.01 * F_D
 
@@ -121,7 +122,7 @@ def test_pure_gain_in_the_position_loop_leaves_the_predicted_error():
     K_e = fc.make_plane().stiffness
     assert r.extras["f_e"][-1, 2] == pytest.approx(F_D * kF * K_e / (1 + kF * K_e), rel=1e-3)
     closed = force.closed_loop(Plane(), "position", force.PositionLoopGains(k_F=kF, k_I=0.0))
-    assert transfer.dc_gain(closed) == pytest.approx(kF * K_e / (1 + kF * K_e), rel=1e-9)
+    assert lti.dc_gain(closed) == pytest.approx(kF * K_e / (1 + kF * K_e), rel=1e-9)
 
 
 def test_unknown_payload_integral_action_where(runs):

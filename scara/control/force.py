@@ -48,12 +48,12 @@ from numba import njit
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, Controller
+from ..lti import feedback, step_response, transfer_function
 from ..params import ScaraParameters
 from ..validate import real_scalar
 from ._checks import check_gains, check_model
 from .impedance import contact_axis
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
-from .transfer import feedback, step_response, transfer_function
 
 __all__ = [
     "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
@@ -284,7 +284,7 @@ def closed_loop(plane, loop="position", gains=None):
     Returns
     -------
     scipy.signal.TransferFunction
-        Coinciding poles and zeros cancelled (:func:`scara.control.transfer.feedback`).
+        Coinciding poles and zeros cancelled (:func:`scara.lti.feedback`).
     """
     return feedback(*_open_loop(plane, loop, gains))
 

@@ -32,10 +32,10 @@ from numba import njit
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, REF_X, REF_XD, REF_XDD, Controller
+from ..lti import dc_gain, step_info, step_response, transfer_function
 from ..validate import real_array, real_scalar
 from ._checks import check_gains, check_model
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
-from .transfer import dc_gain, step_info, step_response, transfer_function
 
 __all__ = ["Gains", "controller", "impedance_law", "normal_force_tf", "contact_step_info", "normal_axis",
            "contact_axis", "closed_loop_energy", "predicted_contact_force", "WORK_SIZE"]
@@ -169,7 +169,7 @@ def normal_force_tf(plane, gains=None):
     -------
     scipy.signal.TransferFunction
         ``K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)`` along the normal
-        (see :mod:`scara.control.transfer`).
+        (see :mod:`scara.lti`).
     """
     i, Ke, De = contact_axis(plane)
     g = (gains or Gains()).as_array()
@@ -194,7 +194,7 @@ def contact_step_info(plane, gains=None, depth=0.01):
     dict
         ``final`` (N), ``rise_time`` (10-90 %, s), ``overshoot`` (%), ``peak_time`` (s), ``omega_n``
         (rad/s), ``zeta``, ``poles`` (complex (2,)), measured on the step response
-        (:func:`scara.control.transfer.step_info`).
+        (:func:`scara.lti.step_info`).
     """
     depth = real_scalar(depth, "depth", unit="m")
     tf = normal_force_tf(plane, gains)

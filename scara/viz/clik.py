@@ -3,11 +3,11 @@
 The runs come from :mod:`scara.experiments`; the analysis (verdicts, error models, overshoot) from
 :mod:`scara.clik`; the time plots shared by every chapter from :mod:`scara.viz.timeseries`. Here:
 
-* :func:`plot_error_prediction`: the simulated error of one coordinate against the python-control
+* :func:`plot_error_prediction`: the simulated error of one coordinate against the linear
   models of its error dynamics, continuous and discrete;
 * :func:`plot_second_order_errors`: the same for the position (a) and the orientation (b) error
   (report Figs. 8 and 9);
-* :func:`plot_model_responses`: python-control error models released from an initial error;
+* :func:`plot_model_responses`: linear error models released from an initial error;
 * :func:`plot_joint_speed`: one joint's speed of several runs (the singularity of the folded arm);
 * :func:`clik_figure`: one run at a glance;
 * :func:`clik_live`: live tuning (needs a kernel);
@@ -62,7 +62,7 @@ def _draw_prediction(ax, result, axis, tmax, labels=True):
 
 
 def plot_error_prediction(result, axis=0, tmax=0.6, figsize=None):
-    """One coordinate's simulated error against its python-control models (report Figs. 8 and 9).
+    """One coordinate's simulated error against its linear models (report Figs. 8 and 9).
 
     The continuous model is ``error_system(method, ..., dt=None)`` (``ed = -K e``, or
     ``ed' + K_D ed + K_P e = 0``), the discrete one the Euler map ``error_system(..., dt=result.dt)``;
@@ -128,11 +128,11 @@ def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
 
 
 def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=1e-3, figsize=None):
-    """Responses of python-control error models to an initial error ``e0`` (no input).
+    """Responses of error models (:func:`scara.clik.error_system`) to an initial error ``e0`` (no input).
 
     Parameters
     ----------
-    systems : list of control.StateSpace
+    systems : list of scara.lti.StateModel
         Continuous models from :func:`scara.clik.error_system`; a second-order model starts at
         ``(e0, 0)``.
     labels : list of str
@@ -146,17 +146,18 @@ def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=1e-3, figsize=No
     Returns
     -------
     matplotlib.figure.Figure
-        Line ``i`` is ``control.initial_response(systems[i], t, [e0, 0, ...]).outputs``.
+        Line ``i`` is ``scara.lti.initial_response(systems[i], t, [e0, 0, ...])``.
     """
-    import control
     import matplotlib.pyplot as plt
+
+    from ..lti import initial_response
 
     labels = result_labels(list(systems), labels)
     t = np.arange(0.0, tmax + 0.5 * dt, dt)
     fig, ax = plt.subplots(figsize=figsize or style.figsize(0.42), layout="constrained")
     for s, lab in zip(systems, labels):
         x0 = [e0] + [0.0] * (s.nstates - 1)
-        ax.plot(t, control.initial_response(s, t, x0).outputs, label=lab)
+        ax.plot(t, initial_response(s, t, x0), label=lab)
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set(xlabel="t [s]", ylabel="e [m]")
     ax.grid(True, alpha=0.3)

@@ -43,7 +43,7 @@ def plot_force_tracking(results, labels=None, f_d=40.0, tlim=None, predictions=N
         ax.plot(r.t, _fz(r), color=c, label=lab)
         if predictions is not None and predictions[i] is not None:
             ax.plot(*predictions[i], "--", color=style.REFERENCE_COLOR, lw=0.9,
-                    label="python-control step response" if i == 0 else None)
+                    label="linear model step response" if i == 0 else None)
     ax.set(xlabel="t [s]", ylabel=r"$f_{e,z}$ [N]")
     if tlim is not None:
         ax.set_xlim(*tlim)

@@ -319,11 +319,12 @@ def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
 
 
 def plot_poles(systems, labels=None, figsize=None):
-    """Poles of python-control models: continuous ones in the s-plane, discrete ones with the unit circle.
+    """Poles of linear models: continuous ones in the s-plane, discrete ones with the unit circle.
 
     Parameters
     ----------
-    systems : control.StateSpace or list of them
+    systems : scara.lti.StateModel or list of them (or anything with ``poles()`` and ``isdtime()``,
+        such as python-control's models)
         E.g. from :func:`scara.clik.error_system`; continuous (``dt == 0``) and discrete systems may
         be mixed, each kind gets its own axis.
     labels : list of str, optional

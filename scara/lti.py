@@ -1,29 +1,38 @@
-"""Continuous-time single-input single-output transfer functions, with numpy and scipy only.
+"""Linear time-invariant models with numpy and scipy only: transfer functions and state-space responses.
 
-The linear predictions of the interaction chapter need little of a transfer function: build it from
-polynomial coefficients, close a unity feedback loop, take its step response on a time grid and read
-a few measures off that response. python-control does all of it, but importing any part of it runs its
-package ``__init__``, which imports its plotting modules and with them ``matplotlib.pyplot``
-(python-control 0.10.2: ``ctrlplot``, ``timeplot``, ``freqplot``... import pyplot at module level). The
-layers below :mod:`scara.viz` never load matplotlib, so the models of :mod:`scara.control` are
-:class:`scipy.signal.TransferFunction` objects (coefficients in decreasing powers of ``s``, ``.num``,
-``.den``, ``.poles``, ``.zeros``) and the few operations they need are here. A python-control model of
-the same system is ``control.tf(sys.num, sys.den)``.
+The book's linear predictions need little of a control toolbox: a transfer function from polynomial
+coefficients, a unity feedback loop closed around it, its step response on a time grid and a few
+measures read off that response (the contact chapter); a state-space error model, continuous or
+discrete, released from an initial state (the inverse-kinematics chapter). python-control does all of
+it, but importing any part of it runs its package ``__init__``, which imports its plotting modules and
+with them ``matplotlib.pyplot`` (python-control 0.10.2: ``ctrlplot``, ``timeplot``, ``freqplot``...
+import pyplot at module level). The layers below :mod:`scara.viz` never load matplotlib, so the models
+are scipy's: :class:`scipy.signal.TransferFunction` (coefficients in decreasing powers of ``s``;
+``.num``, ``.den``, ``.poles``, ``.zeros``) and :class:`StateModel` (python-control's names:
+``.A``, ``.C``, ``.dt``, ``.poles()``, ``.isdtime()``), and the few operations on them are here. The
+same systems in python-control are ``control.tf(sys.num, sys.den)`` and ``control.ss(sys.A, sys.B,
+sys.C, sys.D, sys.dt)``.
 
 >>> sys = feedback([4.0], [1.0, 2.0, 0.0])   # L(s) = 4 / (s^2 + 2 s), closed: 4 / (s^2 + 2 s + 4)
 >>> sys.den.tolist(), dc_gain(sys)
 ([1.0, 2.0, 4.0], 1.0)
+
+scipy.signal takes seconds to import on a cold machine, so it is imported where a model is built, not
+with this module (which :mod:`scara.clik` imports).
 """
 
 import sys as _sys
+from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
-from ..errors import ScaraValueError
-from ..validate import real_array
+from .errors import ScaraValueError
+from .validate import real_array, real_scalar
 
-__all__ = ["transfer_function", "feedback", "cancel", "dc_gain", "step_response", "step_info"]
+__all__ = [
+    "transfer_function", "feedback", "cancel", "dc_gain", "step_response", "step_info", "StateModel",
+    "initial_response",
+]
 
 
 def transfer_function(num, den):
@@ -50,6 +59,8 @@ def transfer_function(num, den):
         raise ScaraValueError(
             f"num must not have a higher degree than den (improper), got {num.tolist()} / {den.tolist()}"
         )
+    from scipy import signal
+
     return signal.TransferFunction(num, den)
 
 
@@ -153,6 +164,8 @@ def step_response(sys, t):
     (N,) float array
         The response, in the output's unit per unit of input.
     """
+    from scipy import signal
+
     t = _grid(t)
     return np.asarray(signal.step(sys, T=t)[1], dtype=float)
 
@@ -196,3 +209,121 @@ def step_info(sys, t, rise_limits=(0.1, 0.9)):
         "overshoot": float(abs(100.0 * over / final)) if over > 0 else 0.0,
         "peak": float(abs(y[peak])), "peak_time": float(t[peak]),
     }
+
+
+@dataclass(frozen=True)
+class StateModel:
+    """The autonomous linear system ``xdot = A x`` (or ``x[k+1] = A x[k]``) with output ``y = C x``.
+
+    No input: the error models of the inverse-kinematics chapter are released from an initial state.
+    The attribute and method names are python-control's (``A``, ``B``, ``C``, ``D``, ``dt``, ``nstates``,
+    ``poles()``, ``isdtime()``), so code written for its ``StateSpace`` reads these too; scipy's
+    ``StateSpace`` is not used because its ``poles`` go through a transfer function, which a system with
+    no input does not have.
+
+    Parameters
+    ----------
+    A : (n, n) array
+        State matrix, 1/s in continuous time, dimensionless in discrete time.
+    C : (1, n) array, optional
+        Output row; default the first state, ``[1, 0, ...]``.
+    dt : float
+        Sample time, s, of a discrete system; 0 (the default) for continuous time.
+
+    Examples
+    --------
+    >>> m = StateModel([[0.0, 1.0], [-4.0, -2.0]])
+    >>> m.nstates, m.isdtime(), np.round(m.poles(), 6).tolist()
+    (2, False, [(-1+1.732051j), (-1-1.732051j)])
+    """
+
+    A: np.ndarray
+    C: np.ndarray = None
+    dt: float = 0.0
+
+    def __post_init__(self):
+        A = real_array(self.A, "A", shape=(None, None))
+        n = A.shape[0]
+        if A.shape != (n, n) or n == 0:
+            raise ScaraValueError(f"A must be a non-empty square matrix, got shape {A.shape}")
+        if self.C is None:
+            C = np.zeros((1, n))
+            C[0, 0] = 1.0
+        else:
+            C = real_array(self.C, "C", shape=(1, n))
+        dt = real_scalar(self.dt, "dt", nonnegative=True, unit="s")
+        object.__setattr__(self, "A", A)
+        object.__setattr__(self, "C", C)
+        object.__setattr__(self, "dt", dt)
+
+    @property
+    def nstates(self):
+        """Number of states ``n``."""
+        return self.A.shape[0]
+
+    @property
+    def B(self):
+        """The input column, zero: ``(n, 1)``."""
+        return np.zeros((self.nstates, 1))
+
+    @property
+    def D(self):
+        """The feedthrough, zero: ``(1, 1)``."""
+        return np.zeros((1, 1))
+
+    def poles(self):
+        """Eigenvalues of ``A``: poles (1/s) in continuous time, the map's eigenvalues in discrete time.
+
+        Returns
+        -------
+        (n,) complex array
+        """
+        return np.linalg.eigvals(self.A).astype(complex)
+
+    def isdtime(self):
+        """Whether the system is discrete (``dt > 0``).
+
+        Returns
+        -------
+        bool
+        """
+        return self.dt > 0
+
+
+def initial_response(sys, t, x0):
+    """Output of the autonomous ``sys`` released from the state ``x0`` at ``t = 0``, sampled at ``t``.
+
+    Exact at the samples: continuous systems step by ``expm(A (t[1] - t[0]))``, discrete ones by ``A``
+    (their sample time must be the grid's step).
+
+    Parameters
+    ----------
+    sys : StateModel
+    t : (N,) array
+        Times, s, evenly spaced from 0.
+    x0 : (n,) array
+        Initial state.
+
+    Returns
+    -------
+    (N,) float array
+        ``y = C x``.
+    """
+    t = _grid(t)
+    A = np.asarray(sys.A, dtype=float)
+    x = real_array(x0, "x0", shape=(A.shape[0],)).copy()
+    h = t[1] - t[0]
+    if not sys.isdtime():
+        from scipy import linalg
+
+        step = linalg.expm(A * h)
+    else:
+        if abs(h - sys.dt) > 1e-9 * sys.dt:
+            raise ScaraValueError(f"t must step by the system's sample time dt = {sys.dt!r} s, got a step of {h!r} s")
+        step = A
+    C = np.asarray(sys.C, dtype=float)[0]
+    y = np.empty(len(t))
+    for k in range(len(t)):
+        y[k] = C @ x
+        x = step @ x
+    return y

@@ -1,9 +1,10 @@
-"""The contact chapter's linear models, computed with numpy and scipy, against closed forms and python-control."""
+"""The book's linear models (scara.lti, numpy and scipy only) against closed forms and python-control."""
 
 import numpy as np
 import pytest
 
-from scara.control import force, impedance, transfer
+from scara import clik, lti
+from scara.control import force, impedance
 from scara.errors import ScaraValueError
 from scara.sim.contact import Plane
 
@@ -13,23 +14,23 @@ PLANES = [Plane(), Plane(damping=0.0), Plane(stiffness=20000.0, damping=50.0),
 
 def test_second_order_step_matches_its_closed_form():
     """4 / (s^2 + 2 s + 4): omega_n = 2 rad/s, zeta = 0.5; the samples are exact, so to round-off."""
-    sys = transfer.feedback([4.0], [1.0, 2.0, 0.0])
-    assert sys.den.tolist() == [1.0, 2.0, 4.0] and transfer.dc_gain(sys) == 1.0
+    sys = lti.feedback([4.0], [1.0, 2.0, 0.0])
+    assert sys.den.tolist() == [1.0, 2.0, 4.0] and lti.dc_gain(sys) == 1.0
     t = np.linspace(0.0, 6.0, 6001)
     wn, zeta = 2.0, 0.5
     wd = wn * np.sqrt(1 - zeta**2)
     exact = 1 - np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta / np.sqrt(1 - zeta**2) * np.sin(wd * t))
-    assert np.max(np.abs(transfer.step_response(sys, t) - exact)) < 1e-12
-    info = transfer.step_info(sys, t)
+    assert np.max(np.abs(lti.step_response(sys, t) - exact)) < 1e-12
+    info = lti.step_info(sys, t)
     peak_time = np.pi / wd
     assert info["peak_time"] == pytest.approx(peak_time, abs=1e-3)  # the sample nearest the peak
     assert info["overshoot"] == pytest.approx(100 * np.exp(-zeta * np.pi / np.sqrt(1 - zeta**2)), rel=1e-6)
 
 
 def test_cancel_removes_a_common_root_and_keeps_the_rest():
-    sys = transfer.cancel([2.0, 0.0], [1.0, 3.0, 0.0])  # 2 s / (s (s + 3)) = 2 / (s + 3)
+    sys = lti.cancel([2.0, 0.0], [1.0, 3.0, 0.0])  # 2 s / (s (s + 3)) = 2 / (s + 3)
     assert sys.num.tolist() == [2.0] and sys.den.tolist() == pytest.approx([1.0, 3.0], abs=1e-15)
-    kept = transfer.cancel([1.0, 1.0], [1.0, 3.0, 0.0])
+    kept = lti.cancel([1.0, 1.0], [1.0, 3.0, 0.0])
     assert kept.num.tolist() == [1.0, 1.0] and kept.den.tolist() == [1.0, 3.0, 0.0]
 
 
@@ -94,11 +95,11 @@ def test_impedance_contact_model_agrees_with_python_control(plane, gains):
 
 
 @pytest.mark.parametrize("call, name", [
-    (lambda: transfer.step_response(transfer.feedback([1.0], [1.0, 0.0]), [0.1, 0.2, 0.3]), "t must"),
-    (lambda: transfer.step_response(transfer.feedback([1.0], [1.0, 0.0]), [0.0, 0.1, 0.3]), "evenly spaced"),
-    (lambda: transfer.transfer_function([1.0, 0.0, 0.0], [1.0, 1.0]), "improper"),
-    (lambda: transfer.transfer_function([1.0], [0.0, 0.0]), "den must"),
-    (lambda: transfer.transfer_function(["1"], [1.0]), "num"),
+    (lambda: lti.step_response(lti.feedback([1.0], [1.0, 0.0]), [0.1, 0.2, 0.3]), "t must"),
+    (lambda: lti.step_response(lti.feedback([1.0], [1.0, 0.0]), [0.0, 0.1, 0.3]), "evenly spaced"),
+    (lambda: lti.transfer_function([1.0, 0.0, 0.0], [1.0, 1.0]), "improper"),
+    (lambda: lti.transfer_function([1.0], [0.0, 0.0]), "den must"),
+    (lambda: lti.transfer_function(["1"], [1.0]), "num"),
     (lambda: force.design_pi(None), "plane must"),
     (lambda: force.closed_loop_poles(Plane(normal=(1, 1, 0)), "position"), "normal along"),
     (lambda: force.predicted_force(np.linspace(0, 1, 11), Plane(), f_d="40"), "f_d"),
@@ -108,3 +109,36 @@ def test_impedance_contact_model_agrees_with_python_control(plane, gains):
 def test_bad_input_is_refused_by_name(call, name):
     with pytest.raises(ScaraValueError, match=name):
         call()
+
+
+@pytest.mark.parametrize("args", [
+    dict(method="inverse", K=100.0), dict(method="second_order", KP=2500.0, KD=20.0),
+    dict(method="inverse", K=1900.0, dt=1e-3), dict(method="second_order", KP=2500.0, KD=20.0, dt=1e-3),
+    dict(method="transpose", K=50.0, JJt=0.3, dt=1e-3),
+])
+def test_error_models_agree_with_python_control(args):
+    """The CLIK error models: poles and released responses equal python-control's state-space ones."""
+    import control
+
+    m = clik.error_system(**args)
+    ref = control.ss(m.A, m.B, m.C, m.D, m.dt)
+    assert m.isdtime() == bool(ref.isdtime()) and m.nstates == ref.nstates
+    assert np.allclose(np.sort_complex(m.poles()), np.sort_complex(ref.poles()), rtol=1e-12, atol=0)
+    t = np.arange(601) * 1e-3
+    x0 = [0.02] + [0.0] * (m.nstates - 1)
+    y_ref = np.asarray(control.initial_response(ref, T=t, X0=x0).outputs).ravel()
+    assert np.max(np.abs(lti.initial_response(m, t, x0) - y_ref)) < 1e-12 * 0.02
+
+
+def test_initial_response_matches_closed_forms():
+    t = np.linspace(0.0, 0.1, 101)
+    first = lti.initial_response(lti.StateModel([[-30.0]]), t, [2.0])
+    assert np.max(np.abs(first - 2.0 * np.exp(-30.0 * t))) < 1e-13
+    euler = lti.initial_response(lti.StateModel([[0.97]], dt=1e-3), t, [2.0])
+    assert np.max(np.abs(euler - 2.0 * 0.97 ** np.arange(101))) < 1e-13
+    with pytest.raises(ScaraValueError, match="sample time"):
+        lti.initial_response(lti.StateModel([[0.97]], dt=1e-2), t, [2.0])
+    with pytest.raises(ScaraValueError, match="A must"):
+        lti.StateModel([[1.0, 2.0]])
+    with pytest.raises(ScaraValueError, match="dt"):
+        lti.StateModel([[1.0]], dt=True)
