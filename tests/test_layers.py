@@ -33,7 +33,7 @@ MODULES = {
     "scara.symbolic": "symbolic",
     "scara": "core", "scara.errors": "core", "scara.validate": "core", "scara._numba_cache": "core",
     "scara.smallmat": "core", "scara._generated": "core", "scara.compiled": "core", "scara.params": "core",
-    "scara.robot": "core", "scara.task_error": "core",
+    "scara.robot": "core", "scara.task_error": "core", "scara.lti": "core",
     "scara.planning": "algorithms", "scara.trajectory": "algorithms", "scara.manipulability": "algorithms",
     "scara.clik": "algorithms", "scara.potentials": "algorithms",
     "scara.loop_interface": "interface",
@@ -96,8 +96,11 @@ def _imports(name, path, is_pkg, known):
 
 
 def _layer(name):
-    while name and name not in MODULES:
+    """The layer of a module: its own entry, else its package's (the root ``scara`` stands only for itself)."""
+    while name not in MODULES and "." in name:
         name = name.rpartition(".")[0]
+        if name == "scara":
+            return None
     return MODULES.get(name)
 
 
@@ -115,6 +118,8 @@ def _violations(graph):
                     bad.append(f"{where} imports {target}, which only viz may import")
                 continue
             theirs = _layer(target)
+            if mine is None or theirs is None:
+                continue  # unplaced: test_every_module_has_a_layer names it
             if frozenset({mine, theirs}) in SIBLINGS:
                 bad.append(f"{where} imports {target} (layer {theirs}): sim and control are siblings")
             elif LAYERS[theirs] > LAYERS[mine]:
@@ -180,6 +185,7 @@ def test_the_checks_catch_what_they_are_for():
         return g
 
     assert not _violations(GRAPH) and not _cycles(GRAPH)  # so what follows comes from the one import added
+    assert _layer("scara.new_module") is None and _layer("scara.sim.new_module") == "sim"
     upward = _violations(added("scara.robot", "scara.clik"))
     assert upward == ["scara.robot (line 1, layer core) imports scara.clik from the higher layer algorithms"]
     sibling = _violations(added("scara.control.force", "scara.sim.contact"))
