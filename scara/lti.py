@@ -13,7 +13,8 @@ are scipy's: :class:`scipy.signal.TransferFunction` (coefficients in decreasing 
 same systems in python-control are ``control.tf(sys.num, sys.den)`` and ``control.ss(sys.A, sys.B,
 sys.C, sys.D, sys.dt)``.
 
->>> sys = feedback([4.0], [1.0, 2.0, 0.0])   # L(s) = 4 / (s^2 + 2 s), closed: 4 / (s^2 + 2 s + 4)
+>>> # L(s) = 4 / (s^2 + 2 s), closed loop 4 / (s^2 + 2 s + 4)
+>>> sys = feedback([4.0], [1.0, 2.0, 0.0])
 >>> sys.den.tolist(), dc_gain(sys)
 ([1.0, 2.0, 4.0], 1.0)
 
