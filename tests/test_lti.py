@@ -101,6 +101,7 @@ def test_impedance_contact_model_agrees_with_python_control(plane, gains):
     (lambda: lti.transfer_function([1.0], [0.0, 0.0]), "den must"),
     (lambda: lti.transfer_function(["1"], [1.0]), "num"),
     (lambda: force.design_pi(None), "plane must"),
+    (lambda: impedance.normal_force_tf(type("Wall", (), {"normal": (1.0, 0.0, 0.0)})()), "plane must have a stiffness"),
     (lambda: force.closed_loop_poles(Plane(normal=(1, 1, 0)), "position"), "normal along"),
     (lambda: force.predicted_force(np.linspace(0, 1, 11), Plane(), f_d="40"), "f_d"),
     (lambda: impedance.contact_step_info(Plane(), depth=True), "depth"),

@@ -150,8 +150,12 @@ def contact_axis(plane):
         The axis (:func:`normal_axis`), ``K_e`` (N/m), ``D_e`` (N s/m).
     """
     i = normal_axis(plane)
-    Ke = real_scalar(plane.stiffness, "plane.stiffness", positive=True, unit="N/m")
-    De = real_scalar(plane.damping, "plane.damping", nonnegative=True, unit="N s/m")
+    try:
+        Ke, De = plane.stiffness, plane.damping
+    except AttributeError:
+        raise ScaraValueError(f"plane must have a stiffness and a damping (e.g. a Plane), got {plane!r}") from None
+    Ke = real_scalar(Ke, "plane.stiffness", positive=True, unit="N/m")
+    De = real_scalar(De, "plane.damping", nonnegative=True, unit="N s/m")
     return i, Ke, De
 
 
