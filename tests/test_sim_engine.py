@@ -238,3 +238,11 @@ def test_warm_up_runs_the_controllers_it_is_given():
         warm_up(3)
     with pytest.raises(ScaraValueError, match="controller must be a scara.loop_interface.Controller, got str"):
         warm_up([computed_torque.controller(), "robust"])
+
+
+def test_the_books_joint_controllers_are_kept_by_the_experiments():
+    """The list the notebooks' warm-up runs in the engine: every joint-space law of the book."""
+    from scara.experiments.warmup import joint_controllers
+
+    names = [c.name for c in joint_controllers()]
+    assert names == ["computed_torque", "pd_gravity", "robust", "adaptive_base", "adaptive_full"]
