@@ -12,7 +12,7 @@ from scara.sim import (
     torque_rms,
     torque_total_variation,
 )
-from scara.sim.metrics import CHATTER_CUTOFF
+from scara.sim.metrics import CHATTER_CUTOFF, capped_settle, torque_levels, tracking_summary
 
 DT = 1e-3
 
@@ -67,3 +67,40 @@ def test_power_fraction_above_the_cutoff():
 def test_bad_metric_arguments(kwargs, word):
     with pytest.raises(ScaraValueError, match=word):
         chattering_power_fraction(make(), **kwargs)
+
+
+def test_capped_settle_keeps_at_least_half_the_run():
+    assert capped_settle(make(T=10.0), 1.0) == 1.0
+    assert capped_settle(make(T=1.0), 1.0) == pytest.approx(0.5 * (1.0 - DT), rel=1e-12)
+    for bad in (-1.0, True, "1", np.nan):
+        with pytest.raises(ScaraValueError, match="^settle"):
+            capped_settle(make(T=1.0), bad)
+
+
+def test_tracking_summary_of_known_signals():
+    """A constant 5 mm error after a large start-up one; one joint's torque a sine of known variation."""
+    t = np.arange(10000) * DT
+    e = np.zeros((len(t), 4))
+    e[:, 0] = np.where(t < 1.0, 0.3, 3e-3)
+    e[:, 1] = 4e-3
+    tau = np.zeros((len(t), 4))
+    tau[:, 1] = 2.0 * np.sin(2 * np.pi * 1.0 * t)  # amplitude 2 N m at 1 Hz: 4 A f = 8 N m/s
+    rms, tv = tracking_summary(make(e=e, tau=tau), settle=1.0)
+    assert rms == pytest.approx(5e-3, rel=1e-12)
+    assert tv == pytest.approx(8.0, rel=2e-3)  # nine whole periods, 72 N m, over the 8.999 s kept
+    rms_all, _ = tracking_summary(make(e=e, tau=tau))
+    assert rms_all > 0.09  # the start-up error counts when nothing is left out
+
+
+def test_torque_levels_scale_each_joint_after_the_transient():
+    t = np.arange(5000) * DT
+    tau = np.zeros((len(t), 4))
+    tau[:, 0] = np.where(t < 1.0, 50.0, 2.0 * np.cos(t))  # a start-up spike 25 times the later peak
+    tau[:, 2] = -3.0  # constant: level 1 everywhere
+    levels = torque_levels(make(tau=tau, T=5.0), settle=1.0)
+    assert levels.shape == (len(t), 4)
+    late = t >= 1.0
+    peak = np.abs(tau[late, 0]).max()
+    np.testing.assert_allclose(levels[late, 0], np.abs(tau[late, 0]) / peak, rtol=1e-12)
+    assert np.all(levels[~late, 0] == 1.0)  # the spike is clipped at 1
+    assert np.all(levels[:, 2] == 1.0) and np.all(levels[:, 1] == 0.0)  # a zero torque stays at level 0

@@ -94,17 +94,6 @@ def test_base_parameter_table(base):
     assert any("m_{l_3}" in r[2] and "m_{m_4}" in r[2] for r in rows), "the stage mass is a base parameter"
 
 
-def test_identifiability_classes(base):
-    classes = tables.identifiability_classes(base)
-    kinds = {PI_NAMES[j]: kind for j, (kind, _) in classes.items()}
-    assert {n for n, k in kinds.items() if k == "none"} == {"m_l1", "m_l1*l1", "m_l3*l3", "m_l4*l4", "m_m1"}
-    assert {n for n, k in kinds.items() if k == "individual"} == {"m_l2*l2", "I_l4", "I_m2", "I_m3", "I_m4"}
-    assert kinds["m_l3"] == kinds["I_m1"] == kinds["I_l3"] == "combination"
-    # the four stage masses share one base parameter
-    holders = {classes[j][1] for j in range(20) if PI_NAMES[j] in ("m_l3", "m_l4", "m_m3", "m_m4")}
-    assert len(holders) == 1
-
-
 def test_identifiability_table(base):
     rows = _rows(tables.identifiability_table(base))
     assert len(rows) == 20

@@ -16,10 +16,11 @@ Chattering is measured two ways:
 import numpy as np
 
 from ..errors import ScaraValueError
+from ..validate import real_scalar
 
 __all__ = [
     "CHATTER_CUTOFF", "position_error", "error_stats", "torque_rms", "torque_total_variation",
-    "chattering_power_fraction",
+    "chattering_power_fraction", "capped_settle", "tracking_summary", "torque_levels",
 ]
 
 CHATTER_CUTOFF = 50.0
@@ -148,3 +149,86 @@ def chattering_power_fraction(result, cutoff=CHATTER_CUTOFF, settle=0.0):
     high = power[f > cutoff].sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(total > 0, high / np.where(total > 0, total, 1.0), 0.0)
+
+
+def capped_settle(result, settle):
+    """A start-up time to leave out of a run's summary, at most half the run: ``min(settle, T / 2)``, s.
+
+    A short run (a preview, a slider's frame) then keeps its second half for the summary instead of
+    being refused by a settling time longer than the run.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run; its times ``result.t`` (N,) (s) give its length ``T = t[-1] - t[0]``.
+    settle : float
+        The wanted start-up time, s, >= 0.
+
+    Returns
+    -------
+    float
+        ``min(settle, T / 2)``, s.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``settle`` is not a finite number >= 0.
+    """
+    settle = real_scalar(settle, "settle", nonnegative=True, unit="s")
+    t = np.asarray(result.t)
+    return min(settle, 0.5 * float(t[-1] - t[0]))
+
+
+def tracking_summary(result, settle=0.0):
+    """Position error RMS and total torque variation of a run after a settling time.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run: times ``t`` (N,) in s, task error ``e`` (N, 4) and torques ``tau`` (N, 4).
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out, >= 0.
+
+    Returns
+    -------
+    position_rms : float
+        RMS of ``|p_d - p|`` over the samples kept, m.
+    total_variation : float
+        :func:`torque_total_variation` summed over the four joints, N m/s (joint 3 in N/s).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``settle`` is negative or not a number, or leaves fewer than two samples.
+    """
+    mask = _after(result, settle)
+    pos = position_error(result)[mask]
+    return float(np.sqrt(np.mean(pos**2))), float(np.sum(torque_total_variation(result, settle=settle)))
+
+
+def torque_levels(result, settle=0.0):
+    """Each joint's torque magnitude on its own scale: ``|tau_i(t)| / max |tau_i|``, clipped to [0, 1], (N, 4).
+
+    The maximum is taken over the samples after ``settle`` (a start-up transient can exceed the rest
+    of the run many times); a joint whose torque is zero there keeps its unscaled magnitude (clipped).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run; its torques ``result.tau`` (N, 4) (N m, N for joint 3) and times ``result.t`` (s).
+    settle : float
+        Samples before ``t[0] + settle`` (s) are left out of the maximum, >= 0.
+
+    Returns
+    -------
+    (N, 4) ndarray
+        Dimensionless levels in [0, 1], every sample of the run.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``settle`` is negative or not a number, or leaves no sample.
+    """
+    tau = np.abs(np.asarray(result.tau, dtype=float))
+    scale = tau[_after(result, settle)].max(axis=0)
+    return np.clip(tau / np.where(scale > 0, scale, 1.0), 0.0, 1.0)

@@ -15,7 +15,7 @@ import numpy as np
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
-from ..sim import chattering_power_fraction, torque_total_variation
+from ..sim.metrics import capped_settle, chattering_power_fraction, torque_levels, tracking_summary
 from . import style
 from .blitting import steady_limits
 from .timeseries import as_list, legend_above, result_colors, result_labels
@@ -195,9 +195,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     if frames < 2:
         raise ScaraValueError(f"frames must be at least 2, got {frames!r}")
     k = np.round(np.linspace(0, len(result.t) - 1, frames)).astype(int)
-    late = result.t >= result.t[0] + _settle(result)
-    scale = np.abs(result.tau[late]).max(axis=0)
-    level = np.clip(np.abs(result.tau) / np.where(scale > 0, scale, 1.0), 0.0, 1.0)
+    level = torque_levels(result, settle=_settle(result))
     colormap = plt.get_cmap(cmap)
     p, p_d = result.x[:, :3], result.x_d[:, :3]
     arm = max(0.8, float(p_d[:, 2].max()) + 0.1)
@@ -247,14 +245,11 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
 def _settle(r):
     """The start-up time left out of a run's summary: :data:`scara.experiments.joint_control.SETTLE`, at most
     half the run."""
-    return min(_jc.SETTLE, 0.5 * float(r.t[-1] - r.t[0]))
+    return capped_settle(r, _jc.SETTLE)
 
 
 def _run_summary(r):
-    late = r.t >= r.t[0] + _settle(r)
-    pos = r.position_error[late]
-    tv = float(np.sum(torque_total_variation(r, settle=_settle(r))))
-    return float(np.sqrt(np.mean(pos**2))), tv
+    return tracking_summary(r, settle=_settle(r))
 
 
 def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,

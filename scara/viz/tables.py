@@ -14,7 +14,6 @@ __all__ = [
     "parameter_table",
     "errata_table",
     "base_parameter_table",
-    "identifiability_classes",
     "identifiability_table",
     "PARAMETER_INFO",
     "PI_REASONS",
@@ -261,37 +260,6 @@ def base_parameter_table(base):
     return markdown_table(("base parameter", "in terms of $\\pi$", "in physical parameters"), rows)
 
 
-def identifiability_classes(base):
-    """How each entry of the report's ``pi`` can be identified from joint torques.
-
-    Parameters
-    ----------
-    base : dict
-        The result of :func:`scara.symbolic.regressor.base_parameters`.
-
-    Returns
-    -------
-    dict
-        ``{j: (kind, ks)}`` for ``j = 0..19`` (index into ``pi``): ``kind`` is ``"individual"`` (a base
-        parameter equals ``pi_j`` alone), ``"combination"`` (``pi_j`` appears only in base
-        parameters that combine several entries of ``pi``) or ``"none"`` (its column of ``Y`` is
-        zero); ``ks`` are the indices of the base parameters holding ``pi_j``.
-    """
-    from ..symbolic.regressor import PI
-
-    classes = {}
-    for j, p in enumerate(PI):
-        ks = tuple(k for k, b in enumerate(base["beta"]) if p in b.free_symbols)
-        if j in base["unidentifiable"]:
-            kind = "none"
-        elif any(base["beta"][k] == p for k in ks):
-            kind = "individual"
-        else:
-            kind = "combination"
-        classes[j] = (kind, ks)
-    return classes
-
-
 def identifiability_table(base, reasons=None):
     """Markdown table classifying every entry of the report's ``pi`` by identifiability.
 
@@ -307,8 +275,10 @@ def identifiability_table(base, reasons=None):
     -------
     str
         Markdown table with columns parameter, identifiable (individually, only in combination,
-        not at all), base parameter(s) holding it, reason; rows in the order of ``pi``.
+        not at all, from :func:`scara.symbolic.identifiability.identifiability_classes`), base
+        parameter(s) holding it, reason; rows in the order of ``pi``.
     """
+    from ..symbolic.identifiability import identifiability_classes
     from ..symbolic.regressor import PI_NAMES
 
     if reasons is None:

@@ -17,6 +17,7 @@ Colours and sizes come from :mod:`scara.viz.style`.
 
 import numpy as np
 
+from ..clik import DIVERGENCE_LIMIT
 from . import style
 
 style.apply()
@@ -29,7 +30,6 @@ __all__ = [
 _AXES = ("x", "y", "z", "phi")
 _JOINTS = (r"$\theta_1$ [rad]", r"$\theta_2$ [rad]", r"$d_3$ [m]", r"$\theta_4$ [rad]")
 _TORQUES = (r"$\tau_1$ [N m]", r"$\tau_2$ [N m]", r"$f_3$ [N]", r"$\tau_4$ [N m]")
-_DIVERGED_ERROR = 10.0  # m or rad: a run whose last task error is beyond this stopped by diverging
 
 
 def as_list(results):
@@ -105,7 +105,7 @@ def result_colors(results, colors=None):
 
 
 def diverged(result):
-    """True when the run ends with a task error beyond the divergence limit (a partial result).
+    """True when the run ends with a task error beyond :data:`scara.clik.DIVERGENCE_LIMIT` (a partial result).
 
     Parameters
     ----------
@@ -117,7 +117,7 @@ def diverged(result):
     """
     m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
     last = np.abs((result.x_d - result.x)[-1, :m])
-    return bool(not np.all(np.isfinite(last)) or last.max() > _DIVERGED_ERROR)
+    return bool(not np.all(np.isfinite(last)) or last.max() > DIVERGENCE_LIMIT)
 
 
 def _position_error(r):

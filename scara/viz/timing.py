@@ -1,21 +1,20 @@
 """Figures of :mod:`scara.planning.timing`: the trapezoidal progress laws and the speeds they give.
 
 * :func:`plot_speed_profiles`: each segment's speed profile against its nominal trapezoid;
-* :func:`plot_kinematics`: position, velocity and acceleration of the end effector over the trip;
-* :func:`tightest_turn`: where the acceleration peaks, with the radius of curvature there;
+* :func:`plot_kinematics`: position, velocity and acceleration of the end effector over the trip, the
+  tightest turn (:func:`scara.planning.curvature.tightest_turn`) marked;
 * :func:`speed_axis`: the speed ``|v(t)|`` on a given axis (used by the replanning widget).
 """
 
-import math
-
 import numpy as np
 
+from ..planning.curvature import tightest_turn
 from ..trajectory import Trapezoid
 from . import style
 
 style.apply()
 
-__all__ = ["plot_speed_profiles", "plot_kinematics", "tightest_turn", "speed_axis"]
+__all__ = ["plot_speed_profiles", "plot_kinematics", "speed_axis"]
 
 
 def _trapezoid_vertices(law, scale):
@@ -92,32 +91,6 @@ def plot_speed_profiles(traj, n=3000, figsize=style.figsize(0.62)):
     for ax_ in (ax, ax2):
         ax_.grid(axis="y", alpha=0.3)
     return fig
-
-
-def tightest_turn(traj, n=6001):
-    """Where the path's acceleration is largest: time, ``|a|``, speed and radius of curvature there.
-
-    Parameters
-    ----------
-    traj : Trajectory
-    n : int
-        Samples over the trip.
-
-    Returns
-    -------
-    dict
-        ``time`` (s), ``acceleration`` (``|a|``, m/s²), ``speed`` (m/s), ``radius`` (m, the radius
-        of curvature ``|v|^3 / |v x a|``) and ``normal`` (``|v|^2 / radius``, m/s²).
-    """
-    t = np.linspace(traj.start, traj.duration, n)
-    s = traj.sample(t)
-    k = int(np.argmax(np.linalg.norm(s.a, axis=-1)))
-    v, a = s.v[k], s.a[k]
-    speed = float(np.linalg.norm(v))
-    cross = float(np.linalg.norm(np.cross(v, a)))
-    radius = speed**3 / cross if cross > 0 else math.inf
-    return {"time": float(t[k]), "acceleration": float(np.linalg.norm(a)), "speed": speed, "radius": radius,
-            "normal": speed**2 / radius if math.isfinite(radius) else 0.0}
 
 
 def plot_kinematics(traj, n=3000, figsize=style.figsize(0.7)):
