@@ -85,32 +85,52 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
         From :func:`scara.viz.widgets.live_figure`, with ``box.state`` (the goal, the running flag,
         the ticks so far) for tests.
     """
-    import html
-    import time
-
-    import ipywidgets as widgets
-
-    from .robot import update_robot
     from .widgets import live_figure
 
     state = {"goal": (0.3, 0.6), "q": None, "down": False, "running": False, "ticks": 0, "last_move": 0.0,
              "trail": []}
+
+    def compute(model, dls, damping):
+        return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
+
+    box = live_figure(compute, _draw_chase, _update_chase, _chase_controls(),
+                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
+    timer = box.figure.canvas.new_timer(interval=int(round(1000 * piece)))
+    timer.add_callback(_ticker(box, state, timer, piece, trail, idle))
+    _connect_mouse(box, state, timer)
+    box.state, box.timer = state, timer
+    return box
+
+
+def _chase_controls():
+    """The model, the DLS switch and the damping."""
+    import ipywidgets as widgets
+
     kw = style.slider_layout()
-    controls = {
+    return {
         "model": widgets.Dropdown(options=list(ep.CHASE_MODELS), value="kinematic", description="model",
                                   style=style.SLIDER_STYLE),
         "dls": widgets.Checkbox(value=True, description="DLS switch near singularities"),
         "damping": widgets.FloatSlider(0.0, min=0.0, max=40.0, step=2.0, description="damping [N s/m]", **kw),
     }
 
-    def compute(model, dls, damping):
-        return ep.Chase(state["goal"], model=model, dls=dls, damping=damping, q0=state["q"])
 
-    box = live_figure(compute, _draw_chase, _update_chase, controls,
-                      applies={"dls": lambda v: v["model"] == "kinematic"}, figsize=(5.2, 5.2))
+def _tick_message(chase, x):
+    """The message line after a tick: goal, end-effector (last row of ``x``), their distance, the time."""
+    d = float(np.hypot(*(x[-1, :2] - chase.goal)))
+    text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
+            f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
+    return text + (f"; {chase.message}" if chase.message else "")
+
+
+def _ticker(box, state, timer, piece, trail, idle):
+    """The timer's callback: advance the chase by ``piece`` s, redraw arm, trail and goal, stop when idle."""
+    import html
+    import time
+
+    from .robot import update_robot
+
     arts = box.live.artists
-    canvas = box.figure.canvas
-    timer = canvas.new_timer(interval=int(round(1000 * piece)))
 
     def tick():
         chase = arts["chase"]
@@ -123,18 +143,20 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
         arts["goal"].set_data([chase.goal[0]], [chase.goal[1]])
         arts["spread"].center = chase.goal
         update_robot(arts["robot"], chase.robot, chase.q)
-        d = float(np.hypot(*(x[-1, :2] - chase.goal)))
-        text = (f"goal ({chase.goal[0]:.3f}, {chase.goal[1]:.3f}) m; end-effector ({x[-1, 0]:.3f}, "
-                f"{x[-1, 1]:.3f}) m; {d:.3f} m apart; t = {chase.t:.2f} s")
-        if chase.message:
-            text += f"; {chase.message}"
-        box.message.value = f"<span>{html.escape(text)}</span>"
+        box.message.value = f"<span>{html.escape(_tick_message(chase, x))}</span>"
         box.live.refresh()  # the view is fixed: a blit of the arm, trail and goal
         if time.monotonic() - state["last_move"] > idle:
             timer.stop()
             state["running"] = False
 
-    timer.add_callback(tick)
+    return tick
+
+
+def _connect_mouse(box, state, timer):
+    """A press puts the goal under the mouse and starts the timer; dragging moves the goal."""
+    import time
+
+    arts, canvas = box.live.artists, box.figure.canvas
 
     def move(event, press=False):
         if press:
@@ -150,5 +172,3 @@ def chase_live(piece=0.04, trail=2.0, idle=60.0):
     canvas.mpl_connect("button_press_event", lambda e: move(e, press=True))
     canvas.mpl_connect("motion_notify_event", move)
     canvas.mpl_connect("button_release_event", lambda e: state.update(down=False))
-    box.state, box.timer = state, timer
-    return box

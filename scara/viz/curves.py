@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 
+from ..errors import ScaraValueError
 from . import style
 
 style.apply()
@@ -35,10 +36,34 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     Returns
     -------
     matplotlib.figure.Figure
+        Two axes: the 3D view and the circle's plane face-on.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the table has no circle without a plane vector, or ``segment`` is not a circle.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import MaxNLocator
 
+    g = _substitution(points, segments, segment, n)
+    c = g["circle"]
+    fig = plt.figure(figsize=figsize, layout="constrained")
+    fig.get_layout_engine().set(wspace=0.12)
+    grid = fig.add_gridspec(1, 2, width_ratios=(1.1, 1.0))
+    ax = fig.add_subplot(grid[0], projection="3d")
+    _draw_space(ax, g)
+    ax2 = fig.add_subplot(grid[1])
+    _draw_plane(ax2, g)
+    handles = [h for a in (ax, ax2) for h in a.get_legend_handles_labels()[0]]
+    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=style.SMALL_FONT)
+    tilt = math.degrees(math.acos(min(1.0, abs(c.normal[2]))))
+    fig.suptitle(title or f"segment {g['segment'] + 1}: radius {c.radius:g} m, plane tilted {tilt:.1f}° from "
+                 "horizontal", fontsize=style.FONT)
+    return fig
+
+
+def _substitution(points, segments, segment, n):
+    """What the figure draws: the planned trip, the circle, the spline through all points and its midpoint."""
     from ..planning import plan
     from ..planning.curves import spline_through
 
@@ -46,35 +71,38 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     if segment is None:
         free = [j for j, s in enumerate(traj.segments) if s["kind"] == "circle" and s["plane"] is None]
         if not free:
-            raise ValueError("the table has no circular segment without a plane vector")
+            raise ScaraValueError("the table has no circular segment without a plane vector")
         segment = free[0]
     c = traj.curves[segment]
     if c.kind != "circle":
-        raise ValueError(f"segments[{segment}] is a {c.kind}, not a circle")
+        raise ScaraValueError(f"segments[{segment}] is a {c.kind}, not a circle")
     times = traj.times
     spline, _ = spline_through(traj.positions, parameter=times)
-    ts = np.linspace(times[0], times[-1], n)
-    sp = spline(ts)
-    t_mid = 0.5 * (times[segment] + times[segment + 1])
-    mid = spline(t_mid)
-    path = traj.sample(np.linspace(traj.start, traj.duration, n)).p
     ang = np.linspace(0, 2 * np.pi, n)
-    full = c.centre + c.radius * (np.cos(ang)[:, None] * c.e1 + np.sin(ang)[:, None] * c.e2)
-    arc = c.evaluate(np.linspace(0, c.length, n))[0]
+    return {
+        "segment": segment, "circle": c, "points": traj.positions,
+        "spline": spline(np.linspace(times[0], times[-1], n)),
+        "mid": spline(0.5 * (times[segment] + times[segment + 1])),
+        "path": traj.sample(np.linspace(traj.start, traj.duration, n)).p,
+        "full": c.centre + c.radius * (np.cos(ang)[:, None] * c.e1 + np.sin(ang)[:, None] * c.e2),
+        "arc": c.evaluate(np.linspace(0, c.length, n))[0],
+    }
 
-    fig = plt.figure(figsize=figsize, layout="constrained")
-    fig.get_layout_engine().set(wspace=0.12)
-    grid = fig.add_gridspec(1, 2, width_ratios=(1.1, 1.0))
-    ax = fig.add_subplot(grid[0], projection="3d")
+
+def _draw_space(ax, g):
+    """The left panel: spline, path, circle, midpoint, centre and normal in 3D, the points numbered."""
+    from matplotlib.ticker import MaxNLocator
+
+    c, sp, full = g["circle"], g["spline"], g["full"]
     ax.plot(*sp.T, color="0.45", ls="--", lw=1.2, label="spline through all points")
-    ax.plot(*path.T, color=style.PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
+    ax.plot(*g["path"].T, color=style.PATH_COLOR, lw=1.0, alpha=0.6, label="planned path")
     ax.plot(*full.T, color=style.CENTRE_COLOR, ls=":", lw=1.0)
-    ax.plot(*arc.T, color=style.CENTRE_COLOR, lw=2.5, label="circle replacing the spline")
-    ax.plot(*mid, ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=11, label="spline midpoint")
+    ax.plot(*g["arc"].T, color=style.CENTRE_COLOR, lw=2.5, label="circle replacing the spline")
+    ax.plot(*g["mid"], ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=11, label="spline midpoint")
     ax.plot(*c.centre, ls="none", marker="x", color=style.CENTRE_COLOR, ms=7, label="centre")
     tip = c.centre + 0.6 * c.radius * c.normal
     ax.plot(*np.array([c.centre, tip]).T, color=style.OKABE_ITO["reddish_purple"], lw=2, label="plane normal")
-    P = traj.positions
+    P = g["points"]
     ax.plot(*P.T, ls="none", marker="o", mfc="w", mec="k", ms=5)
     shared = {}
     for i, pt in enumerate(P):  # coincident points share one label ("2, 6")
@@ -90,16 +118,20 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
         axis.set_major_locator(MaxNLocator(3))
     ax.tick_params(labelsize=style.TICK_FONT)
 
+
+def _draw_plane(ax2, g):
+    """The right panel: the circle's plane face-on (along ``e1``, ``e2`` from the centre), the radius drawn."""
+    c, P, segment = g["circle"], g["points"], g["segment"]
+
     def plane(xyz):
         r = np.asarray(xyz) - c.centre
         return r @ c.e1, r @ c.e2
 
-    ax2 = fig.add_subplot(grid[1])
-    ax2.plot(*plane(sp), color="0.45", ls="--", lw=1.2)
-    ax2.plot(*plane(full), color=style.CENTRE_COLOR, ls=":", lw=1.0)
-    ax2.plot(*plane(arc), color=style.CENTRE_COLOR, lw=2.5)
+    ax2.plot(*plane(g["spline"]), color="0.45", ls="--", lw=1.2)
+    ax2.plot(*plane(g["full"]), color=style.CENTRE_COLOR, ls=":", lw=1.0)
+    ax2.plot(*plane(g["arc"]), color=style.CENTRE_COLOR, lw=2.5)
     ax2.plot(*plane(np.array([c.p0, c.p1])), color="0.3", lw=0.8, label="chord")
-    ax2.plot(*plane(mid), ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=12)
+    ax2.plot(*plane(g["mid"]), ls="none", marker="*", color=style.OKABE_ITO["vermillion"], ms=12)
     ax2.plot(0, 0, ls="none", marker="x", color=style.CENTRE_COLOR, ms=8)
     ax2.plot([0, np.cos(c.angle / 2) * c.radius], [0, np.sin(c.angle / 2) * c.radius], color=style.CENTRE_COLOR, lw=1)
     ax2.annotate(f"ρ = {c.radius:g} m", (0.3 * np.cos(c.angle / 2) * c.radius, 0.3 * np.sin(c.angle / 2) * c.radius),
@@ -115,10 +147,4 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     ax2.set_ylabel("along e2 [m]", fontsize=style.SMALL_FONT)
     ax2.tick_params(labelsize=style.TICK_FONT)
     ax2.set_title("projected on the circle's plane", fontsize=style.FONT)
-    handles = [h for a in (ax, ax2) for h in a.get_legend_handles_labels()[0]]
-    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=style.SMALL_FONT)
     ax2.grid(alpha=0.3)
-    tilt = math.degrees(math.acos(min(1.0, abs(c.normal[2]))))
-    fig.suptitle(title or f"segment {segment + 1}: radius {c.radius:g} m, plane tilted {tilt:.1f}° from horizontal",
-                 fontsize=style.FONT)
-    return fig

@@ -343,7 +343,6 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
 
     from ..errors import ScaraValueError
     from .animation import to_html
-    from .robot import draw_robot, draw_robot_top, update_robot, workspace_circle
 
     if view not in ("3d", "top"):
         raise ScaraValueError(f"view must be '3d' or 'top', got {view!r}")
@@ -354,46 +353,63 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
     fig = plt.figure(figsize=figsize, dpi=dpi)
     title = fig.text(0.5, 0.965, "", ha="center", fontsize=style.SMALL_FONT)
-    if view == "3d":
-        ells = ellipsoids_at(robot, q, kinds, "xyz")
-        ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
-        ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
-        bot = draw_robot(ax, robot, q[0], arm_height=0.8, floor=0.3, linewidth=2.5, frame_length=0.05)
-        lo, hi = pose_bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
-        equal_3d(ax, lo, hi)
-        ax.view_init(elev=28, azim=-120)
-        ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
-        ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
-        state = {"arts": draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
+    scene = _video_scene_3d if view == "3d" else _video_scene_top
+    draw_frame = scene(fig, robot, q, path, kinds, scales, clip)
 
-        def frame(k):
-            for a in state["arts"]:
-                a.remove()
-            state["arts"] = draw_3d_ellipsoids(ax, ells, k, scales, clip)
-            title.set_text(f"t = {t[k]:5.2f} s")
-            return [title, *update_robot(bot, robot, q[k]), *state["arts"]]
-
-    else:
-        ells = ellipsoids_at(robot, q, kinds, "xy")
-        ax = fig.add_axes([0.1, 0.08, 0.88, 0.84])
-        workspace_circle(ax, robot)
-        ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
-        bot = draw_robot_top(ax, robot, q[0], linewidth=2.5, frame_length=0.05)
-        arts = draw_top_ellipses(ax, ells, 0, scales, clip)
-        lo, hi = pose_bounds(robot, q, pad=0.2)
-        ax.set_aspect("equal")
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-        ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-        ax.tick_params(labelsize=style.TICK_FONT)
-        ax.locator_params(nbins=5)
-        ax.grid(alpha=0.3)
-        ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
-
-        def frame(k):
-            title.set_text(f"t = {t[k]:5.2f} s")
-            return [title, *update_robot(bot, robot, q[k]), *update_top_ellipses(arts, ells, k, scales, clip)]
+    def frame(k):
+        title.set_text(f"t = {t[k]:5.2f} s")
+        return [title, *draw_frame(k)]
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate)
+
+
+def _video_scene_3d(fig, robot, q, path, kinds, scales, clip):
+    """The 3D scene of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+    from .robot import draw_robot, update_robot
+
+    ells = ellipsoids_at(robot, q, kinds, "xyz")
+    ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
+    ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
+    bot = draw_robot(ax, robot, q[0], arm_height=0.8, floor=0.3, linewidth=2.5, frame_length=0.05)
+    lo, hi = pose_bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
+    equal_3d(ax, lo, hi)
+    ax.view_init(elev=28, azim=-120)
+    ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
+    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+    state = {"arts": draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
+
+    def frame(k):
+        for a in state["arts"]:
+            a.remove()
+        state["arts"] = draw_3d_ellipsoids(ax, ells, k, scales, clip)
+        return [*update_robot(bot, robot, q[k]), *state["arts"]]
+
+    return frame
+
+
+def _video_scene_top(fig, robot, q, path, kinds, scales, clip):
+    """The top view of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+    from .robot import draw_robot_top, update_robot, workspace_circle
+
+    ells = ellipsoids_at(robot, q, kinds, "xy")
+    ax = fig.add_axes([0.1, 0.08, 0.88, 0.84])
+    workspace_circle(ax, robot)
+    ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
+    bot = draw_robot_top(ax, robot, q[0], linewidth=2.5, frame_length=0.05)
+    arts = draw_top_ellipses(ax, ells, 0, scales, clip)
+    lo, hi = pose_bounds(robot, q, pad=0.2)
+    ax.set_aspect("equal")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
+    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
+    ax.tick_params(labelsize=style.TICK_FONT)
+    ax.locator_params(nbins=5)
+    ax.grid(alpha=0.3)
+    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+
+    def frame(k):
+        return [*update_robot(bot, robot, q[k]), *update_top_ellipses(arts, ells, k, scales, clip)]
+
+    return frame

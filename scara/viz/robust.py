@@ -208,23 +208,8 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     bot["joints"].set_visible(False)
     pts = _joint_points(robot, result.q[0], arm)
     dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
-    lo, hi = np.minimum(p_d.min(axis=0), 0.0) - 0.05, np.maximum(p_d.max(axis=0), 0.0) + 0.05
-    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
-    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=1.1)
-    ax.set_axis_off()  # no panes and ticks to redraw in every frame: the floor grid gives the scale
-    for v in np.arange(np.ceil(lo[0] * 5), np.floor(hi[0] * 5) + 1) / 5:
-        ax.plot([v, v], [lo[1], hi[1]], [floor, floor], color="0.85", lw=0.6)
-    for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
-        ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
-    ax.view_init(elev=elev, azim=azim)
-    # the colour scale as an image with three labels: a colorbar's axis would be laid out again in every frame
-    cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
-    cax.imshow(np.linspace(0.0, 1.0, 256)[:, None], cmap=colormap, aspect="auto", origin="lower")
-    cax.set_axis_off()
-    for v in (0.0, 0.5, 1.0):
-        fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
-    fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
-             fontsize=style.SMALL_FONT)
+    _video_stage(ax, p_d, floor, arm, elev, azim)
+    _torque_scale(fig, colormap)
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
 
     def frame(n):
@@ -240,6 +225,30 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate, fig=fig)
+
+
+def _video_stage(ax, p_d, floor, arm, elev, azim):
+    """Limits and view of the video's 3D axes around the desired path, and a 0.2 m grid on the floor."""
+    lo, hi = np.minimum(p_d.min(axis=0), 0.0) - 0.05, np.maximum(p_d.max(axis=0), 0.0) + 0.05
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
+    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=1.1)
+    ax.set_axis_off()  # no panes and ticks to redraw in every frame: the floor grid gives the scale
+    for v in np.arange(np.ceil(lo[0] * 5), np.floor(hi[0] * 5) + 1) / 5:
+        ax.plot([v, v], [lo[1], hi[1]], [floor, floor], color="0.85", lw=0.6)
+    for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
+        ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
+    ax.view_init(elev=elev, azim=azim)
+
+
+def _torque_scale(fig, colormap):
+    """The colour scale as an image with three labels: a colorbar's axis would be laid out in every frame."""
+    cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
+    cax.imshow(np.linspace(0.0, 1.0, 256)[:, None], cmap=colormap, aspect="auto", origin="lower")
+    cax.set_axis_off()
+    for v in (0.0, 0.5, 1.0):
+        fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
+    fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
+             fontsize=style.SMALL_FONT)
 
 
 def _settle(r):

@@ -119,10 +119,16 @@ def robot_schematic(robot, q=(0.55, 0.9, 0.3, 0.7), arm_height=0.8):
     if q.shape != (4,) or not np.all(np.isfinite(q)):
         raise ScaraValueError(f"q must be four finite joint positions, got {q!r}")
     g = robot_geometry(robot, q, arm_height=arm_height)
-    phi = q[0] + q[1] + q[3]
-
     fig, (top, side) = plt.subplots(1, 2, figsize=FIGSIZE, dpi=DPI, gridspec_kw={"width_ratios": [1.25, 1]})
-    # --- top view ---
+    _top_view(top, robot, q, g)
+    _side_view(side, g, arm_height)
+    fig.tight_layout()
+    return fig
+
+
+def _top_view(top, robot, q, g):
+    """The view from above: the arm, the base and tool frames, the joint angles and the link lengths."""
+    phi = q[0] + q[1] + q[3]
     draw_robot_top(top, robot, q, color=ARM_COLOR, frame_color=FRAME_COLOR, frame_length=0.0, linewidth=5.0)
     o, elbow, wrist = np.zeros(2), g["elbow"][:2], g["wrist"][:2]
     _axes_arrows(top, o, 0.0, ["$x_0$", "$y_0$"], length=0.22)
@@ -140,7 +146,10 @@ def robot_schematic(robot, q=(0.55, 0.9, 0.3, 0.7), arm_height=0.8):
     top.set_ylim(-0.15, 1.15)
     top.axis("off")
 
-    # --- side view: the vertical plane through the base axis and the wrist ---
+
+def _side_view(side, g, arm_height):
+    """The vertical plane through the base axis and the wrist: column, arm, quill, ``d_3`` and gravity."""
+    wrist = g["wrist"][:2]
     r_w = np.hypot(*wrist)
     z_ee = g["ee"][2]
     side.plot([0, 0], [0, arm_height], color="0.25", lw=7, solid_capstyle="butt")
@@ -174,5 +183,3 @@ def robot_schematic(robot, q=(0.55, 0.9, 0.3, 0.7), arm_height=0.8):
     side.set_xlim(-0.25, r_w + 0.35)
     side.set_ylim(-0.05, arm_height + 0.35)
     side.axis("off")
-    fig.tight_layout()
-    return fig
