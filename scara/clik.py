@@ -300,6 +300,12 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     A : ndarray, (1, 1) or (2, 2)
         For first-order methods ``[[1 - dt K]]`` (``[[1 - dt K JJt]]`` for the transpose);
         for the second order, on ``(e, ed)``: ``[[1, dt], [-dt KP, 1 - dt KD]]``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``JJt`` or ``dt`` are not real numbers in their ranges, or ``method`` is not one of its
+        options.
     """
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
@@ -395,6 +401,12 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
         Elbow branch of the inverse kinematics (+1 or -1).
     samples : int
         Number of reference rows evaluated, evenly spread along it.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``samples`` or ``m`` are not integers in their ranges, or ``K`` or ``x_ref`` are not real
+        arrays of their shapes and ranges.
     """
     if not isinstance(robot, Scara):
         raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
@@ -430,6 +442,11 @@ def book_gains(method, **given):
     -------
     dict
         ``{"K": ..., "KP": ..., "KD": ..., "damping": ...}``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``method`` is not one of its options.
     """
     method = choice(method, "method", METHODS)
     unknown = sorted(set(given) - set(GAIN_NAMES))
@@ -484,6 +501,11 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         With the time, when the Jacobian cannot be inverted (use ``method="dls"``).
     SimulationDiverged
         With the time and the partial result, when the error exceeds :data:`DIVERGENCE_LIMIT`.
+    scara.errors.ScaraValueError
+        If ``q_pref``, ``qd0``, ``q0``, ``kc``, ``xdd_ref``, ``xd_ref``, ``x_ref`` or ``t`` are not
+        real arrays of their shapes and ranges, or ``k0`` or ``damping`` are not real numbers in
+        their ranges, or ``check`` is not a bool, or ``task`` or ``method`` are not among their
+        options.
     """
     if not isinstance(robot, Scara):
         raise ScaraValueError(f"robot must be a Scara, got {show(robot)} ({type(robot).__name__})")
@@ -570,6 +592,11 @@ def damping_ratio(KP, KD):
     ----------
     KP, KD : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``KD`` or ``KP`` are not real arrays of their shapes and ranges.
     """
     KP = real_array(KP, "KP", positive=True, unit="1/s^2")
     KD = real_array(KD, "KD", positive=True, unit="1/s")
@@ -611,6 +638,11 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
     control.StateSpace
         Output ``e``; no input (the reference is fed forward exactly): use
         ``control.initial_response(sys, T, X0)``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``JJt`` is not a real number in its range, or ``method`` is not one of its options.
     """
     import control
 
@@ -646,6 +678,11 @@ def channel_models(result, axis):
     x0 : list of float
         Initial state: ``[e(0)]``, or ``[e(0), ed(0)]`` for the second order (``ed(0)`` from the Euler
         map's own first step).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the run's method couples the channels (no per-coordinate model) or ``axis`` is not 0..3.
     """
     if not (isinstance(axis, (int, np.integer)) and 0 <= axis < 4):
         raise ScaraValueError(f"axis must be a task coordinate 0..3, got {axis!r}")
@@ -680,6 +717,11 @@ def error_responses(result, axis, tmax):
     t : (n,) array, s
     simulated, continuous, discrete : (n,) arrays
         ``result.e[:, axis]`` and ``control.initial_response`` of the two models, m or rad.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``tmax`` is not in (0, the run's length].
     """
     import control
 
@@ -715,6 +757,11 @@ def overshoot_comparison(result, axis=0, tmax=0.6):
         ``zeta``, ``predicted`` (``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``),
         ``discrete`` (the Euler model's), ``simulated``, ``relative_difference``
         (``(simulated - predicted) / predicted``, ``nan`` when nothing is predicted).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``result`` is not a ``'second_order'`` run.
     """
     if result.method != "second_order":
         raise ScaraValueError(f"result must be a 'second_order' run, got method {result.method!r}")

@@ -65,6 +65,11 @@ class Ellipsoid:
             Resolution, in ``[2, 10000]``.
         scale : float
             Drawing scale (> 0): semi-axis ``s`` is drawn as ``scale * s`` metres.
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``scale`` is not a real number in its range, or ``n`` is not an integer in its range.
         """
         n = int_index(n, "n", 2, 10_000)
         scale = real_scalar(scale, "scale", positive=True)
@@ -97,6 +102,12 @@ def ellipsoid(robot, q, kind="velocity", task="xyz"):
     Returns
     -------
     Ellipsoid
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``q`` is not a real array of its shape and range, or ``task`` or ``kind`` are not among
+        their options.
 
     Examples
     --------

@@ -190,6 +190,11 @@ class ScaraParameters:
         ----------
         **changes
             Field names of :class:`ScaraParameters` and their new values (validated as by the constructor).
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If a name in ``changes`` is not a field, or a new value is refused by the field's check.
         """
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
@@ -206,6 +211,11 @@ class ScaraParameters:
         ----------
         mass : float
             Payload mass, kg (>= 0).
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``mass`` is not a real number in its range.
         """
         mass = real_scalar(mass, "mass", nonnegative=True, high=MASS_MAX, unit="kg")
         m_l = self.m_l[:3] + (self.m_l[3] + mass,)

@@ -538,6 +538,12 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
     -------
     KinematicResult
         With ``status`` saying where the plain inverse met a singular Jacobian, if it did.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``fld`` is not a :class:`Field`, ``method`` or ``order`` is not one of its options, ``switch`` or
+        ``damping`` is negative, or a joint vector is not four finite numbers.
     """
     if not isinstance(fld, Field):
         raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")

@@ -337,6 +337,11 @@ class Scara:
             Planar position (m = 2), position (m = 3), or position and yaw (m = 4).
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``task`` is not one of its options.
         """
         task = choice(task, "task", TASKS)
         return self.jacobian(q)[..., TASKS[task], :]

@@ -90,6 +90,11 @@ def report_segments(accel=0.25, decel=0.25):
     ----------
     accel, decel : float or sequence of 9 floats
         Acceleration and deceleration fractions of every segment (or of each).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``decel`` or ``accel`` are not real arrays of their shapes and ranges.
     """
     n = len(_TABLE3)
     acc = real_array(accel, "accel")

@@ -120,6 +120,12 @@ def real_scalar(value, name, *, positive=False, nonnegative=False, low=None, hig
     Returns
     -------
     float
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not a single finite real number (a string, a bool unless ``allow_bool``, an array) or
+        lies outside its bounds; the message names ``name``.
     """
     if isinstance(value, (bool, np.bool_)) and not allow_bool:
         raise ScaraValueError(f"{name} must be a real number, not a bool, {_got(value)}")
@@ -188,6 +194,12 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     -------
     ndarray of float64
         A new array when a conversion was needed; the input itself when it already was one.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not a regular array of finite real numbers (bools refused unless ``allow_bool``) of the
+        given shape, size and bounds; the message names ``name``.
     """
     if isinstance(value, (str, bytes, dict, set, frozenset)) or value is None:
         raise ScaraValueError(f"{name} must be an array of real numbers, {_got(value)}")
@@ -242,6 +254,11 @@ def choice(value, name, options):
         Its name, for the error message.
     options : iterable
         The accepted values.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not one of ``options``; the message names ``name``.
     """
     options = tuple(options)
     types = {type(o) for o in options}
@@ -263,6 +280,11 @@ def int_index(value, name, low=None, high=None):
         Its name, for the error message.
     low, high : int, optional
         Inclusive bounds.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not an integer (a bool or a float is refused) or lies outside ``[low, high]``.
     """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
         raise ScaraValueError(f"{name} must be an integer, {_got(value)}")
@@ -283,6 +305,11 @@ def flag(value, name):
         The argument as given.
     name : str
         Its name, for the error message.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not True or False; the message names ``name``.
     """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
@@ -304,6 +331,11 @@ def stack_shapes(names_and_arrays, core=1):
     tuple
         The broadcast leading shape. Leading shapes match when numpy broadcasting accepts them
         (equal, or a single state against a stack); otherwise :class:`ScaraValueError` lists them.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the leading (stack) shapes of the arrays do not match.
     """
     pairs = list(names_and_arrays)
     leads = [(n, a.shape[: a.ndim - core]) for n, a in pairs]

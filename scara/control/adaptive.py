@@ -136,6 +136,11 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
         Initial estimate (default :func:`initial_estimate` of ``model``).
 
     The result's ``extras`` hold ``pi_hat`` (N, n).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``pi0`` is not the right number of finite values.
     """
     gains = check_gains(gains, Gains)
     n = _n_parameters(parameters)

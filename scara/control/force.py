@@ -305,6 +305,11 @@ def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     -------
     (float, float)
         ``k_F`` (m/N), ``k_I`` (m/(N s)).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``pole`` is not ``K_D / (3 M_d)`` or ``K_P`` exceeds ``3 p^2 M_d`` (no triple pole).
     """
     from ..sim.contact import Plane
 
@@ -336,6 +341,11 @@ def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
         Must be ``K_D / (2 M_d)`` (the default).
     M_d, K_D, K_P : float, optional
         Inner gains along the normal (default :class:`VelocityLoopGains`).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``pole`` is not ``K_D / (2 M_d)`` (no double pole).
     """
     from ..sim.contact import Plane
 

@@ -53,7 +53,13 @@ class Gains:
     force: PositionLoopGains = field(default_factory=_defaults)
 
     def as_array(self):
-        """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated."""
+        """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated.
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``force`` is not a :class:`scara.control.force.PositionLoopGains`.
+        """
         if not isinstance(self.force, PositionLoopGains):
             raise ScaraValueError(f"Gains.force must be a force.PositionLoopGains, got {type(self.force).__name__}")
         return self.force.as_array()
@@ -101,6 +107,11 @@ def controller(gains=None, f_d=(0.0, 0.0, 40.0), model=None, feedforward=False):
     Returns
     -------
     scara.control.law.Controller
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``feedforward`` is not True or False.
 
     Examples
     --------

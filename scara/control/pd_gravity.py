@@ -69,6 +69,11 @@ def joint_poles(B_diag, gains=None):
         Diagonal of the inertia matrix at the configuration of interest (kg m^2, kg).
     gains : Gains, optional
         Default :class:`Gains`.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``B_diag`` is not four positive numbers.
     """
     g = (gains or Gains()).as_array()
     b = np.asarray(B_diag, dtype=float)

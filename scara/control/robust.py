@@ -178,6 +178,11 @@ def error_bound(epsilon, gains=None, rho=None, eta_max=None):
     -------
     float or array like ``epsilon``
         The bound, in the mixed units of ``xi`` (rad, m, rad/s, m/s).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``epsilon`` is not positive and finite or ``eta_max`` is not in [0, ``rho``].
     """
     gains = Gains() if gains is None else gains
     rho = gains.rho if rho is None else positive_scalar("rho", rho)
@@ -293,6 +298,11 @@ def rho_bound(reference, plant, model=None, gains=None, xi_max=0.0, diagonal=Tru
     Returns
     -------
     RhoBound
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``reference`` is not a finite (N, 24) array.
     """
     gains = Gains() if gains is None else gains
     _, Pm = check_model(model)

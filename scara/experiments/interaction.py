@@ -107,6 +107,11 @@ def hold_reference(x_d, dt=1e-3, duration=5.0):
         The pose ``[x, y, z, phi]`` held, m and rad.
     dt, duration : float
         Sample period and length, s.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``x_d`` is not four finite numbers.
     """
     x_d = np.asarray(x_d, dtype=float)
     if x_d.shape != (4,) or not np.all(np.isfinite(x_d)):
@@ -229,6 +234,11 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
     -------
     SimResult
         With ``extras["f_e"]`` (N, 3).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``loop`` is not one of the loops, or a gain of the other loop is given.
     """
     if loop not in _force.LOOPS:
         raise ScaraValueError(f"loop must be one of {_force.LOOPS}, got {loop!r}")
@@ -374,6 +384,11 @@ class TipDrag:
         ----------
         target : 2 or 3 floats
             ``(x, y)`` (at the rest height) or ``(x, y, z)``, m.
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``target`` is not 2 or 3 finite numbers.
         """
         p = np.array(target, dtype=float).reshape(-1)
         if p.shape not in ((2,), (3,)) or not np.all(np.isfinite(p)):
@@ -432,6 +447,11 @@ def recorded_drag(times=None, points=None, drag=None, release=1.0):
     dict
         ``t`` (N,), ``x`` (N, 4) tip pose, ``q`` (N, 4), ``hand`` (N, 3) the hand's point (NaN when released),
         ``f`` (N, 3) the spring's force on the tip.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``times`` is not increasing (K,) or ``points`` not (K, 2).
     """
     drag = TipDrag() if drag is None else drag
     if times is None:

@@ -48,6 +48,11 @@ def reference(dt=1e-3, duration=30.0):
     Returns
     -------
     t : (N,) array; x, xd, xdd : (N, 4) arrays of ``[x, y, z, phi]`` and derivatives (read-only, cached)
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``duration`` or ``dt`` are not real numbers in their ranges.
     """
     dt = real_scalar(dt, "dt", positive=True, unit="s")
     duration = real_scalar(duration, "duration", positive=True, high=30.0, unit="s")
@@ -134,6 +139,11 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
     Returns
     -------
     scara.clik.ClikResult
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``theta4_pref`` or ``kc`` are not real numbers in their ranges.
     """
     K = book_gains("pseudoinverse", K=K)["K"]
     robot = _robot(robot)
@@ -253,6 +263,8 @@ def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0,
     ------
     SingularJacobianError
         When ``method`` needs ``J^-1`` at a configuration where it does not exist.
+    scara.errors.ScaraValueError
+        If ``duration`` or ``offset`` are not real numbers in their ranges.
     """
     offset = real_scalar(offset, "offset", unit="m")
     duration = real_scalar(duration, "duration", positive=True, unit="s")

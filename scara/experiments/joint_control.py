@@ -326,6 +326,11 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     -------
     dict
         ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If no stable adaptation gain is found down to the lowest scale tried.
     """
     g = _adaptive_gains(K_pi, KD, Lambda, parameters)
     _, ref = joint_reference(dt, duration)

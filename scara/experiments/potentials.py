@@ -136,6 +136,11 @@ def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
         Each an :class:`Obstacle` or ``(x, y[, spread[, height]])`` (m, m, J).
     goal_spread, goal_height : float, optional
         The goal's spread (m) and depth (J); defaults :class:`Goal`'s.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``obstacles`` is not a sequence.
     """
     if not isinstance(goal, Goal):
         kw = {}
@@ -349,6 +354,11 @@ def energy_drift(result):
     ----------
     result : SimResult
         From :func:`potential_field` (its ``extras["energy"]`` and ``extras["kinetic"]``).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the run does not move (its kinetic energy stays 0).
     """
     E = result.extras["energy"]
     T = result.extras["kinetic"]

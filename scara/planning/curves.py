@@ -226,6 +226,11 @@ def spline_through(points, parameter=None):
         Points to pass through, m.
     parameter : array_like, shape (n,), optional
         The spline parameter at each point (default: cumulative chord length, m).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If two consecutive points coincide.
     """
     points = np.asarray(points, dtype=float)
     if parameter is None:

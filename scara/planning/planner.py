@@ -179,6 +179,11 @@ def check_reach(reach, name="reach"):
         The annulus of horizontal distances from the base axis, m.
     name : str
         The argument's name in the error message.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``reach`` is not a real array of its shape and range.
     """
     try:
         r = real_array(reach, name, shape=(2,), nonnegative=True, high=2 * COORD_MAX, unit="m")
@@ -389,6 +394,11 @@ class Trajectory:
         Returns
         -------
         TrajectorySample
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``t`` is not a real array of its shape and range.
         """
         t = real_array(t, "t", unit="s")
         p = np.broadcast_to(self.points[0]["position"], t.shape + (3,)).copy()

@@ -42,6 +42,11 @@ def environment_params(fld, damping=0.0):
     fld : scara.potentials.Field
     damping : float
         ``D``, N s/m (>= 0).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``fld`` is not a :class:`scara.potentials.Field` or ``damping`` is not a finite number >= 0.
     """
     if not isinstance(fld, Field):
         raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")

@@ -103,6 +103,11 @@ def torque_total_variation(result, settle=0.0):
     settle : float
         Samples before ``t[0] + settle`` (s) are left out, >= 0; ``T`` is the duration of the samples
         kept. Default 0: the whole run.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``settle`` is negative or not a number, or leaves fewer than two samples.
     """
     mask = _after(result, settle)
     tau = np.asarray(result.tau)[mask]
@@ -128,6 +133,12 @@ def chattering_power_fraction(result, cutoff=CHATTER_CUTOFF, settle=0.0):
     (4,) array
         ``sum_{f > cutoff} |X(f)|^2 / sum_{f > 0} |X(f)|^2`` of the real FFT ``X`` of the torque
         minus its mean; 0 for a constant torque.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``cutoff`` is not a frequency in (0, Nyquist), or ``settle`` is negative or leaves fewer than four
+        samples.
     """
     mask = _after(result, settle)
     tau = np.asarray(result.tau)[mask]

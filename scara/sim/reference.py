@@ -120,6 +120,11 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
         ``[q_d, qd_d, qdd_d, x_d, xd_d, xdd_d]`` per sample (see the module docstring). Read-only
         for the report's trajectory (cached).
 
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``trajectory`` is not a :class:`scara.planning.Trajectory` or ``elbow`` is not 1 or -1.
+
     Examples
     --------
     >>> t, ref = joint_reference(dt=0.01, duration=1.0)

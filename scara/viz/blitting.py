@@ -155,6 +155,12 @@ def steady_limits(ax, lo, hi, axis="y", slack=0.25, pad=0.05):
     -------
     bool
         True if the limits changed.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``axis`` is not ``'x'`` or ``'y'``, or ``lo``, ``hi`` are not finite with ``lo <= hi`` (``lo > 0`` on
+        a log axis).
     """
     if axis not in ("x", "y"):
         raise ScaraValueError(f"axis must be 'x' or 'y', got {axis!r}")

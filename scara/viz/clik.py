@@ -110,6 +110,11 @@ def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
     matplotlib.figure.Figure
         Two stacked axes sharing ``t``; each holds the simulated, continuous-model and Euler-model
         lines of its coordinate, in that order; one legend above both.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``axes`` does not name two task coordinates.
     """
     import matplotlib.pyplot as plt
 
@@ -288,6 +293,11 @@ def clik_live(duration=30.0):
     -------
     ipywidgets.VBox
         From :func:`scara.viz.widgets.live_figure`.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        From ``compute``, shown on the message line, when a run gives no result at all.
     """
     import ipywidgets as widgets
 

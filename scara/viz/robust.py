@@ -60,6 +60,11 @@ def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0
     -------
     matplotlib.figure.Figure
         Axes row by row, ``[whole, close-up]`` per joint; line ``i`` of each is ``results[i].tau[:, j]``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``window`` is not ``(start, end)`` with ``start < end``.
     """
     import matplotlib.pyplot as plt
 
@@ -111,6 +116,11 @@ def plot_epsilon_tradeoff(sweeps, epsilon_min=None, colors=None, figsize=None):
     matplotlib.figure.Figure
         Axes ``[position error RMS (mm), torque total variation]``; line ``i`` of each belongs to the
         ``i``-th sweep.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``sweeps`` is empty or ``colors`` does not hold one entry per sweep.
     """
     import matplotlib.pyplot as plt
 
@@ -182,6 +192,11 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     -------
     IPython.display.HTML
         A ``<video>`` tag with the H.264 video inline.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``frames`` is less than 2.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
@@ -282,6 +297,11 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
         From :func:`scara.viz.widgets.static_slider`; each image shows the position error norm and the
         torque of ``joint`` over the run, on the same axes for every value (the torque's limits from the
         samples after the start-up transient).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``joint`` is not 0, 1, 2 or 3.
     """
     import matplotlib.pyplot as plt
 

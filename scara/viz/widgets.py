@@ -76,6 +76,12 @@ def static_slider(values, draw, description="", fmt="{:.3g}", dpi=None, initial=
     ipywidgets.VBox
         ``children == (slider, stack)``: a ``SelectionSlider`` and a ``Stack`` of ``Image`` widgets;
         CSS class ``scara-static``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``values`` holds fewer than 2 entries, ``initial`` is not an index into it, or ``fmt`` gives
+        duplicate labels.
     """
     import ipywidgets as widgets
 
