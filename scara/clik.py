@@ -402,6 +402,11 @@ def transpose_gain_eigenvalue(robot, x_ref, K, m, elbow=1, samples=400):
     samples : int
         Number of reference rows evaluated, evenly spread along it.
 
+    Returns
+    -------
+    float
+        The largest eigenvalue over the rows evaluated, 1/s.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -593,6 +598,11 @@ def damping_ratio(KP, KD):
     KP, KD : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
 
+    Returns
+    -------
+    ndarray or float
+        ``zeta``, dimensionless, the broadcast shape of ``KP`` and ``KD``.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -612,6 +622,11 @@ def predicted_overshoot(KP, KD):
     ----------
     KP, KD : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
+
+    Returns
+    -------
+    ndarray
+        Overshoot as a fraction of the initial error, the broadcast shape of ``KP`` and ``KD``.
     """
     zeta = damping_ratio(KP, KD)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -66,6 +66,11 @@ class Ellipsoid:
         scale : float
             Drawing scale (> 0): semi-axis ``s`` is drawn as ``scale * s`` metres.
 
+        Returns
+        -------
+        ndarray
+            ``(..., n, n, 3)`` surface points (3-D tasks) or ``(..., n, 2)`` outline points (2-D), m.
+
         Raises
         ------
         scara.errors.ScaraValueError

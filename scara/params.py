@@ -44,6 +44,11 @@ def inertia_extremes(P):
     ----------
     P : sequence of float
         The parameter vector of the generated code (:meth:`ScaraParameters.as_array`).
+
+    Returns
+    -------
+    (2, 4, 4) ndarray
+        ``B`` at ``cos(theta2) = 1`` and at ``cos(theta2) = -1``.
     """
     from . import _generated as _g
 
@@ -180,7 +185,13 @@ class ScaraParameters:
         return getattr(self, name)
 
     def as_array(self):
-        """Flat parameter array ``P`` (27,), read-only, in the order of ``scara._generated.PARAMETER_NAMES``."""
+        """Flat parameter array ``P`` (27,), read-only, in the order of ``scara._generated.PARAMETER_NAMES``.
+
+        Returns
+        -------
+        (27,) ndarray
+            The flat parameters, read-only.
+        """
         return self._array
 
     def replace(self, **changes):
@@ -190,6 +201,11 @@ class ScaraParameters:
         ----------
         **changes
             Field names of :class:`ScaraParameters` and their new values (validated as by the constructor).
+
+        Returns
+        -------
+        ScaraParameters
+            The copy.
 
         Raises
         ------
@@ -212,6 +228,11 @@ class ScaraParameters:
         mass : float
             Payload mass, kg (>= 0).
 
+        Returns
+        -------
+        ScaraParameters
+            The copy with the payload in the wrist's mass and inertia.
+
         Raises
         ------
         scara.errors.ScaraValueError
@@ -222,12 +243,24 @@ class ScaraParameters:
         return replace(self, m_l=m_l)
 
     def to_dict(self):
-        """Fields as a plain dict (tuples for the 4-vectors)."""
+        """Fields as a plain dict (tuples for the 4-vectors).
+
+        Returns
+        -------
+        dict
+            Field name -> value (tuples for the 4-vectors).
+        """
         d = asdict(self)
         d.pop("_array", None)
         return d
 
     @classmethod
     def field_names(cls):
-        """Names of the user-settable fields, tuple of str."""
+        """Names of the user-settable fields, tuple of str.
+
+        Returns
+        -------
+        tuple of str
+            The user-settable field names.
+        """
         return tuple(f.name for f in fields(cls) if f.init)

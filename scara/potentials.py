@@ -231,7 +231,13 @@ class Field:
         )
 
     def as_array(self):
-        """Flat layout ``[n, c_x, c_y, s, a, ...]`` (1 + 4 n,), the goal first, read-only."""
+        """Flat layout ``[n, c_x, c_y, s, a, ...]`` (1 + 4 n,), the goal first, read-only.
+
+        Returns
+        -------
+        (1 + 4 n,) ndarray
+            The flat layout, read-only.
+        """
         return self._array
 
     @property
@@ -253,6 +259,11 @@ class Field:
         ----------
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
+
+        Returns
+        -------
+        ndarray
+            ``(...)``, J.
         """
         _, g, _ = self._terms(p)
         return np.sum(g, axis=-1)
@@ -264,6 +275,11 @@ class Field:
         ----------
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
+
+        Returns
+        -------
+        ndarray
+            ``(..., 2)``, N.
         """
         d, g, s2 = self._terms(p)
         return -np.sum((g / s2)[..., None] * d, axis=-2)
@@ -275,6 +291,11 @@ class Field:
         ----------
         p : (..., 2) array_like
             Points ``(x, y)`` in the plane of the arm, base frame, m.
+
+        Returns
+        -------
+        ndarray
+            ``(..., 2, 2)``, N/m.
         """
         d, g, s2 = self._terms(p)
         outer = d[..., :, None] * d[..., None, :] / s2[..., None, None]
@@ -289,6 +310,11 @@ class Field:
             Position (m) and velocity (m/s) in the plane.
         damping : float
             ``D``, N s/m (>= 0).
+
+        Returns
+        -------
+        ndarray
+            ``(..., 2)``, N.
         """
         f = -self.gradient(p)
         return f if pd is None else f - float(damping) * np.asarray(pd, dtype=float)
@@ -296,7 +322,20 @@ class Field:
 
 @_jit
 def field_potential(x, y, F):
-    """``U(x, y)`` (J) of the flat field ``F`` (:meth:`Field.as_array`); compiled, allocation-free."""
+    """``U(x, y)`` (J) of the flat field ``F`` (:meth:`Field.as_array`); compiled, allocation-free.
+
+    Parameters
+    ----------
+    x, y : float
+        Point of the plane, m.
+    F : (1 + 4 n,) ndarray
+        The flat field, :meth:`Field.as_array`.
+
+    Returns
+    -------
+    float
+        ``U(x, y)``, J.
+    """
     u = 0.0
     for i in range(int(F[0])):
         b = 1 + 4 * i
@@ -309,7 +348,20 @@ def field_potential(x, y, F):
 
 @_jit
 def field_gradient(x, y, F):
-    """``grad U(x, y)`` (N) of the flat field ``F`` as a tuple ``(g_x, g_y)``; compiled, allocation-free."""
+    """``grad U(x, y)`` (N) of the flat field ``F`` as a tuple ``(g_x, g_y)``; compiled, allocation-free.
+
+    Parameters
+    ----------
+    x, y : float
+        Point of the plane, m.
+    F : (1 + 4 n,) ndarray
+        The flat field, :meth:`Field.as_array`.
+
+    Returns
+    -------
+    g_x, g_y : float
+        ``grad U(x, y)``, N.
+    """
     gx = 0.0
     gy = 0.0
     for i in range(int(F[0])):

@@ -110,6 +110,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``T``, ``(..., 4, 4)``, translation in m.
         """
         return _model(self, "fkine", (4, 4), _joint_array(q, "q"))
 
@@ -120,6 +125,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``[x, y, z, phi]``, ``(..., 4)``.
         """
         q = _joint_array(q, "q")
         T = _model(self, "fkine", (4, 4), q)
@@ -132,6 +142,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``J``, ``(..., 6, 4)``.
         """
         return _model(self, "jacobian", (6, 4), _joint_array(q, "q"))
 
@@ -142,6 +157,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``(..., 4, 4)``.
         """
         return _model(self, "analytic_jacobian", (4, 4), _joint_array(q, "q"))
 
@@ -154,6 +174,11 @@ class Scara:
             Joint positions (rad, rad, m, rad).
         qd : array_like, shape (..., 4)
             Joint velocities (rad/s, rad/s, m/s, rad/s).
+
+        Returns
+        -------
+        ndarray
+            ``(..., 4, 4)``.
         """
         return _model(self, "analytic_jacobian_dot", (4, 4), *_states((q, "q"), (qd, "qd")))
 
@@ -207,6 +232,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``B``, ``(..., 4, 4)``.
         """
         return _model(self, "inertia", (4, 4), _joint_array(q, "q"))
 
@@ -219,6 +249,11 @@ class Scara:
             Joint positions (rad, rad, m, rad).
         qd : array_like, shape (..., 4)
             Joint velocities (rad/s, rad/s, m/s, rad/s).
+
+        Returns
+        -------
+        ndarray
+            ``C``, ``(..., 4, 4)``.
         """
         return _model(self, "coriolis", (4, 4), *_states((q, "q"), (qd, "qd")))
 
@@ -229,6 +264,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``g``, ``(..., 4)``.
         """
         return _model(self, "gravity", (4,), _joint_array(q, "q"))
 
@@ -241,6 +281,11 @@ class Scara:
             Joint positions (rad, rad, m, rad).
         qd : array_like, shape (..., 4)
             Joint velocities (rad/s, rad/s, m/s, rad/s).
+
+        Returns
+        -------
+        ndarray or float
+            ``T``, J, ``(...)``.
         """
         return _model(self, "kinetic_energy", (1,), *_states((q, "q"), (qd, "qd")))[..., 0]
 
@@ -251,6 +296,11 @@ class Scara:
         ----------
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray or float
+            ``U``, J, ``(...)``.
         """
         return _model(self, "potential_energy", (1,), _joint_array(q, "q"))[..., 0]
 
@@ -265,6 +315,11 @@ class Scara:
             Joint velocities (rad/s, rad/s, m/s, rad/s).
         qdd : array_like, shape (..., 4)
             Joint accelerations (rad/s^2, rad/s^2, m/s^2, rad/s^2).
+
+        Returns
+        -------
+        ndarray
+            ``tau``, ``(..., 4)``.
         """
         q, qd, qdd = _states((q, "q"), (qd, "qd"), (qdd, "qdd"))
         q, qd, qdd = np.broadcast_arrays(q, qd, qdd)
@@ -281,6 +336,11 @@ class Scara:
             Joint positions and velocities.
         tau : array_like, shape (..., 4)
             Joint torques (N m) and the force on joint 3 (N).
+
+        Returns
+        -------
+        ndarray
+            ``qdd``, ``(..., 4)``.
         """
         q, qd, tau = _states((q, "q"), (qd, "qd"), (tau, "tau"))
         q, qd, tau = np.broadcast_arrays(q, qd, tau)
@@ -300,6 +360,11 @@ class Scara:
         qd_r, qdd_r : array_like, shape (..., 4)
             Reference velocities and accelerations (with ``qd_r = qd``, ``qdd_r = qdd`` the regressor
             of the inverse dynamics).
+
+        Returns
+        -------
+        ndarray
+            ``Y``, ``(..., 4, 20)``.
         """
         args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor", (4, 20), *args)
@@ -315,16 +380,33 @@ class Scara:
             Joint velocities (rad/s, rad/s, m/s, rad/s).
         qd_r, qdd_r : array_like, shape (..., 4)
             Reference velocities and accelerations of the Slotine-Li law (units of ``qd``, ``qdd``).
+
+        Returns
+        -------
+        ndarray
+            ``Y_b``, ``(..., 4, 8)``.
         """
         args = _states((q, "q"), (qd, "qd"), (qd_r, "qd_r"), (qdd_r, "qdd_r"))
         return _model(self, "regressor_base", (4, len(_g.BASE_NAMES)), *args)
 
     def dynamic_parameters(self):
-        """The report's parameter vector ``pi`` (Eq. 23), ``(20,)``; names in ``scara._generated.PI_NAMES``."""
+        """The report's parameter vector ``pi`` (Eq. 23), ``(20,)``; names in ``scara._generated.PI_NAMES``.
+
+        Returns
+        -------
+        (20,) ndarray
+            ``pi``, SI units.
+        """
         return _g.dynamic_parameters_v(self._P)
 
     def base_parameters(self):
-        """The identifiable (base) parameters, ``(8,)``; definitions in ``scara._generated.BASE_NAMES``."""
+        """The identifiable (base) parameters, ``(8,)``; definitions in ``scara._generated.BASE_NAMES``.
+
+        Returns
+        -------
+        (8,) ndarray
+            The base parameters, SI units.
+        """
         return _g.base_parameters_v(self._P)
 
     # ----------------------------------------------------------------- manipulability
@@ -337,6 +419,11 @@ class Scara:
             Planar position (m = 2), position (m = 3), or position and yaw (m = 4).
         q : array_like, shape (..., 4)
             Joint positions (rad, rad, m, rad).
+
+        Returns
+        -------
+        ndarray
+            ``(..., m, 4)``, ``m`` the task's size.
 
         Raises
         ------
@@ -358,6 +445,11 @@ class Scara:
             Joint positions (rad, rad, m, rad).
         task : {"xy", "xyz", "xyzphi"}
             Rows of the Jacobian: planar position, position, or position and yaw.
+
+        Returns
+        -------
+        ndarray or float
+            ``w``, ``(...)``.
         """
         J = self.task_jacobian(q, task)
         return np.sqrt(np.clip(np.linalg.det(J @ np.swapaxes(J, -1, -2)), 0.0, None))
@@ -371,6 +463,11 @@ class Scara:
             Joint positions (rad, rad, m, rad).
         task : {"xy", "xyz", "xyzphi"}
             Rows of the Jacobian: planar position, position, or position and yaw.
+
+        Returns
+        -------
+        ndarray or float
+            The ratio in [0, 1], ``(...)``.
         """
         s = np.linalg.svd(self.task_jacobian(q, task), compute_uv=False)
         return s[..., -1] / s[..., 0]

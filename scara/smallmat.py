@@ -21,6 +21,20 @@ def solve_spd4(A, b, x):
     """Solve ``A x = b`` for a symmetric positive-definite ``A`` (4, 4) by Cholesky, into ``x`` (4,).
 
     Returns ``False`` (and leaves ``x`` undefined) if ``A`` is not positive definite.
+
+    Parameters
+    ----------
+    A : (4, 4) ndarray
+        Symmetric positive-definite matrix (only its lower triangle is read).
+    b : (4,) ndarray
+        Right-hand side.
+    x : (4,) ndarray
+        Output: the solution, written in place.
+
+    Returns
+    -------
+    bool
+        True when ``A`` is positive definite and ``x`` holds the solution.
     """
     L00 = A[0, 0]
     if not L00 > 0.0:
@@ -60,6 +74,20 @@ def solve_spd3(A, b, x):
     """Solve ``A x = b`` for a symmetric positive-definite ``A`` (3, 3) by Cholesky, into ``x`` (3,).
 
     Returns ``False`` if ``A`` is not positive definite.
+
+    Parameters
+    ----------
+    A : (3, 3) ndarray
+        Symmetric positive-definite matrix (only its lower triangle is read).
+    b : (3,) ndarray
+        Right-hand side.
+    x : (3,) ndarray
+        Output: the solution, written in place.
+
+    Returns
+    -------
+    bool
+        True when ``A`` is positive definite and ``x`` holds the solution.
     """
     L00 = A[0, 0]
     if not L00 > 0.0:

@@ -75,6 +75,11 @@ def report_points(advances=None):
     advances : dict {int: float}, optional
         Replace the advance (percent, in ``[0, 100)``) of the given via points, by point index
         (3, 4, 6 or 8); another index is an error.
+
+    Returns
+    -------
+    list of PathPoint
+        The points of Table 1, in order.
     """
     advances = _advances(advances)
     rows = []
@@ -90,6 +95,11 @@ def report_segments(accel=0.25, decel=0.25):
     ----------
     accel, decel : float or sequence of 9 floats
         Acceleration and deceleration fractions of every segment (or of each).
+
+    Returns
+    -------
+    list of PathSegment
+        The segments of Tables 2-3, in order.
 
     Raises
     ------

@@ -50,6 +50,11 @@ def show(value, limit=120):
         Any object.
     limit : int
         Longest text returned, characters.
+
+    Returns
+    -------
+    str
+        The text, at most ``limit`` characters.
     """
     try:
         text = repr(value)
@@ -255,6 +260,11 @@ def choice(value, name, options):
     options : iterable
         The accepted values.
 
+    Returns
+    -------
+    object
+        The member of ``options`` equal to ``value`` (of the same type).
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -281,6 +291,11 @@ def int_index(value, name, low=None, high=None):
     low, high : int, optional
         Inclusive bounds.
 
+    Returns
+    -------
+    int
+        ``value`` as a Python int.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -305,6 +320,11 @@ def flag(value, name):
         The argument as given.
     name : str
         Its name, for the error message.
+
+    Returns
+    -------
+    bool
+        ``value`` as a Python bool.
 
     Raises
     ------

@@ -107,6 +107,11 @@ def initial_estimate(model=None, parameters="base"):
     parameters : {"base", "full"}
         ``"base"``: the 8 identifiable base parameters (``scara._generated.BASE_NAMES``); ``"full"``: the
         report's 20 of Eq. 23 (``scara._generated.PI_NAMES``). Default ``"base"``.
+
+    Returns
+    -------
+    (n,) ndarray
+        The parameter vector (``n`` = 8 base or 20 full parameters, SI units).
     """
     _, P = check_model(model)
     n = _n_parameters(parameters)
@@ -136,6 +141,11 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
         Initial estimate (default :func:`initial_estimate` of ``model``).
 
     The result's ``extras`` hold ``pi_hat`` (N, n).
+
+    Returns
+    -------
+    scara.control.law.Controller
+        The law, its gains and model arrays and its state (``pi_hat``).
 
     Raises
     ------
@@ -187,7 +197,31 @@ def _apply(dt, Y, gains, sigma, state, tau):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,)."""
+    """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
     Y = work[12:12 + 4 * n].reshape((4, n))
@@ -198,7 +232,31 @@ def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,)."""
+    """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
     Y = work[12:12 + 4 * n].reshape((4, n))
@@ -232,6 +290,11 @@ def excitation(reference, dt, model=None, parameters="base"):
         Geometry and gear ratios of the regressor (SI units); default ``ScaraParameters()``.
     parameters : {"base", "full"}
         The 8 base parameters or the report's 20 (Eq. 23), as in :func:`controller`. Default ``"base"``.
+
+    Returns
+    -------
+    (n,) ndarray
+        Eigenvalues in ascending order (units of ``Y^T Y`` times s).
     """
     _, P = check_model(model)
     _n_parameters(parameters)

@@ -53,7 +53,31 @@ class Gains(JointPD):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def computed_torque_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = B (qdd_d + KD ed + KP e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``)."""
+    """``tau = B (qdd_d + KD ed + KP e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     B = work[0:16].reshape((4, 4))
     C = work[16:32].reshape((4, 4))
     g = work[32:36]
@@ -72,6 +96,11 @@ def closed_loop_poles(gains=None):
     ----------
     gains : Gains, optional
         Default :class:`Gains`.
+
+    Returns
+    -------
+    (4, 2) complex ndarray
+        The two poles of each joint, rad/s.
     """
     g = (gains or Gains()).as_array()
     return np.array([np.roots([1.0, g[4 + i], g[i]]) for i in range(4)])

@@ -92,7 +92,13 @@ class PositionLoopGains:
     k_I: object = 2.4e-3
 
     def as_array(self):
-        """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated."""
+        """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated.
+
+        Returns
+        -------
+        (20,) ndarray
+            ``[M_d, K_D, K_P, k_F, k_I]``, 4 entries each.
+        """
         name = type(self).__name__
         inner = [axis_gains(n, getattr(self, n), owner=name) for n in _INNER]
         outer = [axis_gains(n, getattr(self, n), strict=False, owner=name) for n in ("k_F", "k_I")]
@@ -117,7 +123,13 @@ class VelocityLoopGains:
     K_F: object = 2e-4
 
     def as_array(self):
-        """Flat gains ``[M_d, K_D, K_P, K_F]`` (4 each, 16), validated."""
+        """Flat gains ``[M_d, K_D, K_P, K_F]`` (4 each, 16), validated.
+
+        Returns
+        -------
+        (16,) ndarray
+            ``[M_d, K_D, K_P, K_F]``, 4 entries each.
+        """
         name = type(self).__name__
         return np.concatenate([axis_gains(n, getattr(self, n), owner=name) for n in (*_INNER, "K_F")])
 
@@ -128,6 +140,29 @@ def position_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
 
     ``gains = [M_d, K_D, K_P, k_F, k_I (4 each), f_d (3)]``; ``state = [started, x_I (4)]`` with
     ``x_F = x_I + k_F (f_d - f_e)`` and ``x_I`` the integral part, starting at the measured pose.
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
     """
     x, xd = task_state(q, qd, model, work)
     a = work[CORE_WORK : CORE_WORK + 4]
@@ -149,6 +184,29 @@ def velocity_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Force control with inner velocity loop and ``C_F = K_F`` (signature ``LAW_SIG``).
 
     ``gains = [M_d, K_D, K_P, K_F (4 each), f_d (3)]``, no state.
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
     """
     _, xd = task_state(q, qd, model, work)
     a = work[CORE_WORK : CORE_WORK + 4]
@@ -268,6 +326,11 @@ def closed_loop(loop="position", gains=None, plane=None):
     loop : {"position", "velocity"}
     gains : PositionLoopGains or VelocityLoopGains, optional
     plane : scara.sim.contact.Plane, optional
+
+    Returns
+    -------
+    control.TransferFunction
+        ``f_e / f_d`` along the plane's normal.
     """
     import control
 
@@ -283,6 +346,11 @@ def closed_loop_poles(loop="position", gains=None, plane=None):
     loop : {"position", "velocity"}
     gains : PositionLoopGains or VelocityLoopGains, optional
     plane : scara.sim.contact.Plane, optional
+
+    Returns
+    -------
+    complex ndarray
+        The poles of :func:`closed_loop`, rad/s.
     """
     return np.sort_complex(np.asarray(closed_loop(loop, gains, plane).poles()))
 
@@ -342,6 +410,11 @@ def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     M_d, K_D, K_P : float, optional
         Inner gains along the normal (default :class:`VelocityLoopGains`).
 
+    Returns
+    -------
+    float
+        ``K_F``, m/N.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -374,6 +447,11 @@ def payload_force_error(payload, gains=None, model=None):
         kg.
     gains : VelocityLoopGains, optional
     model : ScaraParameters, optional
+
+    Returns
+    -------
+    float
+        The steady-state force error, N.
     """
     from ..robot import Scara
 
@@ -399,6 +477,11 @@ def predicted_force(t, loop="position", gains=None, plane=None, f_d=40.0):
     plane : scara.sim.contact.Plane, optional
     f_d : float
         Size of the step, N.
+
+    Returns
+    -------
+    (N,) ndarray
+        The predicted contact force along the normal at the times ``t``, N.
     """
     import control
 

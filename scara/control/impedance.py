@@ -61,13 +61,43 @@ class Gains:
     K_P: object = 1000.0
 
     def as_array(self):
-        """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated."""
+        """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated.
+
+        Returns
+        -------
+        (12,) ndarray
+            ``[M_d, K_D, K_P]``, 4 entries each.
+        """
         return np.concatenate([axis_gains(n, getattr(self, n)) for n in ("M_d", "K_D", "K_P")])
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def impedance_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``)."""
+    """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     x, xd = task_state(q, qd, model, work)
     a = work[CORE_WORK : CORE_WORK + 4]
     for i in range(4):
@@ -111,6 +141,11 @@ def normal_axis(plane):
     Parameters
     ----------
     plane : scara.sim.contact.Plane
+
+    Returns
+    -------
+    int
+        0, 1 or 2: the task axis along the plane's normal.
 
     Raises
     ------
@@ -195,6 +230,11 @@ def closed_loop_energy(gains, x_d, x, xd, plane=None):
         End-effector pose and rate.
     plane : Plane, optional
         The contact (None: free space).
+
+    Returns
+    -------
+    (N,) ndarray
+        Stored energy at each sample, J.
     """
     g = (gains or Gains()).as_array()
     x = np.asarray(x, dtype=float)
@@ -218,6 +258,11 @@ def predicted_contact_force(t, gains=None, plane=None, depth=0.01):
     plane : scara.sim.contact.Plane, optional
     depth : float
         Depth of the reference inside the plane, m.
+
+    Returns
+    -------
+    (N,) ndarray
+        The predicted contact force at the times ``t``, N.
     """
     import control
 

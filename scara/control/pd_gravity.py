@@ -53,7 +53,31 @@ class Gains(JointPD):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def pd_gravity_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = KP e + KD ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``)."""
+    """``tau = KP e + KD ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     g = work[0:4]
     _c.gravity(q, model, g)
     for i in range(4):
@@ -69,6 +93,11 @@ def joint_poles(B_diag, gains=None):
         Diagonal of the inertia matrix at the configuration of interest (kg m^2, kg).
     gains : Gains, optional
         Default :class:`Gains`.
+
+    Returns
+    -------
+    (4, 2) complex ndarray
+        The two poles of each joint, rad/s.
 
     Raises
     ------

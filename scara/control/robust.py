@@ -90,6 +90,11 @@ def lyapunov(gains=None):
     gains : Gains, optional
         Its ``KP`` (1/s^2), ``KD`` (1/s) build ``H`` and its ``P`` is the right-hand side; default
         ``Gains()``.
+
+    Returns
+    -------
+    H, P, Q : (8, 8) ndarray
+        The error dynamics' matrix, the chosen ``P`` and the Lyapunov solution ``Q``.
     """
     gains = Gains() if gains is None else gains
     H = np.zeros((8, 8))
@@ -111,6 +116,11 @@ def controller(gains=None, model=None):
     model : ScaraParameters, optional
         What the controller believes (default: the robot without payload); only the diagonals of its
         ``B`` and ``C`` and its ``g`` are used.
+
+    Returns
+    -------
+    scara.control.law.Controller
+        The law with its gains and model arrays.
     """
     gains = check_gains(gains, Gains)
     _, P = check_model(model)
@@ -126,7 +136,31 @@ def controller(gains=None, model=None):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def robust_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Approximate (diagonal) inverse dynamics with the unit-vector term; see the module docstring."""
+    """Approximate (diagonal) inverse dynamics with the unit-vector term; see the module docstring.
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     B = work[0:16].reshape((4, 4))
     C = work[16:32].reshape((4, 4))
     g = work[32:36]
@@ -225,6 +259,11 @@ def eta_norm(q, qd, tau, plant, model=None):
         The true robot (payload included).
     model : ScaraParameters, optional
         The law's model (default: the robot without payload).
+
+    Returns
+    -------
+    (N,) ndarray
+        ``||eta||`` at each sample, rad/s^2 and m/s^2 mixed.
     """
     _, Pm = check_model(model)
     Pt = np.asarray(plant.as_array())

@@ -37,7 +37,22 @@ _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 @_jit
 def task_state(q, qd, model, work):
-    """End-effector ``x`` and ``xd`` (views into ``work``, 4 each) of a state, with the believed kinematics."""
+    """End-effector ``x`` and ``xd`` (views into ``work``, 4 each) of a state, with the believed kinematics.
+
+    Parameters
+    ----------
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    work : (W,) ndarray
+        The law's scratch space (the slices used are fixed by this module).
+
+    Returns
+    -------
+    x, xd : (4,) ndarray
+        Views into ``work``: end-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    """
     T = work[64:80].reshape((4, 4))
     JA = work[32:48].reshape((4, 4))
     x = work[136:140]
@@ -58,7 +73,20 @@ def task_state(q, qd, model, work):
 
 @_jit
 def contact_wrench_A(h, i):
-    """Component ``i`` of the task-space wrench the end-effector exerts, ``h_A = [f_e, mu_e,z]`` (``h_e = -h``)."""
+    """Component ``i`` of the task-space wrench the end-effector exerts, ``h_A = [f_e, mu_e,z]`` (``h_e = -h``).
+
+    Parameters
+    ----------
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    i : int
+        Component, 0..3 (``f_x, f_y, f_z, mu_z``).
+
+    Returns
+    -------
+    float
+        ``h_A[i]``, N (N m for ``i = 3``).
+    """
     return -h[5] if i == 3 else -h[i]
 
 
@@ -67,6 +95,26 @@ def task_space_torque(q, qd, a, h, model, work, tau):
     """Joint torques realising the task acceleration ``a`` (4,), into ``tau`` (4,).
 
     Returns False (``tau`` set to NaN) if the analytic Jacobian is singular at ``q``.
+
+    Parameters
+    ----------
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    a : (4,) ndarray
+        Task acceleration ``[x, y, z, phi]''``, m/s^2 and rad/s^2.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    work : (W,) ndarray
+        The law's scratch space (the slices used are fixed by this module).
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+
+    Returns
+    -------
+    bool
+        False when the analytic Jacobian is singular at ``q`` (``tau`` then NaN), else True.
     """
     B = work[0:16].reshape((4, 4))
     C = work[16:32].reshape((4, 4))

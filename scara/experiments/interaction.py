@@ -44,6 +44,11 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
         Stiffness, N/m.
     D_e : float, optional
         Damping, N s/m.
+
+    Returns
+    -------
+    scara.sim.contact.Plane
+        The plane.
     """
     d = Plane()
     return Plane(
@@ -61,6 +66,11 @@ def contact_plant(plane, payload=0.0):
     plane : scara.sim.contact.Plane
     payload : float
         Mass at the tip the controllers do not know, kg.
+
+    Returns
+    -------
+    scara.sim.Plant
+        The plant with the plane as its environment.
     """
     return Plant(payload=payload, environment=plane_environment, environment_params=plane.as_array())
 
@@ -74,6 +84,11 @@ def surface_start(ref, plane, robot=None):
         Reference rows (:func:`scara.sim.joint_reference`).
     plane : scara.sim.contact.Plane
     robot : Scara, optional
+
+    Returns
+    -------
+    (4,) ndarray
+        Joint positions, rad and m.
     """
     robot = Scara() if robot is None else robot
     x0 = np.array(ref[0, 12:16], dtype=float)
@@ -93,6 +108,11 @@ def joint_rates(q, xd, robot=None):
     xd : 4 floats
         ``[xd, yd, zd, phid]``, m/s and rad/s.
     robot : Scara, optional
+
+    Returns
+    -------
+    (4,) ndarray
+        Joint velocities, rad/s and m/s.
     """
     robot = Scara() if robot is None else robot
     return np.linalg.solve(robot.analytic_jacobian(np.asarray(q, dtype=float)), np.asarray(xd, dtype=float))
@@ -107,6 +127,11 @@ def hold_reference(x_d, dt=1e-3, duration=5.0):
         The pose ``[x, y, z, phi]`` held, m and rad.
     dt, duration : float
         Sample period and length, s.
+
+    Returns
+    -------
+    t, ref : ndarray
+        Times (N,), s, and reference rows (N, 24) holding ``x_d``.
 
     Raises
     ------
@@ -135,6 +160,11 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     plane : scara.sim.contact.Plane
     dt, duration : float
         Sample period and length, s.
+
+    Returns
+    -------
+    t, ref : ndarray
+        Times (N,), s, and reference rows (N, 24).
     """
     t, ref = joint_reference(dt=dt, duration=duration)
     n = np.asarray(plane.normal)
@@ -153,6 +183,11 @@ def contact_force(result):
     Parameters
     ----------
     result : SimResult
+
+    Returns
+    -------
+    (N, 3) ndarray
+        The force on the environment, N.
     """
     return -np.asarray(result.h)[:, :3]
 
@@ -385,6 +420,11 @@ class TipDrag:
         target : 2 or 3 floats
             ``(x, y)`` (at the rest height) or ``(x, y, z)``, m.
 
+        Returns
+        -------
+        (3,) ndarray
+            The hand's point, m, its horizontal distance within :attr:`REACH`.
+
         Raises
         ------
         scara.errors.ScaraValueError
@@ -411,6 +451,11 @@ class TipDrag:
             The hand's point (m, :meth:`clip`); None releases the tip.
         duration : float, optional
             Length of this chunk, s (default :attr:`chunk`).
+
+        Returns
+        -------
+        scara.sim.SimResult
+            The chunk's run, times continuing from :attr:`t`.
         """
         if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
             reference = hold_reference(self.rest, self.dt, float(duration))

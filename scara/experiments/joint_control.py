@@ -122,6 +122,11 @@ def tracking_error_norm(result):
         A run that followed the report's joint path (:func:`scara.sim.joint_reference`) from ``t = 0``,
         e.g. of :func:`robust_control` or :func:`adaptive_control`; the reference is rebuilt at its
         ``result.dt`` (s) up to ``result.t[-1]`` (s) and compared with ``result.q``, ``result.qd``.
+
+    Returns
+    -------
+    (N,) ndarray
+        ``||xi||`` at each sample (mixed rad, m, rad/s, m/s).
     """
     _, ref = joint_reference(result.dt, float(result.t[-1]))
     n = len(result.t)
@@ -254,6 +259,11 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
         Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``KP``
         (1/s^2), ``KD`` (1/s), ``P``; omitted or ``None``, the default of
         :class:`scara.control.robust.Gains`. Any other keyword is refused.
+
+    Returns
+    -------
+    list of dict
+        One row per ``rho``, with the keys of :func:`robust_epsilon_sweep`'s rows and ``rho``.
     """
     return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, gains, "rho")
 

@@ -137,6 +137,11 @@ def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
     goal_spread, goal_height : float, optional
         The goal's spread (m) and depth (J); defaults :class:`Goal`'s.
 
+    Returns
+    -------
+    scara.potentials.Field
+        The field.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -355,6 +360,11 @@ def energy_drift(result):
     result : SimResult
         From :func:`potential_field` (its ``extras["energy"]`` and ``extras["kinetic"]``).
 
+    Returns
+    -------
+    float
+        ``max|E - E0| / max T``, dimensionless.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -375,6 +385,11 @@ def obstacle_clearance(result):
     result : SimResult
         From :func:`potential_field` (its ``extras["obstacle_distance"]``, (N, n_obstacles), m: the
         horizontal distance of the end-effector to each obstacle's centre at every sample).
+
+    Returns
+    -------
+    (n_obstacles,) ndarray
+        Smallest distance to each obstacle's centre, m.
     """
     return result.extras["obstacle_distance"].min(axis=0)
 
@@ -562,6 +577,11 @@ class Chase:
             replaces the previous goal, with the spread, height and obstacles given at construction.
         duration : float
             Length of the piece, s; at least one step ``dt`` is taken.
+
+        Returns
+        -------
+        (n, 4) ndarray
+            End-effector ``[x, y, z, phi]`` at each step of the chunk, m and rad.
         """
         self.field = self._field(goal)
         n = max(1, int(round(float(duration) / self.dt)))

@@ -33,6 +33,11 @@ class Line:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (zero).
         """
         sigma = np.asarray(sigma, dtype=float)[..., None]
         p = self.p0 + sigma * self.direction
@@ -81,6 +86,11 @@ class Circle:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (1/m).
         """
         theta = np.asarray(sigma, dtype=float)[..., None] / self.radius
         c, s = np.cos(theta), np.sin(theta)
@@ -166,6 +176,11 @@ class SplinePiece:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        ndarray
+            The spline parameter ``u``, the shape of ``sigma``.
         """
         sigma = np.clip(np.asarray(sigma, dtype=float), 0.0, self.length)
         k = np.clip(np.searchsorted(self._s, sigma, side="right") - 1, 0, len(self._s) - 2)
@@ -187,6 +202,11 @@ class SplinePiece:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (1/m).
         """
         u = self.parameter(sigma)
         d1, d2 = self.d1(u), self.d2(u)
@@ -204,6 +224,11 @@ def spline_runs(kinds):
     ----------
     kinds : sequence of str
         The segments' kinds in order (``"spline"`` for a spline segment).
+
+    Returns
+    -------
+    list of (int, int)
+        ``(first, last)`` segment indices of each run, inclusive.
     """
     runs, start = [], None
     for j, kind in enumerate(list(kinds) + [None]):
@@ -226,6 +251,11 @@ def spline_through(points, parameter=None):
         Points to pass through, m.
     parameter : array_like, shape (n,), optional
         The spline parameter at each point (default: cumulative chord length, m).
+
+    Returns
+    -------
+    spline, u : scipy.interpolate.CubicSpline, ndarray
+        The spline and its knots' parameters (n,).
 
     Raises
     ------

@@ -180,6 +180,11 @@ def check_reach(reach, name="reach"):
     name : str
         The argument's name in the error message.
 
+    Returns
+    -------
+    (float, float)
+        ``(r_min, r_max)``, m.
+
     Raises
     ------
     scara.errors.ScaraValueError
@@ -433,6 +438,11 @@ class Trajectory:
         ----------
         t : float
             Time, s.
+
+        Returns
+        -------
+        int
+            The segment index.
         """
         return int(np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.segments) - 1))
 

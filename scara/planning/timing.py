@@ -88,7 +88,13 @@ class Trapezoid:
         return self.peak_speed / (self.decel * self.duration)
 
     def phase_times(self):
-        """``(t_a, t_d)``: the end of the acceleration ramp and the start of the deceleration ramp, s."""
+        """``(t_a, t_d)``: the end of the acceleration ramp and the start of the deceleration ramp, s.
+
+        Returns
+        -------
+        (float, float)
+            ``(t_a, t_d)``, s.
+        """
         return self.start + self.accel * self.duration, self.end - self.decel * self.duration
 
     def evaluate(self, t):

@@ -45,6 +45,20 @@ def plane_environment(t, q, qd, x, xd, params, h):
     """Wrench of a compliant plane on the end-effector (signature :data:`~scara.sim.environment.ENV_SIG`).
 
     ``params = [p0_x, p0_y, p0_z, n_x, n_y, n_z, K_e, D_e]`` (m, unit vector, N/m, N s/m).
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    x, xd : (4,) ndarray
+        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    params : (P,) ndarray
+        The environment's parameters (layout defined by its module).
+    h : (6,) ndarray
+        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
+        written in place.
     """
     delta = 0.0
     rate = 0.0
@@ -67,6 +81,20 @@ def point_spring(t, q, qd, x, xd, params, h):
 
     ``params = [p_x, p_y, p_z, K_s, f_max]``: the force on the end-effector is ``K_s (p - x)`` (N), its
     magnitude capped at ``f_max``; ``K_s = 0`` releases it. A hand dragging the tip through a rubber band.
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    x, xd : (4,) ndarray
+        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    params : (P,) ndarray
+        The environment's parameters (layout defined by its module).
+    h : (6,) ndarray
+        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
+        written in place.
     """
     f0 = params[3] * (params[0] - x[0])
     f1 = params[3] * (params[1] - x[1])
@@ -144,7 +172,13 @@ class Plane:
         object.__setattr__(self, "normal", tuple(float(v) for v in n))
 
     def as_array(self):
-        """Flat parameters ``[p0 (3), n (3), K_e, D_e]`` (8,) for :func:`plane_environment`."""
+        """Flat parameters ``[p0 (3), n (3), K_e, D_e]`` (8,) for :func:`plane_environment`.
+
+        Returns
+        -------
+        (8,) ndarray
+            ``[p0 (3), n (3), K_e, D_e]``.
+        """
         return np.array([*self.point, *self.normal, self.stiffness, self.damping])
 
     def penetration(self, p):
@@ -154,6 +188,11 @@ class Plane:
         ----------
         p : (..., >= 3) array
             Points (extra columns such as ``phi`` are ignored), m.
+
+        Returns
+        -------
+        ndarray
+            Depth in the material, m, the points' leading shape.
         """
         p = np.asarray(p, dtype=float)[..., :3]
         return (np.asarray(self.point) - p) @ np.asarray(self.normal)
@@ -165,6 +204,11 @@ class Plane:
         ----------
         p : (..., >= 3) array
             Points, m.
+
+        Returns
+        -------
+        ndarray
+            Height above the surface, m, the points' leading shape.
         """
         return -self.penetration(p)
 
@@ -220,6 +264,11 @@ def plane_force(plane, x, xd):
     plane : Plane
     x, xd : (..., >= 3) arrays
         End-effector positions (m) and velocities (m/s).
+
+    Returns
+    -------
+    ndarray
+        ``f_e``, ``(..., 3)``, N.
     """
     x = np.asarray(x, dtype=float)[..., :3]
     xd = np.asarray(xd, dtype=float)[..., :3]

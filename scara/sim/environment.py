@@ -36,7 +36,22 @@ ENV_SIG = types.void(types.float64, _vec, _vec, _vec, _vec, _vec, _vec)
 
 @njit(ENV_SIG, cache=_numba_cache.ENABLED)
 def no_environment(t, q, qd, x, xd, params, h):
-    """Free space: the wrench is zero."""
+    """Free space: the wrench is zero.
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    x, xd : (4,) ndarray
+        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    params : (P,) ndarray
+        The environment's parameters (layout defined by its module).
+    h : (6,) ndarray
+        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
+        written in place.
+    """
     for i in range(6):
         h[i] = 0.0
 
@@ -50,6 +65,11 @@ def accepts_signature(function, signature):
         Candidate law or environment.
     signature : numba signature
         E.g. :data:`ENV_SIG` or :data:`scara.control.law.LAW_SIG`.
+
+    Returns
+    -------
+    bool
+        True when ``function`` has a compiled specialisation for ``signature``.
     """
     signatures = getattr(function, "signatures", None)
     if not signatures:

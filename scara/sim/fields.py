@@ -26,7 +26,22 @@ __all__ = ["potential_environment", "environment_params", "field_plant"]
 
 @njit(ENV_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def potential_environment(t, q, qd, x, xd, params, h):
-    """``h = [-grad U(x, y) - D (xd, yd), 0, 0, 0, 0]`` with ``params = [D, *field]`` (signature ``ENV_SIG``)."""
+    """``h = [-grad U(x, y) - D (xd, yd), 0, 0, 0, 0]`` with ``params = [D, *field]`` (signature ``ENV_SIG``).
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    x, xd : (4,) ndarray
+        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    params : (P,) ndarray
+        The environment's parameters (layout defined by its module).
+    h : (6,) ndarray
+        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
+        written in place.
+    """
     gx, gy = field_gradient(x[0], x[1], params[1:])
     h[0] = -gx - params[0] * xd[0]
     h[1] = -gy - params[0] * xd[1]
@@ -42,6 +57,11 @@ def environment_params(fld, damping=0.0):
     fld : scara.potentials.Field
     damping : float
         ``D``, N s/m (>= 0).
+
+    Returns
+    -------
+    (2 + 4 n,) ndarray
+        ``[D, *fld.as_array()]``.
 
     Raises
     ------
@@ -72,6 +92,11 @@ def field_plant(fld, damping=0.0, **plant_args):
         Keywords of :class:`Plant` (``params``, ``payload`` in kg, ``viscous``, ``coulomb``,
         ``coulomb_speed``, ``torque_limit``), with ``Plant``'s defaults; not ``environment`` or
         ``environment_params``, which this function sets.
+
+    Returns
+    -------
+    scara.sim.Plant
+        The plant with the field as its environment.
     """
     return Plant(environment=potential_environment, environment_params=environment_params(fld, damping),
                  **plant_args)

@@ -49,6 +49,11 @@ def position_error(result):
     result : SimResult
         A run; its task error ``result.e = x_d - x`` (N, 4) gives ``p_d - p`` in its first three columns
         (x, y, z in m).
+
+    Returns
+    -------
+    (N,) ndarray
+        ``|p_d - p|`` at each sample, m.
     """
     return np.linalg.norm(np.asarray(result.e)[:, :3], axis=1)
 
@@ -88,6 +93,11 @@ def torque_rms(result, settle=0.0):
         A run; its applied torques ``result.tau`` (N, 4) (N m, N for joint 3) are used.
     settle : float
         Samples before ``t[0] + settle`` (s) are left out, >= 0. Default 0: the whole run.
+
+    Returns
+    -------
+    (4,) ndarray
+        RMS torque of each joint, N m (N for joint 3).
     """
     mask = _after(result, settle)
     return np.sqrt(np.mean(np.asarray(result.tau)[mask] ** 2, axis=0))
@@ -103,6 +113,11 @@ def torque_total_variation(result, settle=0.0):
     settle : float
         Samples before ``t[0] + settle`` (s) are left out, >= 0; ``T`` is the duration of the samples
         kept. Default 0: the whole run.
+
+    Returns
+    -------
+    (4,) ndarray
+        Total variation per second of each joint, N m/s (N/s for joint 3).
 
     Raises
     ------

@@ -21,7 +21,21 @@ _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 @_jit
 def pose_into(q, qd, P, T, J, x, xd):
-    """End-effector ``x = [x, y, z, phi]`` and ``xd`` (4,) of a state, with ``T`` (4, 4), ``J`` (6, 4) work."""
+    """End-effector ``x = [x, y, z, phi]`` and ``xd`` (4,) of a state, with ``T`` (4, 4), ``J`` (6, 4) work.
+
+    Parameters
+    ----------
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    P : (27,) ndarray
+        Robot parameters, :meth:`scara.ScaraParameters.as_array`.
+    T : (4, 4) ndarray
+        Work: the end-effector pose.
+    J : (6, 4) ndarray
+        Work: the geometric Jacobian (left set on return).
+    x, xd : (4,) ndarray
+        Output: end-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    """
     _c.fkine(q, P, T)
     _c.jacobian(q, P, J)
     x[0] = T[0, 3]
@@ -38,14 +52,60 @@ def pose_into(q, qd, P, T, J, x, xd):
 
 @_jit
 def wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h):
-    """The environment's wrench ``h`` (6,) at a state (also leaves ``J`` (6, 4) and ``x``, ``xd`` set)."""
+    """The environment's wrench ``h`` (6,) at a state (also leaves ``J`` (6, 4) and ``x``, ``xd`` set).
+
+    Parameters
+    ----------
+    env : numba function
+        The environment, compiled with :data:`scara.sim.environment.ENV_SIG`.
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    P : (27,) ndarray
+        Robot parameters, :meth:`scara.ScaraParameters.as_array`.
+    env_params : (P,) ndarray
+        The environment's parameters.
+    T : (4, 4) ndarray
+        Work: the end-effector pose.
+    J : (6, 4) ndarray
+        Work: the geometric Jacobian (left set on return).
+    x, xd : (4,) ndarray
+        Output: end-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    h : (6,) ndarray
+        Output: the environment's wrench, base frame ``[f, mu]``, N and N m.
+    """
     pose_into(q, qd, P, T, J, x, xd)
     env(t, q, qd, x, xd, env_params, h)
 
 
 @_jit
 def add_wrench(env, t, q, qd, P, env_params, T, J, x, xd, h, net):
-    """``net += J(q)^T h`` with ``h`` (6,) the environment's wrench at the state (``T``, ``J``, ``x``, ``xd``: work)."""
+    """``net += J(q)^T h`` with ``h`` (6,) the environment's wrench at the state (``T``, ``J``, ``x``, ``xd``: work).
+
+    Parameters
+    ----------
+    env : numba function
+        The environment, compiled with :data:`scara.sim.environment.ENV_SIG`.
+    t : float
+        Time, s.
+    q, qd : (4,) ndarray
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    P : (27,) ndarray
+        Robot parameters, :meth:`scara.ScaraParameters.as_array`.
+    env_params : (P,) ndarray
+        The environment's parameters.
+    T : (4, 4) ndarray
+        Work: the end-effector pose.
+    J : (6, 4) ndarray
+        Work: the geometric Jacobian (left set on return).
+    x, xd : (4,) ndarray
+        Output: end-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
+    h : (6,) ndarray
+        Output: the environment's wrench, base frame ``[f, mu]``, N and N m.
+    net : (4,) ndarray
+        Joint torques (N m, N for joint 3) to which ``J^T h`` is added in place.
+    """
     wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h)
     for j in range(4):
         s = 0.0

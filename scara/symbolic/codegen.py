@@ -74,6 +74,11 @@ def model_functions():
     """The functions to generate: list of ``(name, doc, arguments, expression)``.
 
     ``arguments`` names the state vectors (each a tuple of symbols) before ``P``.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, doc, arguments, expression)`` of each function.
     """
     m = dynamics.model()
     base = regressor.base_parameters()
@@ -147,7 +152,13 @@ def _function_source(name, doc, arguments, expr, vectorised):
 
 
 def generate():
-    """Source text of :mod:`scara._generated`, str."""
+    """Source text of :mod:`scara._generated`, str.
+
+    Returns
+    -------
+    str
+        The source text.
+    """
     base = regressor.base_parameters()
     parts = [HEADER]
     parts.append(f"PARAMETER_NAMES = {_parameter_names()!r}\n")

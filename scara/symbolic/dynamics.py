@@ -96,6 +96,11 @@ def christoffel_coriolis(B):
     """``C(q, qd)`` from the Christoffel symbols of the first kind of ``B``.
 
     ``c_ij = sum_k c_ijk qd_k``, ``c_ijk = (db_ij/dq_k + db_ik/dq_j - db_jk/dq_i) / 2``.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``C``, (4, 4).
     """
 
     def c(i, j):
@@ -112,7 +117,13 @@ def christoffel_coriolis(B):
 
 
 def gravity_vector():
-    """``g(q) = dU/dq``, ``(4, 1)``."""
+    """``g(q) = dU/dq``, ``(4, 1)``.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``g``, (4, 1).
+    """
     return sp.Matrix([sp.diff(potential_energy(), qi) for qi in q])
 
 
@@ -130,5 +141,11 @@ def model():
 
 
 def joint_kinds():
-    """Joint kinds from the DH table, tuple of ``"revolute"`` / ``"prismatic"``."""
+    """Joint kinds from the DH table, tuple of ``"revolute"`` / ``"prismatic"``.
+
+    Returns
+    -------
+    tuple of str
+        ``"revolute"`` or ``"prismatic"`` per joint.
+    """
     return tuple(row[-1] for row in DH_TABLE)

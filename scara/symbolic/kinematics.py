@@ -21,7 +21,13 @@ DH_TABLE = (
 
 
 def dh_transform(a, alpha, d, theta):
-    """Homogeneous transform of one DH row, ``(4, 4)`` sympy matrix."""
+    """Homogeneous transform of one DH row, ``(4, 4)`` sympy matrix.
+
+    Returns
+    -------
+    sympy.Matrix
+        The transform, (4, 4).
+    """
     ct, st = sp.cos(theta), sp.sin(theta)
     ca, sa = sp.cos(alpha), sp.sin(alpha)
     return sp.Matrix(
@@ -44,7 +50,13 @@ def frame_transforms():
 
 
 def forward_kinematics():
-    """End-effector pose ``T_0^4(q)``, ``(4, 4)``."""
+    """End-effector pose ``T_0^4(q)``, ``(4, 4)``.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``T_0^4``, (4, 4).
+    """
     return frame_transforms()[-1]
 
 
@@ -89,10 +101,22 @@ def analytic_jacobian():
 
 
 def time_derivative(matrix):
-    """Total time derivative of a matrix of ``q`` along ``qd``: ``sum_k d(M)/dq_k qd_k``."""
+    """Total time derivative of a matrix of ``q`` along ``qd``: ``sum_k d(M)/dq_k qd_k``.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``dM/dt``, the shape of ``matrix``.
+    """
     return sp.simplify(sum((sp.diff(matrix, q[k]) * qd[k] for k in range(len(q))), sp.zeros(*matrix.shape)))
 
 
 def analytic_jacobian_dot():
-    """``dJ_A/dt (q, qd)``, ``(4, 4)``."""
+    """``dJ_A/dt (q, qd)``, ``(4, 4)``.
+
+    Returns
+    -------
+    sympy.Matrix
+        ``dJ_A/dt``, (4, 4).
+    """
     return time_derivative(analytic_jacobian())

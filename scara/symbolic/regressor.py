@@ -140,5 +140,11 @@ def base_parameters():
 
 
 def kinematic_constants():
-    """Symbols that the regressor keeps inside ``Y``: ``a1, a2, g0, k_r1..k_r4``."""
+    """Symbols that the regressor keeps inside ``Y``: ``a1, a2, g0, k_r1..k_r4``.
+
+    Returns
+    -------
+    tuple of sympy.Symbol
+        ``a1, a2, g0, k_r1..k_r4``.
+    """
     return (a1, a2, g0, *k_r)

@@ -35,6 +35,11 @@ def drag_animation(record, rest, fps=20, figsize=None):
         The rest pose held by the impedance, m and rad.
     fps : int
     figsize : (float, float), optional
+
+    Returns
+    -------
+    IPython.display.HTML
+        A ``<video>`` tag with the video inline.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
@@ -234,6 +239,11 @@ def drag_live(interval=0.04, max_force=300.0):
         Period of the simulation timer, s.
     max_force : float
         Cap of the band's force, N.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        The live figure's widget.
     """
     fig = TipDragFigure(interval, max_force)
     fig.widget.drag_figure = fig

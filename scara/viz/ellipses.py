@@ -94,6 +94,11 @@ def surface_3d(centre, axes, semi_axes, scale=1.0, clip=0.15, n=13):
         As in :func:`outline_2d`.
     n : int
         Grid size.
+
+    Returns
+    -------
+    X, Y, Z : (n, n) ndarray
+        The surface's grids, m.
     """
     c, U, s = np.asarray(centre, float), np.asarray(axes, float), np.asarray(semi_axes, float)
     finite = np.isfinite(s)
@@ -133,6 +138,11 @@ def draw_top_ellipses(ax, ells, k, scales, clip, n=73):
     """Draw the planar ellipses of pose ``k``; artists by kind.
 
     Line gids: ``"<kind>"``, ``"<kind>-axes"``, ``"<kind>-unbounded"``.
+
+    Returns
+    -------
+    dict
+        Kind -> the artists drawn for it.
     """
     arts = {}
     for kind, e in ells.items():
@@ -161,7 +171,13 @@ def update_top_ellipses(arts, ells, k, scales, clip, n=73):
 
 
 def draw_3d_ellipsoids(ax, ells, k, scales, clip, n=13):
-    """Draw the ellipsoids of pose ``k`` as wireframes plus their principal axes; returns the artists."""
+    """Draw the ellipsoids of pose ``k`` as wireframes plus their principal axes; returns the artists.
+
+    Returns
+    -------
+    list
+        The artists drawn.
+    """
     arts = []
     for kind, e in ells.items():
         idx = (k,) if e.centre.ndim > 1 else ()

@@ -23,6 +23,11 @@ def entry_latex(label):
     ----------
     label : str
         A letter and the entry's indices, e.g. ``"b11"``.
+
+    Returns
+    -------
+    str
+        The LaTeX label.
     """
     name, index = label[0], label[1:]
     return f"{name}_{{{index}}}"

@@ -32,6 +32,11 @@ def plot_force_tracking(results, labels=None, f_d=40.0, tlim=None, predictions=N
     predictions : list of (t, f) or None, optional
         One linear prediction per result (dashed, black), or None.
     figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes: each run's force along ``z0`` and the reference.
     """
     import matplotlib.pyplot as plt
 
@@ -60,6 +65,11 @@ def plot_free_directions(results, labels=None, figsize=None):
     results : SimResult or list of SimResult
     labels : list of str, optional
     figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes of ``x(t)`` and ``y(t)``.
     """
     import matplotlib.pyplot as plt
 
@@ -83,6 +93,11 @@ def force_live(duration=3.0):
     ----------
     duration : float
         Simulated time, s.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
     """
     import ipywidgets as widgets
 
@@ -139,6 +154,11 @@ def integral_gain_slider(values=(0.0, 3e-4, 1e-3, 2.4e-3, 5e-3, 1e-2), duration=
         ``k_I``, m/(N s).
     duration : float
         Time shown, s.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.static_slider`.
     """
     from ..control import force
     from ..experiments import interaction as fc

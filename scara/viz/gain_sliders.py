@@ -25,6 +25,11 @@ def gain_slider(kind, description, value, lo, hi, step=None):
         Its range, in the unit of the label (``lo > 0`` on a log scale).
     step : float, optional
         The step of a linear slider.
+
+    Returns
+    -------
+    ipywidgets.FloatLogSlider or ipywidgets.FloatSlider
+        The slider.
     """
     import ipywidgets as widgets
 
@@ -68,6 +73,11 @@ def decimate(t, y):
         Times, s.
     y : (n,) array
         Values.
+
+    Returns
+    -------
+    t, y : ndarray
+        Every k-th sample of each.
     """
     k = max(1, len(t) // style.LIVE_POINTS)
     return t[::k], y[::k]

@@ -35,6 +35,11 @@ def plot_contact_force(result, tlim=None, prediction=None, figsize=None):
     prediction : (t, f) arrays, optional
         A model's force to lay over it (dashed).
     figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes: ``|f_e|`` of each run over time.
     """
     import matplotlib.pyplot as plt
 
@@ -151,6 +156,11 @@ def impedance_live(duration=20.0):
     duration : float
         Simulated time, s (the path's two contacts with the book's plate fall in its first 20 s; the
         last 10 s of the 30 s path are free motion, whose simulation would only delay each repaint).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
     """
     from ..experiments import interaction as fc
     from .widgets import live_figure
@@ -193,6 +203,11 @@ def stiffness_slider(values=(1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 50000.0),
         Stiffnesses ``K_e``, N/m.
     duration : float
         Time shown, s.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.static_slider`.
     """
     from ..control import impedance
     from ..experiments import interaction as fc

@@ -25,12 +25,24 @@ KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
 
 
 def sample_times(traj, n):
-    """``n`` evenly spaced times over ``traj``, from its start to its end, s."""
+    """``n`` evenly spaced times over ``traj``, from its start to its end, s.
+
+    Returns
+    -------
+    (n,) ndarray
+        The times, s.
+    """
     return np.linspace(traj.start, traj.duration, n)
 
 
 def point_label(traj, i):
-    """The label of point ``i`` in the figures: its index and its name if it has one."""
+    """The label of point ``i`` in the figures: its index and its name if it has one.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     name = traj.points[i]["name"]
     return f"{i} {name}" if name else str(i)
 

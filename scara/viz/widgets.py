@@ -42,6 +42,11 @@ def figure_png(fig, dpi=None):
     fig : matplotlib.figure.Figure
     dpi : int, optional
         Resolution of the image, dots per inch (default :data:`scara.viz.style.DPI`).
+
+    Returns
+    -------
+    bytes
+        The PNG image.
     """
     import matplotlib.pyplot as plt
 
