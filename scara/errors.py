@@ -14,6 +14,15 @@ class ScaraValueError(ValueError):
 class UnreachableError(ScaraValueError):
     """A Cartesian point lies outside the SCARA's workspace.
 
+    Parameters
+    ----------
+    point : sequence of float
+        The offending point ``(x, y, z, phi)`` (or ``(x, y)``), m and rad.
+    radius : float
+        Its horizontal distance from the base axis, m.
+    reach : (float, float)
+        The reachable annulus ``(r_min, r_max)``, m.
+
     Attributes
     ----------
     point : tuple of float
@@ -44,6 +53,15 @@ class SingularJacobianError(ScaraValueError):
 
 class SimulationDiverged(ScaraValueError):
     """A simulation diverged (non-finite state, or an error or speed beyond its bound).
+
+    Parameters
+    ----------
+    message : str
+        What diverged, and when.
+    time : float
+        When the divergence was detected, s.
+    result : object
+        The run up to then, or None.
 
     Attributes
     ----------

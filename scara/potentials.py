@@ -387,6 +387,11 @@ def check_reachable(point, reach, name="goal"):
         ``(|a1 - a2|, a1 + a2)``); the bounds are inclusive, within 1e-12 m.
     name : str
         Name of the point quoted in the error message for a malformed point. Default ``"goal"``.
+
+    Raises
+    ------
+    scara.errors.UnreachableError
+        If the point lies outside the annulus.
     """
     x, y = _point(name, point)
     r = math.hypot(x, y)

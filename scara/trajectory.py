@@ -105,6 +105,8 @@ def report_segments(accel=0.25, decel=0.25):
     ------
     scara.errors.ScaraValueError
         If ``decel`` or ``accel`` are not real arrays of their shapes and ranges.
+    PlanningError
+        If ``accel`` or ``decel`` is neither a number nor a sequence of 9 numbers.
     """
     n = len(_TABLE3)
     acc = real_array(accel, "accel")

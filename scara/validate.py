@@ -46,7 +46,7 @@ def show(value, limit=120):
 
     Parameters
     ----------
-    value
+    value : object
         Any object.
     limit : int
         Longest text returned, characters.
@@ -190,8 +190,14 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     shape : tuple, optional
         Required shape: integers are exact lengths, ``None`` any length, and a leading ``...``
         any number of leading axes, e.g. ``(4,)``, ``(None, 4)``, ``(..., 4)``.
-    positive, nonnegative, low, high, allow_bool, unit
-        As for :func:`real_scalar`, applied to every entry.
+    positive, nonnegative : bool
+        Require every entry ``> 0`` or ``>= 0``.
+    low, high : float, optional
+        Inclusive bounds of every entry.
+    allow_bool : bool
+        Take ``True``/``False`` entries as 1/0 (refused by default).
+    unit : str
+        Unit shown in the error message.
     min_size : int, optional
         Minimum number of entries along the first axis.
 
@@ -253,7 +259,7 @@ def choice(value, name, options):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.
@@ -284,7 +290,7 @@ def int_index(value, name, low=None, high=None):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.
@@ -316,7 +322,7 @@ def flag(value, name):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.

@@ -5,7 +5,8 @@ module: functions (compiled ones through their Python source), classes, and the 
 class methods and static methods of those classes. Each docstring is parsed by numpydoc's
 :mod:`numpydoc.docscrape` and checked against the code:
 
-* every parameter of the signature is documented in ``Parameters`` with a type, and nothing is
+* every parameter of the signature is documented in ``Parameters`` with a type (``*args`` and
+  ``**kwargs`` by name and meaning: their types are the receiving call's), and nothing is
   documented there that the signature lacks; a class documents its constructor's parameters (a
   dataclass its fields, in ``Parameters`` or ``Attributes``);
 * a function whose body has a ``return <value>`` has a ``Returns`` section, one with a ``yield`` a
@@ -193,13 +194,19 @@ def _signature_params(func, drop_first):
     return [p.name for p in params]
 
 
-def _parameter_problems(params, documented, where=""):
+def _variadic(func):
+    """``*args`` and ``**kwargs`` names: documented by name and meaning, their type is the call's."""
+    kinds = (inspect.Parameter.VAR_POSITIONAL, inspect.Parameter.VAR_KEYWORD)
+    return {p.name for p in inspect.signature(func).parameters.values() if p.kind in kinds}
+
+
+def _parameter_problems(params, documented, where="", variadic=()):
     problems = []
     doc_names = dict(_names(documented))
     missing = [p for p in params if p not in doc_names]
     if missing:
         problems.append(f"parameters not documented{where}: {missing}")
-    untyped = [n for n, p in doc_names.items() if n in params and not p.type.strip()]
+    untyped = [n for n, p in doc_names.items() if n in params and n not in variadic and not p.type.strip()]
     if untyped:
         problems.append(f"parameters documented without a type{where}: {untyped}")
     extra = [n for n in doc_names if n not in params]
@@ -219,7 +226,8 @@ def function_problems(func, is_method=False):
         except Exception as exc:  # numpydoc refuses a malformed docstring
             return [f"numpydoc cannot parse the docstring: {exc}"]
     drop_first = is_method and next(iter(inspect.signature(func).parameters), None) in ("self", "cls")
-    problems = _parameter_problems(_signature_params(func, drop_first), doc["Parameters"] + doc["Other Parameters"])
+    problems = _parameter_problems(_signature_params(func, drop_first), doc["Parameters"] + doc["Other Parameters"],
+                                   variadic=_variadic(func))
     returns, yields, raised, validates = _behaviour(func)
     if returns and not doc["Returns"]:
         problems.append("returns a value but has no Returns section")

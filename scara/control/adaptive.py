@@ -50,6 +50,9 @@ G_KD, G_LAMBDA, G_KPI_INV = 0, 4, 8
 class Gains:
     """Gains of the adaptive controller (the book's defaults).
 
+    The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
+    :meth:`payload_only`.
+
     Parameters
     ----------
     KD : float or 4 floats
@@ -62,9 +65,6 @@ class Gains:
         eigenvalues on every parameter; ``inf`` freezes a parameter at its initial estimate. Default 1e5, equal:
         the rotor-inertia columns of the regressor carry ``k_r^2`` (about 1e5 for the ball screw), and with
         equal gains below about 2.5e4 the sampled loop diverges on the report's path.
-
-    The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
-    :meth:`payload_only`.
     """
 
     KD: object = (400.0, 100.0, 400.0, 0.25)
@@ -84,7 +84,22 @@ class Gains:
 
     @classmethod
     def payload_only(cls, parameters="base", K_pi=None, **changes):
-        """Gains whose ``K_pi`` lets only the payload parameter (:data:`PAYLOAD_INDEX`) adapt."""
+        """Gains whose ``K_pi`` lets only the payload parameter (:data:`PAYLOAD_INDEX`) adapt.
+
+        Parameters
+        ----------
+        parameters : {"base", "full"}
+            Which parameter vector ``K_pi`` is for: the 8 base parameters or the report's 20.
+        K_pi : float, optional
+            The payload parameter's entry (default :attr:`K_PI_PAYLOAD`); every other entry is ``inf`` (frozen).
+        **changes
+            Other fields of the gains (``KD``, ``Lambda``).
+
+        Returns
+        -------
+        Gains
+            The gains.
+        """
         n = _n_parameters(parameters)
         k = np.full(n, np.inf)
         k[PAYLOAD_INDEX[parameters]] = cls.K_PI_PAYLOAD if K_pi is None else K_pi
@@ -130,6 +145,8 @@ def _kpi_inverse(gains, n):
 def controller(gains=None, model=None, parameters="base", pi0=None):
     """The Slotine-Li adaptive controller as a :class:`~scara.control.law.Controller`.
 
+    The result's ``extras`` hold ``pi_hat`` (N, n).
+
     Parameters
     ----------
     gains : Gains, optional
@@ -139,8 +156,6 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
         Adapt the 8 base parameters or the report's 20.
     pi0 : (n,) array, optional
         Initial estimate (default :func:`initial_estimate` of ``model``).
-
-    The result's ``extras`` hold ``pi_hat`` (N, n).
 
     Returns
     -------

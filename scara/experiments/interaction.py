@@ -215,8 +215,11 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
     ----------
     M_d, K_D, K_P : float or 4-tuple, optional
         Impedance per task axis (kg, N s/m, N/m; default :class:`scara.control.impedance.Gains`).
-    plane_point, plane_normal, K_e, D_e : optional
-        The plane (m, unit vector, N/m, N s/m; default :class:`scara.sim.contact.Plane`).
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal (towards the free side); default
+        :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m; default :class:`scara.sim.contact.Plane`'s.
     payload : float
         Unmodelled mass at the tip, kg.
     dt, duration : float
@@ -259,8 +262,18 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
         PI ``C_F`` of the position loop (m/N, m/(N s)); only for ``loop="position"``.
     K_F : optional
         Gain ``C_F`` of the velocity loop (m/N); only for ``loop="velocity"``.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
-        As in :func:`impedance_control`.
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal; default :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m.
+    payload : float
+        Unmodelled mass at the tip, kg.
+    dt, duration : float
+        Sample period and length, s.
+    reference : (t, ref), optional
+        Times (N,) in s and reference rows (N, 24); default the report's path projected onto the plane.
+    q0, qd0 : (4,) array_like, optional
+        Initial state, rad and m, rad/s and m/s (default: at rest on the surface at the path's start).
     check : bool
         Refuse an ``f_d`` the plane cannot produce (default). ``False`` runs it anyway, to show what a
         force reference along the plane does: nothing resists it there, and the end-effector drifts.
@@ -311,8 +324,18 @@ def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, 
         asks nothing along the normal that the force loop has to fight. False keeps the path as planned,
         whose climb of 13.7 cm into the default plane the integral action has to absorb (force errors of
         about 20 N while it climbs). Ignored when ``reference`` is given.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
-        As in :func:`impedance_control`.
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal; default :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m.
+    payload : float
+        Unmodelled mass at the tip, kg.
+    dt, duration : float
+        Sample period and length, s.
+    reference : (t, ref), optional
+        Times (N,) in s and reference rows (N, 24); default the report's path projected onto the plane.
+    q0, qd0 : (4,) array_like, optional
+        Initial state, rad and m, rad/s and m/s (default: at rest on the surface at the path's start).
 
     Returns
     -------

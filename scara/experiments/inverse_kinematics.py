@@ -133,8 +133,12 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
         Preferred wrist angle, rad.
     K : float, optional
         Task gain, 1/s (default the pseudoinverse's in :data:`BOOK_GAINS`).
-    dt, duration, initial_error, robot
-        As for :func:`clik` (``initial_error``'s angle entry is ignored: the angle is not a task).
+    dt, duration : float
+        Step and how much of the 30 s path to run, s (as for :func:`clik`).
+    initial_error : (4,) array_like
+        ``x_d(0) - x(0)``, m and rad; its angle entry is ignored (the angle is not a task here).
+    robot : Scara, optional
+        The robot run (default the book's).
 
     Returns
     -------

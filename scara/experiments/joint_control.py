@@ -50,8 +50,15 @@ def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0
 
     Parameters
     ----------
-    epsilon, rho, KP, KD, P
-        Gains (:class:`scara.control.robust.Gains`; ``None``: its default).
+    epsilon : float, optional
+        Width of the boundary layer on ``||z||`` (units of ``z``); ``None`` here and below: the
+        :class:`scara.control.robust.Gains` default.
+    rho : float, optional
+        Amplitude of the unit-vector term, rad/s^2 (m/s^2 for joint 3).
+    KP, KD : float or 4 floats, optional
+        Position (1/s^2) and velocity (1/s) gains.
+    P : float or 8 floats, optional
+        ``P = diag(P)`` of the Lyapunov equation.
     payload : float
         Mass at the end-effector the controller does not know, kg.
     duration, dt : float
@@ -89,8 +96,10 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
     K_pi : float, n floats or "payload"
         Adaptation gains; ``None``: equal eigenvalues (``Gains().K_pi``); ``"payload"``: only the
         payload-carrying parameter adapts (:meth:`scara.control.adaptive.Gains.payload_only`).
-    KD, Lambda
-        Gains (``None``: the :class:`scara.control.adaptive.Gains` default).
+    KD : float or 4 floats, optional
+        Derivative gain, N m s/rad (N s/m for joint 3); ``None``: the :class:`scara.control.adaptive.Gains` default.
+    Lambda : float or 4 floats, optional
+        ``Lambda``, 1/s: ``e`` decays like ``exp(-Lambda t)`` once ``sigma = 0``.
     payload : float
         Mass at the end-effector, kg.
     duration, dt : float
@@ -222,8 +231,14 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
     ----------
     epsilons : sequence of float
         Boundary-layer widths to run (units of ``z``), each > 0.
-    payload, duration, dt, friction, model
-        As for :func:`robust_control`.
+    payload : float
+        Mass hung at the end-effector of the plant, kg.
+    duration, dt : float
+        Length and controller period of each run, s.
+    friction : bool
+        Joint friction in the plant.
+    model : ScaraParameters, optional
+        What the controller believes (default: the robot without payload).
     **gains
         Other robust gains (``rho``, ``KP``, ``KD``, ``P``); any other keyword is refused.
 

@@ -15,7 +15,13 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
 class Line:
-    """Straight segment from ``p0`` to ``p1`` (3-vectors, m); a zero-length line is a dwell."""
+    """Straight segment from ``p0`` to ``p1`` (3-vectors, m); a zero-length line is a dwell.
+
+    Parameters
+    ----------
+    p0, p1 : (3,) array_like
+        Start and end points, m.
+    """
 
     kind = "line"
 
@@ -119,8 +125,13 @@ def circle_through(p0, p1, radius, plane=None, hint=None):
     Returns
     -------
     normal : (3,) ndarray
-        Unit normal, perpendicular to the chord. Raises :class:`ValueError` (plain; the planner
-        adds the row) when the data define no plane.
+        Unit normal, perpendicular to the chord.
+
+    Raises
+    ------
+    ValueError
+        Plain (the planner adds the row) when the data define no plane: the plane vector is parallel
+        to the chord, or the hint lies on it.
     """
     u = (p1 - p0) / np.linalg.norm(p1 - p0)
     if plane is not None:
@@ -143,6 +154,8 @@ class SplinePiece:
         A spline ``P(u)`` of 3-vectors.
     u0, u1 : float
         Knots bounding the piece.
+    n_table : int
+        Samples of the arc-length table that starts Newton's method in :meth:`parameter`.
     """
 
     kind = "spline"

@@ -189,6 +189,8 @@ def check_reach(reach, name="reach"):
     ------
     scara.errors.ScaraValueError
         If ``reach`` is not a real array of its shape and range.
+    PlanningError
+        If ``reach`` is not two finite numbers with ``0 <= r_min < r_max <= 200`` m.
     """
     try:
         r = real_array(reach, name, shape=(2,), nonnegative=True, high=2 * COORD_MAX, unit="m")
@@ -348,6 +350,15 @@ def _build_laws(points, segs):
 class Trajectory:
     """A planned end-effector trajectory; build it with :func:`plan`.
 
+    Parameters
+    ----------
+    points, segments : list of dict
+        The validated tables.
+    curves : list
+        Segment geometries, one per segment.
+    laws : list of Trapezoid
+        Segment timing laws, with via advances applied.
+
     Attributes
     ----------
     points, segments : list of dict
@@ -390,11 +401,11 @@ class Trajectory:
 
         Before the first point's time and after the last one the end-effector rests at its ends
         (any finite time is accepted).
+
         Parameters
         ----------
         t : float or array_like
             Times, s (any shape, finite).
-
 
         Returns
         -------
@@ -556,6 +567,11 @@ class Trajectory:
         reach : (float, float)
             Reachable horizontal distances from the base axis ``(r_min, r_max)``, m (finite,
             ``0 <= r_min < r_max``).
+
+        Raises
+        ------
+        PlanningError
+            Naming the segment, if the end-effector leaves the annulus.
 
         Notes
         -----

@@ -99,11 +99,11 @@ class Trapezoid:
 
     def evaluate(self, t):
         """Progress and its derivatives at times ``t`` (any shape).
+
         Parameters
         ----------
         t : float or array_like
             Times, s.
-
 
         Returns
         -------

@@ -176,6 +176,18 @@ def generate():
 
 
 def main(argv=None):
+    """Write :mod:`scara._generated` (or, with ``--check``, report whether the committed one is stale).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0, or 1 when ``--check`` finds the committed module stale.
+    """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="exit 1 if the committed module is stale")
     args = parser.parse_args(argv)

@@ -97,6 +97,11 @@ def christoffel_coriolis(B):
 
     ``c_ij = sum_k c_ijk qd_k``, ``c_ijk = (db_ij/dq_k + db_ik/dq_j - db_jk/dq_i) / 2``.
 
+    Parameters
+    ----------
+    B : sympy.Matrix
+        The inertia matrix ``B(q)``, (4, 4), in the joint symbols ``q``.
+
     Returns
     -------
     sympy.Matrix

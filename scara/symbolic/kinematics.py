@@ -23,6 +23,11 @@ DH_TABLE = (
 def dh_transform(a, alpha, d, theta):
     """Homogeneous transform of one DH row, ``(4, 4)`` sympy matrix.
 
+    Parameters
+    ----------
+    a, alpha, d, theta : sympy.Expr or float
+        The DH row: link length (m), twist (rad), offset (m) and joint angle (rad).
+
     Returns
     -------
     sympy.Matrix
@@ -102,6 +107,11 @@ def analytic_jacobian():
 
 def time_derivative(matrix):
     """Total time derivative of a matrix of ``q`` along ``qd``: ``sum_k d(M)/dq_k qd_k``.
+
+    Parameters
+    ----------
+    matrix : sympy.Matrix
+        A matrix of expressions in the joint symbols ``q``.
 
     Returns
     -------

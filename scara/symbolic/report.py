@@ -129,6 +129,11 @@ def compare(printed, derived, name):
     list of dict
         One per differing entry (1-based ``i``, ``j``), with ``entry``, ``printed``, ``derived`` and
         ``difference = printed - derived`` (simplified).
+
+    Raises
+    ------
+    ValueError
+        If a printed matrix and the derived one differ in shape.
     """
     if printed.shape != derived.shape:
         raise ValueError(f"shape mismatch for {name}: printed {printed.shape}, derived {derived.shape}")

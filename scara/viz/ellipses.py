@@ -24,6 +24,18 @@ UNITS = {"velocity": "m/s", "force": "N", "dynamic": "m/s²"}
 """Task-space unit of each kind's semi-axes (per unit-norm joint velocity or torque vector)."""
 
 def merged_scales(scales):
+    """:data:`SCALES` updated with ``scales``.
+
+    Parameters
+    ----------
+    scales : dict or None
+        Kind -> metres drawn per unit of semi-axis; missing kinds keep :data:`SCALES`.
+
+    Returns
+    -------
+    dict
+        A scale for every kind.
+    """
     out = dict(SCALES)
     out.update(scales or {})
     return out
@@ -139,6 +151,21 @@ def draw_top_ellipses(ax, ells, k, scales, clip, n=73):
 
     Line gids: ``"<kind>"``, ``"<kind>-axes"``, ``"<kind>-unbounded"``.
 
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A top view.
+    ells : dict
+        Kind -> :class:`scara.manipulability.Ellipsoid`, from :func:`ellipsoids_at` (a stack of poses).
+    k : int
+        Index of the pose drawn.
+    scales : dict
+        Metres drawn per unit of semi-axis for each kind.
+    clip : float
+        Drawn half-length of an unbounded axis, m.
+    n : int
+        Points of each outline.
+
     Returns
     -------
     dict
@@ -161,6 +188,28 @@ _ZORDER = {"dynamic": 6, "force": 7, "velocity": 8}  # above the robot; velocity
 
 
 def update_top_ellipses(arts, ells, k, scales, clip, n=73):
+    """Move the ellipses drawn by :func:`draw_top_ellipses` to pose ``k``.
+
+    Parameters
+    ----------
+    arts : dict
+        What :func:`draw_top_ellipses` returned.
+    ells : dict
+        Kind -> :class:`scara.manipulability.Ellipsoid`, from :func:`ellipsoids_at` (a stack of poses).
+    k : int
+        Index of the pose drawn.
+    scales : dict
+        Metres drawn per unit of semi-axis for each kind.
+    clip : float
+        Drawn half-length of an unbounded axis, m.
+    n : int
+        Points of each outline.
+
+    Returns
+    -------
+    list
+        The lines changed.
+    """
     out = []
     for kind, e in ells.items():
         for line, data in zip(arts[kind], _top_data(e, k, kind, scales[kind], clip, n)):
@@ -172,6 +221,21 @@ def update_top_ellipses(arts, ells, k, scales, clip, n=73):
 
 def draw_3d_ellipsoids(ax, ells, k, scales, clip, n=13):
     """Draw the ellipsoids of pose ``k`` as wireframes plus their principal axes; returns the artists.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        A 3D axes.
+    ells : dict
+        Kind -> :class:`scara.manipulability.Ellipsoid`, from :func:`ellipsoids_at` (a stack of poses).
+    k : int
+        Index of the pose drawn.
+    scales : dict
+        Metres drawn per unit of semi-axis for each kind.
+    clip : float
+        Drawn half-length of an unbounded axis, m.
+    n : int
+        Grid lines of each wireframe, per direction.
 
     Returns
     -------
@@ -197,6 +261,24 @@ def draw_3d_ellipsoids(ax, ells, k, scales, clip, n=13):
 
 
 def legend_handles(kinds, scales, unbounded=False, clip=0.15):
+    """Legend entries of the ellipsoid kinds, with their drawing scales.
+
+    Parameters
+    ----------
+    kinds : sequence of str
+        Kinds drawn.
+    scales : dict
+        Metres drawn per unit of semi-axis for each kind.
+    unbounded : bool
+        Add an entry for an unbounded axis.
+    clip : float
+        Drawn half-length of an unbounded axis, m (in that entry's label).
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        The handles.
+    """
     from matplotlib.lines import Line2D
 
     hs = [Line2D([], [], color=COLORS[k], lw=1.6, label=_label(k, scales[k])) for k in kinds]
@@ -207,14 +289,55 @@ def legend_handles(kinds, scales, unbounded=False, clip=0.15):
 
 
 def any_unbounded(ells):
+    """Whether any of the ellipsoids has an unbounded semi-axis.
+
+    Parameters
+    ----------
+    ells : dict
+        Kind -> :class:`scara.manipulability.Ellipsoid`.
+
+    Returns
+    -------
+    bool
+        True if a semi-axis is infinite.
+    """
     return any(np.isinf(e.semi_axes).any() for e in ells.values())
 
 
 def ellipsoids_at(robot, q, kinds, task):
+    """The ellipsoids of each kind at the poses ``q`` (:func:`scara.manipulability.ellipsoid`).
+
+    Parameters
+    ----------
+    robot : scara.Scara
+        The robot.
+    q : array_like, (4,) or (k, 4)
+        Joint positions, rad and m.
+    kinds : sequence of str
+        Kinds wanted.
+    task : {"xyz", "xy"}
+        Task of the Jacobian.
+
+    Returns
+    -------
+    dict
+        Kind -> :class:`scara.manipulability.Ellipsoid`.
+    """
     return {k: ellipsoid(robot, q, k, task) for k in kinds}
 
 
 def equal_3d(ax, lo, hi, zoom=1.0):
+    """Limits ``lo`` to ``hi`` on a 3D axes with equal scales, labelled in metres.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes.
+    lo, hi : (3,) array_like
+        Lower and upper corners of the view, m.
+    zoom : float
+        Box zoom.
+    """
     from matplotlib.ticker import MaxNLocator
 
     ax.set_xlim(lo[0], hi[0])
@@ -229,6 +352,24 @@ def equal_3d(ax, lo, hi, zoom=1.0):
 
 
 def pose_bounds(robot, q, pad=0.2, floor=0.3, top=0.85):
+    """Corners of a view holding the base and every end-effector position of the poses ``q``.
+
+    Parameters
+    ----------
+    robot : scara.Scara
+        The robot.
+    q : array_like, (..., 4)
+        Joint positions, rad and m.
+    pad : float
+        Margin around the points in x and y, m.
+    floor, top : float
+        Bottom and top of the view, m.
+
+    Returns
+    -------
+    lo, hi : (3,) ndarray
+        Lower and upper corners, m.
+    """
     p = robot.fkine(q)[..., :3, 3].reshape(-1, 3)
     lo = np.array([min(p[:, 0].min(), 0.0) - pad, min(p[:, 1].min(), 0.0) - pad, floor])
     hi = np.array([p[:, 0].max() + pad, p[:, 1].max() + pad, top])

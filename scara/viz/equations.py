@@ -222,8 +222,14 @@ def show_matrix(lhs, matrix, entry="m", width=DEFAULT_WIDTH):
 
     Parameters
     ----------
-    lhs, matrix, entry, width
-        As in :func:`matrix_equations`.
+    lhs : str
+        LaTeX of the left-hand side.
+    matrix : sympy.Matrix
+        The matrix shown.
+    entry : str
+        LaTeX of the letter naming the long entries (see :func:`matrix_equations`).
+    width : int
+        Budget of each line, visible characters.
     """
     from IPython.display import Math, display
 

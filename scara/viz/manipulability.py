@@ -154,8 +154,14 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     robot : scara.Scara
     poses : array_like, shape (k, 4) or (4,)
         Joint positions (rad, rad, m, rad).
-    kinds, scales, clip, traj
-        As in :func:`plot_ellipsoids_3d`.
+    kinds : sequence of {"velocity", "force", "dynamic"}
+        Ellipsoids drawn.
+    scales : dict, optional
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+    clip : float
+        Drawn half-length of an unbounded force axis, m.
+    traj : Trajectory, optional
+        If given, its path is drawn faintly.
     workspace : bool
         Draw the reach circle(s).
     figsize : (float, float)
@@ -319,8 +325,12 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     robot : scara.Scara
     traj : Trajectory
     view : {"3d", "top"}
-    kinds, scales, clip
-        As in :func:`plot_ellipsoids_3d`.
+    kinds : sequence of {"velocity", "force", "dynamic"}
+        Ellipsoids drawn.
+    scales : dict, optional
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+    clip : float
+        Drawn half-length of an unbounded force axis, m.
     seconds : float
         Length of the video, s.
     fps : int

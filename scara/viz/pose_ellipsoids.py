@@ -98,8 +98,10 @@ def pose_figure(robot, q, kinds=KINDS, scales=None, clip=0.25, figsize=None):
     robot : scara.Scara
     q : array_like, shape (4,)
         Joint positions (rad, rad, m, rad).
-    kinds, clip
-        As in :func:`plot_ellipsoids_3d`.
+    kinds : sequence of {"velocity", "force", "dynamic"}
+        Ellipsoids drawn.
+    clip : float
+        Drawn half-length of an unbounded force axis, m.
     scales : dict, optional
         Drawing scales; missing kinds take :data:`POSE_SCALES`.
     figsize : (float, float), optional
@@ -124,8 +126,10 @@ def pose_live(robot=None, kinds=KINDS, scales=None, clip=0.25):
     ----------
     robot : scara.Scara, optional
         Default: the book's robot.
-    kinds, clip
-        As in :func:`plot_ellipsoids_3d`.
+    kinds : sequence of {"velocity", "force", "dynamic"}
+        Ellipsoids drawn.
+    clip : float
+        Drawn half-length of an unbounded force axis, m.
     scales : dict, optional
         Drawing scales; missing kinds take :data:`POSE_SCALES`.
 
@@ -175,8 +179,10 @@ def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), the
         Values of ``theta2``, rad (default 9 from 0, stretched, to pi, folded).
     theta1, d3 : float
         The fixed joint positions, rad and m.
-    kinds, clip
-        As in :func:`plot_ellipsoids_top`.
+    kinds : sequence of {"velocity", "force", "dynamic"}
+        Ellipsoids drawn.
+    clip : float
+        Drawn half-length of an unbounded force axis, m.
     scales : dict, optional
         Drawing scales; missing kinds take :data:`STATIC_SCALES`.
     dpi : int

@@ -27,6 +27,13 @@ KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
 def sample_times(traj, n):
     """``n`` evenly spaced times over ``traj``, from its start to its end, s.
 
+    Parameters
+    ----------
+    traj : scara.trajectory.Trajectory
+        The trajectory.
+    n : int
+        Number of times.
+
     Returns
     -------
     (n,) ndarray
@@ -37,6 +44,13 @@ def sample_times(traj, n):
 
 def point_label(traj, i):
     """The label of point ``i`` in the figures: its index and its name if it has one.
+
+    Parameters
+    ----------
+    traj : scara.trajectory.Trajectory
+        The trajectory.
+    i : int
+        Index of the point.
 
     Returns
     -------

@@ -168,6 +168,21 @@ def _event_loop():
 class LiveFigure:
     """The state behind :func:`live_figure`: controls, canvas, message and the coalescing runner.
 
+    Parameters
+    ----------
+    compute, draw, update : callable
+        As in :func:`live_figure`.
+    controls : dict
+        Name -> ipywidgets control.
+    applies : dict, optional
+        Name -> ``callable(values) -> bool`` enabling the control.
+    figsize : (float, float), optional
+        Inches.
+    title : str, optional
+        Figure title.
+    threaded : bool
+        Run ``compute`` in a worker thread when an event loop runs.
+
     Attributes
     ----------
     widget : ipywidgets.VBox
