@@ -98,13 +98,12 @@ def _walk():
 
 def _own_nodes(func_node):
     """The nodes of a function's body, without those of the functions and classes nested in it."""
-    stack = list(func_node.body)
+    nested = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)
+    stack = [n for n in func_node.body if not isinstance(n, nested)]
     while stack:
         node = stack.pop()
         yield node
-        for child in ast.iter_child_nodes(node):
-            if not isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)):
-                stack.append(child)
+        stack.extend(child for child in ast.iter_child_nodes(node) if not isinstance(child, nested))
 
 
 def _function_node(func):
@@ -126,6 +125,34 @@ def _resolve(expr, namespace):
         base = _resolve(expr.value, namespace)
         return getattr(base, expr.attr, None) if base is not None else None
     return None
+
+
+def _local_imports(node, func):
+    """Names a function imports in its own body (``from ..errors import ScaraValueError``), resolved."""
+    package = func.__module__.rpartition(".")[0]
+    out = {}
+    for n in _own_nodes(node):
+        if isinstance(n, ast.ImportFrom):
+            try:
+                module = importlib.import_module("." * n.level + (n.module or ""), package if n.level else None)
+            except ImportError:
+                continue
+            for alias in n.names:
+                value = getattr(module, alias.name, None)
+                if value is None:
+                    try:
+                        value = importlib.import_module(f"{module.__name__}.{alias.name}")
+                    except ImportError:
+                        continue
+                out[alias.asname or alias.name] = value
+        elif isinstance(n, ast.Import):
+            for alias in n.names:
+                try:
+                    importlib.import_module(alias.name)
+                except ImportError:
+                    continue
+                out[alias.asname or alias.name.split(".")[0]] = importlib.import_module(alias.name.split(".")[0])
+    return out
 
 
 def _raising_validate_checks():
@@ -151,7 +178,7 @@ def _behaviour(func):
     node = _function_node(func)
     if node is None:
         return False, False, set(), False
-    namespace = dict(func.__globals__)
+    namespace = {**func.__globals__, **_local_imports(node, func)}
     returns = yields = validates = False
     raised = set()
     for n in _own_nodes(node):

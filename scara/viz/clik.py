@@ -293,11 +293,6 @@ def clik_live(duration=30.0):
     -------
     ipywidgets.VBox
         From :func:`scara.viz.widgets.live_figure`.
-
-    Raises
-    ------
-    scara.errors.ScaraValueError
-        From ``compute``, shown on the message line, when a run gives no result at all.
     """
     import ipywidgets as widgets
 

@@ -347,6 +347,11 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     -------
     IPython.display.HTML
         A ``<video>`` tag with the H.264 data inline.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``view`` is not ``'3d'`` or ``'top'``.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation

@@ -62,6 +62,11 @@ def result_labels(results, labels):
     Returns
     -------
     list of str
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``labels`` does not hold one entry per result.
     """
     if labels is None:
         return [_name(r).replace("_", " ") for r in results]
@@ -85,6 +90,11 @@ def result_colors(results, colors=None):
     Returns
     -------
     list of str
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``colors`` does not hold one entry per result.
     """
     if colors is not None:
         colors = as_list(colors)
@@ -233,6 +243,11 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
     matplotlib.figure.Figure
         One axis (or three with ``per_axis``); line ``i`` of an axis belongs to ``results[i]`` (its
         data clipped at ``floor`` when given). The legend is above the axes (:func:`legend_above`).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``kind`` is not ``'position'`` or ``'orientation'``.
     """
     import matplotlib.pyplot as plt
 
@@ -388,6 +403,11 @@ def plot_torques(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     -------
     matplotlib.figure.Figure
         Axis ``j`` holds line ``i`` = ``results[i].tau[:, joints[j]]``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If a result carries no joint torques ``tau``.
     """
     from ..errors import ScaraValueError
 
@@ -461,6 +481,12 @@ def plot_estimates(results, index, truth=None, labels=None, key="pi_hat", relati
     -------
     matplotlib.figure.Figure
         Line ``i`` of the axis is ``results[i]``'s estimate (or its relative error); the truth line follows.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``colors`` does not hold one entry per result, ``index`` names no column of the estimate,
+        or ``relative`` is asked with a zero truth.
     """
     import matplotlib.pyplot as plt
 
@@ -528,6 +554,12 @@ def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, 
     -------
     matplotlib.figure.Figure
         One axis; line ``i`` is ``norms[i]`` against ``results[i].t``, the bounds follow as horizontal lines.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``norms`` or ``bounds`` do not hold one entry per result, or a norm is not finite with the
+        shape of its result's ``t``.
     """
     import matplotlib.pyplot as plt
 
