@@ -12,7 +12,7 @@ from scara.sim import (
     torque_rms,
     torque_total_variation,
 )
-from scara.sim.metrics import CHATTER_CUTOFF, capped_settle, torque_levels, tracking_summary
+from scara.sim.metrics import CHATTER_CUTOFF, capped_settle, run_deviation, torque_levels, tracking_summary
 
 DT = 1e-3
 
@@ -104,3 +104,19 @@ def test_torque_levels_scale_each_joint_after_the_transient():
     np.testing.assert_allclose(levels[late, 0], np.abs(tau[late, 0]) / peak, rtol=1e-12)
     assert np.all(levels[~late, 0] == 1.0)  # the spike is clipped at 1
     assert np.all(levels[:, 2] == 1.0) and np.all(levels[:, 1] == 0.0)  # a zero torque stays at level 0
+
+
+def test_run_deviation_of_known_offsets():
+    base = make(T=2.0)
+    t = base.t
+    q = np.zeros((len(t), 4))
+    q[:, 3] = 0.3 * np.sin(np.pi * t)  # the wrist swings up to 0.3 rad at t = 0.5 s
+    x = base.x.copy()
+    x[:, 0] += 3e-3 * (t > 1.0)
+    x[:, 1] += 4e-3 * (t > 1.0)  # a 5 mm step of the end-effector
+    run = SimResult(t=t, q=q, qd=q, tau=base.tau, x=x, x_d=base.x_d, q_d=q, h=base.h, dt=DT)
+    dq, dp = run_deviation(run, base)
+    np.testing.assert_allclose(dq, [0.0, 0.0, 0.0, 0.3], atol=1e-12)
+    assert dp == pytest.approx(5e-3, rel=1e-12)
+    with pytest.raises(ScaraValueError, match="same samples"):
+        run_deviation(run, make(T=1.0))

@@ -20,7 +20,7 @@ from ..validate import real_scalar
 
 __all__ = [
     "CHATTER_CUTOFF", "position_error", "error_stats", "torque_rms", "torque_total_variation",
-    "chattering_power_fraction", "capped_settle", "tracking_summary", "torque_levels",
+    "chattering_power_fraction", "capped_settle", "tracking_summary", "torque_levels", "run_deviation",
 ]
 
 CHATTER_CUTOFF = 50.0
@@ -258,3 +258,35 @@ def torque_levels(result, settle=0.0):
     tau = np.abs(np.asarray(result.tau, dtype=float))
     scale = tau[_after(result, settle)].max(axis=0)
     return np.clip(tau / np.where(scale > 0, scale, 1.0), 0.0, 1.0)
+
+
+
+def run_deviation(run, baseline):
+    """How far a run strays from a baseline run on the same time grid: per joint and at the end-effector.
+
+    Works for any two results with ``q`` and ``x`` (a :class:`~scara.sim.SimResult` or a CLIK result),
+    e.g. a null-space run against the plain minimum-norm run.
+
+    Parameters
+    ----------
+    run, baseline : result
+        Runs of the same length: joint positions ``q`` (N, 4) in rad and m, task coordinates ``x``
+        (N, 4) with the position in the first three columns, m.
+
+    Returns
+    -------
+    dq : (4,) ndarray
+        ``max_t |q_i - q_base,i|`` per joint, rad (m for joint 3).
+    dp : float
+        ``max_t ||p - p_base||``, m.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the two runs do not have the same number of samples.
+    """
+    q, q0 = np.asarray(run.q, dtype=float), np.asarray(baseline.q, dtype=float)
+    x, x0 = np.asarray(run.x, dtype=float), np.asarray(baseline.x, dtype=float)
+    if q.shape != q0.shape or x.shape != x0.shape:
+        raise ScaraValueError(f"run and baseline must have the same samples, got q of shapes {q.shape} and {q0.shape}")
+    return np.abs(q - q0).max(axis=0), float(np.linalg.norm(x[:, :3] - x0[:, :3], axis=1).max())

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from ..control.tether import tethered_response
 from ..errors import SimulationDiverged
 from . import style
 from .gain_sliders import impedance_sliders
@@ -160,11 +161,10 @@ class TipDragFigure:
 
     def _update(self, artists, drag):
         g = drag.gains.as_array()
-        K = g[8] + drag.spring
-        zeta = g[4] / (2 * np.sqrt(g[0] * K))
+        held = tethered_response(M_d=g[0], K_D=g[4], K_P=g[8], spring=drag.spring)
         self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
-                             f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
-                             f"tip goes {drag.spring / K:.0%} of the way")
+                             f"held: omega_n = {held['omega_n']:.1f} rad/s, zeta = {held['zeta']:.2f}, "
+                             f"tip goes {held['share']:.0%} of the way")
         self._redraw()
 
     def _redraw(self):

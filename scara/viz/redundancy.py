@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.ticker import FormatStrFormatter
 
 from .. import experiments
+from ..sim.metrics import run_deviation
 from . import style
 from .blitting import steady_limits
 from .timeseries import as_list, legend_above, result_labels
@@ -97,8 +98,7 @@ def _update_redundancy(arts, runs):
     arts["pref"].set_ydata([theta4_pref] * 2)
     arts["pref"].set_visible(bool(run.gains["kc"][3] > 0))
     arts["ratio"].set_data(run.t[k], robot.singular_value_ratio(run.q[k], "xyz"))
-    dq = np.abs(run.q - base.q).max(axis=0)
-    dp = np.linalg.norm(run.x[:, :3] - base.x[:, :3], axis=1).max()
+    dq, dp = run_deviation(run, base)
     arts["title"].set_text(f"max |Δθ1|, |Δθ2|, |Δd3|, |Δθ4| = {', '.join(f'{v:.2g}' for v in dq)}; "
                            f"max end-effector difference {dp:.2g} m")
     for ax, fixed in zip(arts["axes"], (arts.get("theta4_range"), None)):
