@@ -8,6 +8,7 @@ no green-to-red scale).
 
 import numpy as np
 
+from ..sim.metrics import torque_levels
 from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider, impedance_sliders
@@ -111,7 +112,7 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     robot = Scara()
     step = max(1, int(round(every / result.dt)))
     frames = np.arange(0, len(result.t), step)
-    tau = np.abs(result.tau) / np.maximum(np.abs(result.tau).max(axis=0), 1e-12)
+    tau = torque_levels(result)
     f = np.linalg.norm(result.extras["f_e"], axis=1)
     fig = plt.figure(figsize=figsize or style.figsize(0.45), layout="constrained")
     fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
