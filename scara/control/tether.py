@@ -40,9 +40,9 @@ def tethered_response(M_d, K_D, K_P, spring):
 
     Examples
     --------
-    >>> r = tethered_response(M_d=2.0, K_D=40.0, K_P=200.0, spring=200.0)
-    >>> round(r["omega_n"], 6), r["zeta"], r["share"]
-    (14.142136, 0.5, 0.5)
+    >>> r = tethered_response(M_d=2.0, K_D=20.0, K_P=100.0, spring=100.0)
+    >>> r["omega_n"], r["zeta"], r["share"]
+    (10.0, 0.5, 0.5)
     """
     M_d = real_scalar(M_d, "M_d", positive=True, unit="kg")
     K_D = real_scalar(K_D, "K_D", nonnegative=True, unit="N s/m")
