@@ -203,7 +203,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
 
     from .. import Scara
     from .animation import to_html
-    from .robot import draw_robot, update_robot
+    from .robot import update_robot
 
     robot = robot or Scara()
     frames = int(round(seconds * fps)) if frames is None else int(frames)
@@ -217,12 +217,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     floor = max(0.0, float(p_d[:, 2].min()) - 0.1)
     fig = plt.figure(figsize=figsize, dpi=style.DPI)
     ax = fig.add_axes([-0.08, -0.06, 0.9, 1.06], projection="3d")
-    ax.plot(*p_d[::20].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
-    (trail,) = ax.plot(*p[:1].T, color=style.OKABE_ITO["orange"], lw=1.8)
-    bot = draw_robot(ax, robot, result.q[0], arm_height=arm, floor=floor, linewidth=3.0)
-    bot["joints"].set_visible(False)
-    pts = _joint_points(robot, result.q[0], arm)
-    dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
+    trail, bot, dots = _video_actors(ax, robot, result, arm, floor)
     _video_stage(ax, p_d, floor, arm, elev, azim)
     _torque_scale(fig, colormap)
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
@@ -240,6 +235,19 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate, fig=fig)
+
+
+def _video_actors(ax, robot, result, arm, floor):
+    """The faint desired path, the travelled trail, the arm and its four joint dots at the first sample."""
+    from .robot import draw_robot
+
+    ax.plot(*result.x_d[::20, :3].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
+    (trail,) = ax.plot(*result.x[:1, :3].T, color=style.OKABE_ITO["orange"], lw=1.8)
+    bot = draw_robot(ax, robot, result.q[0], arm_height=arm, floor=floor, linewidth=3.0)
+    bot["joints"].set_visible(False)
+    pts = _joint_points(robot, result.q[0], arm)
+    dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
+    return trail, bot, dots
 
 
 def _video_stage(ax, p_d, floor, arm, elev, azim):
