@@ -7,6 +7,7 @@ The path and speed are drawn by :func:`scara.viz.trajectory.plot_path_top` and
 
 import numpy as np
 
+from ..planning.summary import fastest_segment_speed, largest_via_miss
 from . import style
 from .timing import speed_axis
 from .trajectory import KIND_STYLE, plot_path_top, point_label, sample_times
@@ -26,8 +27,7 @@ def _replan_view(traj, n=1500):
     """What the replanning figure shows of ``traj``: path (top view), speed, title."""
     t = sample_times(traj, n)
     s = traj.sample(t)
-    worst = max(v["distance"] for v in traj.via.values()) if traj.via else 0.0
-    top = max(c.length * law.peak_speed for c, law in zip(traj.curves, traj.laws))
+    worst, top = largest_via_miss(traj), fastest_segment_speed(traj)
     title = f"largest via miss {1e3 * worst:.1f} mm, fastest segment {top:.3f} m/s"
     return {"traj": traj, "t": t, "p": s.p, "speed": np.linalg.norm(s.v, axis=-1), "title": title}
 
