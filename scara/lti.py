@@ -49,6 +49,11 @@ def transfer_function(num, den):
     -------
     scipy.signal.TransferFunction
         Continuous time.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If a coefficient is not a finite number, ``den`` is all zero, or ``num`` has the higher degree.
     """
     num = real_array(np.atleast_1d(num), "num", shape=(None,))
     den = real_array(np.atleast_1d(den), "den", shape=(None,))
@@ -191,6 +196,11 @@ def step_info(sys, t, rise_limits=(0.1, 0.9)):
     dict
         ``final`` (the dc gain), ``rise_time`` (s), ``overshoot`` (% of the final value, 0 if none),
         ``peak`` (largest ``|y|``), ``peak_time`` (s).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``T`` or ``y`` are not finite arrays of one length.
     """
     t = _grid(t)
     y = step_response(sys, t)
@@ -309,6 +319,11 @@ def initial_response(sys, t, x0):
     -------
     (N,) float array
         ``y = C x``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the model, ``T`` or ``X0`` are not finite arrays of matching sizes.
     """
     t = _grid(t)
     A = np.asarray(sys.A, dtype=float)

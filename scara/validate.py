@@ -46,10 +46,15 @@ def show(value, limit=120):
 
     Parameters
     ----------
-    value
+    value : object
         Any object.
     limit : int
         Longest text returned, characters.
+
+    Returns
+    -------
+    str
+        The text, at most ``limit`` characters.
     """
     try:
         text = repr(value)
@@ -120,6 +125,12 @@ def real_scalar(value, name, *, positive=False, nonnegative=False, low=None, hig
     Returns
     -------
     float
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not a single finite real number (a string, a bool unless ``allow_bool``, an array) or
+        lies outside its bounds; the message names ``name``.
     """
     if isinstance(value, (bool, np.bool_)) and not allow_bool:
         raise ScaraValueError(f"{name} must be a real number, not a bool, {_got(value)}")
@@ -179,8 +190,14 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     shape : tuple, optional
         Required shape: integers are exact lengths, ``None`` any length, and a leading ``...``
         any number of leading axes, e.g. ``(4,)``, ``(None, 4)``, ``(..., 4)``.
-    positive, nonnegative, low, high, allow_bool, unit
-        As for :func:`real_scalar`, applied to every entry.
+    positive, nonnegative : bool
+        Require every entry ``> 0`` or ``>= 0``.
+    low, high : float, optional
+        Inclusive bounds of every entry.
+    allow_bool : bool
+        Take ``True``/``False`` entries as 1/0 (refused by default).
+    unit : str
+        Unit shown in the error message.
     min_size : int, optional
         Minimum number of entries along the first axis.
 
@@ -188,6 +205,12 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     -------
     ndarray of float64
         A new array when a conversion was needed; the input itself when it already was one.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not a regular array of finite real numbers (bools refused unless ``allow_bool``) of the
+        given shape, size and bounds; the message names ``name``.
     """
     if isinstance(value, (str, bytes, dict, set, frozenset)) or value is None:
         raise ScaraValueError(f"{name} must be an array of real numbers, {_got(value)}")
@@ -236,12 +259,22 @@ def choice(value, name, options):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.
     options : iterable
         The accepted values.
+
+    Returns
+    -------
+    object
+        The member of ``options`` equal to ``value`` (of the same type).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not one of ``options``; the message names ``name``.
     """
     options = tuple(options)
     types = {type(o) for o in options}
@@ -257,12 +290,22 @@ def int_index(value, name, low=None, high=None):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.
     low, high : int, optional
         Inclusive bounds.
+
+    Returns
+    -------
+    int
+        ``value`` as a Python int.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not an integer (a bool or a float is refused) or lies outside ``[low, high]``.
     """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
         raise ScaraValueError(f"{name} must be an integer, {_got(value)}")
@@ -279,10 +322,20 @@ def flag(value, name):
 
     Parameters
     ----------
-    value
+    value : object
         The argument as given.
     name : str
         Its name, for the error message.
+
+    Returns
+    -------
+    bool
+        ``value`` as a Python bool.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``value`` is not True or False; the message names ``name``.
     """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
@@ -304,6 +357,11 @@ def stack_shapes(names_and_arrays, core=1):
     tuple
         The broadcast leading shape. Leading shapes match when numpy broadcasting accepts them
         (equal, or a single state against a stack); otherwise :class:`ScaraValueError` lists them.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the leading (stack) shapes of the arrays do not match.
     """
     pairs = list(names_and_arrays)
     leads = [(n, a.shape[: a.ndim - core]) for n, a in pairs]

@@ -50,6 +50,9 @@ G_KD, G_LAMBDA, G_KPI_INV = 0, 4, 8
 class Gains:
     """Gains of the adaptive controller (the book's defaults).
 
+    The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
+    :meth:`payload_only`.
+
     Parameters
     ----------
     KD : float or 4 floats
@@ -62,9 +65,6 @@ class Gains:
         eigenvalues on every parameter; ``inf`` freezes a parameter at its initial estimate. Default 1e5, equal:
         the rotor-inertia columns of the regressor carry ``k_r^2`` (about 1e5 for the ball screw), and with
         equal gains below about 2.5e4 the sampled loop diverges on the report's path.
-
-    The second choice of the report's Fig. 13, only the payload-carrying parameter adapting, is
-    :meth:`payload_only`.
     """
 
     KD: object = (400.0, 100.0, 400.0, 0.25)
@@ -84,7 +84,22 @@ class Gains:
 
     @classmethod
     def payload_only(cls, parameters="base", K_pi=None, **changes):
-        """Gains whose ``K_pi`` lets only the payload parameter (:data:`PAYLOAD_INDEX`) adapt."""
+        """Gains whose ``K_pi`` lets only the payload parameter (:data:`PAYLOAD_INDEX`) adapt.
+
+        Parameters
+        ----------
+        parameters : {"base", "full"}
+            Which parameter vector ``K_pi`` is for: the 8 base parameters or the report's 20.
+        K_pi : float, optional
+            The payload parameter's entry (default :attr:`K_PI_PAYLOAD`); every other entry is ``inf`` (frozen).
+        **changes
+            Other fields of the gains (``KD``, ``Lambda``).
+
+        Returns
+        -------
+        Gains
+            The gains.
+        """
         n = _n_parameters(parameters)
         k = np.full(n, np.inf)
         k[PAYLOAD_INDEX[parameters]] = cls.K_PI_PAYLOAD if K_pi is None else K_pi
@@ -107,6 +122,11 @@ def initial_estimate(model=None, parameters="base"):
     parameters : {"base", "full"}
         ``"base"``: the 8 identifiable base parameters (``scara._generated.BASE_NAMES``); ``"full"``: the
         report's 20 of Eq. 23 (``scara._generated.PI_NAMES``). Default ``"base"``.
+
+    Returns
+    -------
+    (n,) ndarray
+        The parameter vector (``n`` = 8 base or 20 full parameters, SI units).
     """
     _, P = check_model(model)
     n = _n_parameters(parameters)
@@ -125,6 +145,8 @@ def _kpi_inverse(gains, n):
 def controller(gains=None, model=None, parameters="base", pi0=None):
     """The Slotine-Li adaptive controller as a :class:`~scara.loop_interface.Controller`.
 
+    The result's ``extras`` hold ``pi_hat`` (N, n).
+
     Parameters
     ----------
     gains : Gains, optional
@@ -135,7 +157,15 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
     pi0 : (n,) array, optional
         Initial estimate (default :func:`initial_estimate` of ``model``).
 
-    The result's ``extras`` hold ``pi_hat`` (N, n).
+    Returns
+    -------
+    scara.control.law.Controller
+        The law, its gains and model arrays and its state (``pi_hat``).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``pi0`` is not the right number of finite values.
     """
     gains = check_gains(gains, Gains)
     n = _n_parameters(parameters)
@@ -182,7 +212,31 @@ def _apply(dt, Y, gains, sigma, state, tau):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,)."""
+    """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
     Y = work[12:12 + 4 * n].reshape((4, n))
@@ -193,7 +247,31 @@ def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED)
 def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,)."""
+    """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
     Y = work[12:12 + 4 * n].reshape((4, n))
@@ -227,6 +305,11 @@ def excitation(reference, dt, model=None, parameters="base"):
         Geometry and gear ratios of the regressor (SI units); default ``ScaraParameters()``.
     parameters : {"base", "full"}
         The 8 base parameters or the report's 20 (Eq. 23), as in :func:`controller`. Default ``"base"``.
+
+    Returns
+    -------
+    (n,) ndarray
+        Eigenvalues in ascending order (units of ``Y^T Y`` times s).
     """
     _, P = check_model(model)
     _n_parameters(parameters)

@@ -63,13 +63,43 @@ class Gains:
     K_P: object = 1000.0
 
     def as_array(self):
-        """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated."""
+        """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated.
+
+        Returns
+        -------
+        (12,) ndarray
+            ``[M_d, K_D, K_P]``, 4 entries each.
+        """
         return np.concatenate([axis_gains(n, getattr(self, n)) for n in ("M_d", "K_D", "K_P")])
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def impedance_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``)."""
+    """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``).
+
+    Parameters
+    ----------
+    t : float
+        Sample time, s.
+    dt : float
+        Controller sample period, s (integrates the internal state).
+    q, qd : (4,) ndarray
+        Measured joint positions (rad, m) and velocities (rad/s, m/s).
+    ref : (24,) ndarray
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+    h : (6,) ndarray
+        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
+    gains : (G,) ndarray
+        The flat gains, ``Gains.as_array()`` of this module.
+    model : (27,) ndarray
+        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
+    state : (S,) ndarray
+        Internal state, updated in place (may be empty).
+    work : (W,) ndarray
+        Scratch space.
+    tau : (4,) ndarray
+        Output: joint torques and force, N m and N, written in place.
+    """
     x, xd = task_state(q, qd, model, work)
     a = work[CORE_WORK : CORE_WORK + 4]
     for i in range(4):
@@ -148,6 +178,11 @@ def contact_axis(plane):
     -------
     (int, float, float)
         The axis (:func:`normal_axis`), ``K_e`` (N/m), ``D_e`` (N s/m).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``plane`` lacks a unit ``normal`` along a base axis, a ``stiffness`` or a ``damping``.
     """
     i = normal_axis(plane)
     try:
@@ -199,6 +234,11 @@ def contact_step_info(plane, gains=None, depth=0.01):
         ``final`` (N), ``rise_time`` (10-90 %, s), ``overshoot`` (%), ``peak_time`` (s), ``omega_n``
         (rad/s), ``zeta``, ``poles`` (complex (2,)), measured on the step response
         (:func:`scara.lti.step_info`).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``plane`` lacks a normal, stiffness or damping, or an argument is not a finite number.
     """
     depth = real_scalar(depth, "depth", unit="m")
     tf = normal_force_tf(plane, gains)
@@ -228,6 +268,11 @@ def closed_loop_energy(gains, x_d, x, xd, plane=None):
         End-effector pose and rate.
     plane : Plane, optional
         The contact (None: free space).
+
+    Returns
+    -------
+    (N,) ndarray
+        Stored energy at each sample, J.
     """
     g = (gains or Gains()).as_array()
     x = np.asarray(x, dtype=float)
@@ -258,6 +303,11 @@ def predicted_contact_force(t, plane, gains=None, depth=0.01):
     -------
     (N,) float array
         The step response of :func:`normal_force_tf` scaled by ``depth``, N.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``plane`` lacks a normal, stiffness or damping, or ``t`` or ``depth`` are not finite.
     """
     depth = real_scalar(depth, "depth", unit="m")
     return step_response(normal_force_tf(plane, gains), t) * depth

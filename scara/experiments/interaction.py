@@ -44,6 +44,11 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
         Stiffness, N/m.
     D_e : float, optional
         Damping, N s/m.
+
+    Returns
+    -------
+    scara.sim.contact.Plane
+        The plane.
     """
     d = Plane()
     return Plane(
@@ -61,6 +66,11 @@ def contact_plant(plane, payload=0.0):
     plane : scara.sim.contact.Plane
     payload : float
         Mass at the tip the controllers do not know, kg.
+
+    Returns
+    -------
+    scara.sim.Plant
+        The plant with the plane as its environment.
     """
     return Plant(payload=payload, environment=plane_environment, environment_params=plane.as_array())
 
@@ -74,6 +84,11 @@ def surface_start(ref, plane, robot=None):
         Reference rows (:func:`scara.sim.joint_reference`).
     plane : scara.sim.contact.Plane
     robot : Scara, optional
+
+    Returns
+    -------
+    (4,) ndarray
+        Joint positions, rad and m.
     """
     robot = Scara() if robot is None else robot
     x0 = np.array(ref[0, 12:16], dtype=float)
@@ -93,6 +108,11 @@ def joint_rates(q, xd, robot=None):
     xd : 4 floats
         ``[xd, yd, zd, phid]``, m/s and rad/s.
     robot : Scara, optional
+
+    Returns
+    -------
+    (4,) ndarray
+        Joint velocities, rad/s and m/s.
     """
     robot = Scara() if robot is None else robot
     return np.linalg.solve(robot.analytic_jacobian(np.asarray(q, dtype=float)), np.asarray(xd, dtype=float))
@@ -107,6 +127,16 @@ def hold_reference(x_d, dt=1e-3, duration=5.0):
         The pose ``[x, y, z, phi]`` held, m and rad.
     dt, duration : float
         Sample period and length, s.
+
+    Returns
+    -------
+    t, ref : ndarray
+        Times (N,), s, and reference rows (N, 24) holding ``x_d``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``x_d`` is not four finite numbers.
     """
     x_d = np.asarray(x_d, dtype=float)
     if x_d.shape != (4,) or not np.all(np.isfinite(x_d)):
@@ -130,6 +160,11 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     plane : scara.sim.contact.Plane
     dt, duration : float
         Sample period and length, s.
+
+    Returns
+    -------
+    t, ref : ndarray
+        Times (N,), s, and reference rows (N, 24).
     """
     t, ref = joint_reference(dt=dt, duration=duration)
     n = np.asarray(plane.normal)
@@ -148,6 +183,11 @@ def contact_force(result):
     Parameters
     ----------
     result : SimResult
+
+    Returns
+    -------
+    (N, 3) ndarray
+        The force on the environment, N.
     """
     return -np.asarray(result.h)[:, :3]
 
@@ -175,8 +215,11 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
     ----------
     M_d, K_D, K_P : float or 4-tuple, optional
         Impedance per task axis (kg, N s/m, N/m; default :class:`scara.control.impedance.Gains`).
-    plane_point, plane_normal, K_e, D_e : optional
-        The plane (m, unit vector, N/m, N s/m; default :class:`scara.sim.contact.Plane`).
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal (towards the free side); default
+        :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m; default :class:`scara.sim.contact.Plane`'s.
     payload : float
         Unmodelled mass at the tip, kg.
     dt, duration : float
@@ -219,8 +262,18 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
         PI ``C_F`` of the position loop (m/N, m/(N s)); only for ``loop="position"``.
     K_F : optional
         Gain ``C_F`` of the velocity loop (m/N); only for ``loop="velocity"``.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
-        As in :func:`impedance_control`.
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal; default :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m.
+    payload : float
+        Unmodelled mass at the tip, kg.
+    dt, duration : float
+        Sample period and length, s.
+    reference : (t, ref), optional
+        Times (N,) in s and reference rows (N, 24); default the report's path projected onto the plane.
+    q0, qd0 : (4,) array_like, optional
+        Initial state, rad and m, rad/s and m/s (default: at rest on the surface at the path's start).
     check : bool
         Refuse an ``f_d`` the plane cannot produce (default). ``False`` runs it anyway, to show what a
         force reference along the plane does: nothing resists it there, and the end-effector drifts.
@@ -229,6 +282,11 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
     -------
     SimResult
         With ``extras["f_e"]`` (N, 3).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``loop`` is not one of the loops, or a gain of the other loop is given.
     """
     if loop not in _force.LOOPS:
         raise ScaraValueError(f"loop must be one of {_force.LOOPS}, got {loop!r}")
@@ -266,8 +324,18 @@ def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, 
         asks nothing along the normal that the force loop has to fight. False keeps the path as planned,
         whose climb of 13.7 cm into the default plane the integral action has to absorb (force errors of
         about 20 N while it climbs). Ignored when ``reference`` is given.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
-        As in :func:`impedance_control`.
+    plane_point, plane_normal : (3,) array_like, optional
+        A point of the plane's surface, m, and its normal; default :class:`scara.sim.contact.Plane`'s.
+    K_e, D_e : float, optional
+        The plane's stiffness, N/m, and damping, N s/m.
+    payload : float
+        Unmodelled mass at the tip, kg.
+    dt, duration : float
+        Sample period and length, s.
+    reference : (t, ref), optional
+        Times (N,) in s and reference rows (N, 24); default the report's path projected onto the plane.
+    q0, qd0 : (4,) array_like, optional
+        Initial state, rad and m, rad/s and m/s (default: at rest on the surface at the path's start).
 
     Returns
     -------
@@ -374,6 +442,16 @@ class TipDrag:
         ----------
         target : 2 or 3 floats
             ``(x, y)`` (at the rest height) or ``(x, y, z)``, m.
+
+        Returns
+        -------
+        (3,) ndarray
+            The hand's point, m, its horizontal distance within :attr:`REACH`.
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``target`` is not 2 or 3 finite numbers.
         """
         p = np.array(target, dtype=float).reshape(-1)
         if p.shape not in ((2,), (3,)) or not np.all(np.isfinite(p)):
@@ -396,6 +474,11 @@ class TipDrag:
             The hand's point (m, :meth:`clip`); None releases the tip.
         duration : float, optional
             Length of this chunk, s (default :attr:`chunk`).
+
+        Returns
+        -------
+        scara.sim.SimResult
+            The chunk's run, times continuing from :attr:`t`.
         """
         if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
             reference = hold_reference(self.rest, self.dt, float(duration))
@@ -432,6 +515,11 @@ def recorded_drag(times=None, points=None, drag=None, release=1.0):
     dict
         ``t`` (N,), ``x`` (N, 4) tip pose, ``q`` (N, 4), ``hand`` (N, 3) the hand's point (NaN when released),
         ``f`` (N, 3) the spring's force on the tip.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``times`` is not increasing (K,) or ``points`` not (K, 2).
     """
     drag = TipDrag() if drag is None else drag
     if times is None:

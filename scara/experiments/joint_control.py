@@ -50,8 +50,15 @@ def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0
 
     Parameters
     ----------
-    epsilon, rho, KP, KD, P
-        Gains (:class:`scara.control.robust.Gains`; ``None``: its default).
+    epsilon : float, optional
+        Width of the boundary layer on ``||z||`` (units of ``z``); ``None`` here and below: the
+        :class:`scara.control.robust.Gains` default.
+    rho : float, optional
+        Amplitude of the unit-vector term, rad/s^2 (m/s^2 for joint 3).
+    KP, KD : float or 4 floats, optional
+        Position (1/s^2) and velocity (1/s) gains.
+    P : float or 8 floats, optional
+        ``P = diag(P)`` of the Lyapunov equation.
     payload : float
         Mass at the end-effector the controller does not know, kg.
     duration, dt : float
@@ -89,8 +96,10 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
     K_pi : float, n floats or "payload"
         Adaptation gains; ``None``: equal eigenvalues (``Gains().K_pi``); ``"payload"``: only the
         payload-carrying parameter adapts (:meth:`scara.control.adaptive.Gains.payload_only`).
-    KD, Lambda
-        Gains (``None``: the :class:`scara.control.adaptive.Gains` default).
+    KD : float or 4 floats, optional
+        Derivative gain, N m s/rad (N s/m for joint 3); ``None``: the :class:`scara.control.adaptive.Gains` default.
+    Lambda : float or 4 floats, optional
+        ``Lambda``, 1/s: ``e`` decays like ``exp(-Lambda t)`` once ``sigma = 0``.
     payload : float
         Mass at the end-effector, kg.
     duration, dt : float
@@ -122,6 +131,11 @@ def tracking_error_norm(result):
         A run that followed the report's joint path (:func:`scara.sim.joint_reference`) from ``t = 0``,
         e.g. of :func:`robust_control` or :func:`adaptive_control`; the reference is rebuilt at its
         ``result.dt`` (s) up to ``result.t[-1]`` (s) and compared with ``result.q``, ``result.qd``.
+
+    Returns
+    -------
+    (N,) ndarray
+        ``||xi||`` at each sample (mixed rad, m, rad/s, m/s).
     """
     _, ref = joint_reference(result.dt, float(result.t[-1]))
     n = len(result.t)
@@ -217,8 +231,14 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
     ----------
     epsilons : sequence of float
         Boundary-layer widths to run (units of ``z``), each > 0.
-    payload, duration, dt, friction, model
-        As for :func:`robust_control`.
+    payload : float
+        Mass hung at the end-effector of the plant, kg.
+    duration, dt : float
+        Length and controller period of each run, s.
+    friction : bool
+        Joint friction in the plant.
+    model : ScaraParameters, optional
+        What the controller believes (default: the robot without payload).
     **gains
         Other robust gains (``rho``, ``KP``, ``KD``, ``P``); any other keyword is refused.
 
@@ -254,6 +274,11 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
         Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``KP``
         (1/s^2), ``KD`` (1/s), ``P``; omitted or ``None``, the default of
         :class:`scara.control.robust.Gains`. Any other keyword is refused.
+
+    Returns
+    -------
+    list of dict
+        One row per ``rho``, with the keys of :func:`robust_epsilon_sweep`'s rows and ``rho``.
     """
     return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, gains, "rho")
 
@@ -326,6 +351,11 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     -------
     dict
         ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If no stable adaptation gain is found down to the lowest scale tried.
     """
     g = _adaptive_gains(K_pi, KD, Lambda, parameters)
     _, ref = joint_reference(dt, duration)

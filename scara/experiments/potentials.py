@@ -136,6 +136,16 @@ def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
         Each an :class:`Obstacle` or ``(x, y[, spread[, height]])`` (m, m, J).
     goal_spread, goal_height : float, optional
         The goal's spread (m) and depth (J); defaults :class:`Goal`'s.
+
+    Returns
+    -------
+    scara.potentials.Field
+        The field.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``obstacles`` is not a sequence.
     """
     if not isinstance(goal, Goal):
         kw = {}
@@ -349,6 +359,16 @@ def energy_drift(result):
     ----------
     result : SimResult
         From :func:`potential_field` (its ``extras["energy"]`` and ``extras["kinetic"]``).
+
+    Returns
+    -------
+    float
+        ``max|E - E0| / max T``, dimensionless.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If the run does not move (its kinetic energy stays 0).
     """
     E = result.extras["energy"]
     T = result.extras["kinetic"]
@@ -365,6 +385,11 @@ def obstacle_clearance(result):
     result : SimResult
         From :func:`potential_field` (its ``extras["obstacle_distance"]``, (N, n_obstacles), m: the
         horizontal distance of the end-effector to each obstacle's centre at every sample).
+
+    Returns
+    -------
+    (n_obstacles,) ndarray
+        Smallest distance to each obstacle's centre, m.
     """
     return result.extras["obstacle_distance"].min(axis=0)
 
@@ -552,6 +577,11 @@ class Chase:
             replaces the previous goal, with the spread, height and obstacles given at construction.
         duration : float
             Length of the piece, s; at least one step ``dt`` is taken.
+
+        Returns
+        -------
+        (n, 4) ndarray
+            End-effector ``[x, y, z, phi]`` at each step of the chunk, m and rad.
         """
         self.field = self._field(goal)
         n = max(1, int(round(float(duration) / self.dt)))

@@ -15,7 +15,13 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
 class Line:
-    """Straight segment from ``p0`` to ``p1`` (3-vectors, m); a zero-length line is a dwell."""
+    """Straight segment from ``p0`` to ``p1`` (3-vectors, m); a zero-length line is a dwell.
+
+    Parameters
+    ----------
+    p0, p1 : (3,) array_like
+        Start and end points, m.
+    """
 
     kind = "line"
 
@@ -33,6 +39,11 @@ class Line:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (zero).
         """
         sigma = np.asarray(sigma, dtype=float)[..., None]
         p = self.p0 + sigma * self.direction
@@ -81,6 +92,11 @@ class Circle:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (1/m).
         """
         theta = np.asarray(sigma, dtype=float)[..., None] / self.radius
         c, s = np.cos(theta), np.sin(theta)
@@ -109,8 +125,13 @@ def circle_through(p0, p1, radius, plane=None, hint=None):
     Returns
     -------
     normal : (3,) ndarray
-        Unit normal, perpendicular to the chord. Raises :class:`ValueError` (plain; the planner
-        adds the row) when the data define no plane.
+        Unit normal, perpendicular to the chord.
+
+    Raises
+    ------
+    ValueError
+        Plain (the planner adds the row) when the data define no plane: the plane vector is parallel
+        to the chord, or the hint lies on it.
     """
     u = (p1 - p0) / np.linalg.norm(p1 - p0)
     if plane is not None:
@@ -133,6 +154,8 @@ class SplinePiece:
         A spline ``P(u)`` of 3-vectors.
     u0, u1 : float
         Knots bounding the piece.
+    n_table : int
+        Samples of the arc-length table that starts Newton's method in :meth:`parameter`.
     """
 
     kind = "spline"
@@ -166,6 +189,11 @@ class SplinePiece:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        ndarray
+            The spline parameter ``u``, the shape of ``sigma``.
         """
         sigma = np.clip(np.asarray(sigma, dtype=float), 0.0, self.length)
         k = np.clip(np.searchsorted(self._s, sigma, side="right") - 1, 0, len(self._s) - 2)
@@ -187,6 +215,11 @@ class SplinePiece:
         ----------
         sigma : array_like
             Arc lengths from the start of the curve, m (any shape).
+
+        Returns
+        -------
+        p, tangent, curvature : ndarray
+            Each ``(..., 3)``: point (m), unit tangent and ``d^2 p / d sigma^2`` (1/m).
         """
         u = self.parameter(sigma)
         d1, d2 = self.d1(u), self.d2(u)
@@ -204,6 +237,11 @@ def spline_runs(kinds):
     ----------
     kinds : sequence of str
         The segments' kinds in order (``"spline"`` for a spline segment).
+
+    Returns
+    -------
+    list of (int, int)
+        ``(first, last)`` segment indices of each run, inclusive.
     """
     runs, start = [], None
     for j, kind in enumerate(list(kinds) + [None]):
@@ -226,6 +264,16 @@ def spline_through(points, parameter=None):
         Points to pass through, m.
     parameter : array_like, shape (n,), optional
         The spline parameter at each point (default: cumulative chord length, m).
+
+    Returns
+    -------
+    spline, u : scipy.interpolate.CubicSpline, ndarray
+        The spline and its knots' parameters (n,).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If two consecutive points coincide.
     """
     points = np.asarray(points, dtype=float)
     if parameter is None:

@@ -179,6 +179,18 @@ def check_reach(reach, name="reach"):
         The annulus of horizontal distances from the base axis, m.
     name : str
         The argument's name in the error message.
+
+    Returns
+    -------
+    (float, float)
+        ``(r_min, r_max)``, m.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``reach`` is not a real array of its shape and range.
+    PlanningError
+        If ``reach`` is not two finite numbers with ``0 <= r_min < r_max <= 200`` m.
     """
     try:
         r = real_array(reach, name, shape=(2,), nonnegative=True, high=2 * COORD_MAX, unit="m")
@@ -338,6 +350,15 @@ def _build_laws(points, segs):
 class Trajectory:
     """A planned end-effector trajectory; build it with :func:`plan`.
 
+    Parameters
+    ----------
+    points, segments : list of dict
+        The validated tables.
+    curves : list
+        Segment geometries, one per segment.
+    laws : list of Trapezoid
+        Segment timing laws, with via advances applied.
+
     Attributes
     ----------
     points, segments : list of dict
@@ -380,15 +401,20 @@ class Trajectory:
 
         Before the first point's time and after the last one the end-effector rests at its ends
         (any finite time is accepted).
+
         Parameters
         ----------
         t : float or array_like
             Times, s (any shape, finite).
 
-
         Returns
         -------
         TrajectorySample
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``t`` is not a real array of its shape and range.
         """
         t = real_array(t, "t", unit="s")
         p = np.broadcast_to(self.points[0]["position"], t.shape + (3,)).copy()
@@ -423,6 +449,11 @@ class Trajectory:
         ----------
         t : float
             Time, s.
+
+        Returns
+        -------
+        int
+            The segment index.
         """
         return int(np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.segments) - 1))
 
@@ -536,6 +567,11 @@ class Trajectory:
         reach : (float, float)
             Reachable horizontal distances from the base axis ``(r_min, r_max)``, m (finite,
             ``0 <= r_min < r_max``).
+
+        Raises
+        ------
+        PlanningError
+            Naming the segment, if the end-effector leaves the annulus.
 
         Notes
         -----

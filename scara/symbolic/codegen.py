@@ -74,6 +74,11 @@ def model_functions():
     """The functions to generate: list of ``(name, doc, arguments, expression)``.
 
     ``arguments`` names the state vectors (each a tuple of symbols) before ``P``.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, doc, arguments, expression)`` of each function.
     """
     m = dynamics.model()
     base = regressor.base_parameters()
@@ -147,7 +152,13 @@ def _function_source(name, doc, arguments, expr, vectorised):
 
 
 def generate():
-    """Source text of :mod:`scara._generated`, str."""
+    """Source text of :mod:`scara._generated`, str.
+
+    Returns
+    -------
+    str
+        The source text.
+    """
     base = regressor.base_parameters()
     parts = [HEADER]
     parts.append(f"PARAMETER_NAMES = {_parameter_names()!r}\n")
@@ -165,6 +176,18 @@ def generate():
 
 
 def main(argv=None):
+    """Write :mod:`scara._generated` (or, with ``--check``, report whether the committed one is stale).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0, or 1 when ``--check`` finds the committed module stale.
+    """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="exit 1 if the committed module is stale")
     args = parser.parse_args(argv)

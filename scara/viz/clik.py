@@ -110,6 +110,11 @@ def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
     matplotlib.figure.Figure
         Two stacked axes sharing ``t``; each holds the simulated, continuous-model and Euler-model
         lines of its coordinate, in that order; one legend above both.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``axes`` does not name two task coordinates.
     """
     import matplotlib.pyplot as plt
 

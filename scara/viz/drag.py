@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from ..control.tether import tethered_response
 from ..errors import SimulationDiverged
 from . import style
 from .gain_sliders import impedance_sliders
@@ -35,6 +36,11 @@ def drag_animation(record, rest, fps=20, figsize=None):
         The rest pose held by the impedance, m and rad.
     fps : int
     figsize : (float, float), optional
+
+    Returns
+    -------
+    IPython.display.HTML
+        A ``<video>`` tag with the video inline.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
@@ -155,11 +161,10 @@ class TipDragFigure:
 
     def _update(self, artists, drag):
         g = drag.gains.as_array()
-        K = g[8] + drag.spring
-        zeta = g[4] / (2 * np.sqrt(g[0] * K))
+        held = tethered_response(M_d=g[0], K_D=g[4], K_P=g[8], spring=drag.spring)
         self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
-                             f"held: omega_n = {np.sqrt(K / g[0]):.1f} rad/s, zeta = {zeta:.2f}, "
-                             f"tip goes {drag.spring / K:.0%} of the way")
+                             f"held: omega_n = {held['omega_n']:.1f} rad/s, zeta = {held['zeta']:.2f}, "
+                             f"tip goes {held['share']:.0%} of the way")
         self._redraw()
 
     def _redraw(self):
@@ -234,6 +239,11 @@ def drag_live(interval=0.04, max_force=300.0):
         Period of the simulation timer, s.
     max_force : float
         Cap of the band's force, N.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        The live figure's widget.
     """
     fig = TipDragFigure(interval, max_force)
     fig.widget.drag_figure = fig

@@ -8,6 +8,7 @@ no green-to-red scale).
 
 import numpy as np
 
+from ..sim.metrics import torque_levels
 from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider, impedance_sliders
@@ -35,6 +36,11 @@ def plot_contact_force(result, tlim=None, prediction=None, figsize=None):
     prediction : (t, f) arrays, optional
         A model's force to lay over it (dashed).
     figsize : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes: ``|f_e|`` of each run over time.
     """
     import matplotlib.pyplot as plt
 
@@ -106,7 +112,7 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     robot = Scara()
     step = max(1, int(round(every / result.dt)))
     frames = np.arange(0, len(result.t), step)
-    tau = np.abs(result.tau) / np.maximum(np.abs(result.tau).max(axis=0), 1e-12)
+    tau = torque_levels(result)
     f = np.linalg.norm(result.extras["f_e"], axis=1)
     fig = plt.figure(figsize=figsize or style.figsize(0.45), layout="constrained")
     fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
@@ -151,6 +157,11 @@ def impedance_live(duration=20.0):
     duration : float
         Simulated time, s (the path's two contacts with the book's plate fall in its first 20 s; the
         last 10 s of the 30 s path are free motion, whose simulation would only delay each repaint).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.live_figure`.
     """
     from ..experiments import interaction as fc
     from .widgets import live_figure
@@ -193,6 +204,11 @@ def stiffness_slider(values=(1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 50000.0),
         Stiffnesses ``K_e``, N/m.
     duration : float
         Time shown, s.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        From :func:`scara.viz.widgets.static_slider`.
     """
     from ..control import impedance
     from ..experiments import interaction as fc

@@ -15,7 +15,7 @@ import numpy as np
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
-from ..sim import chattering_power_fraction, torque_total_variation
+from ..sim.metrics import capped_settle, chattering_power_fraction, torque_levels, tracking_summary
 from . import style
 from .blitting import steady_limits
 from .timeseries import as_list, legend_above, result_colors, result_labels
@@ -60,6 +60,11 @@ def plot_torque_comparison(results, labels=None, window=(10.0, 10.25), joints=(0
     -------
     matplotlib.figure.Figure
         Axes row by row, ``[whole, close-up]`` per joint; line ``i`` of each is ``results[i].tau[:, j]``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``window`` is not ``(start, end)`` with ``start < end``.
     """
     import matplotlib.pyplot as plt
 
@@ -111,6 +116,11 @@ def plot_epsilon_tradeoff(sweeps, epsilon_min=None, colors=None, figsize=None):
     matplotlib.figure.Figure
         Axes ``[position error RMS (mm), torque total variation]``; line ``i`` of each belongs to the
         ``i``-th sweep.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``sweeps`` is empty or ``colors`` does not hold one entry per sweep.
     """
     import matplotlib.pyplot as plt
 
@@ -182,51 +192,34 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     -------
     IPython.display.HTML
         A ``<video>`` tag with the H.264 video inline.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``frames`` is less than 2.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
 
     from .. import Scara
     from .animation import to_html
-    from .robot import draw_robot, update_robot
+    from .robot import update_robot
 
     robot = robot or Scara()
     frames = int(round(seconds * fps)) if frames is None else int(frames)
     if frames < 2:
         raise ScaraValueError(f"frames must be at least 2, got {frames!r}")
     k = np.round(np.linspace(0, len(result.t) - 1, frames)).astype(int)
-    late = result.t >= result.t[0] + _settle(result)
-    scale = np.abs(result.tau[late]).max(axis=0)
-    level = np.clip(np.abs(result.tau) / np.where(scale > 0, scale, 1.0), 0.0, 1.0)
+    level = torque_levels(result, settle=_settle(result))
     colormap = plt.get_cmap(cmap)
     p, p_d = result.x[:, :3], result.x_d[:, :3]
     arm = max(0.8, float(p_d[:, 2].max()) + 0.1)
     floor = max(0.0, float(p_d[:, 2].min()) - 0.1)
     fig = plt.figure(figsize=figsize, dpi=style.DPI)
     ax = fig.add_axes([-0.08, -0.06, 0.9, 1.06], projection="3d")
-    ax.plot(*p_d[::20].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
-    (trail,) = ax.plot(*p[:1].T, color=style.OKABE_ITO["orange"], lw=1.8)
-    bot = draw_robot(ax, robot, result.q[0], arm_height=arm, floor=floor, linewidth=3.0)
-    bot["joints"].set_visible(False)
-    pts = _joint_points(robot, result.q[0], arm)
-    dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
-    lo, hi = np.minimum(p_d.min(axis=0), 0.0) - 0.05, np.maximum(p_d.max(axis=0), 0.0) + 0.05
-    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
-    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=1.1)
-    ax.set_axis_off()  # no panes and ticks to redraw in every frame: the floor grid gives the scale
-    for v in np.arange(np.ceil(lo[0] * 5), np.floor(hi[0] * 5) + 1) / 5:
-        ax.plot([v, v], [lo[1], hi[1]], [floor, floor], color="0.85", lw=0.6)
-    for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
-        ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
-    ax.view_init(elev=elev, azim=azim)
-    # the colour scale as an image with three labels: a colorbar's axis would be laid out again in every frame
-    cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
-    cax.imshow(np.linspace(0.0, 1.0, 256)[:, None], cmap=colormap, aspect="auto", origin="lower")
-    cax.set_axis_off()
-    for v in (0.0, 0.5, 1.0):
-        fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
-    fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
-             fontsize=style.SMALL_FONT)
+    trail, bot, dots = _video_actors(ax, robot, result, arm, floor)
+    _video_stage(ax, p_d, floor, arm, elev, azim)
+    _torque_scale(fig, colormap)
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
 
     def frame(n):
@@ -244,17 +237,51 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     return to_html(anim, fps=fps, bitrate=bitrate, fig=fig)
 
 
+def _video_actors(ax, robot, result, arm, floor):
+    """The faint desired path, the travelled trail, the arm and its four joint dots at the first sample."""
+    from .robot import draw_robot
+
+    ax.plot(*result.x_d[::20, :3].T, color=style.DESIRED_COLOR, lw=1.0, alpha=0.5)
+    (trail,) = ax.plot(*result.x[:1, :3].T, color=style.OKABE_ITO["orange"], lw=1.8)
+    bot = draw_robot(ax, robot, result.q[0], arm_height=arm, floor=floor, linewidth=3.0)
+    bot["joints"].set_visible(False)
+    pts = _joint_points(robot, result.q[0], arm)
+    dots = [ax.plot(*pts[i:i + 1].T, ls="none", marker="o", ms=11, mec="k", mew=1.0, zorder=10)[0] for i in range(4)]
+    return trail, bot, dots
+
+
+def _video_stage(ax, p_d, floor, arm, elev, azim):
+    """Limits and view of the video's 3D axes around the desired path, and a 0.2 m grid on the floor."""
+    lo, hi = np.minimum(p_d.min(axis=0), 0.0) - 0.05, np.maximum(p_d.max(axis=0), 0.0) + 0.05
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
+    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=1.1)
+    ax.set_axis_off()  # no panes and ticks to redraw in every frame: the floor grid gives the scale
+    for v in np.arange(np.ceil(lo[0] * 5), np.floor(hi[0] * 5) + 1) / 5:
+        ax.plot([v, v], [lo[1], hi[1]], [floor, floor], color="0.85", lw=0.6)
+    for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
+        ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
+    ax.view_init(elev=elev, azim=azim)
+
+
+def _torque_scale(fig, colormap):
+    """The colour scale as an image with three labels: a colorbar's axis would be laid out in every frame."""
+    cax = fig.add_axes([0.86, 0.15, 0.03, 0.65])
+    cax.imshow(np.linspace(0.0, 1.0, 256)[:, None], cmap=colormap, aspect="auto", origin="lower")
+    cax.set_axis_off()
+    for v in (0.0, 0.5, 1.0):
+        fig.text(0.9, 0.15 + 0.65 * v, f"{v:g}", va="center", fontsize=style.TICK_FONT)
+    fig.text(0.975, 0.475, r"$|\tau_i|\ /\ \max\ |\tau_i|$", rotation=90, va="center", ha="center",
+             fontsize=style.SMALL_FONT)
+
+
 def _settle(r):
     """The start-up time left out of a run's summary: :data:`scara.experiments.joint_control.SETTLE`, at most
     half the run."""
-    return min(_jc.SETTLE, 0.5 * float(r.t[-1] - r.t[0]))
+    return capped_settle(r, _jc.SETTLE)
 
 
 def _run_summary(r):
-    late = r.t >= r.t[0] + _settle(r)
-    pos = r.position_error[late]
-    tv = float(np.sum(torque_total_variation(r, settle=_settle(r))))
-    return float(np.sqrt(np.mean(pos**2))), tv
+    return tracking_summary(r, settle=_settle(r))
 
 
 def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,
@@ -278,6 +305,11 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
         From :func:`scara.viz.widgets.static_slider`; each image shows the position error norm and the
         torque of ``joint`` over the run, on the same axes for every value (the torque's limits from the
         samples after the start-up transient).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``joint`` is not 0, 1, 2 or 3.
     """
     import matplotlib.pyplot as plt
 

@@ -17,6 +17,7 @@ Colours and sizes come from :mod:`scara.viz.style`.
 
 import numpy as np
 
+from ..clik import DIVERGENCE_LIMIT
 from . import style
 
 style.apply()
@@ -29,7 +30,6 @@ __all__ = [
 _AXES = ("x", "y", "z", "phi")
 _JOINTS = (r"$\theta_1$ [rad]", r"$\theta_2$ [rad]", r"$d_3$ [m]", r"$\theta_4$ [rad]")
 _TORQUES = (r"$\tau_1$ [N m]", r"$\tau_2$ [N m]", r"$f_3$ [N]", r"$\tau_4$ [N m]")
-_DIVERGED_ERROR = 10.0  # m or rad: a run whose last task error is beyond this stopped by diverging
 
 
 def as_list(results):
@@ -62,6 +62,11 @@ def result_labels(results, labels):
     Returns
     -------
     list of str
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``labels`` does not hold one entry per result.
     """
     if labels is None:
         return [_name(r).replace("_", " ") for r in results]
@@ -85,6 +90,11 @@ def result_colors(results, colors=None):
     Returns
     -------
     list of str
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``colors`` does not hold one entry per result.
     """
     if colors is not None:
         colors = as_list(colors)
@@ -105,7 +115,7 @@ def result_colors(results, colors=None):
 
 
 def diverged(result):
-    """True when the run ends with a task error beyond the divergence limit (a partial result).
+    """True when the run ends with a task error beyond :data:`scara.clik.DIVERGENCE_LIMIT` (a partial result).
 
     Parameters
     ----------
@@ -117,7 +127,7 @@ def diverged(result):
     """
     m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
     last = np.abs((result.x_d - result.x)[-1, :m])
-    return bool(not np.all(np.isfinite(last)) or last.max() > _DIVERGED_ERROR)
+    return bool(not np.all(np.isfinite(last)) or last.max() > DIVERGENCE_LIMIT)
 
 
 def _position_error(r):
@@ -233,6 +243,11 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
     matplotlib.figure.Figure
         One axis (or three with ``per_axis``); line ``i`` of an axis belongs to ``results[i]`` (its
         data clipped at ``floor`` when given). The legend is above the axes (:func:`legend_above`).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``kind`` is not ``'position'`` or ``'orientation'``.
     """
     import matplotlib.pyplot as plt
 
@@ -389,6 +404,11 @@ def plot_torques(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     -------
     matplotlib.figure.Figure
         Axis ``j`` holds line ``i`` = ``results[i].tau[:, joints[j]]``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If a result carries no joint torques ``tau``.
     """
     from ..errors import ScaraValueError
 
@@ -462,6 +482,12 @@ def plot_estimates(results, index, truth=None, labels=None, key="pi_hat", relati
     -------
     matplotlib.figure.Figure
         Line ``i`` of the axis is ``results[i]``'s estimate (or its relative error); the truth line follows.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``colors`` does not hold one entry per result, ``index`` names no column of the estimate,
+        or ``relative`` is asked with a zero truth.
     """
     import matplotlib.pyplot as plt
 
@@ -529,6 +555,12 @@ def plot_error_norm(results, norms=None, bounds=None, labels=None, ylabel=None, 
     -------
     matplotlib.figure.Figure
         One axis; line ``i`` is ``norms[i]`` against ``results[i].t``, the bounds follow as horizontal lines.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``norms`` or ``bounds`` do not hold one entry per result, or a norm is not finite with the
+        shape of its result's ``t``.
     """
     import matplotlib.pyplot as plt
 

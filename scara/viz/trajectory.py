@@ -25,12 +25,38 @@ KIND_STYLE = {"path": dict(marker="o", ms=6, mfc="w", mec="k", mew=1.2),
 
 
 def sample_times(traj, n):
-    """``n`` evenly spaced times over ``traj``, from its start to its end, s."""
+    """``n`` evenly spaced times over ``traj``, from its start to its end, s.
+
+    Parameters
+    ----------
+    traj : scara.trajectory.Trajectory
+        The trajectory.
+    n : int
+        Number of times.
+
+    Returns
+    -------
+    (n,) ndarray
+        The times, s.
+    """
     return np.linspace(traj.start, traj.duration, n)
 
 
 def point_label(traj, i):
-    """The label of point ``i`` in the figures: its index and its name if it has one."""
+    """The label of point ``i`` in the figures: its index and its name if it has one.
+
+    Parameters
+    ----------
+    traj : scara.trajectory.Trajectory
+        The trajectory.
+    i : int
+        Index of the point.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     name = traj.points[i]["name"]
     return f"{i} {name}" if name else str(i)
 

@@ -42,6 +42,11 @@ def figure_png(fig, dpi=None):
     fig : matplotlib.figure.Figure
     dpi : int, optional
         Resolution of the image, dots per inch (default :data:`scara.viz.style.DPI`).
+
+    Returns
+    -------
+    bytes
+        The PNG image.
     """
     import matplotlib.pyplot as plt
 
@@ -76,6 +81,12 @@ def static_slider(values, draw, description="", fmt="{:.3g}", dpi=None, initial=
     ipywidgets.VBox
         ``children == (slider, stack)``: a ``SelectionSlider`` and a ``Stack`` of ``Image`` widgets;
         CSS class ``scara-static``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``values`` holds fewer than 2 entries, ``initial`` is not an index into it, or ``fmt`` gives
+        duplicate labels.
     """
     import ipywidgets as widgets
 
@@ -156,6 +167,21 @@ def _event_loop():
 
 class LiveFigure:
     """The state behind :func:`live_figure`: controls, canvas, message and the coalescing runner.
+
+    Parameters
+    ----------
+    compute, draw, update : callable
+        As in :func:`live_figure`.
+    controls : dict
+        Name -> ipywidgets control.
+    applies : dict, optional
+        Name -> ``callable(values) -> bool`` enabling the control.
+    figsize : (float, float), optional
+        Inches.
+    title : str, optional
+        Figure title.
+    threaded : bool
+        Run ``compute`` in a worker thread when an event loop runs.
 
     Attributes
     ----------
