@@ -30,17 +30,18 @@ from numba import njit
 
 from . import _numba_cache
 from . import compiled as _c
+from . import loop as _loop
 from .errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from .robot import Scara
 from .smallmat import solve4, solve_spd3, solve_spd4
-from .task_error import TaskError
 from .validate import choice, flag, int_index, real_array, real_scalar, show
 
 __all__ = [
-    "METHODS", "BOOK_GAINS", "book_gains", "ClikResult", "Stability", "SimulationDiverged", "run_clik", "stability",
-    "error_dynamics",
+    "METHODS", "BOOK_GAINS", "book_gains", "ClikResult", "Stability", "SimulationDiverged", "SingularJacobianError",
+    "run_clik", "stability", "error_dynamics",
     "error_system", "damping_ratio", "predicted_overshoot", "transpose_gain_eigenvalue",
-    "STATUS_OK", "STATUS_SINGULAR", "STATUS_DIVERGED", "channel_models", "error_responses", "overshoot_comparison",
+    "STATUS_OK", "STATUS_SINGULAR", "STATUS_DIVERGED", "METHOD_INVERSE", "METHOD_TRANSPOSE", "METHOD_PSEUDOINVERSE",
+    "METHOD_DLS", "METHOD_SECOND_ORDER", "channel_models", "error_responses", "overshoot_comparison",
 ]
 
 METHODS = ("inverse", "transpose", "pseudoinverse", "dls", "second_order")
@@ -55,26 +56,15 @@ BOOK_GAINS = {
 """The book's gains per method, the only place they are written: K in 1/s; KP = 2500 1/s^2 with
 KD = 2 sqrt(KP) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
 GAIN_NAMES = ("K", "KP", "KD", "damping")
-STATUS_OK = 0
-"""Kernel status: the run reached the end of the reference."""
-STATUS_SINGULAR = 1
-"""Kernel status: the Jacobian could not be inverted (``SingularJacobianError``)."""
-STATUS_DIVERGED = 2
-"""Kernel status: the task error left :data:`DIVERGENCE_LIMIT` (``SimulationDiverged``)."""
-_STATUS_OK, _STATUS_SINGULAR, _STATUS_DIVERGED = STATUS_OK, STATUS_SINGULAR, STATUS_DIVERGED
+STATUS_OK, STATUS_SINGULAR, STATUS_DIVERGED = _loop.STATUS_OK, _loop.STATUS_SINGULAR, _loop.STATUS_ERROR_LIMIT
+"""The kernel's status codes (:mod:`scara.loop`): done, singular Jacobian (``SingularJacobianError``), task
+error beyond :data:`DIVERGENCE_LIMIT` (``SimulationDiverged``)."""
+METHOD_INVERSE, METHOD_TRANSPOSE, METHOD_PSEUDOINVERSE, METHOD_DLS, METHOD_SECOND_ORDER = range(len(METHODS))
+"""The kernel's method codes: each method's index in :data:`METHODS`."""
 DIVERGENCE_LIMIT = 10.0
 """A task error above this (m or rad) counts as divergence."""
 
 _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
-
-
-@_jit
-def _pose(q, P, T, x):
-    _c.fkine(q, P, T)
-    x[0] = T[0, 3]
-    x[1] = T[1, 3]
-    x[2] = T[2, 3]
-    x[3] = q[0] + q[1] + q[3]
 
 
 @_jit
@@ -128,8 +118,71 @@ def _weighted_solve(J, m, lam2, r, y, A, work):
 
 
 @_jit
+def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD, r, work, qdd):
+    """``qdd = J^-1 (xdd_d + KD (xd_d - J qd) + KP e - Jd qd)`` at sample ``k``; False when ``J`` is singular."""
+    _c.analytic_jacobian_dot(q, qd, P, Jd)
+    for i in range(m):
+        jq = 0.0
+        jdq = 0.0
+        for j in range(4):
+            jq += J[i, j] * qd[j]
+            jdq += Jd[i, j] * qd[j]
+        r[i] = xdd_ref[k, i] + KD[i] * (xd_ref[k, i] - jq) + KP[i] * e[i] - jdq
+    return solve4(J, r, qdd, work, 1e-9)
+
+
+@_jit
+def _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot):
+    """``qdot += (I - J^+ J) qd_0`` with the secondary velocity ``qd_0`` (:func:`_secondary`); False when singular."""
+    _secondary(q, P, k0, kc, q_pref, Jw, Aw, qw, v0)
+    for i in range(m):  # project v0 on the null space: v0 - J^+ J v0
+        s = 0.0
+        for j in range(4):
+            s += J[i, j] * v0[j]
+        r[i] = s
+    if not _weighted_solve(J, m, 0.0, r, z, A, work):
+        return False
+    for j in range(4):
+        s = 0.0
+        for i in range(m):
+            s += J[i, j] * z[i]
+        qdot[j] += v0[j] - s
+    return True
+
+
+@_jit
+def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z, A, work,
+                      qdot):
+    """The joint rate ``qdot`` of a first-order method at sample ``k`` (module table); False when singular."""
+    for i in range(m):
+        r[i] = K[i] * e[i] + (xd_ref[k, i] if method != METHOD_TRANSPOSE else 0.0)
+    if method == METHOD_TRANSPOSE:
+        for j in range(4):
+            s = 0.0
+            for i in range(m):
+                s += J[i, j] * r[i]
+            qdot[j] = s
+        return True
+    if method == METHOD_INVERSE:
+        return solve4(J, r, qdot, work, 1e-9)
+    lam2 = lam * lam if method == METHOD_DLS else 0.0  # pseudoinverse: lam = 0
+    if not _weighted_solve(J, m, lam2, r, y, A, work):
+        return False
+    for j in range(4):
+        s = 0.0
+        for i in range(m):
+            s += J[i, j] * y[i]
+        qdot[j] = s
+    if method == METHOD_PSEUDOINVERSE and (k0 != 0.0 or kc[0] != 0.0 or kc[1] != 0.0 or kc[2] != 0.0 or kc[3] != 0.0):
+        return _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot)
+    return True
+
+
+@_jit
 def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0, kc, q_pref, P, dt,
                  q_out, qd_out, x_out):
+    """The loop; returns ``(status, k)`` (:mod:`scara.loop`): ``(STATUS_OK, N)``, else the failing sample ``k``
+    (rows ``< k`` valid)."""
     n = x_ref.shape[0]
     T = np.empty((4, 4))
     J = np.empty((4, 4))
@@ -150,73 +203,34 @@ def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0,
     q = q0.copy()
     qd = qd0.copy()
     for k in range(n):
-        _pose(q, P, T, x)
-        for i in range(4):
-            q_out[k, i] = q[i]
-            x_out[k, i] = x[i]
+        _c.task_pose(q, P, T, x)
         for i in range(m):
             e[i] = x_ref[k, i] - x[i]
             if not abs(e[i]) <= DIVERGENCE_LIMIT:  # also catches NaN
-                return 2, k
+                return STATUS_DIVERGED, k
+        for i in range(4):
+            q_out[k, i] = q[i]
+            x_out[k, i] = x[i]
         if k == n - 1:  # last sample: no step left to command; repeat the last velocity
             for i in range(4):
-                qd_out[k, i] = qd[i] if method == 4 else (qd_out[k - 1, i] if k > 0 else 0.0)
+                qd_out[k, i] = qd[i] if method == METHOD_SECOND_ORDER else (qd_out[k - 1, i] if k > 0 else 0.0)
             break
         _c.analytic_jacobian(q, P, J)
-        if method == 4:  # second order: qdd = J^-1 (xdd_d + KD ed + KP e - Jd qd)
-            _c.analytic_jacobian_dot(q, qd, P, Jd)
-            for i in range(m):
-                jq = 0.0
-                jdq = 0.0
-                for j in range(4):
-                    jq += J[i, j] * qd[j]
-                    jdq += Jd[i, j] * qd[j]
-                r[i] = xdd_ref[k, i] + KD[i] * (xd_ref[k, i] - jq) + KP[i] * e[i] - jdq
-            if not solve4(J, r, qdd, work, 1e-9):
-                return 1, k
+        if method == METHOD_SECOND_ORDER:
+            if not _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD, r, work, qdd):
+                return STATUS_SINGULAR, k
             for i in range(4):
                 qd_out[k, i] = qd[i]
                 q[i] += dt * qd[i]
                 qd[i] += dt * qdd[i]
             continue
-        for i in range(m):
-            r[i] = K[i] * e[i] + (xd_ref[k, i] if method != 1 else 0.0)
-        if method == 1:  # transpose
-            for j in range(4):
-                s = 0.0
-                for i in range(m):
-                    s += J[i, j] * r[i]
-                qdot[j] = s
-        elif method == 0:  # inverse
-            if not solve4(J, r, qdot, work, 1e-9):
-                return 1, k
-        else:  # pseudoinverse (lam = 0) or damped least squares
-            lam2 = lam * lam if method == 3 else 0.0
-            if not _weighted_solve(J, m, lam2, r, y, A, work):
-                return 1, k
-            for j in range(4):
-                s = 0.0
-                for i in range(m):
-                    s += J[i, j] * y[i]
-                qdot[j] = s
-            if method == 2 and (k0 != 0.0 or kc[0] != 0.0 or kc[1] != 0.0 or kc[2] != 0.0 or kc[3] != 0.0):
-                _secondary(q, P, k0, kc, q_pref, Jw, Aw, qw, v0)
-                for i in range(m):  # project v0 on the null space: v0 - J^+ J v0
-                    s = 0.0
-                    for j in range(4):
-                        s += J[i, j] * v0[j]
-                    r[i] = s
-                if not _weighted_solve(J, m, 0.0, r, z, A, work):
-                    return 1, k
-                for j in range(4):
-                    s = 0.0
-                    for i in range(m):
-                        s += J[i, j] * z[i]
-                    qdot[j] += v0[j] - s
+        if not _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z,
+                                 A, work, qdot):
+            return STATUS_SINGULAR, k
         for i in range(4):
             qd_out[k, i] = qdot[i]
             q[i] += dt * qdot[i]
-    return 0, n
+    return STATUS_OK, n
 
 
 def _gain(value, name, m, positive=True):
@@ -235,7 +249,7 @@ def _channel_gain(value, name, method):
 
 
 @dataclass
-class ClikResult(TaskError):
+class ClikResult(_loop.LoopResult):
     """One CLIK run.
 
     Attributes
@@ -248,6 +262,9 @@ class ClikResult(TaskError):
     method, task : str
     gains : dict
     dt : float
+    status : str
+        ``"ok"``, or what stopped the run (the partial result a failure carries,
+        :func:`scara.loop.failure_status`).
     """
 
     t: np.ndarray
@@ -259,7 +276,7 @@ class ClikResult(TaskError):
     task: str
     gains: dict = field(default_factory=dict)
     dt: float = 1e-3
-
+    status: str = "ok"
 
 
 @dataclass(frozen=True)
@@ -496,6 +513,28 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         raise ScaraValueError(
             f"method {method!r} needs the square task 'xyzphi'; use 'pseudoinverse' for task {task!r}"
         )
+    t, dt = _check_times(t)
+    x_ref, xd_ref, xdd_ref = _check_references(len(t), x_ref, xd_ref, xdd_ref)
+    Kv, KPv, KDv = _gain(K, "K", m), _gain(KP, "KP", m), _gain(KD, "KD", m)
+    damping = real_scalar(damping, "damping", nonnegative=True, unit="m")
+    k0, kcv = _null_space_gains(method, k0, kc)
+    q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
+    qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
+    q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
+    gains = {"K": Kv[:m], "KP": KPv[:m], "KD": KDv[:m], "damping": damping, "k0": k0, "kc": kcv}
+    if check:
+        _check_bound(robot, method, dt, x_ref, Kv, KPv, KDv, m)
+    out = np.zeros((3, len(t), 4))  # q, qd, x
+    # every array a fresh writable C-contiguous float64 copy and every scalar a float: one specialisation of the
+    # kernel for every caller (read-only cached references would compile a second one)
+    vec = [np.array(a, dtype=np.float64, order="C") for a in (q0, qd0, Kv, KPv, KDv, kcv, q_pref, robot.P)]
+    status, k = _clik_kernel(METHODS.index(method), m, x_ref, xd_ref, xdd_ref, vec[0], vec[1], vec[2], vec[3], vec[4],
+                             float(damping), float(k0), vec[5], vec[6], vec[7], float(dt), out[0], out[1], out[2])
+    return _finish(t, out, x_ref, method, task, gains, dt, status, k)
+
+
+def _check_times(t):
+    """Uniform times (N,) s, N >= 2, and their step."""
     t = real_array(t, "t", unit="s")
     if t.ndim != 1 or len(t) < 2:
         raise ScaraValueError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
@@ -504,19 +543,24 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         raise ScaraValueError(
             f"t must be uniformly increasing (dt > 0), got steps from {np.diff(t).min()!r} to {np.diff(t).max()!r}"
         )
-    n = len(t)
-    x_ref = np.ascontiguousarray(real_array(x_ref, "x_ref"))
-    xd_ref = np.ascontiguousarray(real_array(xd_ref, "xd_ref"))
-    xdd_ref = np.zeros_like(x_ref) if xdd_ref is None else np.ascontiguousarray(real_array(xdd_ref, "xdd_ref"))
+    return t, dt
+
+
+def _check_references(n, x_ref, xd_ref, xdd_ref):
+    """The reference and its derivatives (N, 4), finite, as writable C-contiguous copies (``xdd_ref`` default 0)."""
+    out = []
     for name, a in (("x_ref", x_ref), ("xd_ref", xd_ref), ("xdd_ref", xdd_ref)):
+        a = np.zeros((n, 4)) if a is None and name == "xdd_ref" else np.array(real_array(a, name), order="C")
         if a.shape != (n, 4):
             raise ScaraValueError(f"{name} must have shape ({n}, 4), got {a.shape}")
         if not np.all(np.isfinite(a)):
             raise ScaraValueError(f"{name} must be finite")
-    Kv = _gain(K, "K", m)
-    KPv = _gain(KP, "KP", m)
-    KDv = _gain(KD, "KD", m)
-    damping = real_scalar(damping, "damping", nonnegative=True, unit="m")
+        out.append(a)
+    return out
+
+
+def _null_space_gains(method, k0, kc):
+    """``k0`` and ``kc`` (4,) of the null-space objective, refused for a method other than the pseudoinverse."""
     k0 = real_scalar(k0, "k0")
     kcv = real_array(kc, "kc", nonnegative=True)
     if kcv.shape not in ((), (4,)):
@@ -526,38 +570,32 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         raise ScaraValueError(
             f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
         )
-    q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
-    qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
-    q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
-    q0, qd0, q_pref = (np.ascontiguousarray(a) for a in (q0, qd0, q_pref))
-    gains = {"K": Kv[:m], "KP": KPv[:m], "KD": KDv[:m], "damping": damping, "k0": k0, "kc": kcv}
-    if check:
-        jjt = transpose_gain_eigenvalue(robot, x_ref, Kv, m) if method == "transpose" else None
-        verdict = stability(method, dt, Kv[:m], KPv[:m], KDv[:m], jjt_max=jjt)
-        if not verdict.stable:
-            raise ScaraValueError(
-                f"gains outside the discrete-time stability bound: {verdict.message} (pass check=False to run anyway)"
-            )
-    q_out = np.zeros((n, 4))
-    qd_out = np.zeros((n, 4))
-    x_out = np.zeros((n, 4))
-    code = METHODS.index(method)
-    status, k = _clik_kernel(code, m, x_ref, xd_ref, xdd_ref, q0, qd0, Kv, KPv, KDv, float(damping), float(k0),
-                             kcv, q_pref, robot.P, dt, q_out, qd_out, x_out)
-    result = ClikResult(t, q_out, qd_out, x_out, x_ref.copy(), method, task, gains, dt)
-    if status == _STATUS_SINGULAR:
-        raise SingularJacobianError(
-            f"the Jacobian is singular at t = {t[k]:.4f} s (q = {np.round(q_out[k], 6).tolist()}): "
-            f"method {method!r} cannot invert it; damped least squares (method='dls') stays bounded"
+    return k0, kcv
+
+
+def _check_bound(robot, method, dt, x_ref, Kv, KPv, KDv, m):
+    """Refuse gains outside the discrete-time stability bound (:func:`stability`) before running."""
+    jjt = transpose_gain_eigenvalue(robot, x_ref, Kv, m) if method == "transpose" else None
+    verdict = stability(method, dt, Kv[:m], KPv[:m], KDv[:m], jjt_max=jjt)
+    if not verdict.stable:
+        raise ScaraValueError(
+            f"gains outside the discrete-time stability bound: {verdict.message} (pass check=False to run anyway)"
         )
-    if status == _STATUS_DIVERGED:
-        cut = slice(0, k + 1)
-        partial = ClikResult(t[cut], q_out[cut], qd_out[cut], x_out[cut], x_ref[cut].copy(), method, task, gains, dt)
-        raise SimulationDiverged(
-            f"{method} CLIK diverged at t = {t[k]:.4f} s: the task error exceeded {DIVERGENCE_LIMIT} (m or rad)",
-            float(t[k]), partial,
-        )
-    return result
+
+
+def _finish(t, out, x_ref, method, task, gains, dt, status, k):
+    """The :class:`ClikResult`, or the :mod:`scara.loop` failure at sample ``k`` raised with the samples before."""
+    if status == STATUS_OK:
+        return ClikResult(t, out[0], out[1], out[2], x_ref, method, task, gains, dt)
+    time = float(t[k])
+    partial = ClikResult(t[:k], out[0, :k], out[1, :k], out[2, :k], x_ref[:k], method, task, gains, dt,
+                         _loop.failure_status(status, time))
+    if status == STATUS_SINGULAR:
+        message = (f"the Jacobian is singular at t = {time:.4f} s (q = {np.round(out[0, k], 6).tolist()}): "
+                   f"method {method!r} cannot invert it; damped least squares (method='dls') stays bounded")
+    else:
+        message = f"{method} CLIK diverged at t = {time:.4f} s: the task error exceeded {DIVERGENCE_LIMIT} (m or rad)"
+    raise _loop.failure(status, time, partial, message)
 
 
 def damping_ratio(KP, KD):

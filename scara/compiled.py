@@ -32,7 +32,7 @@ __all__ = [
     "fkine", "jacobian", "analytic_jacobian", "analytic_jacobian_dot", "inertia", "coriolis",
     "gravity", "kinetic_energy", "potential_energy", "regressor", "regressor_base",
     "dynamic_parameters", "base_parameters", "solve_spd4", "forward_dynamics_into",
-    "forward_dynamics", "inverse_dynamics_into", "warm_up",
+    "forward_dynamics", "inverse_dynamics_into", "task_pose", "pose_into", "warm_up",
 ]
 
 _jit = njit(cache=_numba_cache.ENABLED, fastmath=False, error_model="numpy")
@@ -124,6 +124,53 @@ def inverse_dynamics_into(q, qd, qdd, P, B, C, g, tau):
         tau[i] = s
 
 
+@_jit
+def task_pose(q, P, T, x):
+    """End-effector ``x = [x, y, z, phi]`` (4,) of ``q``, m and rad, with ``T`` (4, 4) work. Checks nothing.
+
+    Parameters
+    ----------
+    q : (4,) float array
+        Joint positions (rad, m).
+    P : (27,) float array
+        Flat parameters, :meth:`scara.ScaraParameters.as_array`.
+    T : (4, 4) float array
+        Work buffer: left holding the forward kinematics.
+    x : (4,) float array
+        Output pose; the yaw ``phi = theta1 + theta2 + theta4`` is not wrapped.
+    """
+    fkine(q, P, T)
+    x[0] = T[0, 3]
+    x[1] = T[1, 3]
+    x[2] = T[2, 3]
+    x[3] = q[0] + q[1] + q[3]
+
+
+@_jit
+def pose_into(q, qd, P, T, J, x, xd):
+    """End-effector ``x = [x, y, z, phi]`` and its rate ``xd`` (4,) of a state. Checks nothing.
+
+    Parameters
+    ----------
+    q, qd : (4,) float arrays
+        Joint positions (rad, m) and velocities (rad/s, m/s).
+    P : (27,) float array
+        Flat parameters, :meth:`scara.ScaraParameters.as_array`.
+    T, J : (4, 4), (6, 4) float arrays
+        Work buffers: left holding the forward kinematics and the geometric Jacobian.
+    x, xd : (4,) float arrays
+        Output pose (m, rad) and rate (m/s, rad/s): rows 0, 1, 2 and 5 of ``J qd``.
+    """
+    task_pose(q, P, T, x)
+    jacobian(q, P, J)
+    for i in range(4):
+        r = 5 if i == 3 else i
+        s = 0.0
+        for j in range(4):
+            s += J[r, j] * qd[j]
+        xd[i] = s
+
+
 def warm_up(P=None):
     """Compile (or load from cache) the kernels once, so the first interactive call is fast.
 
@@ -149,3 +196,4 @@ def warm_up(P=None):
     coriolis(z, z, P, out44)
     regressor(z, z, z, z, P, np.empty((4, 20)))
     regressor_base(z, z, z, z, P, np.empty((4, len(_g.BASE_NAMES))))
+    pose_into(z, z, P, out44, np.empty((6, 4)), np.empty(4), np.empty(4))

@@ -39,7 +39,20 @@ class SingularJacobianError(ScaraValueError):
     """A Jacobian is singular (or too ill-conditioned) at the given configuration.
 
     Damped least squares (``damping > 0``) solves the same problem robustly.
+
+    Attributes
+    ----------
+    time : float or None
+        When a loop met the singularity, s (``None`` outside a loop).
+    result : object or None
+        A loop's run up to then (the samples before ``time``, a result of the same type a finished
+        run returns), or ``None``.
     """
+
+    def __init__(self, message, time=None, result=None):
+        super().__init__(message)
+        self.time = time
+        self.result = result
 
 
 class SimulationDiverged(ScaraValueError):
@@ -50,7 +63,8 @@ class SimulationDiverged(ScaraValueError):
     time : float
         When the divergence was detected, s.
     result : object
-        The run up to then (a result of the same type a finished run returns).
+        The run up to then: the samples before ``time``, a result of the same type a finished run
+        returns (see :mod:`scara.loop`).
     """
 
     def __init__(self, message, time, result):

@@ -43,9 +43,9 @@ from numba import njit
 
 from . import _numba_cache  # first: chooses where numba caches
 from . import compiled as _c
+from . import loop as _loop
 from .errors import ScaraValueError, UnreachableError
 from .smallmat import solve4, solve_spd4
-from .task_error import TaskError
 
 __all__ = [
     "Goal", "Obstacle", "Field", "GOAL_TOLERANCE", "field_potential", "field_gradient", "check_reachable",
@@ -376,79 +376,90 @@ def stationary_point(fld, p0, iterations=50, tol=1e-12):
 
 # --------------------------------------------------------------------------- kinematic planner
 @_jit
+def _field_command(order, J, Jd, q, qd, P, gx, gy, gain, mass, damping, r):
+    """The task command ``r`` (4,): the velocity ``[-k grad U, 0, 0]`` (``order=1``) or the acceleration
+    ``[(-grad U - D pd) / m, 0, 0] - Jd qd`` (``order=2``)."""
+    if order == 1:
+        r[0] = -gain * gx
+        r[1] = -gain * gy
+        r[2] = 0.0
+        r[3] = 0.0
+        return
+    _c.analytic_jacobian_dot(q, qd, P, Jd)
+    vx = 0.0
+    vy = 0.0
+    for j in range(4):
+        vx += J[0, j] * qd[j]
+        vy += J[1, j] * qd[j]
+    r[0] = (-gx - damping * vx) / mass
+    r[1] = (-gy - damping * vy) / mass
+    r[2] = 0.0
+    r[3] = 0.0
+    for i in range(4):
+        s = 0.0
+        for j in range(4):
+            s += Jd[i, j] * qd[j]
+        r[i] -= s
+
+
+@_jit
+def _resolve(J, r, lam2, A, y, work, u):
+    """``u = J^# r``: the plain inverse for ``lam2 == 0``, else ``J^T (J J^T + lam2 I)^-1 r``; False when singular."""
+    if lam2 == 0.0:
+        return solve4(J, r, u, work, 1e-12)
+    for i in range(4):
+        for j in range(4):
+            s = lam2 if i == j else 0.0
+            for m in range(4):
+                s += J[i, m] * J[j, m]
+            A[i, j] = s
+    if not solve_spd4(A, r, y):
+        return False
+    for j in range(4):
+        s = 0.0
+        for i in range(4):
+            s += J[i, j] * y[i]
+        u[j] = s
+    return True
+
+
+@_jit
 def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q_out, qd_out, x_out,
                       g_out, w_out):
-    """The planner's loop; returns ``(status, k)``: 0 done, 1 singular inverse, 2 non-finite, at sample ``k``."""
+    """The planner's loop; returns ``(status, k)`` (:mod:`scara.loop`): ``(STATUS_OK, N)``, else the failing
+    sample ``k`` (rows ``< k`` valid): a singular inverse or a non-finite state."""
     n = q_out.shape[0]
     T = np.empty((4, 4))
     J = np.empty((4, 4))
     Jd = np.empty((4, 4))
     A = np.empty((4, 4))
     work = np.empty((4, 5))
+    x = np.zeros(4)
     r = np.zeros(4)
     y = np.zeros(4)
     u = np.zeros(4)
     q = q0.copy()
     qd = qd0.copy()
     for k in range(n):
-        _c.fkine(q, P, T)
-        _c.analytic_jacobian(q, P, J)
-        px = T[0, 3]
-        py = T[1, 3]
-        gx, gy = field_gradient(px, py, F)
-        w = abs(J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
         for i in range(4):
             if not (math.isfinite(q[i]) and math.isfinite(qd[i])):
-                return 2, k
+                return _loop.STATUS_NOT_FINITE, k
+        _c.task_pose(q, P, T, x)
+        _c.analytic_jacobian(q, P, J)
+        gx, gy = field_gradient(x[0], x[1], F)
+        w = abs(J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+        for i in range(4):
             q_out[k, i] = q[i]
-        x_out[k, 0] = px
-        x_out[k, 1] = py
-        x_out[k, 2] = T[2, 3]
-        x_out[k, 3] = q[0] + q[1] + q[3]
+            x_out[k, i] = x[i]
         g_out[k, 0] = gx
         g_out[k, 1] = gy
         w_out[k] = w
-        if order == 1:
-            r[0] = -gain * gx
-            r[1] = -gain * gy
-            r[2] = 0.0
-            r[3] = 0.0
-        else:
-            _c.analytic_jacobian_dot(q, qd, P, Jd)
-            vx = 0.0
-            vy = 0.0
-            for j in range(4):
-                vx += J[0, j] * qd[j]
-                vy += J[1, j] * qd[j]
-            r[0] = (-gx - damping * vx) / mass
-            r[1] = (-gy - damping * vy) / mass
-            r[2] = 0.0
-            r[3] = 0.0
-            for i in range(4):
-                s = 0.0
-                for j in range(4):
-                    s += Jd[i, j] * qd[j]
-                r[i] -= s
+        _field_command(order, J, Jd, q, qd, P, gx, gy, gain, mass, damping, r)
         lam2 = lam0 * lam0
         if w0 > 0.0:
             lam2 = lam2 * (1.0 - (w / w0) ** 2) if w < w0 else 0.0
-        if lam2 == 0.0:
-            if not solve4(J, r, u, work, 1e-12):
-                return 1, k
-        else:
-            for i in range(4):
-                for j in range(4):
-                    s = lam2 if i == j else 0.0
-                    for m in range(4):
-                        s += J[i, m] * J[j, m]
-                    A[i, j] = s
-            if not solve_spd4(A, r, y):
-                return 1, k
-            for j in range(4):
-                s = 0.0
-                for i in range(4):
-                    s += J[i, j] * y[i]
-                u[j] = s
+        if not _resolve(J, r, lam2, A, y, work, u):
+            return _loop.STATUS_SINGULAR, k
         if order == 1:
             for i in range(4):
                 qd[i] = u[i]
@@ -459,11 +470,11 @@ def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q
                 qd_out[k, i] = qd[i]
                 qd[i] += dt * u[i]
                 q[i] += dt * qd[i]
-    return 0, n
+    return _loop.STATUS_OK, n
 
 
 @dataclass(frozen=True, eq=False)
-class KinematicResult(TaskError):
+class KinematicResult(_loop.LoopResult):
     """One run of :func:`run_kinematic`, with the CLIK result's field names.
 
     Attributes
@@ -482,7 +493,8 @@ class KinematicResult(TaskError):
     method : str
     order : int
     status : str
-        ``"ok"`` or why the run stopped early (the arrays then hold the samples before).
+        ``"ok"``, or what stopped the run (the partial result a failure carries,
+        :func:`scara.loop.failure_status`).
     dt : float
     """
 
@@ -537,7 +549,17 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
     Returns
     -------
     KinematicResult
-        With ``status`` saying where the plain inverse met a singular Jacobian, if it did.
+        The whole run, ``status == "ok"``.
+
+    Raises
+    ------
+    SingularJacobianError
+        When the plain inverse meets a singular Jacobian (use ``method="dls"``), with ``time`` (s)
+        and the partial ``result`` (the samples before, :mod:`scara.loop`).
+    SimulationDiverged
+        When the state becomes non-finite, with ``time`` and the partial ``result``.
+    ScaraValueError
+        For invalid arguments, before running.
     """
     if not isinstance(fld, Field):
         raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
@@ -564,16 +586,18 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
     n = int(round(duration / dt)) + 1
     q, qd, x = np.zeros((n, 4)), np.zeros((n, 4)), np.zeros((n, 4))
     g, w = np.zeros((n, 2)), np.zeros(n)
-    P = np.ascontiguousarray(P, dtype=float)
-    status, k = _kinematic_kernel(order, np.array(fld.as_array()), q0, qd0, P, dt, gain, mass, damping, lam,
+    F, q0, qd0, P = (np.array(a, dtype=np.float64, order="C") for a in (fld.as_array(), q0, qd0, P))
+    status, k = _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam,
                                   switch if method == "dls" else 0.0, q, qd, x, g, w)
-    m = n if status == 0 else k
-    t = np.arange(m) * dt
-    msg = "ok"
-    if status == 1:
-        msg = f"stopped at t = {t[-1] if m else 0.0:.4f} s: the Jacobian is singular (use method='dls')"
-    elif status == 2:
-        msg = f"diverged at t = {k * dt:.4f} s: the state became non-finite"
+    m = n if status == _loop.STATUS_OK else k
     x_d = np.tile([*fld.goal.position, x[0, 2], x[0, 3]], (m, 1))
-    return KinematicResult(t=t, q=q[:m], qd=qd[:m], x=x[:m], x_d=x_d, gradient=g[:m], manipulability=w[:m],
-                           method=method, order=order, status=msg, dt=dt)
+    time = k * dt
+    result = KinematicResult(t=np.arange(m) * dt, q=q[:m], qd=qd[:m], x=x[:m], x_d=x_d, gradient=g[:m],
+                             manipulability=w[:m], method=method, order=order,
+                             status="ok" if status == _loop.STATUS_OK else _loop.failure_status(status, time), dt=dt)
+    if status == _loop.STATUS_SINGULAR:
+        raise _loop.failure(status, time, result, f"the kinematic planner's Jacobian is singular at t = {time:.4f} s "
+                            f"(q = {np.round(q[k], 6).tolist()}): method {method!r} cannot invert it; use method='dls'")
+    if status != _loop.STATUS_OK:
+        raise _loop.failure(status, time, result, f"the kinematic planner {result.status}")
+    return result

@@ -4,7 +4,7 @@ the environment adapter, the gravity-compensation law and the kinematic planner 
 import numpy as np
 import pytest
 
-from scara import ScaraValueError, UnreachableError
+from scara import ScaraValueError, SingularJacobianError, UnreachableError
 from scara.control import gravity_compensation
 from scara.potentials import (
     GOAL_TOLERANCE,
@@ -160,8 +160,10 @@ def test_plain_inverse_stops_at_an_exact_singularity(robot):
     """Started folded (theta2 = pi, end-effector on the base axis) the inverse has nothing to invert; DLS moves off."""
     f = Field(Goal((-0.6, 0.1)))
     q0 = [0.0, np.pi, 0.5, 0.0]
-    r = run_kinematic(f, q0, robot.P, method="inverse", duration=1.0)
-    assert r.status.startswith("stopped at t = 0.0000 s") and "singular" in r.status and "dls" in r.status
+    with pytest.raises(SingularJacobianError, match=r"singular at t = 0\.0000 s.*method='dls'") as info:
+        run_kinematic(f, q0, robot.P, method="inverse", duration=1.0)
+    assert info.value.time == 0.0 and len(info.value.result) == 0  # nothing before the first sample
+    assert info.value.result.status.startswith("singular at t = 0.0000 s")
     d = run_kinematic(f, q0, robot.P, method="dls", duration=10.0)
     assert d.status == "ok" and d.goal_distance[-1] < GOAL_TOLERANCE
 

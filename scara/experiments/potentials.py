@@ -29,7 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..control import gravity_compensation
-from ..errors import ScaraValueError, SimulationDiverged
+from ..control.law import REF_Q, REF_SIZE, REF_X
+from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from ..potentials import (
     DLS_DAMPING,
     GOAL_TOLERANCE,
@@ -260,63 +261,93 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     plant = field_plant(fld, damping, params=robot.params, payload=payload)
     model = plant.true_params if gravity == "compensated" else robot.params.replace(g0=0.0)
     ctrl = gravity_compensation.controller(model)
-    x0 = robot.pose(q)
-    q_start = q.copy()
-    x_goal = np.array([*fld.goal.position, x0[2], x0[3]])
+    run = _FieldRun(robot, fld, ctrl, plant, dt, substeps, tolerance, rule)
+    parts, status, outcome, stop_k, failed_at = run.chunks(q, qd, duration, stop)
+    result = _assemble(robot, fld, parts, plant, gravity, ctrl.name, status, outcome, stop_k, dt)
+    if failed_at is not None:
+        raise SimulationDiverged(f"potential field simulation {status}", failed_at, result)
+    return result
 
-    chunk = min(CHUNK, duration) if stop else duration
-    parts, t0, outcome, status, stop_k = [], 0.0, "timeout", "ok", None
-    steps_hold = round(rule.hold / dt)
-    gtol = rule.gradient * fld.goal.peak_force
-    first, carry = 0, 0  # global index of the chunk's first sample; trapped samples in a row before it
-    steps_total, steps_chunk, done = max(1, round(duration / dt)), max(1, round(chunk / dt)), 0
-    while done < steps_total:  # chunks of whole steps of dt, together round(duration / dt) of them
-        n = min(steps_chunk, steps_total - done) + 1
-        length = (n - 1) * dt
-        done += n - 1
-        ref = np.zeros((n, 24))
-        ref[:, 0:4] = q_start
-        ref[:, 12:16] = x_goal
-        try:
-            r = simulate(ctrl, plant, (np.arange(n) * dt, ref), dt=dt, substeps=substeps, duration=length, q0=q,
-                         qd0=qd)
-        except SimulationDiverged as err:
-            parts.append((t0, err.result))
-            status = f"diverged at t = {t0 + err.time:.4f} s" + err.result.status.partition(":")[2]
-            break
-        parts.append((t0, r))
-        q, qd, t0 = r.q[-1].copy(), r.qd[-1].copy(), t0 + r.t[-1]
-        if not stop:
-            continue
-        # the chunk's samples (its first one is the previous chunk's last: checked again, harmlessly)
-        d = _derived(robot, fld, r.q, r.qd, r.x)
+
+@dataclass(frozen=True)
+class _FieldRun:
+    """One :func:`potential_field` run's fixed pieces: simulated in chunks, each checked for a stop."""
+
+    robot: Scara
+    fld: Field
+    ctrl: object
+    plant: object
+    dt: float
+    substeps: int
+    tolerance: float
+    rule: LocalMinimumRule
+
+    def chunks(self, q, qd, duration, stop):
+        """Simulate from ``(q, qd)`` chunk by chunk: ``(parts, status, outcome, stop_k, failed_at)``.
+
+        ``parts`` are ``(t0, SimResult)`` pieces, ``stop_k`` the global sample of a stop (or ``None``),
+        ``failed_at`` the time of a divergence, s (or ``None``; ``parts[-1]`` then holds the samples before).
+        """
+        dt = self.dt
+        x0 = self.robot.pose(q)
+        ref = np.zeros((1, REF_SIZE))
+        ref[0, REF_Q : REF_Q + 4] = q  # the controller's q_d: the start (gravity compensation ignores it)
+        ref[0, REF_X : REF_X + 4] = (*self.fld.goal.position, x0[2], x0[3])  # x_d: the goal, the start's z, phi
+        chunk = min(CHUNK, duration) if stop else duration
+        parts, t0, outcome, status, stop_k = [], 0.0, "timeout", "ok", None
+        first, carry = 0, 0  # global index of the chunk's first sample; trapped samples in a row before it
+        steps_total, steps_chunk, done = max(1, round(duration / dt)), max(1, round(chunk / dt)), 0
+        while done < steps_total:  # chunks of whole steps of dt, together round(duration / dt) of them
+            n = min(steps_chunk, steps_total - done) + 1
+            done += n - 1
+            try:
+                r = simulate(self.ctrl, self.plant, (np.arange(n) * dt, np.repeat(ref, n, axis=0)), dt=dt,
+                             substeps=self.substeps, duration=(n - 1) * dt, q0=q, qd0=qd)
+            except SimulationDiverged as err:
+                parts.append((t0, err.result))
+                status = f"diverged at t = {t0 + err.time:.4f} s" + err.result.status.partition(":")[2]
+                return parts, status, outcome, stop_k, t0 + err.time
+            parts.append((t0, r))
+            q, qd, t0 = r.q[-1].copy(), r.qd[-1].copy(), t0 + r.t[-1]
+            if not stop:
+                continue
+            hit, carry = self.stop_check(r, carry)
+            if hit is not None:
+                i, outcome, status = hit
+                stop_k = first + i
+                status = f"stopped at t = {stop_k * dt:.3f} s: " + status
+                break
+            first += n - 1
+        return parts, status, outcome, stop_k, None
+
+    def stop_check(self, r, carry):
+        """The first stop in a chunk ``r``: ``((i, outcome, why), carry)`` or ``(None, carry)`` for the next chunk.
+
+        ``carry``: trapped samples in a row before the chunk's first (which is the previous chunk's last:
+        checked again, harmlessly).
+        """
+        rule, tolerance, fld = self.rule, self.tolerance, self.fld
+        gtol = rule.gradient * fld.goal.peak_force
+        d = _derived(self.robot, fld, r.q, r.qd, r.x)
         at_goal = (d["goal_distance"] < tolerance) & (d["speed"] < SPEED_TOLERANCE)
         trapped = (d["gradient_norm"] < gtol) & (d["speed"] < rule.speed) & (d["goal_distance"] > tolerance)
         run = _run_length(trapped, carry)
-        held = run >= steps_hold
+        held = run >= round(rule.hold / self.dt)
         hits = [(int(np.argmax(f)), name) for f, name in ((at_goal, "goal"), (held, "local_minimum")) if f.any()]
-        if hits:
-            i, outcome = min(hits)
-            stop_k = first + i
-            p = r.x[i, :2]
-            if outcome == "goal":
-                status = f"stopped at t = {stop_k * dt:.3f} s: goal reached (within {tolerance:g} m, at rest)"
-            else:
-                p_min, is_min = stationary_point(fld, p)
-                if not (is_min and np.linalg.norm(p_min - p) < tolerance):
-                    outcome = "flat"
-                what = "local minimum" if outcome == "local_minimum" else "flat field (no minimum nearby)"
-                status = (f"stopped at t = {stop_k * dt:.3f} s: {what} at ({p[0]:.3f}, {p[1]:.3f}) m, "
-                          f"{d['goal_distance'][i]:.3f} m from the goal; the gradient's norm "
-                          f"({d['gradient_norm'][i]:.3g} N) and the speed stayed below "
-                          f"{gtol:.3g} N and {rule.speed:g} m/s for {rule.hold:g} s")
-            break
-        carry = run[-1] - 1 if trapped[-1] else 0  # the last sample is the next chunk's first
-        first += n - 1
-    result = _assemble(robot, fld, parts, plant, gravity, ctrl.name, status, outcome, stop_k, dt)
-    if status.startswith("diverged"):
-        raise SimulationDiverged(f"potential field simulation {status}", float(result.t[-1]), result)
-    return result
+        if not hits:
+            return None, (run[-1] - 1 if trapped[-1] else 0)  # the last sample is the next chunk's first
+        i, outcome = min(hits)
+        p = r.x[i, :2]
+        if outcome == "goal":
+            return (i, outcome, f"goal reached (within {tolerance:g} m, at rest)"), 0
+        p_min, is_min = stationary_point(fld, p)
+        if not (is_min and np.linalg.norm(p_min - p) < tolerance):
+            outcome = "flat"
+        what = "local minimum" if outcome == "local_minimum" else "flat field (no minimum nearby)"
+        why = (f"{what} at ({p[0]:.3f}, {p[1]:.3f}) m, {d['goal_distance'][i]:.3f} m from the goal; the gradient's "
+               f"norm ({d['gradient_norm'][i]:.3g} N) and the speed stayed below {gtol:.3g} N and {rule.speed:g} "
+               f"m/s for {rule.hold:g} s")
+        return (i, outcome, why), 0
 
 
 def _assemble(robot, fld, parts, plant, gravity, name, status, outcome, stop_k, dt):
@@ -563,12 +594,15 @@ class Chase:
                          q0=self.q, qd0=self.qd)
             q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
         else:
-            r = run_kinematic(self.field, self.q, self.robot.P, method="dls" if self.dls else "inverse", order=2,
-                              dt=self.dt, duration=n * self.dt, mass=self.mass, damping=self.damping,
-                              switch=self.switch, qd0=self.qd)
-            q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
-            if r.status != "ok":
+            try:
+                r = run_kinematic(self.field, self.q, self.robot.P, method="dls" if self.dls else "inverse",
+                                  order=2, dt=self.dt, duration=n * self.dt, mass=self.mass, damping=self.damping,
+                                  switch=self.switch, qd0=self.qd)
+            except (SingularJacobianError, SimulationDiverged) as err:  # the samples before the failure
+                r = err.result
                 self.message = r.status
+            q, qd, x = r.q[1:], r.qd[1:], r.x[1:]
+            if self.message:
                 if len(q) == 0 or not np.all(np.isfinite(q[-1])):
                     q, qd, x = r.q[-1:], np.zeros((1, 4)), r.x[-1:]
                 qd = np.vstack([qd[:-1], np.zeros((1, 4))])

@@ -32,12 +32,21 @@ from numba import njit, types
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
 from .. import compiled as _c
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
-from ..errors import ScaraValueError, SimulationDiverged
+from ..errors import ScaraValueError
+from ..loop import (
+    STATUS_BAD_TORQUE,
+    STATUS_INERTIA,
+    STATUS_NOT_FINITE,
+    STATUS_OK,
+    STATUS_TOO_FAST,
+    failure,
+    failure_status,
+)
 from .environment import ENV_SIG, accepts_signature
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
-from .step import add_wrench, pose_into
+from .step import add_wrench
 
 __all__ = ["simulate", "SUBSTEPS", "SPEED_LIMIT", "warm_up"]
 
@@ -47,14 +56,6 @@ SUBSTEPS = 1
 SPEED_LIMIT = (50.0, 50.0, 10.0, 50.0)
 """Default joint speeds (rad/s, rad/s, m/s, rad/s) beyond which a run counts as diverged: some 50 times
 the report path's peak joint speeds, and beyond what the motors can turn."""
-
-_OK, _NOT_FINITE, _TOO_FAST, _BAD_TORQUE, _SINGULAR = 0, 1, 2, 3, 4
-_REASONS = {
-    _NOT_FINITE: "the state became non-finite (NaN or inf)",
-    _TOO_FAST: "a joint speed exceeded the speed limit",
-    _BAD_TORQUE: "the control law returned a non-finite torque",
-    _SINGULAR: "the plant's inertia matrix lost positive definiteness",
-}
 
 _v = types.float64[::1]
 _m = types.float64[:, ::1]
@@ -69,12 +70,88 @@ ENGINE_SIG = types.UniTuple(_i, 2)(
 """Signature of the engine kernel (see :func:`_engine`)."""
 
 
+_jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
+
+
+@_jit
+def _measure(q, qd, speed_limit, qm, qdm):
+    """Copy the state into the law's buffers ``qm``, ``qdm``; the status: non-finite, too fast or ok."""
+    for i in range(4):
+        if not (math.isfinite(q[i]) and math.isfinite(qd[i])):
+            return STATUS_NOT_FINITE
+        if abs(qd[i]) > speed_limit[i]:
+            return STATUS_TOO_FAST
+        qm[i] = q[i]
+        qdm[i] = qd[i]
+    return STATUS_OK
+
+
+@_jit
+def _saturate_and_log(k, q, qd, x, h, state, tau, tau_max, q_out, qd_out, tau_out, x_out, h_out, state_out):
+    """Saturate ``tau`` at ``tau_max`` and log sample ``k``; ``STATUS_BAD_TORQUE`` (nothing logged) if not finite."""
+    for i in range(4):
+        if not math.isfinite(tau[i]):
+            return STATUS_BAD_TORQUE
+    for i in range(4):
+        if tau[i] > tau_max[i]:
+            tau[i] = tau_max[i]
+        elif tau[i] < -tau_max[i]:
+            tau[i] = -tau_max[i]
+        q_out[k, i] = q[i]
+        qd_out[k, i] = qd[i]
+        tau_out[k, i] = tau[i]
+        x_out[k, i] = x[i]
+    for i in range(6):
+        h_out[k, i] = h[i]
+    for i in range(state.shape[0]):
+        state_out[k, i] = state[i]
+    return STATUS_OK
+
+
+@_jit
+def _rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B, C, g,
+                rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):
+    """Integrate ``q``, ``qd`` over ``[t, t + dt]`` with ``tau`` held, ``substeps`` RK4 steps (the rest: work).
+
+    Returns False when the plant's inertia matrix is not positive definite at a stage.
+    """
+    step = dt / substeps
+    half = 0.5 * step
+    sixth = step / 6.0
+    for s in range(substeps):
+        ts = t + s * step
+        for stage in range(4):
+            c = 0.0 if stage == 0 else (half if stage < 3 else step)
+            for i in range(4):
+                if stage == 0:
+                    q1[i] = q[i]
+                    qd1[i] = qd[i]
+                else:
+                    q1[i] = q[i] + c * kq[stage - 1, i]
+                    qd1[i] = qd[i] + c * kv[stage - 1, i]
+                kq[stage, i] = qd1[i]
+                r = tau[i] - viscous[i] * qd1[i]
+                if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
+                    r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
+                net[i] = r
+            if with_env:
+                add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
+            if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
+                return False
+            for i in range(4):
+                kv[stage, i] = qdd[i]
+        for i in range(4):
+            q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+            qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+    return True
+
+
 @njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
             tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):
-    """The loop; returns ``(status, k)``: ``(0, N)`` when done, else the failing sample ``k`` (rows ``< k`` valid)."""
+    """The loop; returns ``(status, k)`` (:mod:`scara.loop`): ``(STATUS_OK, N)`` when done, else the code and the
+    failing sample ``k`` (rows ``< k`` valid)."""
     n = ref.shape[0]
-    n_state = state.shape[0]
     T = np.zeros((4, 4))
     J = np.zeros((6, 4))
     B = np.zeros((4, 4))
@@ -98,67 +175,25 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
     xd = np.zeros(4)
     h = np.zeros(6)
     tau = np.zeros(4)
-    step = dt / substeps
-    half = 0.5 * step
-    sixth = step / 6.0
     for k in range(n):
         t = k * dt
-        for i in range(4):
-            if not (math.isfinite(q[i]) and math.isfinite(qd[i])):
-                return 1, k
-            if abs(qd[i]) > speed_limit[i]:
-                return 2, k
-            qm[i] = q[i]
-            qdm[i] = qd[i]
-        pose_into(q, qd, P, T, J, x, xd)
+        status = _measure(q, qd, speed_limit, qm, qdm)
+        if status != STATUS_OK:
+            return status, k
+        _c.pose_into(q, qd, P, T, J, x, xd)
         if with_env:
             env(t, qm, qdm, x, xd, env_params, h)
         law(t, dt, qm, qdm, ref[k], h, gains, model, state, work, tau)
-        for i in range(4):
-            if not math.isfinite(tau[i]):
-                return 3, k
-            if tau[i] > tau_max[i]:
-                tau[i] = tau_max[i]
-            elif tau[i] < -tau_max[i]:
-                tau[i] = -tau_max[i]
-            q_out[k, i] = q[i]
-            qd_out[k, i] = qd[i]
-            tau_out[k, i] = tau[i]
-            x_out[k, i] = x[i]
-        for i in range(6):
-            h_out[k, i] = h[i]
-        for i in range(n_state):
-            state_out[k, i] = state[i]
+        status = _saturate_and_log(k, q, qd, x, h, state, tau, tau_max, q_out, qd_out, tau_out, x_out, h_out,
+                                   state_out)
+        if status != STATUS_OK:
+            return status, k
         if k == n - 1:
             break
-        # RK4 over [t, t + dt] with tau held, written out here: as a called function with two dozen array
-        # arguments it cost a third more (measured, benchmarks/bench_sim.py)
-        for s in range(substeps):
-            ts = t + s * step
-            for stage in range(4):
-                c = 0.0 if stage == 0 else (half if stage < 3 else step)
-                for i in range(4):
-                    if stage == 0:
-                        q1[i] = q[i]
-                        qd1[i] = qd[i]
-                    else:
-                        q1[i] = q[i] + c * kq[stage - 1, i]
-                        qd1[i] = qd[i] + c * kv[stage - 1, i]
-                    kq[stage, i] = qd1[i]
-                    r = tau[i] - viscous[i] * qd1[i]
-                    if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
-                        r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
-                    net[i] = r
-                if with_env:
-                    add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
-                if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
-                    return 4, k + 1
-                for i in range(4):
-                    kv[stage, i] = qdd[i]
-            for i in range(4):
-                q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
-                qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
-    return 0, n
+        if not _rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J,
+                           B, C, g, rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):
+            return STATUS_INERTIA, k + 1
+    return STATUS_OK, n
 
 
 def _vector(value, name, size=None, finite=True):
@@ -279,6 +314,26 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
         plant = Plant()
     if not isinstance(plant, Plant):
         raise ScaraValueError(f"plant must be a scara.sim.Plant, got {type(plant).__name__}")
+    dt, duration, substeps, limit = _check_timing(dt, duration, substeps, speed_limit)
+    t, ref = _check_reference(reference, dt, duration)
+    n = int(round(duration / dt)) + 1
+    t = np.array(t[:n])
+    ref = np.array(ref[:n], dtype=float, order="C")  # a writable copy: the law's row argument is writable
+    q0 = ref[0, REF_Q : REF_Q + 4].copy() if q0 is None else _vector(q0, "q0", 4)
+    qd0 = ref[0, REF_QD : REF_QD + 4].copy() if qd0 is None else _vector(qd0, "qd0", 4)
+    P = np.array(plant.true_params.as_array(), dtype=float)
+    _check_stiffness(plant, P, q0, dt / substeps)
+    out = {"q": np.zeros((n, 4)), "qd": np.zeros((n, 4)), "tau": np.zeros((n, 4)), "x": np.zeros((n, 4)),
+           "h": np.zeros((n, WRENCH_SIZE)), "state": np.zeros((n, len(state)))}
+    status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, substeps, q0, qd0,
+                        gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
+                        plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
+                        out["q"], out["qd"], out["tau"], out["x"], out["h"], out["state"])
+    return _finish(controller, t, ref, out, status, k, dt)
+
+
+def _check_timing(dt, duration, substeps, speed_limit):
+    """``dt``, ``duration`` (s), ``substeps`` and the speed limit (4,) of :func:`simulate`, checked."""
     try:
         dt = float(dt)
         duration = float(duration)
@@ -292,39 +347,25 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
         raise ScaraValueError(f"duration must be finite and at least one sample dt = {dt!r} s, got {duration!r}")
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ScaraValueError(f"substeps must be a positive int, got {substeps!r}")
-    t, ref = _check_reference(reference, dt, duration)
-    n = int(round(duration / dt)) + 1
-    t = np.array(t[:n])
-    ref = np.array(ref[:n], dtype=float, order="C")  # a writable copy: the law's row argument is writable
-    q0 = ref[0, REF_Q : REF_Q + 4].copy() if q0 is None else _vector(q0, "q0", 4)
-    qd0 = ref[0, REF_QD : REF_QD + 4].copy() if qd0 is None else _vector(qd0, "qd0", 4)
     limit = np.asarray(speed_limit, dtype=float)
     limit = np.full(4, float(limit)) if limit.ndim == 0 else limit
     if limit.shape != (4,) or np.any(np.isnan(limit)) or np.any(limit <= 0):
         raise ScaraValueError(f"speed_limit must be a positive number or 4 positive numbers, got {speed_limit!r}")
-    P = np.array(plant.true_params.as_array(), dtype=float)
-    _check_stiffness(plant, P, q0, dt / substeps)
+    return dt, duration, int(substeps), np.ascontiguousarray(limit)
 
-    S = len(state)
-    q_out = np.zeros((n, 4))
-    qd_out = np.zeros((n, 4))
-    tau_out = np.zeros((n, 4))
-    x_out = np.zeros((n, 4))
-    h_out = np.zeros((n, WRENCH_SIZE))
-    state_out = np.zeros((n, S))
-    status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, int(substeps), q0, qd0,
-                        gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
-                        plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
-                        q_out, qd_out, tau_out, x_out, h_out, state_out)
-    m = n if status == _OK else k
+
+def _finish(controller, t, ref, out, status, k, dt):
+    """The :class:`SimResult` of a run, or the :mod:`scara.loop` failure (with the ``k`` samples before) raised."""
+    m = len(t) if status == STATUS_OK else k
+    time = float(t[min(k, len(t) - 1)])
     result = SimResult(
-        t=t[:m], q=q_out[:m], qd=qd_out[:m], tau=tau_out[:m], x=x_out[:m],
-        x_d=ref[:m, REF_X : REF_X + 4].copy(), q_d=ref[:m, REF_Q : REF_Q + 4].copy(), h=h_out[:m],
-        extras=controller.extras(state_out[:m]), controller=controller.name,
-        status="ok" if status == _OK else f"diverged at t = {t[min(k, n - 1)]:.4f} s: {_REASONS[status]}", dt=dt,
+        t=t[:m], q=out["q"][:m], qd=out["qd"][:m], tau=out["tau"][:m], x=out["x"][:m],
+        x_d=ref[:m, REF_X : REF_X + 4].copy(), q_d=ref[:m, REF_Q : REF_Q + 4].copy(), h=out["h"][:m],
+        extras=controller.extras(out["state"][:m]), controller=controller.name,
+        status="ok" if status == STATUS_OK else failure_status(status, time), dt=dt,
     )
-    if status != _OK:
-        raise SimulationDiverged(f"{controller.name} simulation {result.status}", float(t[min(k, n - 1)]), result)
+    if status != STATUS_OK:
+        raise failure(status, time, result, f"{controller.name} simulation {result.status}")
     return result
 
 

@@ -4,13 +4,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..task_error import TaskError
+from ..loop import LoopResult
 
 __all__ = ["SimResult"]
 
 
 @dataclass(frozen=True, eq=False)
-class SimResult(TaskError):
+class SimResult(LoopResult):
     """One run of :func:`scara.sim.simulate`, sampled at the controller's period.
 
     Row ``k`` holds the measurement at ``t[k] = k dt`` and the torque the plant received from
@@ -35,7 +35,8 @@ class SimResult(TaskError):
     controller : str
         Name of the controller.
     status : str
-        ``"ok"``, or the reason a run stopped early (for the partial result of a divergence).
+        ``"ok"``, or the reason a run stopped early (the partial result of a divergence:
+        :func:`scara.loop.failure_status`; :func:`scara.experiments.potential_field`'s stops).
     dt : float
         Controller sample period, s.
     """
@@ -57,6 +58,3 @@ class SimResult(TaskError):
     def joint_error(self):
         """Joint error ``q_d - q``, (N, 4)."""
         return self.q_d - self.q
-
-    def __len__(self):
-        return len(self.t)

@@ -12,28 +12,11 @@ attached (free space costs nothing).
 from numba import njit
 
 from .. import _numba_cache  # chooses where numba caches (before anything compiles)
-from .. import compiled as _c
+from ..compiled import pose_into  # the shared pose helper, re-exported here for the plant's pieces
 
 __all__ = ["add_wrench", "pose_into", "wrench_into"]
 
 _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
-
-
-@_jit
-def pose_into(q, qd, P, T, J, x, xd):
-    """End-effector ``x = [x, y, z, phi]`` and ``xd`` (4,) of a state, with ``T`` (4, 4), ``J`` (6, 4) work."""
-    _c.fkine(q, P, T)
-    _c.jacobian(q, P, J)
-    x[0] = T[0, 3]
-    x[1] = T[1, 3]
-    x[2] = T[2, 3]
-    x[3] = q[0] + q[1] + q[3]
-    for i in range(4):
-        r = 5 if i == 3 else i
-        s = 0.0
-        for j in range(4):
-            s += J[r, j] * qd[j]
-        xd[i] = s
 
 
 @_jit

@@ -105,7 +105,7 @@ def result_colors(results, colors=None):
 
 
 def diverged(result):
-    """True when the run ends with a task error beyond the divergence limit (a partial result).
+    """True when the run stopped by diverging: its ``status`` says so, or its last task error is beyond the limit.
 
     Parameters
     ----------
@@ -115,6 +115,8 @@ def diverged(result):
     -------
     bool
     """
+    if str(getattr(result, "status", "")).startswith("diverged"):  # a failure's partial result (scara.loop)
+        return True
     m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
     last = np.abs((result.x_d - result.x)[-1, :m])
     return bool(not np.all(np.isfinite(last)) or last.max() > _DIVERGED_ERROR)
