@@ -44,6 +44,7 @@ import scara.control as control_package  # noqa: E402
 from scara import Scara, ScaraParameters  # noqa: E402
 from scara import compiled as _c  # noqa: E402
 from scara.control import computed_torque  # noqa: E402
+from scara.control.law import REF_Q, REF_QD, REF_QDD  # noqa: E402
 from scara.sim import SUBSTEPS, joint_reference, simulate  # noqa: E402
 from scara.sim.step import pose_into  # noqa: E402
 
@@ -97,14 +98,15 @@ def arithmetic_bound(ref, P, gains, dt, substeps):
     qd1 = np.empty(4)
     kq = np.zeros((4, 4))
     kv = np.zeros((4, 4))
-    q = ref[0, 0:4].copy()
-    qd = ref[0, 4:8].copy()
+    q = ref[0, REF_Q : REF_Q + 4].copy()
+    qd = ref[0, REF_QD : REF_QD + 4].copy()
     h = dt / substeps
     s = 0.0
     for k in range(n):
         pose_into(q, qd, P, T, J, x, xd)
         for i in range(4):
-            a[i] = ref[k, 8 + i] + gains[4 + i] * (ref[k, 4 + i] - qd[i]) + gains[i] * (ref[k, i] - q[i])
+            a[i] = (ref[k, REF_QDD + i] + gains[4 + i] * (ref[k, REF_QD + i] - qd[i])
+                    + gains[i] * (ref[k, REF_Q + i] - q[i]))
         _c.inverse_dynamics_into(q, qd, a, P, B, C, g, tau)
         s += x[0]
         if k == n - 1:
@@ -136,13 +138,13 @@ def _rk4(f, q, qd, h):
 def numpy_loop(robot, ref, n, gains):
     """Computed torque and the RK4 plant (one substep) stepped from Python over ``Scara``'s numpy model."""
     kp, kd = gains[:4], gains[4:]
-    q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
+    q, qd = ref[0, REF_Q : REF_Q + 4].copy(), ref[0, REF_QD : REF_QD + 4].copy()
     out = np.empty((n, 4))
     taus = np.empty((n, 4))
     for k in range(n):
         out[k] = q
         r = ref[k]
-        a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
+        a = r[REF_QDD : REF_QDD + 4] + kd * (r[REF_QD : REF_QD + 4] - qd) + kp * (r[REF_Q : REF_Q + 4] - q)
         tau = robot.inverse_dynamics(q, qd, a)
         taus[k] = tau
         q, qd = _rk4(lambda q, qd, tau=tau: robot.forward_dynamics(q, qd, tau), q, qd, DT)
@@ -167,13 +169,13 @@ def pinocchio_loop(ref, n, gains):
     def fd(q, qd, tau):
         return np.linalg.solve(inertia(q), tau - pin.nonLinearEffects(model, data, q, qd))
 
-    q, qd = ref[0, 0:4].copy(), ref[0, 4:8].copy()
+    q, qd = ref[0, REF_Q : REF_Q + 4].copy(), ref[0, REF_QD : REF_QD + 4].copy()
     out = np.empty((n, 4))
     taus = np.empty((n, 4))
     for k in range(n):
         out[k] = q
         r = ref[k]
-        a = r[8:12] + kd * (r[4:8] - qd) + kp * (r[0:4] - q)
+        a = r[REF_QDD : REF_QDD + 4] + kd * (r[REF_QD : REF_QD + 4] - qd) + kp * (r[REF_Q : REF_Q + 4] - q)
         tau = inertia(q) @ a + pin.nonLinearEffects(model, data, q, qd)
         taus[k] = tau
         q, qd = _rk4(lambda q, qd, tau=tau: fd(q, qd, tau), q, qd, DT)

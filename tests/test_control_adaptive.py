@@ -7,15 +7,16 @@ from states import random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import adaptive
+from scara.control.law import REF_Q, REF_QD, REF_QDD
 
 
 def _rows(n, seed):
     q, qd, qdd = random_states(n, seed=seed)
     rng = np.random.default_rng(seed + 1)
     ref = np.zeros((n, 24))
-    ref[:, 0:4] = q + rng.normal(0, 0.02, (n, 4))
-    ref[:, 4:8] = qd + rng.normal(0, 0.05, (n, 4))
-    ref[:, 8:12] = qdd
+    ref[:, REF_Q : REF_Q + 4] = q + rng.normal(0, 0.02, (n, 4))
+    ref[:, REF_QD : REF_QD + 4] = qd + rng.normal(0, 0.05, (n, 4))
+    ref[:, REF_QDD : REF_QDD + 4] = qdd
     return q, qd, ref
 
 
@@ -35,8 +36,9 @@ def test_law_matches_numpy_reference(parameters):
     state = c.state0 + rng.normal(0, 0.1, n)
     lam, kd = np.array(gains.Lambda), np.array(gains.KD)
     for k in range(30):
-        e, ed = ref[k, 0:4] - q[k], ref[k, 4:8] - qd[k]
-        qd_r, qdd_r, sigma = ref[k, 4:8] + lam * e, ref[k, 8:12] + lam * ed, ed + lam * e
+        e, ed = ref[k, REF_Q : REF_Q + 4] - q[k], ref[k, REF_QD : REF_QD + 4] - qd[k]
+        qd_r, qdd_r = ref[k, REF_QD : REF_QD + 4] + lam * e, ref[k, REF_QDD : REF_QDD + 4] + lam * ed
+        sigma = ed + lam * e
         Y = (robot.regressor_base if parameters == "base" else robot.regressor)(q[k], qd[k], qd_r, qdd_r)
         expected_tau = Y @ state + kd * sigma
         expected_state = state + dt * (Y.T @ sigma) / np.array(K_pi)
@@ -56,8 +58,8 @@ def test_exact_estimate_gives_the_inverse_dynamics():
         for k in range(10):
             tau, state = np.zeros(4), c.state0.copy()
             c.law(0.0, 1e-3, q[k], qd[k], ref[k], np.zeros(6), c.gains, c.model, state, np.zeros(c.work_size), tau)
-            e, ed = ref[k, 0:4] - q[k], ref[k, 4:8] - qd[k]
-            qd_r, qdd_r = ref[k, 4:8] + lam * e, ref[k, 8:12] + lam * ed
+            e, ed = ref[k, REF_Q : REF_Q + 4] - q[k], ref[k, REF_QD : REF_QD + 4] - qd[k]
+            qd_r, qdd_r = ref[k, REF_QD : REF_QD + 4] + lam * e, ref[k, REF_QDD : REF_QDD + 4] + lam * ed
             expected = robot.inertia(q[k]) @ qdd_r + robot.coriolis(q[k], qd[k]) @ qd_r + robot.gravity(q[k])
             expected += kd * (ed + lam * e)
             assert np.allclose(tau, expected, rtol=1e-11, atol=1e-11 * np.abs(expected).max())

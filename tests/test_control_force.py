@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from scara.control import force, impedance, parallel
+from scara.control.law import REF_X
 from scara.errors import ScaraValueError
 from scara.experiments import interaction as fc
 from scara.robot import Scara
@@ -52,7 +53,7 @@ def test_impedance_transient_matches_second_order_on_the_path(runs):
 
 def test_impedance_step_on_a_held_reference_is_exactly_second_order():
     plane = fc.make_plane()
-    x_d = fc.joint_reference(duration=0.01)[1][0, 12:16]
+    x_d = fc.joint_reference(duration=0.01)[1][0, REF_X : REF_X + 4]
     r = fc.impedance_control(reference=fc.hold_reference(x_d, duration=2.0), duration=2.0)
     pred = impedance.contact_step_info(depth=float(plane.penetration(x_d[:3])))
     f = r.extras["f_e"][:, 2]
@@ -75,7 +76,7 @@ def test_passive_impedance_dissipates_energy():
     gains = impedance.Gains()
     plane = fc.make_plane()
     ref = fc.joint_reference(duration=0.01)[1]
-    x_d = ref[0, 12:16] + np.array([0.0, 0.0, 0.02, 0.0])
+    x_d = ref[0, REF_X : REF_X + 4] + np.array([0.0, 0.0, 0.02, 0.0])
     q0 = fc.surface_start(ref, plane)
     qd0 = fc.joint_rates(q0, [0.15, -0.1, 0.0, 0.3])
     r = fc.impedance_control(reference=fc.hold_reference(x_d, duration=3.0), duration=3.0, q0=q0, qd0=qd0)

@@ -7,6 +7,7 @@ from states import random_states
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import robust
+from scara.control.law import REF_Q, REF_QD, REF_QDD
 
 
 def _lyapunov_kron(KP, KD, P):
@@ -19,11 +20,11 @@ def _lyapunov_kron(KP, KD, P):
 def _reference_torque(robot, gains, q, qd, ref):
     """u = diag(B) y + diag(C) qd + g with the unit-vector w, written from the formula."""
     _, Q = _lyapunov_kron(np.array(gains.KP), np.array(gains.KD), np.diag(gains.P))
-    e, ed = ref[0:4] - q, ref[4:8] - qd
+    e, ed = ref[REF_Q : REF_Q + 4] - q, ref[REF_QD : REF_QD + 4] - qd
     z = Q[4:, :] @ np.concatenate([e, ed])
     nz = np.linalg.norm(z)
     w = gains.rho * z / nz if nz >= gains.epsilon else gains.rho / gains.epsilon * z
-    y = ref[8:12] + np.array(gains.KD) * ed + np.array(gains.KP) * e + w
+    y = ref[REF_QDD : REF_QDD + 4] + np.array(gains.KD) * ed + np.array(gains.KP) * e + w
     return np.diag(robot.inertia(q)) * y + np.diag(robot.coriolis(q, qd)) * qd + robot.gravity(q)
 
 
@@ -39,9 +40,9 @@ def test_law_matches_numpy_reference(epsilon):
     inside = 0
     for k in range(40):
         ref = np.zeros(24)
-        ref[0:4] = q[k] + rng.normal(0, 0.02, 4)
-        ref[4:8] = qd[k] + rng.normal(0, 0.05, 4)
-        ref[8:12] = qdd[k]
+        ref[REF_Q : REF_Q + 4] = q[k] + rng.normal(0, 0.02, 4)
+        ref[REF_QD : REF_QD + 4] = qd[k] + rng.normal(0, 0.05, 4)
+        ref[REF_QDD : REF_QDD + 4] = qdd[k]
         robust.robust_law(0.0, 1e-3, q[k], qd[k], ref, h, c.gains, c.model, c.state0, work, tau)
         expected = _reference_torque(robot, gains, q[k], qd[k], ref)
         assert np.allclose(tau, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())

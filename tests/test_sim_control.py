@@ -7,7 +7,7 @@ import pytest
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import computed_torque, pd_gravity
-from scara.control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE
+from scara.control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X
 from scara.sim import Plant, joint_reference, simulate
 
 PAYLOAD = 4.0
@@ -86,7 +86,7 @@ def _rest_reference(q, dt, duration):
     n = round(duration / dt) + 1
     ref = np.zeros((n, REF_SIZE))
     ref[:, REF_Q : REF_Q + 4] = q
-    ref[:, 12:16] = Scara().pose(q)
+    ref[:, REF_X : REF_X + 4] = Scara().pose(q)
     return np.arange(n) * dt, ref
 
 

@@ -6,7 +6,7 @@ from numba import njit
 
 from scara import Scara, ScaraParameters
 from scara.control import computed_torque
-from scara.control.law import LAW_SIG, Controller
+from scara.control.law import LAW_SIG, REF_Q, REF_QD, REF_X, Controller
 from scara.errors import SimulationDiverged
 from scara.sim import ENV_SIG, Plant, joint_reference, simulate
 from scara.sim import engine as _engine_module
@@ -165,10 +165,10 @@ def test_compiled_step_matches_plain_numpy(with_env):
 def test_default_initial_state_is_the_reference_start():
     ref = joint_reference(dt=1e-3, duration=0.01)
     r = simulate(computed_torque.controller(), reference=ref, duration=0.01)
-    np.testing.assert_array_equal(r.q[0], ref[1][0, 0:4])
-    np.testing.assert_array_equal(r.qd[0], ref[1][0, 4:8])
-    np.testing.assert_array_equal(r.x_d, ref[1][:, 12:16])
-    np.testing.assert_array_equal(r.q_d, ref[1][:, 0:4])
+    np.testing.assert_array_equal(r.q[0], ref[1][0, REF_Q : REF_Q + 4])
+    np.testing.assert_array_equal(r.qd[0], ref[1][0, REF_QD : REF_QD + 4])
+    np.testing.assert_array_equal(r.x_d, ref[1][:, REF_X : REF_X + 4])
+    np.testing.assert_array_equal(r.q_d, ref[1][:, REF_Q : REF_Q + 4])
     assert r.t.shape == (11,) and r.tau.shape == (11, 4) and r.h.shape == (11, 6) and r.status == "ok"
 
 

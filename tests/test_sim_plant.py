@@ -7,7 +7,7 @@ from test_sim_engine import Q0, QD0, law, zero_law
 
 from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import computed_torque
-from scara.control.law import Controller
+from scara.control.law import REF_Q, REF_QD, REF_QDD, Controller
 from scara.sim import Plant, joint_reference, simulate
 from scara.sim.environment import no_environment
 
@@ -36,7 +36,8 @@ def test_friction_dissipates_energy_at_its_power():
 def test_saturated_torque_never_exceeds_its_limit():
     """Limits at half the peak torque the path needs (inverse dynamics of the reference) on joints 1, 2, 4."""
     ref = joint_reference()[1]
-    needed = np.abs(Scara().inverse_dynamics(ref[:, 0:4], ref[:, 4:8], ref[:, 8:12])).max(axis=0)
+    q, qd, qdd = (ref[:, i : i + 4] for i in (REF_Q, REF_QD, REF_QDD))
+    needed = np.abs(Scara().inverse_dynamics(q, qd, qdd)).max(axis=0)
     limit = np.r_[0.5 * needed[:2], np.inf, 0.5 * needed[3]]
     r = simulate(computed_torque.controller(), Plant(torque_limit=limit))
     assert np.all(np.abs(r.tau) <= limit)

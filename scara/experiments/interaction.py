@@ -18,6 +18,7 @@ import numpy as np
 from ..control import force as _force
 from ..control import impedance as _impedance
 from ..control import parallel as _parallel
+from ..control.law import REF_X, REF_XD, REF_XDD
 from ..errors import ScaraValueError
 from ..robot import Scara
 from ..sim import Plant, joint_reference, simulate
@@ -76,7 +77,7 @@ def surface_start(ref, plane, robot=None):
     robot : Scara, optional
     """
     robot = Scara() if robot is None else robot
-    x0 = np.array(ref[0, 12:16], dtype=float)
+    x0 = np.array(ref[0, REF_X : REF_X + 4], dtype=float)
     depth = float(plane.penetration(x0[:3]))
     if depth > 0:
         x0[:3] += depth * np.asarray(plane.normal)
@@ -133,9 +134,9 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     """
     t, ref = joint_reference(dt=dt, duration=duration)
     n = np.asarray(plane.normal)
-    x = np.array(ref[:, 12:16])
-    xd = np.array(ref[:, 16:20])
-    xdd = np.array(ref[:, 20:24])
+    x = np.array(ref[:, REF_X : REF_X + 4])
+    xd = np.array(ref[:, REF_XD : REF_XD + 4])
+    xdd = np.array(ref[:, REF_XDD : REF_XDD + 4])
     x[:, :3] -= ((x[:, :3] - np.asarray(plane.point)) @ n)[:, None] * n
     for a in (xd, xdd):
         a[:, :3] -= (a[:, :3] @ n)[:, None] * n
@@ -328,7 +329,7 @@ class TipDrag:
         self.dt = float(dt)
         self._robot = Scara()
         if rest is None:
-            rest = joint_reference(dt=dt, duration=max(2 * dt, 0.01))[1][0, 12:16]
+            rest = joint_reference(dt=dt, duration=max(2 * dt, 0.01))[1][0, REF_X : REF_X + 4]
         self.rest = np.array(rest, dtype=float)
         self._ref = hold_reference(self.rest, dt, chunk)
         self.chunk = float(self._ref[0][-1])

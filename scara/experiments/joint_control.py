@@ -11,6 +11,7 @@ from ..control import adaptive as _adaptive
 from ..control import computed_torque as _computed_torque
 from ..control import pd_gravity as _pd_gravity
 from ..control import robust as _robust
+from ..control.law import REF_Q, REF_QD
 from ..errors import ScaraValueError, SimulationDiverged
 from ..params import ScaraParameters
 from ..sim import (
@@ -125,7 +126,9 @@ def tracking_error_norm(result):
     """
     _, ref = joint_reference(result.dt, float(result.t[-1]))
     n = len(result.t)
-    return np.linalg.norm(np.hstack([ref[:n, 0:4] - result.q, ref[:n, 4:8] - result.qd]), axis=1)
+    e = ref[:n, REF_Q : REF_Q + 4] - result.q
+    ed = ref[:n, REF_QD : REF_QD + 4] - result.qd
+    return np.linalg.norm(np.hstack([e, ed]), axis=1)
 
 
 def _summary(result, settle=SETTLE):
