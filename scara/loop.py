@@ -32,7 +32,7 @@ from .task_error import TaskError
 
 __all__ = [
     "STATUS_OK", "STATUS_SINGULAR", "STATUS_ERROR_LIMIT", "STATUS_NOT_FINITE", "STATUS_TOO_FAST",
-    "STATUS_BAD_TORQUE", "STATUS_INERTIA", "REASONS", "LoopResult", "failure", "failure_status",
+    "STATUS_BAD_TORQUE", "STATUS_INERTIA", "REASONS", "LoopResult", "failure", "failure_status", "end_time",
 ]
 
 STATUS_OK = 0
@@ -72,6 +72,27 @@ class LoopResult(TaskError):
 
     def __len__(self):
         return len(self.t)
+
+
+def end_time(result):
+    """When a run ended, s: ``t[-1]`` of a finished run; for a failure's partial result the failure's time.
+
+    The partial result holds the samples before the failure, ``t = 0, dt, ..., (k - 1) dt``, so the
+    failure happened at ``k dt``, one step after its last sample (``0`` when it holds none).
+
+    Parameters
+    ----------
+    result : LoopResult
+        A finished run, or the ``result`` of a loop's exception (``status`` not ``"ok"``).
+
+    Returns
+    -------
+    float
+    """
+    status = str(getattr(result, "status", "ok"))
+    if status.startswith(("diverged", "singular")):
+        return float(len(result.t) * result.dt)
+    return float(result.t[-1])
 
 
 def failure_status(status, time):

@@ -25,6 +25,7 @@ def _check_partial(err, kind, dt=DT):
     if k:
         assert r.t[-1] == pytest.approx(err.time - dt, abs=1e-12) and np.all(r.t < err.time)
         assert np.all(np.isfinite(r.q)) and np.all(np.isfinite(r.x))
+    assert loop.end_time(r) == pytest.approx(err.time, abs=1e-12)
     what = "singular" if isinstance(err, SingularJacobianError) else "diverged"
     assert r.status == f"{what} at t = {err.time:.4f} s: " + r.status.partition(": ")[2]
     assert r.status.partition(": ")[2] in loop.REASONS.values()

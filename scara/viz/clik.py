@@ -21,6 +21,7 @@ import numpy as np
 from .. import experiments
 from ..clik import METHODS, damping_ratio, error_responses
 from ..errors import ScaraValueError
+from ..loop import end_time
 from . import style
 from .blitting import steady_limits
 from .timeseries import diverged, legend_above, result_colors, result_labels
@@ -235,11 +236,11 @@ def _update_clik(arts, result):
     arts["pos"].set_data(t, np.maximum(np.linalg.norm(e[:, :3], axis=1), _FLOOR))
     arts["ori"].set_data(t, np.maximum(np.abs(e[:, 3]), _FLOOR))
     stopped = diverged(result)
-    arts["t_end"] = max(arts.get("t_end", 0.0), float(result.t[-1]))
+    arts["t_end"] = max(arts.get("t_end", 0.0), end_time(result))
     for line in (arts["path"], arts["pos"], arts["ori"]):
         line.set_color(c)
     for line, ax in zip(arts["end"], arts["axes"]):
-        line.set_xdata([result.t[-1]] * 2)
+        line.set_xdata([end_time(result)] * 2)
         line.set_visible(bool(stopped))
         ax.set_xlim(result.t[0], arts["t_end"])
         y = line.axes.get_lines()[0].get_ydata()

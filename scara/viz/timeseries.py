@@ -17,6 +17,7 @@ Colours and sizes come from :mod:`scara.viz.style`.
 
 import numpy as np
 
+from ..loop import end_time
 from . import style
 
 style.apply()
@@ -166,9 +167,10 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
         a1.plot(r.x[:, 0], r.x[:, 1], color=c, lw=1.0, label=lab)
         a2.plot(r.t, r.x[:, 2], color=c, lw=1.0, label=lab)
         if diverged(r):
-            a2.plot(r.t[-1], np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
+            t_end = end_time(r)
+            a2.plot(t_end, np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
                     mew=2)
-            a2.annotate(f"diverged at {r.t[-1]:.3f} s", (r.t[-1], x_d[:, 2].max() + 0.6 * pad), color=c,
+            a2.annotate(f"diverged at {t_end:.3f} s", (t_end, x_d[:, 2].max() + 0.6 * pad), color=c,
                         fontsize=style.SMALL_FONT, xytext=(6, 0), textcoords="offset points")
     lo, hi = x_d[:, :3].min(axis=0) - pad, x_d[:, :3].max(axis=0) + pad
     a1.set_xlim(lo[0], hi[0])
@@ -262,7 +264,7 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
                 y = np.maximum(y, floor)
             ax.plot(r.t, y, color=c, lw=1.0, label=lab)
             if diverged(r):
-                ax.axvline(r.t[-1], color=c, ls=":", lw=1.0)
+                ax.axvline(end_time(r), color=c, ls=":", lw=1.0)
         absolute = log and (p is not None or kind == "orientation")
         ax.set_ylabel(f"$|{name}|$ [{unit}]" if absolute else f"${name}$ [{unit}]")
         if log:
