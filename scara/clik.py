@@ -550,7 +550,9 @@ def _check_references(n, x_ref, xd_ref, xdd_ref):
     """The reference and its derivatives (N, 4), finite, as writable C-contiguous copies (``xdd_ref`` default 0)."""
     out = []
     for name, a in (("x_ref", x_ref), ("xd_ref", xd_ref), ("xdd_ref", xdd_ref)):
-        a = np.zeros((n, 4)) if a is None and name == "xdd_ref" else np.array(real_array(a, name), order="C")
+        if a is None and name == "xdd_ref":
+            a = np.zeros((n, 4))
+        a = np.array(real_array(a, name), dtype=np.float64, order="C")
         if a.shape != (n, 4):
             raise ScaraValueError(f"{name} must have shape ({n}, 4), got {a.shape}")
         if not np.all(np.isfinite(a)):

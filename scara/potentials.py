@@ -516,6 +516,33 @@ class KinematicResult(_loop.LoopResult):
         return np.hypot(self.e[:, 0], self.e[:, 1])
 
 
+def _kinematic_args(fld, method, order, dt, duration, gain, mass, damping, dls_damping, switch, q0, qd0):
+    """:func:`run_kinematic`'s arguments checked, as floats and (4,) arrays (``lam``: 0 for the plain inverse)."""
+    if not isinstance(fld, Field):
+        raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
+    if method not in KINEMATIC_METHODS:
+        raise ScaraValueError(f"method must be one of {KINEMATIC_METHODS}, got {method!r}")
+    if order not in (1, 2):
+        raise ScaraValueError(f"order must be 1 (gradient flow) or 2 (point mass), got {order!r}")
+    dt = _number("dt", dt)
+    duration = _number("duration", duration)
+    gain = _number("gain", gain)
+    mass = _number("mass", mass)
+    damping = _number("damping", damping, positive=False)
+    if damping < 0:
+        raise ScaraValueError(f"damping must be >= 0 N s/m, got {damping!r}")
+    lam = _number("dls_damping", dls_damping) if method == "dls" else 0.0
+    switch = _number("switch", switch, positive=False)
+    if switch < 0:
+        raise ScaraValueError(f"switch must be >= 0 m^2, got {switch!r}")
+    q0 = np.array(q0, dtype=float)
+    qd0 = np.zeros(4) if qd0 is None else np.array(qd0, dtype=float)
+    for name, v in (("q0", q0), ("qd0", qd0)):
+        if v.shape != (4,) or not np.all(np.isfinite(v)):
+            raise ScaraValueError(f"{name} must be 4 finite numbers, got {v!r}")
+    return dt, duration, gain, mass, damping, lam, switch, q0, qd0
+
+
 def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gain=KINEMATIC_GAIN, mass=1.0,
                   damping=0.0, dls_damping=DLS_DAMPING, switch=0.0, qd0=None):
     """Move the joints along the field without dynamics (module docstring: gradient flow or point mass).
@@ -561,33 +588,13 @@ def run_kinematic(fld, q0, P, method="dls", order=1, dt=1e-3, duration=10.0, gai
     ScaraValueError
         For invalid arguments, before running.
     """
-    if not isinstance(fld, Field):
-        raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
-    if method not in KINEMATIC_METHODS:
-        raise ScaraValueError(f"method must be one of {KINEMATIC_METHODS}, got {method!r}")
-    if order not in (1, 2):
-        raise ScaraValueError(f"order must be 1 (gradient flow) or 2 (point mass), got {order!r}")
-    dt = _number("dt", dt)
-    duration = _number("duration", duration)
-    gain = _number("gain", gain)
-    mass = _number("mass", mass)
-    damping = _number("damping", damping, positive=False)
-    if damping < 0:
-        raise ScaraValueError(f"damping must be >= 0 N s/m, got {damping!r}")
-    lam = _number("dls_damping", dls_damping) if method == "dls" else 0.0
-    switch = _number("switch", switch, positive=False)
-    if switch < 0:
-        raise ScaraValueError(f"switch must be >= 0 m^2, got {switch!r}")
-    q0 = np.array(q0, dtype=float)
-    qd0 = np.zeros(4) if qd0 is None else np.array(qd0, dtype=float)
-    for name, v in (("q0", q0), ("qd0", qd0)):
-        if v.shape != (4,) or not np.all(np.isfinite(v)):
-            raise ScaraValueError(f"{name} must be 4 finite numbers, got {v!r}")
+    dt, duration, gain, mass, damping, lam, switch, q0, qd0 = _kinematic_args(
+        fld, method, order, dt, duration, gain, mass, damping, dls_damping, switch, q0, qd0)
     n = int(round(duration / dt)) + 1
     q, qd, x = np.zeros((n, 4)), np.zeros((n, 4)), np.zeros((n, 4))
     g, w = np.zeros((n, 2)), np.zeros(n)
     F, q0, qd0, P = (np.array(a, dtype=np.float64, order="C") for a in (fld.as_array(), q0, qd0, P))
-    status, k = _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam,
+    status, k = _kinematic_kernel(int(order), F, q0, qd0, P, dt, gain, mass, damping, lam,
                                   switch if method == "dls" else 0.0, q, qd, x, g, w)
     m = n if status == _loop.STATUS_OK else k
     x_d = np.tile([*fld.goal.position, x[0, 2], x[0, 3]], (m, 1))

@@ -242,6 +242,18 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     if not isinstance(robot, Scara):
         raise ScaraValueError(f"robot must be a scara.Scara, got {robot!r}")
     fld = make_field(goal, obstacles, goal_spread, goal_height)
+    run, q, qd, duration = _field_run(robot, fld, damping, start, elbow, q0, qd0, duration, dt, substeps, gravity,
+                                      tolerance, local_minimum, payload)
+    parts, status, outcome, stop_k, failed_at = run.chunks(q, qd, duration, stop)
+    result = _assemble(robot, fld, parts, run.plant, gravity, run.ctrl.name, status, outcome, stop_k, run.dt)
+    if failed_at is not None:
+        raise SimulationDiverged(f"potential field simulation {status}", failed_at, result)
+    return result
+
+
+def _field_run(robot, fld, damping, start, elbow, q0, qd0, duration, dt, substeps, gravity, tolerance, local_minimum,
+               payload):
+    """:func:`potential_field`'s arguments checked: its :class:`_FieldRun`, the initial ``q``, ``qd``, ``duration``."""
     check_reachable(fld.goal.position, robot.reach, "goal")
     if gravity not in ("compensated", "felt"):
         raise ScaraValueError(f"gravity must be 'compensated' or 'felt', got {gravity!r}")
@@ -261,12 +273,7 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     plant = field_plant(fld, damping, params=robot.params, payload=payload)
     model = plant.true_params if gravity == "compensated" else robot.params.replace(g0=0.0)
     ctrl = gravity_compensation.controller(model)
-    run = _FieldRun(robot, fld, ctrl, plant, dt, substeps, tolerance, rule)
-    parts, status, outcome, stop_k, failed_at = run.chunks(q, qd, duration, stop)
-    result = _assemble(robot, fld, parts, plant, gravity, ctrl.name, status, outcome, stop_k, dt)
-    if failed_at is not None:
-        raise SimulationDiverged(f"potential field simulation {status}", failed_at, result)
-    return result
+    return _FieldRun(robot, fld, ctrl, plant, dt, substeps, tolerance, rule), q, qd, duration
 
 
 @dataclass(frozen=True)
@@ -449,6 +456,14 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     Returns
     -------
     scara.potentials.KinematicResult
+
+    Raises
+    ------
+    SingularJacobianError
+        When the plain inverse meets a singular Jacobian; with ``time`` and the partial ``result``
+        (:mod:`scara.loop`).
+    SimulationDiverged
+        When the state becomes non-finite; with ``time`` and the partial ``result``.
     """
     robot = Scara() if robot is None else robot
     fld = make_field(goal, obstacles, goal_spread, goal_height)
