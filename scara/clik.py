@@ -65,6 +65,9 @@ DIVERGENCE_LIMIT = 10.0
 """A task error above this (m or rad) counts as divergence."""
 
 _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
+_jit_inline = njit(cache=_numba_cache.ENABLED, error_model="numpy", inline="always")
+"""For the loop's pieces: inlined into the kernel when it compiles (a call with a dozen array arguments costs
+about as much as the piece's arithmetic, measured with ``benchmarks/bench_clik.py``)."""
 
 
 @_jit
@@ -117,7 +120,7 @@ def _weighted_solve(J, m, lam2, r, y, A, work):
     return solve_spd3(A[:3, :3], r[:3], y[:3])
 
 
-@_jit
+@_jit_inline
 def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD, r, work, qdd):
     """``qdd = J^-1 (xdd_d + KD (xd_d - J qd) + KP e - Jd qd)`` at sample ``k``; False when ``J`` is singular."""
     _c.analytic_jacobian_dot(q, qd, P, Jd)
@@ -131,7 +134,7 @@ def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD
     return solve4(J, r, qdd, work, 1e-9)
 
 
-@_jit
+@_jit_inline
 def _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot):
     """``qdot += (I - J^+ J) qd_0`` with the secondary velocity ``qd_0`` (:func:`_secondary`); False when singular."""
     _secondary(q, P, k0, kc, q_pref, Jw, Aw, qw, v0)
@@ -150,10 +153,13 @@ def _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, q
     return True
 
 
-@_jit
+@_jit_inline
 def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z, A, work,
                       qdot):
-    """The joint rate ``qdot`` of a first-order method at sample ``k`` (module table); False when singular."""
+    """The joint rate ``qdot`` of the transpose, pseudoinverse or DLS at sample ``k``; False when singular.
+
+    (The inverse, the book's default, is written out in :func:`_clik_kernel`.)
+    """
     for i in range(m):
         r[i] = K[i] * e[i] + (xd_ref[k, i] if method != METHOD_TRANSPOSE else 0.0)
     if method == METHOD_TRANSPOSE:
@@ -163,8 +169,6 @@ def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, 
                 s += J[i, j] * r[i]
             qdot[j] = s
         return True
-    if method == METHOD_INVERSE:
-        return solve4(J, r, qdot, work, 1e-9)
     lam2 = lam * lam if method == METHOD_DLS else 0.0  # pseudoinverse: lam = 0
     if not _weighted_solve(J, m, lam2, r, y, A, work):
         return False
@@ -224,8 +228,14 @@ def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0,
                 q[i] += dt * qd[i]
                 qd[i] += dt * qdd[i]
             continue
-        if not _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z,
-                                 A, work, qdot):
+        if method == METHOD_INVERSE:  # the book's default in the loop itself: through the helper it ran a third slower
+            for i in range(m):
+                r[i] = K[i] * e[i] + xd_ref[k, i]
+            ok = solve4(J, r, qdot, work, 1e-9)
+        else:
+            ok = _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z,
+                                   A, work, qdot)
+        if not ok:
             return STATUS_SINGULAR, k
         for i in range(4):
             qd_out[k, i] = qdot[i]

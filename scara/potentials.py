@@ -65,6 +65,9 @@ DLS_DAMPING = 0.05
 KINEMATIC_METHODS = ("inverse", "dls")
 
 _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
+_jit_inline = njit(cache=_numba_cache.ENABLED, error_model="numpy", inline="always")
+"""For the loop's pieces: inlined into the kernel when it compiles (a call with a dozen array arguments costs
+about as much as the piece's arithmetic, measured with ``benchmarks/bench_clik.py``)."""
 
 
 def _number(name, value, positive=True):
@@ -375,7 +378,7 @@ def stationary_point(fld, p0, iterations=50, tol=1e-12):
 
 
 # --------------------------------------------------------------------------- kinematic planner
-@_jit
+@_jit_inline
 def _field_command(order, J, Jd, q, qd, P, gx, gy, gain, mass, damping, r):
     """The task command ``r`` (4,): the velocity ``[-k grad U, 0, 0]`` (``order=1``) or the acceleration
     ``[(-grad U - D pd) / m, 0, 0] - Jd qd`` (``order=2``)."""
@@ -400,27 +403,6 @@ def _field_command(order, J, Jd, q, qd, P, gx, gy, gain, mass, damping, r):
         for j in range(4):
             s += Jd[i, j] * qd[j]
         r[i] -= s
-
-
-@_jit
-def _resolve(J, r, lam2, A, y, work, u):
-    """``u = J^# r``: the plain inverse for ``lam2 == 0``, else ``J^T (J J^T + lam2 I)^-1 r``; False when singular."""
-    if lam2 == 0.0:
-        return solve4(J, r, u, work, 1e-12)
-    for i in range(4):
-        for j in range(4):
-            s = lam2 if i == j else 0.0
-            for m in range(4):
-                s += J[i, m] * J[j, m]
-            A[i, j] = s
-    if not solve_spd4(A, r, y):
-        return False
-    for j in range(4):
-        s = 0.0
-        for i in range(4):
-            s += J[i, j] * y[i]
-        u[j] = s
-    return True
 
 
 @_jit
@@ -458,7 +440,22 @@ def _kinematic_kernel(order, F, q0, qd0, P, dt, gain, mass, damping, lam0, w0, q
         lam2 = lam0 * lam0
         if w0 > 0.0:
             lam2 = lam2 * (1.0 - (w / w0) ** 2) if w < w0 else 0.0
-        if not _resolve(J, r, lam2, A, y, work, u):
+        if lam2 == 0.0:  # u = J^# r: the plain inverse, or J^T (J J^T + lam2 I)^-1 r
+            ok = solve4(J, r, u, work, 1e-12)
+        else:
+            for i in range(4):
+                for j in range(4):
+                    s = lam2 if i == j else 0.0
+                    for m in range(4):
+                        s += J[i, m] * J[j, m]
+                    A[i, j] = s
+            ok = solve_spd4(A, r, y)
+            for j in range(4):
+                s = 0.0
+                for i in range(4):
+                    s += J[i, j] * y[i]
+                u[j] = s
+        if not ok:
             return _loop.STATUS_SINGULAR, k
         if order == 1:
             for i in range(4):

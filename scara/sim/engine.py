@@ -71,9 +71,12 @@ ENGINE_SIG = types.UniTuple(_i, 2)(
 
 
 _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
+_jit_inline = njit(cache=_numba_cache.ENABLED, error_model="numpy", inline="always")
+"""For the loop's pieces: inlined into the kernel when it compiles (a call with a dozen array arguments costs
+about as much as the piece's arithmetic, measured with ``benchmarks/bench_clik.py``)."""
 
 
-@_jit
+@_jit_inline
 def _measure(q, qd, speed_limit, qm, qdm):
     """Copy the state into the law's buffers ``qm``, ``qdm``; the status: non-finite, too fast or ok."""
     for i in range(4):
@@ -86,7 +89,7 @@ def _measure(q, qd, speed_limit, qm, qdm):
     return STATUS_OK
 
 
-@_jit
+@_jit_inline
 def _saturate_and_log(k, q, qd, x, h, state, tau, tau_max, q_out, qd_out, tau_out, x_out, h_out, state_out):
     """Saturate ``tau`` at ``tau_max`` and log sample ``k``; ``STATUS_BAD_TORQUE`` (nothing logged) if not finite."""
     for i in range(4):
@@ -106,44 +109,6 @@ def _saturate_and_log(k, q, qd, x, h, state, tau, tau_max, q_out, qd_out, tau_ou
     for i in range(state.shape[0]):
         state_out[k, i] = state[i]
     return STATUS_OK
-
-
-@_jit
-def _rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J, B, C, g,
-                rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):
-    """Integrate ``q``, ``qd`` over ``[t, t + dt]`` with ``tau`` held, ``substeps`` RK4 steps (the rest: work).
-
-    Returns False when the plant's inertia matrix is not positive definite at a stage.
-    """
-    step = dt / substeps
-    half = 0.5 * step
-    sixth = step / 6.0
-    for s in range(substeps):
-        ts = t + s * step
-        for stage in range(4):
-            c = 0.0 if stage == 0 else (half if stage < 3 else step)
-            for i in range(4):
-                if stage == 0:
-                    q1[i] = q[i]
-                    qd1[i] = qd[i]
-                else:
-                    q1[i] = q[i] + c * kq[stage - 1, i]
-                    qd1[i] = qd[i] + c * kv[stage - 1, i]
-                kq[stage, i] = qd1[i]
-                r = tau[i] - viscous[i] * qd1[i]
-                if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
-                    r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
-                net[i] = r
-            if with_env:
-                add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
-            if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
-                return False
-            for i in range(4):
-                kv[stage, i] = qdd[i]
-        for i in range(4):
-            q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
-            qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
-    return True
 
 
 @njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
@@ -175,6 +140,9 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
     xd = np.zeros(4)
     h = np.zeros(6)
     tau = np.zeros(4)
+    step = dt / substeps
+    half = 0.5 * step
+    sixth = step / 6.0
     for k in range(n):
         t = k * dt
         status = _measure(q, qd, speed_limit, qm, qdm)
@@ -190,9 +158,33 @@ def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state,
             return status, k
         if k == n - 1:
             break
-        if not _rk4_sample(env, with_env, t, dt, substeps, q, qd, tau, P, viscous, coulomb, v_eps, env_params, T, J,
-                           B, C, g, rhs, net, xs, xds, hs, q1, qd1, qdd, kq, kv):
-            return STATUS_INERTIA, k + 1
+        # RK4 over [t, t + dt] with tau held, written out here: as a called function with two dozen array
+        # arguments it cost a third more, and still about a tenth more with numba's inline="always" (measured)
+        for s in range(substeps):
+            ts = t + s * step
+            for stage in range(4):
+                c = 0.0 if stage == 0 else (half if stage < 3 else step)
+                for i in range(4):
+                    if stage == 0:
+                        q1[i] = q[i]
+                        qd1[i] = qd[i]
+                    else:
+                        q1[i] = q[i] + c * kq[stage - 1, i]
+                        qd1[i] = qd[i] + c * kv[stage - 1, i]
+                    kq[stage, i] = qd1[i]
+                    r = tau[i] - viscous[i] * qd1[i]
+                    if coulomb[i] != 0.0:  # tanh costs a tenth of the dynamics: skipped when off
+                        r -= coulomb[i] * np.tanh(qd1[i] / v_eps)
+                    net[i] = r
+                if with_env:
+                    add_wrench(env, ts + c, q1, qd1, P, env_params, T, J, xs, xds, hs, net)
+                if not _c.forward_dynamics_into(q1, qd1, net, P, B, C, g, rhs, qdd):
+                    return STATUS_INERTIA, k + 1
+                for i in range(4):
+                    kv[stage, i] = qdd[i]
+            for i in range(4):
+                q[i] += sixth * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+                qd[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
     return STATUS_OK, n
 
 
