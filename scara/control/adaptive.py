@@ -159,7 +159,7 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
         The law, its gains and model arrays and its state (``pi_hat``).
 
     Raises
@@ -223,7 +223,7 @@ def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     q, qd : (4,) ndarray
         Measured joint positions (rad, m) and velocities (rad/s, m/s).
     ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
     h : (6,) ndarray
         Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
     gains : (G,) ndarray
@@ -258,7 +258,7 @@ def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     q, qd : (4,) ndarray
         Measured joint positions (rad, m) and velocities (rad/s, m/s).
     ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
     h : (6,) ndarray
         Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
     gains : (G,) ndarray

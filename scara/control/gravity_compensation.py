@@ -36,7 +36,7 @@ def gravity_compensation_law(t, dt, q, qd, ref, h, gains, model, state, work, ta
     q, qd : (4,) ndarray
         Measured joint positions (rad, m) and velocities (rad/s, m/s).
     ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
     h : (6,) ndarray
         Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
     gains : (G,) ndarray

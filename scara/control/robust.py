@@ -119,7 +119,7 @@ def controller(gains=None, model=None):
 
     Returns
     -------
-    scara.control.law.Controller
+    scara.loop_interface.Controller
         The law with its gains and model arrays.
     """
     gains = check_gains(gains, Gains)
@@ -147,7 +147,7 @@ def robust_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     q, qd : (4,) ndarray
         Measured joint positions (rad, m) and velocities (rad/s, m/s).
     ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.control.law`.
+        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
     h : (6,) ndarray
         Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
     gains : (G,) ndarray

@@ -18,6 +18,7 @@ Colours and sizes come from :mod:`scara.viz.style`.
 import numpy as np
 
 from ..clik import DIVERGENCE_LIMIT
+from ..loop import end_time
 from . import style
 
 style.apply()
@@ -115,7 +116,7 @@ def result_colors(results, colors=None):
 
 
 def diverged(result):
-    """True when the run ends with a task error beyond :data:`scara.clik.DIVERGENCE_LIMIT` (a partial result).
+    """True when the run stopped by diverging: its ``status`` says so, or its last task error is beyond the limit.
 
     Parameters
     ----------
@@ -125,6 +126,8 @@ def diverged(result):
     -------
     bool
     """
+    if str(getattr(result, "status", "")).startswith("diverged"):  # a failure's partial result (scara.loop)
+        return True
     m = 3 if getattr(result, "task", "xyzphi") == "xyz" else 4
     last = np.abs((result.x_d - result.x)[-1, :m])
     return bool(not np.all(np.isfinite(last)) or last.max() > DIVERGENCE_LIMIT)
@@ -174,9 +177,10 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
         a1.plot(r.x[:, 0], r.x[:, 1], color=c, lw=1.0, label=lab)
         a2.plot(r.t, r.x[:, 2], color=c, lw=1.0, label=lab)
         if diverged(r):
-            a2.plot(r.t[-1], np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
+            t_end = end_time(r)
+            a2.plot(t_end, np.clip(r.x[-1, 2], x_d[:, 2].min() - pad, x_d[:, 2].max() + pad), "x", color=c, ms=9,
                     mew=2)
-            a2.annotate(f"diverged at {r.t[-1]:.3f} s", (r.t[-1], x_d[:, 2].max() + 0.6 * pad), color=c,
+            a2.annotate(f"diverged at {t_end:.3f} s", (t_end, x_d[:, 2].max() + 0.6 * pad), color=c,
                         fontsize=style.SMALL_FONT, xytext=(6, 0), textcoords="offset points")
     lo, hi = x_d[:, :3].min(axis=0) - pad, x_d[:, :3].max(axis=0) + pad
     a1.set_xlim(lo[0], hi[0])
@@ -275,7 +279,7 @@ def plot_errors(results, labels=None, kind="position", log=True, per_axis=False,
                 y = np.maximum(y, floor)
             ax.plot(r.t, y, color=c, lw=1.0, label=lab)
             if diverged(r):
-                ax.axvline(r.t[-1], color=c, ls=":", lw=1.0)
+                ax.axvline(end_time(r), color=c, ls=":", lw=1.0)
         absolute = log and (p is not None or kind == "orientation")
         ax.set_ylabel(f"$|{name}|$ [{unit}]" if absolute else f"${name}$ [{unit}]")
         if log:
