@@ -63,8 +63,8 @@ def main():
     cases = [
         ("clik_live, transpose K", vc.clik_live(), [("K", v) for v in (50.0, 80.0, 120.0, 200.0, 300.0)]),
         ("clik_live, second-order ζ", second, [("zeta", v) for v in (0.3, 0.5, 0.7, 1.2, 1.5)]),
-        ("redundancy_live, kc/θ4", vr.redundancy_live(),
-         [("kc", 2.0), ("theta4_pref", 0.3), ("kc", 0.5), ("theta4_pref", -0.4), ("kc", 3.0)]),
+        ("redundancy_live, k_c/θ4", vr.redundancy_live(),
+         [("k_c", 2.0), ("theta4_pref", 0.3), ("k_c", 0.5), ("theta4_pref", -0.4), ("k_c", 3.0)]),
         ("pose_live, θ2", vp.pose_live(), [("theta2", v) for v in (0.5, 1.0, 1.5, 2.0, 2.5)]),
         ("replan_live, accel", vrp.replan_live(), [("accel", v) for v in (0.2, 0.3, 0.35, 0.4, 0.15)]),
     ]

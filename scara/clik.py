@@ -17,8 +17,8 @@ null-space term vanishes); the redundant task uses the first-order pseudoinverse
 
 integrated by explicit Euler, ``q_{k+1} = q_k + dt qd_k`` (and ``qd_{k+1} = qd_k + dt qdd_k``).
 The secondary velocity is the gradient of an objective,
-``qd_0 = k0 dw/dq - kc * (q - q_pref)`` with ``w = sqrt(det(J_P J_P^T))`` the manipulability of the
-positional Jacobian (finite differences) and ``kc`` per-joint weights pulling towards ``q_pref``.
+``qd_0 = k_0 dw/dq - k_c * (q - q_pref)`` with ``w = sqrt(det(J_P J_P^T))`` the manipulability of the
+positional Jacobian (finite differences) and ``k_c`` per-joint weights pulling towards ``q_pref``.
 
 The loop runs as one numba kernel; the reference is sampled beforehand at every step.
 """
@@ -50,11 +50,11 @@ BOOK_GAINS = {
     "transpose": {"K": 100.0},
     "pseudoinverse": {"K": 100.0},
     "dls": {"K": 100.0, "damping": 0.05},
-    "second_order": {"KP": 2500.0, "KD": 100.0},
+    "second_order": {"K_P": 2500.0, "K_D": 100.0},
 }
-"""The book's gains per method, the only place they are written: K in 1/s; KP = 2500 1/s^2 with
-KD = 2 sqrt(KP) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
-GAIN_NAMES = ("K", "KP", "KD", "damping")
+"""The book's gains per method, the only place they are written: K in 1/s; K_P = 2500 1/s^2 with
+K_D = 2 sqrt(K_P) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
+GAIN_NAMES = ("K", "K_P", "K_D", "damping")
 STATUS_OK = 0
 """Kernel status: the run reached the end of the reference."""
 STATUS_SINGULAR = 1
@@ -280,7 +280,7 @@ class Stability:
     message: str
 
 
-def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
+def error_dynamics(method, dt, K=None, K_P=None, K_D=None, JJt=None):
     """The linearised discrete error map ``e_{k+1} = A e_k`` of one task coordinate or channel.
 
     Parameters
@@ -289,7 +289,7 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
         One of :data:`METHODS`.
     dt : float
         Step, s.
-    K, KP, KD : float
+    K, K_P, K_D : float
         Gains of the channel (1/s; 1/s^2 and 1/s for the second-order algorithm).
     JJt : float
         For the transpose method: an eigenvalue of ``K^1/2 J J^T K^1/2 / K`` (the channel's
@@ -299,13 +299,13 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     -------
     A : ndarray, (1, 1) or (2, 2)
         For first-order methods ``[[1 - dt K]]`` (``[[1 - dt K JJt]]`` for the transpose);
-        for the second order, on ``(e, ed)``: ``[[1, dt], [-dt KP, 1 - dt KD]]``.
+        for the second order, on ``(e, ed)``: ``[[1, dt], [-dt K_P, 1 - dt K_D]]``.
     """
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
     if method == "second_order":
-        KP, KD = _channel_gain(KP, "KP", method), _channel_gain(KD, "KD", method)
-        return np.array([[1.0, dt], [-dt * KP, 1.0 - dt * KD]])
+        K_P, K_D = _channel_gain(K_P, "K_P", method), _channel_gain(K_D, "K_D", method)
+        return np.array([[1.0, dt], [-dt * K_P, 1.0 - dt * K_D]])
     K = _channel_gain(K, "K", method)
     if method == "transpose":
         JJt = real_scalar(_channel_gain(JJt, "JJt", method), "JJt", nonnegative=True)
@@ -313,7 +313,7 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     return np.array([[1.0 - dt * K]])
 
 
-def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
+def stability(method, dt, K=None, K_P=None, K_D=None, jjt_max=None, jjt_min=0.0):
     """Whether the discrete algorithm's error decays, checked before a run.
 
     Parameters
@@ -322,7 +322,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         One of :data:`METHODS`.
     dt : float
         Step, s.
-    K, KP, KD : array_like (m,)
+    K, K_P, K_D : array_like (m,)
         Gains per task coordinate.
     jjt_max, jjt_min : float
         Transpose method only: the largest and smallest eigenvalues of ``K^1/2 J J^T K^1/2`` along
@@ -340,7 +340,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
     Stability
         The first-order error map is ``1 - dt K``: stable for ``0 < K dt < 2``. The transpose's is
         ``I - dt J J^T K``: stable for ``dt lambda_max(K^1/2 J J^T K^1/2) < 2``. The second order's
-        is ``[[1, dt], [-dt KP, 1 - dt KD]]`` per coordinate.
+        is ``[[1, dt], [-dt K_P, 1 - dt K_D]]`` per coordinate.
     """
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
@@ -357,16 +357,16 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
                f"stable below 2")
         return Stability(bool(ok), float(rho), msg + ("" if ok else ": the error grows, expect divergence"))
     if method == "second_order":
-        for name, g in (("KP", KP), ("KD", KD)):
+        for name, g in (("K_P", K_P), ("K_D", K_D)):
             if g is None:
                 raise ScaraValueError(f"method {method!r} needs the gain {name}")
-        KP, KD = (np.atleast_1d(real_array(g, n)) for g, n in ((KP, "KP"), (KD, "KD")))
-        if KP.ndim != 1 or KD.ndim != 1 or (KP.shape != KD.shape and 1 not in (KP.size, KD.size)):
+        K_P, K_D = (np.atleast_1d(real_array(g, n)) for g, n in ((K_P, "K_P"), (K_D, "K_D")))
+        if K_P.ndim != 1 or K_D.ndim != 1 or (K_P.shape != K_D.shape and 1 not in (K_P.size, K_D.size)):
             raise ScaraValueError(
-                f"KP and KD must be numbers or 1-D arrays of one length, got shapes {KP.shape}, {KD.shape}"
+                f"K_P and K_D must be numbers or 1-D arrays of one length, got shapes {K_P.shape}, {K_D.shape}"
             )
-        KP, KD = np.broadcast_arrays(KP, KD)
-        rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, KP=kp, KD=kd)))) for kp, kd in zip(KP, KD))
+        K_P, K_D = np.broadcast_arrays(K_P, K_D)
+        rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, K_P=kp, K_D=kd)))) for kp, kd in zip(K_P, K_D))
         ok = rho < 1.0
         msg = f"second order: spectral radius of the Euler error map {rho:.6f}"
         verdict = " < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"
@@ -416,7 +416,7 @@ def book_gains(method, **given):
     """Every gain of :func:`run_clik` for ``method``: the given ones, the book's (:data:`BOOK_GAINS`) for the rest.
 
     A gain the method does not use takes the book's value of a method that does (``K`` of the
-    first-order methods, ``KP``, ``KD`` of the second-order one, ``damping`` of ``"dls"``), so that a
+    first-order methods, ``K_P``, ``K_D`` of the second-order one, ``damping`` of ``"dls"``), so that a
     result records numbers only.
 
     Parameters
@@ -424,12 +424,12 @@ def book_gains(method, **given):
     method : str
         One of :data:`METHODS`.
     **given
-        ``K``, ``KP``, ``KD``, ``damping``: a value, or ``None`` for the book's.
+        ``K``, ``K_P``, ``K_D``, ``damping``: a value, or ``None`` for the book's.
 
     Returns
     -------
     dict
-        ``{"K": ..., "KP": ..., "KD": ..., "damping": ...}``.
+        ``{"K": ..., "K_P": ..., "K_D": ..., "damping": ...}``.
     """
     method = choice(method, "method", METHODS)
     unknown = sorted(set(given) - set(GAIN_NAMES))
@@ -445,7 +445,7 @@ def book_gains(method, **given):
 
 
 def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, qd0=None, task="xyzphi",
-             K=None, KP=None, KD=None, damping=None, k0=0.0, kc=0.0, q_pref=None, check=True):
+             K=None, K_P=None, K_D=None, damping=None, k_0=0.0, k_c=0.0, q_pref=None, check=True):
     """Run a CLIK algorithm along a sampled reference.
 
     Parameters
@@ -461,16 +461,16 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     q0, qd0 : (4,) arrays
         Initial joint positions (default: inverse kinematics of ``x_ref[0]``) and velocities.
     task : {"xyzphi", "xyz"}
-    K, KP, KD : float or (m,) array, optional
-        Gains, 1/s (``K``, ``KD``) and 1/s^2 (``KP``); ``None``: the book's (:func:`book_gains`).
+    K, K_P, K_D : float or (m,) array, optional
+        Gains, 1/s (``K``, ``K_D``) and 1/s^2 (``K_P``); ``None``: the book's (:func:`book_gains`).
     damping : float, optional
         ``lambda`` of damped least squares, m; ``None``: the book's.
-    k0 : float
+    k_0 : float
         Gain of the manipulability gradient in the null space (pseudoinverse only).
-    kc : float or (4,) array
+    k_c : float or (4,) array
         Per-joint gains pulling ``q`` towards ``q_pref`` in the null space (pseudoinverse only).
     q_pref : (4,) array
-        Preferred joint positions for ``kc``.
+        Preferred joint positions for ``k_c``.
     check : bool
         Check the discrete stability bound first and raise :class:`ScaraValueError` if it fails.
 
@@ -490,7 +490,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     method = choice(method, "method", METHODS)
     task = choice(task, "task", TASK_SIZE)
     check = flag(check, "check")
-    K, KP, KD, damping = book_gains(method, K=K, KP=KP, KD=KD, damping=damping).values()
+    K, K_P, K_D, damping = book_gains(method, K=K, K_P=K_P, K_D=K_D, damping=damping).values()
     m = TASK_SIZE[task]
     if method in ("inverse", "second_order") and m != 4:
         raise ScaraValueError(
@@ -514,23 +514,23 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         if not np.all(np.isfinite(a)):
             raise ScaraValueError(f"{name} must be finite")
     Kv = _gain(K, "K", m)
-    KPv = _gain(KP, "KP", m)
-    KDv = _gain(KD, "KD", m)
+    KPv = _gain(K_P, "K_P", m)
+    KDv = _gain(K_D, "K_D", m)
     damping = real_scalar(damping, "damping", nonnegative=True, unit="m")
-    k0 = real_scalar(k0, "k0")
-    kcv = real_array(kc, "kc", nonnegative=True)
+    k_0 = real_scalar(k_0, "k_0")
+    kcv = real_array(k_c, "k_c", nonnegative=True)
     if kcv.shape not in ((), (4,)):
-        raise ScaraValueError(f"kc must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
+        raise ScaraValueError(f"k_c must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
     kcv = np.broadcast_to(kcv, (4,)).copy()
-    if (k0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
+    if (k_0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
         raise ScaraValueError(
-            f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
+            f"k_0 and k_c act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
         )
     q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
     qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
     q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
     q0, qd0, q_pref = (np.ascontiguousarray(a) for a in (q0, qd0, q_pref))
-    gains = {"K": Kv[:m], "KP": KPv[:m], "KD": KDv[:m], "damping": damping, "k0": k0, "kc": kcv}
+    gains = {"K": Kv[:m], "K_P": KPv[:m], "K_D": KDv[:m], "damping": damping, "k_0": k_0, "k_c": kcv}
     if check:
         jjt = transpose_gain_eigenvalue(robot, x_ref, Kv, m) if method == "transpose" else None
         verdict = stability(method, dt, Kv[:m], KPv[:m], KDv[:m], jjt_max=jjt)
@@ -542,7 +542,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     qd_out = np.zeros((n, 4))
     x_out = np.zeros((n, 4))
     code = METHODS.index(method)
-    status, k = _clik_kernel(code, m, x_ref, xd_ref, xdd_ref, q0, qd0, Kv, KPv, KDv, float(damping), float(k0),
+    status, k = _clik_kernel(code, m, x_ref, xd_ref, xdd_ref, q0, qd0, Kv, KPv, KDv, float(damping), float(k_0),
                              kcv, q_pref, robot.P, dt, q_out, qd_out, x_out)
     result = ClikResult(t, q_out, qd_out, x_out, x_ref.copy(), method, task, gains, dt)
     if status == _STATUS_SINGULAR:
@@ -560,49 +560,49 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     return result
 
 
-def damping_ratio(KP, KD):
-    """``zeta = KD / (2 sqrt(KP))`` of the second-order error dynamics ``ed' + KD ed + KP e = 0``.
+def damping_ratio(K_P, K_D):
+    """``zeta = K_D / (2 sqrt(K_P))`` of the second-order error dynamics ``ed' + K_D ed + K_P e = 0``.
 
-    ``KP`` (1/s^2) and ``KD`` (1/s) are positive numbers or arrays; zero or negative gains are
+    ``K_P`` (1/s^2) and ``K_D`` (1/s) are positive numbers or arrays; zero or negative gains are
     refused (:class:`ScaraValueError`).
 
     Parameters
     ----------
-    KP, KD : float or array_like
+    K_P, K_D : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
     """
-    KP = real_array(KP, "KP", positive=True, unit="1/s^2")
-    KD = real_array(KD, "KD", positive=True, unit="1/s")
-    return KD / (2.0 * np.sqrt(KP))
+    K_P = real_array(K_P, "K_P", positive=True, unit="1/s^2")
+    K_D = real_array(K_D, "K_D", positive=True, unit="1/s")
+    return K_D / (2.0 * np.sqrt(K_P))
 
 
-def predicted_overshoot(KP, KD):
+def predicted_overshoot(K_P, K_D):
     """Overshoot of ``e`` released from rest, as a fraction of the initial error.
 
     ``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``.
 
     Parameters
     ----------
-    KP, KD : float or array_like
+    K_P, K_D : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
     """
-    zeta = damping_ratio(KP, KD)
+    zeta = damping_ratio(K_P, K_D)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(zeta < 1, np.exp(-zeta * np.pi / np.sqrt(np.clip(1 - zeta**2, 1e-300, None))), 0.0)
 
 
-def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
+def error_system(method, K=None, K_P=None, K_D=None, dt=None, JJt=1.0):
     """python-control state-space model of one channel's error dynamics.
 
     Parameters
     ----------
     method : str
         One of :data:`METHODS`.
-    K, KP, KD : float
+    K, K_P, K_D : float
         Gains of the channel.
     dt : float, optional
         Step, s: the discrete Euler error map of :func:`error_dynamics`; ``None``: continuous time
-        (``ed = -K e``, or ``ed' = -KD ed - KP e`` on the state ``(e, ed)``).
+        (``ed = -K e``, or ``ed' = -K_D ed - K_P e`` on the state ``(e, ed)``).
     JJt : float
         Transpose method: the channel's ``J J^T`` eigenvalue.
 
@@ -617,9 +617,9 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
     method = choice(method, "method", METHODS)
     JJt = real_scalar(JJt, "JJt", nonnegative=True)
     if dt is not None:
-        A = error_dynamics(method, dt, K=K, KP=KP, KD=KD, JJt=JJt)
+        A = error_dynamics(method, dt, K=K, K_P=K_P, K_D=K_D, JJt=JJt)
     elif method == "second_order":
-        A = np.array([[0.0, 1.0], [-_channel_gain(KP, "KP", method), -_channel_gain(KD, "KD", method)]])
+        A = np.array([[0.0, 1.0], [-_channel_gain(K_P, "K_P", method), -_channel_gain(K_D, "K_D", method)]])
     else:
         A = np.array([[-_channel_gain(K, "K", method) * (JJt if method == "transpose" else 1.0)]])
     n = A.shape[0]
@@ -652,9 +652,10 @@ def channel_models(result, axis):
     g = result.gains
     e = result.e[:, axis]
     if result.method == "second_order":
-        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        kp, kd = float(g["K_P"][axis]), float(g["K_D"][axis])
         x0 = [e[0], (e[1] - e[0]) / result.dt]
-        return error_system("second_order", KP=kp, KD=kd), error_system("second_order", KP=kp, KD=kd, dt=result.dt), x0
+        continuous = error_system("second_order", K_P=kp, K_D=kd)
+        return continuous, error_system("second_order", K_P=kp, K_D=kd, dt=result.dt), x0
     if result.method in ("inverse", "pseudoinverse", "dls"):
         k = float(g["K"][axis])
         return error_system(result.method, K=k), error_system(result.method, K=k, dt=result.dt), [e[0]]
@@ -724,7 +725,7 @@ def overshoot_comparison(result, axis=0, tmax=0.6):
     def swing(y):
         return max(0.0, float(-(y.min() if e0 > 0 else y.max()) / e0))
 
-    kp, kd = float(result.gains["KP"][axis]), float(result.gains["KD"][axis])
+    kp, kd = float(result.gains["K_P"][axis]), float(result.gains["K_D"][axis])
     pred = float(predicted_overshoot(kp, kd))
     sim = swing(e)
     return {

@@ -107,8 +107,8 @@ ISSUE_EXAMPLES = [
     ("link of 1e200 m", "a1", lambda: ScaraParameters(a1=1e200)),
     ("unknown stability method", "method", lambda: stability("foo", 1e-3, K=[100.0])),
     ("NaN step", "dt", lambda: stability("inverse", math.nan, K=[100.0])),
-    ("zero KP in damping_ratio", "KP", lambda: damping_ratio(0.0, 10.0)),
-    ("negative KD in overshoot", "KD", lambda: predicted_overshoot(100.0, -1.0)),
+    ("zero K_P in damping_ratio", "K_P", lambda: damping_ratio(0.0, 10.0)),
+    ("negative K_D in overshoot", "K_D", lambda: predicted_overshoot(100.0, -1.0)),
     ("curvature 1e-12", "curvature", lambda: plan(POINTS[:2], [1e-12])),
     ("end time 1e300 s", "time", lambda: plan([POINTS[0], PathPoint(1e300, (0.6, 0.2, 0.3))], [0])),
     ("NaN reach", "reach", lambda: plan(POINTS[:2], [0], reach=(0.0, math.nan))),
@@ -336,21 +336,21 @@ def test_run_clik_arrays(which, value):
 
 
 @SETTINGS
-@given(which=st.sampled_from(["K", "KP", "KD", "damping", "k0", "kc", "method", "task", "check"]),
+@given(which=st.sampled_from(["K", "K_P", "K_D", "damping", "k_0", "k_c", "method", "task", "check"]),
        value=st.one_of(bad_scalar, unknown_name))
 def test_run_clik_scalars(which, value):
-    method = {"KP": "second_order", "KD": "second_order", "damping": "dls", "k0": "pseudoinverse",
-              "kc": "pseudoinverse"}.get(which, "inverse")
-    if which in ("K", "KP", "KD", "kc") and isinstance(value, (list, np.ndarray)) and np.shape(value) in ((4,),):
+    method = {"K_P": "second_order", "K_D": "second_order", "damping": "dls", "k_0": "pseudoinverse",
+              "k_c": "pseudoinverse"}.get(which, "inverse")
+    if which in ("K", "K_P", "K_D", "k_c") and isinstance(value, (list, np.ndarray)) and np.shape(value) in ((4,),):
         return  # one gain per coordinate is valid
     if which == "check" and isinstance(value, bool):
         return  # a flag
-    if value is None and which in ("K", "KP", "KD", "damping"):
+    if value is None and which in ("K", "K_P", "K_D", "damping"):
         return  # the book's gain
-    valid_int = type(value) is int and (value > 0 or which in ("damping", "k0", "kc"))
+    valid_int = type(value) is int and (value > 0 or which in ("damping", "k_0", "k_c"))
     if which not in ("method", "task", "check") and valid_int:
-        if which != "kc" or value >= 0:
-            return  # a valid gain (k0 of any sign; damping and kc >= 0)
+        if which != "k_c" or value >= 0:
+            return  # a valid gain (k_0 of any sign; damping and k_c >= 0)
     kwargs = dict(RUN_ARGS, method=method)
     kwargs[which] = value
     refused(which, run_clik, **kwargs)
@@ -368,28 +368,28 @@ def test_stability(which, value):
 
 
 @SETTINGS
-@given(which=st.sampled_from(["KP", "KD"]), value=st.one_of(bad_positive, absurd.map(lambda v: -v)))
+@given(which=st.sampled_from(["K_P", "K_D"]), value=st.one_of(bad_positive, absurd.map(lambda v: -v)))
 def test_damping_ratio_and_overshoot(which, value):
     if isinstance(value, (list, np.ndarray)) and np.all(np.isfinite(value)) and np.all(np.asarray(value) > 0):
         return  # gains per coordinate are valid
-    kwargs = {"KP": 2500.0, "KD": 100.0, which: value}
+    kwargs = {"K_P": 2500.0, "K_D": 100.0, which: value}
     if isinstance(value, float) and math.isfinite(value) and value > 0:  # a huge positive gain: finite, correct result
-        assert damping_ratio(**kwargs) == pytest.approx(kwargs["KD"] / (2 * math.sqrt(kwargs["KP"])))
+        assert damping_ratio(**kwargs) == pytest.approx(kwargs["K_D"] / (2 * math.sqrt(kwargs["K_P"])))
         return
     refused(which, damping_ratio, **kwargs)
     refused(which, predicted_overshoot, **kwargs)
 
 
 @SETTINGS
-@given(fn=st.sampled_from([error_dynamics, error_system]), which=st.sampled_from(["method", "dt", "K", "KP", "KD"]),
+@given(fn=st.sampled_from([error_dynamics, error_system]), which=st.sampled_from(["method", "dt", "K", "K_P", "K_D"]),
        value=st.one_of(bad_scalar, unknown_name))
 def test_error_maps(fn, which, value):
     if fn is error_system and which == "dt" and value is None:
         return  # continuous time
     if which != "method" and type(value) is int and (value > 0 or which != "dt"):
         return  # an integer is a valid gain or step
-    kwargs = {"method": "second_order" if which in ("KP", "KD") else "inverse", "dt": 1e-3, "K": 10.0,
-              "KP": 100.0, "KD": 20.0, which: value}
+    kwargs = {"method": "second_order" if which in ("K_P", "K_D") else "inverse", "dt": 1e-3, "K": 10.0,
+              "K_P": 100.0, "K_D": 20.0, which: value}
     refused(which, fn, **kwargs)
 
 
@@ -421,7 +421,7 @@ def test_experiment_clik(which, value):
 
 
 @SETTINGS
-@given(which=st.sampled_from(["k0", "kc", "theta4_pref", "K", "dt", "duration"]),
+@given(which=st.sampled_from(["k_0", "k_c", "theta4_pref", "K", "dt", "duration"]),
        value=st.one_of(not_numbers, non_finite))
 def test_experiment_redundancy(which, value):
     if which == "K" and value is None:

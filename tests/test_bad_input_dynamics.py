@@ -45,7 +45,7 @@ def test_bad_duration_is_refused_by_name(name, value):
 
 
 @pytest.mark.parametrize("module", [computed_torque, pd_gravity], ids=lambda m: m.__name__.rsplit(".", 1)[-1])
-@pytest.mark.parametrize("field", ["KP", "KD"])
+@pytest.mark.parametrize("field", ["K_P", "K_D"])
 @pytest.mark.parametrize("value", [-1.0, 0.0, math.nan, math.inf, "400", (1.0, 2.0, 3.0), (1.0, 1.0, 1.0, -1.0)],
                          ids=repr)
 def test_joint_gains_check_their_fields_when_built(module, field, value):
@@ -63,7 +63,7 @@ def test_controllers_refuse_a_foreign_gains_or_model(module):
 
 
 def test_gains_arrays_are_the_fields():
-    g = computed_torque.Gains(KP=(1.0, 2.0, 3.0, 4.0), KD=5.0)
+    g = computed_torque.Gains(K_P=(1.0, 2.0, 3.0, 4.0), K_D=5.0)
     assert g.as_array().tolist() == [1.0, 2.0, 3.0, 4.0, 5.0, 5.0, 5.0, 5.0]
 
 

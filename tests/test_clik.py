@@ -79,19 +79,19 @@ def test_transpose_has_a_steady_error_on_a_moving_reference():
     assert tr.position_error[moving].max() > 100 * inv.position_error[moving].max()
 
 
-@pytest.mark.parametrize("KD, dt", [(10.0, DT), (20.0, DT), (40.0, DT), (70.0, DT), (70.0, 1e-4)])
-def test_second_order_overshoot_matches_damping_ratio(KD, dt):
+@pytest.mark.parametrize("K_D, dt", [(10.0, DT), (20.0, DT), (40.0, DT), (70.0, DT), (70.0, 1e-4)])
+def test_second_order_overshoot_matches_damping_ratio(K_D, dt):
     """Continuous prediction within 10 %, where Euler's step is small against the decay: the
     explicit-Euler map's eigenvalues have modulus |1 + dt s| > exp(dt Re s), which adds overshoot
     (at zeta = 0.7 and dt = 1 ms, +23 %); the discrete map itself predicts it within 2 %."""
-    KP = 2500.0
-    r = experiments.clik("second_order", KP=KP, KD=KD, duration=0.5, dt=dt)
+    K_P = 2500.0
+    r = experiments.clik("second_order", K_P=K_P, K_D=K_D, duration=0.5, dt=dt)
     e = r.e[:, 0]
     overshoot = -e.min() / e[0]  # released from rest: e(0) = e0, ed(0) = 0
-    zeta = KD / (2 * np.sqrt(KP))
+    zeta = K_D / (2 * np.sqrt(K_P))
     if zeta <= 0.4 or dt < DT:
-        assert overshoot == pytest.approx(predicted_overshoot(KP, KD), rel=0.10)
-    A = error_dynamics("second_order", dt, KP=KP, KD=KD)
+        assert overshoot == pytest.approx(predicted_overshoot(K_P, K_D), rel=0.10)
+    A = error_dynamics("second_order", dt, K_P=K_P, K_D=K_D)
     z = np.array([1.0, 0.0])
     traj = []
     for _ in range(len(e)):
@@ -101,10 +101,10 @@ def test_second_order_overshoot_matches_damping_ratio(KD, dt):
 
 
 def test_second_order_critically_damped_has_no_overshoot():
-    r = experiments.clik("second_order", KP=2500.0, KD=100.0, duration=1.0)
+    r = experiments.clik("second_order", K_P=2500.0, K_D=100.0, duration=1.0)
     e = r.e[:, 0] / r.e[0, 0]
     assert e.min() > -1e-3  # only the reference's discretisation error (~1e-6 m over 0.02 m) remains
-    assert not stability("second_order", DT, KP=np.full(4, 2500.0), KD=np.full(4, 2100.0)).stable
+    assert not stability("second_order", DT, K_P=np.full(4, 2500.0), K_D=np.full(4, 2100.0)).stable
 
 
 def _through_the_base_axis():
@@ -149,16 +149,16 @@ def test_singular_start_is_explained(robot):
 
 def test_redundancy_null_space(robot):
     plain = experiments.redundancy()
-    k0 = experiments.redundancy(k0=5.0)
-    wrist = experiments.redundancy(kc=5.0, theta4_pref=0.5)
+    k_0 = experiments.redundancy(k_0=5.0)
+    wrist = experiments.redundancy(k_c=5.0, theta4_pref=0.5)
     # w depends on theta2 only, whose motion the task fixes: the gradient has no null-space part
-    assert np.abs(k0.q - plain.q).max() < 1e-12
+    assert np.abs(k_0.q - plain.q).max() < 1e-12
     assert np.abs(plain.qd[:, 3]).max() == 0.0  # minimum-norm solution never moves the wrist
     assert np.abs(wrist.q[:, 3] - plain.q[:, 3]).max() > 0.4
     assert abs(wrist.q[-1, 3] - 0.5) < 1e-6
     assert np.abs(wrist.x[:, :3] - plain.x[:, :3]).max() < 1e-6
     ratio_plain = robot.singular_value_ratio(plain.q, "xyz")
-    assert np.abs(robot.singular_value_ratio(k0.q, "xyz") - ratio_plain).max() < 1e-12
+    assert np.abs(robot.singular_value_ratio(k_0.q, "xyz") - ratio_plain).max() < 1e-12
 
 
 @pytest.mark.parametrize(
@@ -172,7 +172,7 @@ def test_redundancy_null_space(robot):
         ({"duration": 45.0}, "duration must be > 0 and <= 30 s, got 45.0"),
         ({"method": "newton"}, "method must be one of"),
         ({"initial_error": (0.0, 0.0)}, r"initial_error must have shape \(4,\), got shape \(2,\)"),
-        ({"method": "second_order", "KP": float("nan")}, "KP must be finite"),
+        ({"method": "second_order", "K_P": float("nan")}, "K_P must be finite"),
         ({"method": "dls", "damping": -0.1}, "damping must be >= 0 m, got -0.1"),
     ],
 )
@@ -186,7 +186,7 @@ def test_bad_run_clik_input(robot):
     with pytest.raises(ScaraValueError, match="needs the square task"):
         run_clik(robot, t, s.x, s.xd, method="inverse", task="xyz")
     with pytest.raises(ScaraValueError, match="only method 'pseudoinverse' uses them"):
-        run_clik(robot, t, s.x, s.xd, method="dls", k0=1.0)
+        run_clik(robot, t, s.x, s.xd, method="dls", k_0=1.0)
     with pytest.raises(ScaraValueError, match="uniformly increasing"):
         run_clik(robot, t[::-1], s.x, s.xd)
     with pytest.raises(ScaraValueError, match=r"x_ref must have shape \(4001, 4\)"):
@@ -201,8 +201,8 @@ def test_gains_left_none_are_the_books_table(robot, method):
     assert experiments.BOOK_GAINS is BOOK_GAINS
     gains = book_gains(method)
     assert {k: gains[k] for k in BOOK_GAINS[method]} == BOOK_GAINS[method]
-    assert gains == {"K": BOOK_GAINS["inverse"]["K"], "KP": BOOK_GAINS["second_order"]["KP"],
-                     "KD": BOOK_GAINS["second_order"]["KD"], "damping": BOOK_GAINS["dls"]["damping"]}
+    assert gains == {"K": BOOK_GAINS["inverse"]["K"], "K_P": BOOK_GAINS["second_order"]["K_P"],
+                     "K_D": BOOK_GAINS["second_order"]["K_D"], "damping": BOOK_GAINS["dls"]["damping"]}
     t, x, xd, xdd = experiments.reference(DT, 0.2)
     q0 = robot.ikine(x[0] - np.array(experiments.INITIAL_ERROR))
     implicit = run_clik(robot, t, x, xd, xdd, method=method, q0=q0)

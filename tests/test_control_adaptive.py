@@ -26,14 +26,14 @@ def test_law_matches_numpy_reference(parameters):
     n = adaptive.PARAMETERS[parameters]
     rng = np.random.default_rng(71)
     K_pi = tuple(rng.uniform(0.5, 2.0, n))
-    gains = adaptive.Gains(KD=(300.0, 120.0, 350.0, 0.3), Lambda=(8.0, 9.0, 10.0, 11.0), K_pi=K_pi)
+    gains = adaptive.Gains(K_D=(300.0, 120.0, 350.0, 0.3), Lambda=(8.0, 9.0, 10.0, 11.0), K_pi=K_pi)
     c = adaptive.controller(gains, parameters=parameters)
     law = adaptive.adaptive_law_base if parameters == "base" else adaptive.adaptive_law_full
     assert c.law is law
     q, qd, ref = _rows(30, 72)
     work, tau, dt = np.zeros(c.work_size), np.zeros(4), 1e-3
     state = c.state0 + rng.normal(0, 0.1, n)
-    lam, kd = np.array(gains.Lambda), np.array(gains.KD)
+    lam, kd = np.array(gains.Lambda), np.array(gains.K_D)
     for k in range(30):
         e, ed = ref[k, 0:4] - q[k], ref[k, 4:8] - qd[k]
         qd_r, qdd_r, sigma = ref[k, 4:8] + lam * e, ref[k, 8:12] + lam * ed, ed + lam * e
@@ -52,7 +52,7 @@ def test_exact_estimate_gives_the_inverse_dynamics():
     for parameters in ("base", "full"):
         c = adaptive.controller(model=params, parameters=parameters)
         q, qd, ref = _rows(10, 73)
-        lam, kd = np.array(adaptive.Gains().Lambda), np.array(adaptive.Gains().KD)
+        lam, kd = np.array(adaptive.Gains().Lambda), np.array(adaptive.Gains().K_D)
         for k in range(10):
             tau, state = np.zeros(4), c.state0.copy()
             c.law(0.0, 1e-3, q[k], qd[k], ref[k], np.zeros(6), c.gains, c.model, state, np.zeros(c.work_size), tau)
@@ -94,13 +94,13 @@ def test_discrete_gain_bound():
     c1 = adaptive.adaptation_gain_limit(ref, 1e-3, g, samples=20)
     c2 = adaptive.adaptation_gain_limit(ref, 1e-3, adaptive.Gains.payload_only(K_pi=0.5), samples=20)
     assert 0 < c1 < 1e8 and c2 == pytest.approx(c1 / 2, rel=1e-6)
-    too_fast = adaptive.Gains(KD=(400.0, 100.0, 400.0, 20.0))  # joint 4: K_D dt / b44 > 2
+    too_fast = adaptive.Gains(K_D=(400.0, 100.0, 400.0, 20.0))  # joint 4: K_D dt / b44 > 2
     assert adaptive.adaptation_gain_limit(ref, 1e-3, too_fast, samples=20) == 0.0
 
 
 @pytest.mark.parametrize(
     "field, value",
-    [("KD", -1.0), ("KD", float("nan")), ("Lambda", (1.0, 2.0, 3.0)), ("Lambda", 0.0), ("K_pi", 0.0),
+    [("K_D", -1.0), ("K_D", float("nan")), ("Lambda", (1.0, 2.0, 3.0)), ("Lambda", 0.0), ("K_pi", 0.0),
      ("K_pi", -2.0), ("K_pi", float("nan")), ("K_pi", (1.0, -1.0))],
 )
 def test_bad_gains_name_the_field(field, value):

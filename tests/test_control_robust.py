@@ -9,28 +9,28 @@ from scara import Scara, ScaraParameters, ScaraValueError
 from scara.control import robust
 
 
-def _lyapunov_kron(KP, KD, P):
+def _lyapunov_kron(K_P, K_D, P):
     """Q of H^T Q + Q H = -P by the Kronecker form (independent of scipy's solver)."""
-    H = np.block([[np.zeros((4, 4)), np.eye(4)], [-np.diag(KP), -np.diag(KD)]])
+    H = np.block([[np.zeros((4, 4)), np.eye(4)], [-np.diag(K_P), -np.diag(K_D)]])
     M = np.kron(np.eye(8), H.T) + np.kron(H.T, np.eye(8))
     return H, np.linalg.solve(M, -P.reshape(-1, order="F")).reshape((8, 8), order="F")
 
 
 def _reference_torque(robot, gains, q, qd, ref):
     """u = diag(B) y + diag(C) qd + g with the unit-vector w, written from the formula."""
-    _, Q = _lyapunov_kron(np.array(gains.KP), np.array(gains.KD), np.diag(gains.P))
+    _, Q = _lyapunov_kron(np.array(gains.K_P), np.array(gains.K_D), np.diag(gains.P))
     e, ed = ref[0:4] - q, ref[4:8] - qd
     z = Q[4:, :] @ np.concatenate([e, ed])
     nz = np.linalg.norm(z)
     w = gains.rho * z / nz if nz >= gains.epsilon else gains.rho / gains.epsilon * z
-    y = ref[8:12] + np.array(gains.KD) * ed + np.array(gains.KP) * e + w
+    y = ref[8:12] + np.array(gains.K_D) * ed + np.array(gains.K_P) * e + w
     return np.diag(robot.inertia(q)) * y + np.diag(robot.coriolis(q, qd)) * qd + robot.gravity(q)
 
 
 @pytest.mark.parametrize("epsilon", [1e-6, 1e-3, 1e3])  # outside the layer, mixed, inside
 def test_law_matches_numpy_reference(epsilon):
     robot = Scara()
-    gains = robust.Gains(KP=(90.0, 110.0, 100.0, 80.0), KD=(19.0, 21.0, 20.0, 18.0), rho=7.0, epsilon=epsilon,
+    gains = robust.Gains(K_P=(90.0, 110.0, 100.0, 80.0), K_D=(19.0, 21.0, 20.0, 18.0), rho=7.0, epsilon=epsilon,
                          P=(1, 2, 1, 3, 1, 1, 2, 1))
     c = robust.controller(gains)
     q, qd, qdd = random_states(40, seed=61)
@@ -50,11 +50,11 @@ def test_law_matches_numpy_reference(epsilon):
 
 
 def test_lyapunov_solution():
-    gains = robust.Gains(KP=(50.0, 100.0, 150.0, 200.0), KD=(10.0, 20.0, 25.0, 30.0), P=(1, 2, 3, 4, 5, 6, 7, 8))
+    gains = robust.Gains(K_P=(50.0, 100.0, 150.0, 200.0), K_D=(10.0, 20.0, 25.0, 30.0), P=(1, 2, 3, 4, 5, 6, 7, 8))
     H, P, Q = robust.lyapunov(gains)
     assert np.abs(H.T @ Q + Q @ H + P).max() < 1e-12 * np.abs(Q).max() * np.abs(H).max()
     assert np.allclose(Q, Q.T) and np.linalg.eigvalsh(Q)[0] > 0
-    _, Qk = _lyapunov_kron(np.array(gains.KP), np.array(gains.KD), P)
+    _, Qk = _lyapunov_kron(np.array(gains.K_P), np.array(gains.K_D), P)
     assert np.allclose(Q, Qk, rtol=1e-10, atol=1e-14)
     c = robust.controller(gains)  # D^T Q flattened into the gains
     assert np.array_equal(c.gains[robust.G_DTQ:].reshape(4, 8), Q[4:, :])
@@ -62,7 +62,7 @@ def test_lyapunov_solution():
 
 def test_per_joint_closed_form():
     """With diagonal gains each joint has its own 2x2 Lyapunov equation: q12 = p/(2 kp), q22 = (p + 2 q12)/(2 kd)."""
-    _, _, Q = robust.lyapunov(robust.Gains(KP=100.0, KD=20.0, P=1.0))
+    _, _, Q = robust.lyapunov(robust.Gains(K_P=100.0, K_D=20.0, P=1.0))
     assert np.allclose(np.diag(Q[:4, 4:]), 1 / 200) and np.allclose(np.diag(Q[4:, 4:]), (1 + 2 / 200) / 40)
     _, _, Q = robust.lyapunov(robust.Gains())  # the default P: 100 on e, 1 on ed
     assert np.allclose(np.diag(Q[:4, 4:]), 0.5) and np.allclose(np.diag(Q[4:, 4:]), 0.05)
@@ -92,16 +92,16 @@ def test_rho_bound_of_the_diagonal_model():
 
 
 def test_epsilon_min_formula():
-    g = robust.Gains(rho=10.0, KD=20.0, KP=100.0, P=1.0)
+    g = robust.Gains(rho=10.0, K_D=20.0, K_P=100.0, P=1.0)
     q22 = (1 + 2 / 200) / 40
     assert robust.epsilon_min(g, 1e-3) == pytest.approx(10.0 * q22 * 1e-3 / (2 - 20e-3))
-    assert robust.epsilon_min(robust.Gains(KD=3000.0), 1e-3) == np.inf
+    assert robust.epsilon_min(robust.Gains(K_D=3000.0), 1e-3) == np.inf
 
 
 @pytest.mark.parametrize(
     "field, value",
-    [("KP", -1.0), ("KD", float("nan")), ("KD", (1.0, 2.0)), ("rho", 0.0), ("rho", float("inf")),
-     ("epsilon", 0.0), ("epsilon", -1e-3), ("P", (1.0, 2.0, 3.0)), ("KP", "big")],
+    [("K_P", -1.0), ("K_D", float("nan")), ("K_D", (1.0, 2.0)), ("rho", 0.0), ("rho", float("inf")),
+     ("epsilon", 0.0), ("epsilon", -1e-3), ("P", (1.0, 2.0, 3.0)), ("K_P", "big")],
 )
 def test_bad_gains_name_the_field(field, value):
     with pytest.raises(ScaraValueError, match=field):
@@ -110,7 +110,7 @@ def test_bad_gains_name_the_field(field, value):
 
 def test_bad_controller_arguments():
     with pytest.raises(ScaraValueError, match="gains"):
-        robust.controller(gains={"KP": 1.0})
+        robust.controller(gains={"K_P": 1.0})
     with pytest.raises(ScaraValueError, match="model"):
         robust.controller(model=np.zeros(27))
     with pytest.raises(ScaraValueError, match="epsilon"):

@@ -121,7 +121,8 @@ def test_joint_poles_of_the_default_gains():
 
 
 @pytest.mark.parametrize("module", [computed_torque, pd_gravity])
-@pytest.mark.parametrize("field, value", [("KP", -1.0), ("KD", 0.0), ("KP", (1.0, 2.0)), ("KD", np.nan), ("KP", "a")])
+@pytest.mark.parametrize("field, value",
+                         [("K_P", -1.0), ("K_D", 0.0), ("K_P", (1.0, 2.0)), ("K_D", np.nan), ("K_P", "a")])
 def test_bad_gains_are_named(module, field, value):
     with pytest.raises(ScaraValueError, match=field):
         module.controller(module.Gains(**{field: value}))
@@ -132,7 +133,7 @@ def test_bad_model_or_gains_type(module):
     with pytest.raises(ScaraValueError, match="model"):
         module.controller(model=Scara())
     with pytest.raises(ScaraValueError, match="gains"):
-        module.controller(gains={"KP": 1.0})
+        module.controller(gains={"K_P": 1.0})
 
 
 def test_a_constant_downward_push_sags_computed_torque_like_a_payload():

@@ -210,7 +210,7 @@ def test_non_finite_torque_stops_the_run():
 
 def test_huge_gains_diverge_and_are_caught():
     """Computed torque with K_D dt far beyond 2 (the sampled loop's bound): the error explodes."""
-    c = computed_torque.controller(computed_torque.Gains(KP=1e7, KD=1e4))
+    c = computed_torque.controller(computed_torque.Gains(K_P=1e7, K_D=1e4))
     with pytest.raises(SimulationDiverged) as info:
         simulate(c, duration=2.0, q0=joint_reference(duration=1.0)[1][0, :4] + 1e-3)
     assert 0 < info.value.time < 0.1
@@ -220,7 +220,8 @@ def test_huge_gains_diverge_and_are_caught():
 def test_changing_gains_never_recompiles():
     ref = joint_reference(dt=1e-3, duration=0.05)
     for kp in (100.0, 400.0, 1600.0):
-        simulate(computed_torque.controller(computed_torque.Gains(KP=kp, KD=2 * kp**0.5)), reference=ref, duration=0.05)
+        gains = computed_torque.Gains(K_P=kp, K_D=2 * kp**0.5)
+        simulate(computed_torque.controller(gains), reference=ref, duration=0.05)
     simulate(law(zero_law), Plant(payload=3.0, viscous=1.0), reference=ref, duration=0.05)
     assert len(_engine_module._engine.signatures) == 1
     assert len(computed_torque.computed_torque_law.signatures) == 1

@@ -49,8 +49,8 @@ def test_path_overlay_draws_desired_then_actual(runs):
 
 
 def test_pole_plot_points_are_the_systems_poles():
-    cont = clik.error_system("second_order", KP=2500.0, KD=20.0)
-    disc = clik.error_system("second_order", KP=2500.0, KD=20.0, dt=1e-3)
+    cont = clik.error_system("second_order", K_P=2500.0, K_D=20.0)
+    disc = clik.error_system("second_order", K_P=2500.0, K_D=20.0, dt=1e-3)
     fig = vts.plot_poles([cont, disc], labels=["c", "d"])
     s_ax, z_ax = fig.axes
     pts = [ln for ln in s_ax.get_lines() if ln.get_label() == "c"][0]
@@ -63,7 +63,7 @@ def test_pole_plot_points_are_the_systems_poles():
 
 
 def test_error_prediction_and_overshoot():
-    r = experiments.clik("second_order", KP=2500.0, KD=20.0, duration=0.7)
+    r = experiments.clik("second_order", K_P=2500.0, K_D=20.0, duration=0.7)
     fig = vc.plot_error_prediction(r, axis=0, tmax=0.6)
     sim, cont, disc = fig.axes[0].get_lines()[:3]
     np.testing.assert_array_equal(sim.get_ydata(), r.e[:601, 0])
@@ -81,7 +81,7 @@ def test_singular_value_ratio_and_joints():
     fig = vr.plot_singular_value_ratio(r)
     np.testing.assert_array_equal(fig.axes[0].get_lines()[0].get_ydata(), Scara().singular_value_ratio(r.q, "xyz"))
     plt.close(fig)
-    w = experiments.redundancy(kc=1.0, theta4_pref=0.5, duration=1.0)
+    w = experiments.redundancy(k_c=1.0, theta4_pref=0.5, duration=1.0)
     fig = vts.plot_joints([r, w])
     assert len(fig.axes) == 4
     np.testing.assert_array_equal(fig.axes[3].get_lines()[1].get_ydata(), w.q[:, 3])
@@ -125,7 +125,7 @@ def test_clik_live_disables_the_gains_of_other_methods_and_draws_the_run():
     c["method"].value = "second_order"
     assert c["K"].disabled and not c["zeta"].disabled
     c["zeta"].value = 0.5
-    run = experiments.clik("second_order", KP=2500.0, KD=50.0, duration=1.0)
+    run = experiments.clik("second_order", K_P=2500.0, K_D=50.0, duration=1.0)
     arts = box.live.artists
     np.testing.assert_allclose(arts["pos"].get_ydata(), np.maximum(run.position_error, 1e-12))
     assert "stable" in box.message.value
@@ -136,11 +136,11 @@ def test_clik_live_disables_the_gains_of_other_methods_and_draws_the_run():
 
 
 def test_redundancy_live_updates_the_wrist_angle():
-    box = vr.redundancy_live(k0=0.0, kc=0.0, duration=1.0)
-    assert box.controls["theta4_pref"].disabled  # kc = 0: the preferred angle does not matter
-    box.controls["kc"].value = 2.0
+    box = vr.redundancy_live(k_0=0.0, k_c=0.0, duration=1.0)
+    assert box.controls["theta4_pref"].disabled  # k_c = 0: the preferred angle does not matter
+    box.controls["k_c"].value = 2.0
     assert not box.controls["theta4_pref"].disabled
-    run = experiments.redundancy(kc=2.0, theta4_pref=0.5, duration=1.0)
+    run = experiments.redundancy(k_c=2.0, theta4_pref=0.5, duration=1.0)
     np.testing.assert_allclose(box.live.artists["q4"].get_ydata(), run.q[:, 3])
 
 
@@ -154,7 +154,7 @@ def test_round_off_floor_clips_and_marks(runs):
 
 
 def test_second_order_panels_are_position_and_orientation():
-    r = experiments.clik("second_order", KP=2500.0, KD=20.0, duration=0.7)
+    r = experiments.clik("second_order", K_P=2500.0, K_D=20.0, duration=0.7)
     fig = vc.plot_second_order_errors(r, tmax=0.6)
     a, b = fig.axes
     for ax, axis in ((a, 0), (b, 3)):

@@ -33,9 +33,9 @@ def _runs():
     if not _RUNS:
         _RUNS["inverse"] = experiments.clik("inverse", duration=1.0)
         _RUNS["transpose"] = experiments.clik("transpose", duration=1.0)
-        _RUNS["under"] = experiments.clik("second_order", KP=2500.0, KD=20.0, duration=0.7)
+        _RUNS["under"] = experiments.clik("second_order", K_P=2500.0, K_D=20.0, duration=0.7)
         _RUNS["plain"] = experiments.redundancy(duration=1.0)
-        _RUNS["wrist"] = experiments.redundancy(kc=1.0, theta4_pref=0.5, duration=1.0)
+        _RUNS["wrist"] = experiments.redundancy(k_c=1.0, theta4_pref=0.5, duration=1.0)
         _RUNS["line"] = experiments.line_past_axis(1e-3, "dls", duration=1.0)
     return _RUNS
 
@@ -44,7 +44,7 @@ _RUNS = {}
 
 
 def _SYSTEMS():
-    return [clik.error_system("inverse", K=100.0), clik.error_system("second_order", KP=2500.0, KD=20.0),
+    return [clik.error_system("inverse", K=100.0), clik.error_system("second_order", K_P=2500.0, K_D=20.0),
             clik.error_system("inverse", K=1900.0, dt=1e-3)]
 
 def _poses():

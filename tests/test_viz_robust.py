@@ -156,7 +156,7 @@ def test_live_figure_reruns_on_a_change():
     box = vr.robust_live(duration=1.0)
     live = box.live
     assert "scara-live" in box._dom_classes
-    assert set(box.controls) == {"epsilon", "rho", "KP", "KD", "payload"}
+    assert set(box.controls) == {"epsilon", "rho", "K_P", "K_D", "payload"}
     assert box.controls["epsilon"].value == pytest.approx(robust.Gains().epsilon)
     assert "position error" in live.message.value
     err = live.artists["err"]

@@ -115,23 +115,23 @@ def check_gains(gains, cls, what=None):
 
 @dataclass(frozen=True)
 class JointPD:
-    """Per-joint ``KP`` and ``KD`` gains, each a positive number or 4 of them, checked when built.
+    """Per-joint ``K_P`` and ``K_D`` gains, each a positive number or 4 of them, checked when built.
 
     The base of the joint-space families' ``Gains`` (each subclass sets its defaults and units).
 
     Parameters
     ----------
-    KP, KD : float or 4-tuple
+    K_P, K_D : float or 4-tuple
         Proportional and derivative gains per joint (units of the subclass), > 0 and finite.
     """
 
-    KP: object
-    KD: object
+    K_P: object
+    K_D: object
 
     def __post_init__(self):
-        object.__setattr__(self, "KP", positive_vector("KP", self.KP))
-        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+        object.__setattr__(self, "K_P", positive_vector("K_P", self.K_P))
+        object.__setattr__(self, "K_D", positive_vector("K_D", self.K_D))
 
     def as_array(self):
-        """Flat gains ``[KP (4), KD (4)]`` (8,)."""
-        return np.array(self.KP + self.KD)
+        """Flat gains ``[K_P (4), K_D (4)]`` (8,)."""
+        return np.array(self.K_P + self.K_D)

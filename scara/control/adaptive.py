@@ -52,7 +52,7 @@ class Gains:
 
     Parameters
     ----------
-    KD : float or 4 floats
+    K_D : float or 4 floats
         ``K_D`` on ``sigma``, N m s/rad (N s/m for joint 3). Roughly 40 1/s times each joint's inertia
         (joint 4 moves 0.006 kg m^2: its gain must stay small for the 1 ms sample).
     Lambda : float or 4 floats
@@ -67,7 +67,7 @@ class Gains:
     :meth:`payload_only`.
     """
 
-    KD: object = (400.0, 100.0, 400.0, 0.25)
+    K_D: object = (400.0, 100.0, 400.0, 0.25)
     Lambda: object = 10.0
     K_pi: object = 1e5
     K_PI_PAYLOAD: ClassVar[float] = 0.05
@@ -75,7 +75,7 @@ class Gains:
     diverges below about 2.4e-4): the estimate settles within 2 % in about half a second."""
 
     def __post_init__(self):
-        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+        object.__setattr__(self, "K_D", positive_vector("K_D", self.K_D))
         object.__setattr__(self, "Lambda", positive_vector("Lambda", self.Lambda))
         k = np.asarray(self.K_pi, dtype=object)
         size = 1 if k.ndim == 0 else len(k)
@@ -145,7 +145,7 @@ def controller(gains=None, model=None, parameters="base", pi0=None):
     pi0 = np.array(pi0, dtype=float)
     if pi0.shape != (n,) or not np.all(np.isfinite(pi0)):
         raise ScaraValueError(f"pi0 must be {n} finite numbers, got {pi0!r}")
-    flat = np.concatenate([gains.KD, gains.Lambda, _kpi_inverse(gains, n)])
+    flat = np.concatenate([gains.K_D, gains.Lambda, _kpi_inverse(gains, n)])
     law = adaptive_law_base if parameters == "base" else adaptive_law_full
     return Controller(f"adaptive_{parameters}", law, flat, P, pi0, 4 * n + 12, _pi_hat_extras)
 
@@ -237,7 +237,7 @@ def excitation(reference, dt, model=None, parameters="base"):
 def _spectral_radius(c, Y, Binv, gains, kinv, dt):
     """Frozen-regressor discrete closed loop of ``[e, ed, pi_tilde]`` at the sample rate, adaptation scaled by ``c``."""
     n = kinv.size
-    lam, kd = np.asarray(gains.Lambda), np.asarray(gains.KD)
+    lam, kd = np.asarray(gains.Lambda), np.asarray(gains.K_D)
     radius = 0.0
     for Yk, Bi in zip(Y, Binv):
         # ë held over a sample: a = -Lambda ed - B^-1 (K_D (ed + Lambda e) + Y pi_tilde)

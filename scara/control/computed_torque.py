@@ -41,19 +41,19 @@ class Gains(JointPD):
 
     Parameters
     ----------
-    KP : float or 4-tuple
+    K_P : float or 4-tuple
         Proportional gains on ``e = q_d - q``, 1/s^2 (the error dynamics' stiffness), > 0.
-    KD : float or 4-tuple
+    K_D : float or 4-tuple
         Derivative gains on ``ed = qd_d - qd``, 1/s, > 0.
     """
 
-    KP: object = 400.0
-    KD: object = 40.0
+    K_P: object = 400.0
+    K_D: object = 40.0
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def computed_torque_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = B (qdd_d + KD ed + KP e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``)."""
+    """``tau = B (qdd_d + K_D ed + K_P e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``)."""
     B = work[0:16].reshape((4, 4))
     C = work[16:32].reshape((4, 4))
     g = work[32:36]
@@ -93,7 +93,7 @@ def controller(gains=None, model=None):
 
     Examples
     --------
-    >>> c = controller(Gains(KP=900.0, KD=60.0))
+    >>> c = controller(Gains(K_P=900.0, K_D=60.0))
     >>> c.gains.tolist()
     [900.0, 900.0, 900.0, 900.0, 60.0, 60.0, 60.0, 60.0]
     """

@@ -254,10 +254,10 @@ def normal_loop(loop="position", gains=None, plane=None):
     env = control.tf([plane.damping, plane.stiffness], [1.0])
     s = control.tf("s")
     if loop == "position":
-        M, KD, KP, kF, kI = v
-        return (kF + kI / s) * KP * env / (M * s**2 + KD * s + KP)
-    M, KD, KP, KF = v
-    return KF * KP * env / (s * (M * s + KD))
+        M, K_D, K_P, kF, kI = v
+        return (kF + kI / s) * K_P * env / (M * s**2 + K_D * s + K_P)
+    M, K_D, K_P, KF = v
+    return KF * K_P * env / (s * (M * s + K_D))
 
 
 def closed_loop(loop="position", gains=None, plane=None):
@@ -311,17 +311,17 @@ def design_pi(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     plane = Plane() if plane is None else plane
     d = PositionLoopGains()
     M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
-    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
-    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
-    p = KD / (3 * M)
+    K_D = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
+    K_P = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    p = K_D / (3 * M)
     if pole is not None and abs(float(pole) - p) > 1e-9 * p:
         raise ScaraValueError(f"pole must be K_D / (3 M_d) = {p:.6g} rad/s for a triple pole, got {pole!r}")
-    kF = (3 * p**2 * M / KP - 1.0) / plane.stiffness
+    kF = (3 * p**2 * M / K_P - 1.0) / plane.stiffness
     if kF < 0:
         raise ScaraValueError(
-            f"a triple pole at -{p:.4g} rad/s needs 3 p^2 M_d >= K_P; got K_P = {KP!r} > {3 * p**2 * M:.6g}"
+            f"a triple pole at -{p:.4g} rad/s needs 3 p^2 M_d >= K_P; got K_P = {K_P!r} > {3 * p**2 * M:.6g}"
         )
-    return kF, p**3 * M / (KP * plane.stiffness)
+    return kF, p**3 * M / (K_P * plane.stiffness)
 
 
 def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
@@ -342,12 +342,12 @@ def design_velocity_gain(plane=None, pole=None, M_d=None, K_D=None, K_P=None):
     plane = Plane() if plane is None else plane
     d = VelocityLoopGains()
     M = float(np.ravel(d.M_d)[0]) if M_d is None else float(M_d)
-    KD = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
-    KP = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
-    p = KD / (2 * M)
+    K_D = float(np.ravel(d.K_D)[0]) if K_D is None else float(K_D)
+    K_P = float(np.ravel(d.K_P)[0]) if K_P is None else float(K_P)
+    p = K_D / (2 * M)
     if pole is not None and abs(float(pole) - p) > 1e-9 * p:
         raise ScaraValueError(f"pole must be K_D / (2 M_d) = {p:.6g} rad/s for a double pole, got {pole!r}")
-    return p**2 * M / (KP * plane.stiffness)
+    return p**2 * M / (K_P * plane.stiffness)
 
 
 def payload_force_error(payload, gains=None, model=None):

@@ -145,9 +145,9 @@ def normal_force_tf(gains=None, plane=None):
     plane = Plane() if plane is None else plane
     g = (gains or Gains()).as_array()
     i = normal_axis(plane)
-    M, KD, KP = g[i], g[4 + i], g[8 + i]
+    M, K_D, K_P = g[i], g[4 + i], g[8 + i]
     Ke, De = plane.stiffness, plane.damping
-    return control.tf([KP * De, KP * Ke], [M, KD + De, KP + Ke])
+    return control.tf([K_P * De, K_P * Ke], [M, K_D + De, K_P + Ke])
 
 
 def contact_step_info(gains=None, plane=None, depth=0.01):

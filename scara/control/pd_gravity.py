@@ -41,19 +41,19 @@ class Gains(JointPD):
 
     Parameters
     ----------
-    KP : float or 4-tuple
+    K_P : float or 4-tuple
         Proportional gains, N m/rad (N/m for joint 3), > 0.
-    KD : float or 4-tuple
+    K_D : float or 4-tuple
         Derivative gains, N m s/rad (N s/m), > 0.
     """
 
-    KP: object = (5600.0, 1100.0, 3400.0, 2.4)
-    KD: object = (560.0, 110.0, 340.0, 0.24)
+    K_P: object = (5600.0, 1100.0, 3400.0, 2.4)
+    K_D: object = (560.0, 110.0, 340.0, 0.24)
 
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def pd_gravity_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = KP e + KD ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``)."""
+    """``tau = K_P e + K_D ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``)."""
     g = work[0:4]
     _c.gravity(q, model, g)
     for i in range(4):

@@ -45,10 +45,10 @@ class Gains:
 
     Parameters
     ----------
-    KP : float or 4 floats
-        Position gains, 1/s^2 (per joint; ``K_P = diag(KP)``). Default 100: with ``KD = 20`` a double
+    K_P : float or 4 floats
+        Position gains, 1/s^2 (per joint; ``K_P = diag(K_P)``). Default 100: with ``K_D = 20`` a double
         pole at -10 1/s per joint.
-    KD : float or 4 floats
+    K_D : float or 4 floats
         Velocity gains, 1/s.
     rho : float
         Amplitude of the unit-vector term, rad/s^2 (m/s^2 for joint 3); must exceed ``||eta||``
@@ -65,15 +65,15 @@ class Gains:
         chatters long before ``w`` stiffens the position loop).
     """
 
-    KP: object = 100.0
-    KD: object = 20.0
+    K_P: object = 100.0
+    K_D: object = 20.0
     rho: float = 10.0
     epsilon: float = 3e-3
     P: object = (100.0, 100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 1.0)
 
     def __post_init__(self):
-        object.__setattr__(self, "KP", positive_vector("KP", self.KP))
-        object.__setattr__(self, "KD", positive_vector("KD", self.KD))
+        object.__setattr__(self, "K_P", positive_vector("K_P", self.K_P))
+        object.__setattr__(self, "K_D", positive_vector("K_D", self.K_D))
         object.__setattr__(self, "rho", positive_scalar("rho", self.rho))
         object.__setattr__(self, "epsilon", positive_scalar("epsilon", self.epsilon))
         object.__setattr__(self, "P", positive_vector("P", self.P, size=8))
@@ -88,14 +88,14 @@ def lyapunov(gains=None):
     Parameters
     ----------
     gains : Gains, optional
-        Its ``KP`` (1/s^2), ``KD`` (1/s) build ``H`` and its ``P`` is the right-hand side; default
+        Its ``K_P`` (1/s^2), ``K_D`` (1/s) build ``H`` and its ``P`` is the right-hand side; default
         ``Gains()``.
     """
     gains = Gains() if gains is None else gains
     H = np.zeros((8, 8))
     H[:4, 4:] = np.eye(4)
-    H[4:, :4] = -np.diag(gains.KP)
-    H[4:, 4:] = -np.diag(gains.KD)
+    H[4:, :4] = -np.diag(gains.K_P)
+    H[4:, 4:] = -np.diag(gains.K_D)
     P = np.diag(gains.P)
     Q = solve_continuous_lyapunov(H.T, -P)  # solves H^T Q + Q H = -P
     return H, P, 0.5 * (Q + Q.T)
@@ -116,8 +116,8 @@ def controller(gains=None, model=None):
     _, P = check_model(model)
     _, _, Q = lyapunov(gains)
     flat = np.empty(GAINS_SIZE)
-    flat[G_KP:G_KP + 4] = gains.KP
-    flat[G_KD:G_KD + 4] = gains.KD
+    flat[G_KP:G_KP + 4] = gains.K_P
+    flat[G_KD:G_KD + 4] = gains.K_D
     flat[G_RHO] = gains.rho
     flat[G_EPS] = gains.epsilon
     flat[G_DTQ:] = Q[4:, :].ravel()  # D^T Q
@@ -312,7 +312,7 @@ def rho_bound(reference, plant, model=None, gains=None, xi_max=0.0, diagonal=Tru
     Bh, nh = _model_terms(Pm, q, qd, diagonal)
     Phi = float(np.linalg.norm(nh - n, axis=1).max())
     qdd_max = float(np.linalg.norm(qdd, axis=1).max())
-    normK = float(np.linalg.norm(np.hstack([np.diag(gains.KP), np.diag(gains.KD)]), 2))
+    normK = float(np.linalg.norm(np.hstack([np.diag(gains.K_P), np.diag(gains.K_D)]), 2))
     rho_book = (alpha * qdd_max + alpha * normK * xi_max + B_inv_max * Phi) / (1.0 - alpha) if alpha < 1 else np.inf
     Ap = np.eye(4) - np.linalg.solve(B, Bh)
     alpha_t = np.linalg.norm(Ap, 2, axis=(1, 2))
@@ -349,7 +349,7 @@ def epsilon_min(gains=None, dt=1e-3, gain_ratio=1.0):
     r = positive_scalar("gain_ratio", gain_ratio)
     _, _, Q = lyapunov(gains)
     q22 = np.diag(Q)[4:]
-    kd = np.asarray(gains.KD)
+    kd = np.asarray(gains.K_D)
     if np.any(kd * dt * r >= 2):
         return np.inf
     return float(np.max(gains.rho * q22 * dt * r / (2.0 - kd * dt * r)))

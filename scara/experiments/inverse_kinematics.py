@@ -75,7 +75,7 @@ def _start(robot, x0, initial_error):
     return q0
 
 
-def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, duration=30.0,
+def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=1e-3, duration=30.0,
          initial_error=INITIAL_ERROR, check=True, robot=None):
     """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
 
@@ -84,7 +84,7 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     method : {"inverse", "transpose", "pseudoinverse", "dls", "second_order"}
     K : float or (4,) array
         First-order gain, 1/s (default :data:`BOOK_GAINS`).
-    KP, KD : float or (4,) array
+    K_P, K_D : float or (4,) array
         Second-order gains, 1/s^2 and 1/s.
     damping : float
         Damped least squares' ``lambda``, m.
@@ -104,25 +104,25 @@ def clik(method="inverse", K=None, KP=None, KD=None, damping=None, dt=1e-3, dura
     scara.clik.ClikResult
         With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
     """
-    gains = book_gains(method, K=K, KP=KP, KD=KD, damping=damping)
+    gains = book_gains(method, K=K, K_P=K_P, K_D=K_D, damping=damping)
     robot = _robot(robot)
     t, x, xd, xdd = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
     return run_clik(robot, t, x, xd, xdd, method=method, q0=q0, check=check, **gains)
 
 
-def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
+def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
                initial_error=(0.0, 0.0, 0.0, 0.0), robot=None):
     """Position-only CLIK (task ``[x, y, z]``, one redundant joint) with null-space objectives.
 
-    ``qd = J_P^+ (pd_d + K e) + (I - J_P^+ J_P) qd_0`` with ``qd_0 = k0 dw/dq - kc (theta4 - theta4_pref) e_4``,
+    ``qd = J_P^+ (pd_d + K e) + (I - J_P^+ J_P) qd_0`` with ``qd_0 = k_0 dw/dq - k_c (theta4 - theta4_pref) e_4``,
     ``w = sqrt(det(J_P J_P^T))``.
 
     Parameters
     ----------
-    k0 : float
+    k_0 : float
         Manipulability-gradient gain (report section 5), 1/s per unit of ``w``.
-    kc : float
+    k_c : float
         Gain pulling the wrist angle ``theta4`` to ``theta4_pref``, 1/s.
     theta4_pref : float
         Preferred wrist angle, rad.
@@ -137,23 +137,23 @@ def redundancy(k0=0.0, kc=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
     """
     K = book_gains("pseudoinverse", K=K)["K"]
     robot = _robot(robot)
-    kc = real_scalar(kc, "kc", nonnegative=True, unit="1/s")
+    k_c = real_scalar(k_c, "k_c", nonnegative=True, unit="1/s")
     theta4_pref = real_scalar(theta4_pref, "theta4_pref", unit="rad")
     t, x, xd, _ = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
-    kcv = np.array([0.0, 0.0, 0.0, kc])
+    kcv = np.array([0.0, 0.0, 0.0, k_c])
     q_pref = np.array([0.0, 0.0, 0.0, theta4_pref])
-    return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k0=k0, kc=kcv, q_pref=q_pref)
+    return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k_0=k_0, k_c=kcv, q_pref=q_pref)
 
 
-def clik_verdict(method, K=None, KP=None, KD=None, dt=1e-3, duration=30.0, robot=None):
+def clik_verdict(method, K=None, K_P=None, K_D=None, dt=1e-3, duration=30.0, robot=None):
     """The discrete-time stability verdict of a CLIK run along the report's path, before it runs.
 
     Parameters
     ----------
     method : str
         One of :data:`scara.clik.METHODS`.
-    K, KP, KD : float, optional
+    K, K_P, K_D : float, optional
         Gains (1/s; 1/s^2 and 1/s for ``"second_order"``), the same for every coordinate (default
         :data:`BOOK_GAINS`).
     dt, duration : float
@@ -166,8 +166,8 @@ def clik_verdict(method, K=None, KP=None, KD=None, dt=1e-3, duration=30.0, robot
         From :func:`scara.clik.stability`; for the transpose with the path's largest eigenvalue of
         ``K^1/2 J J^T K^1/2`` (:func:`scara.clik.transpose_gain_eigenvalue`).
     """
-    gains = book_gains(method, K=K, KP=KP, KD=KD)
-    Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "KP", "KD"))
+    gains = book_gains(method, K=K, K_P=K_P, K_D=K_D)
+    Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "K_P", "K_D"))
     jjt = None
     if method == "transpose":
         _, x, _, _ = reference(dt, duration)

@@ -44,13 +44,13 @@ def _changes(**values):
     return {k: v for k, v in values.items() if v is not None}
 
 
-def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0, duration=30.0, dt=1e-3,
+def robust_control(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=4.0, duration=30.0, dt=1e-3,
                    friction=False, model=None):
     """The report's robust control (Fig. 11-12): diagonal model without payload, unit-vector term.
 
     Parameters
     ----------
-    epsilon, rho, KP, KD, P
+    epsilon, rho, K_P, K_D, P
         Gains (:class:`scara.control.robust.Gains`; ``None``: its default).
     payload : float
         Mass at the end-effector the controller does not know, kg.
@@ -65,14 +65,14 @@ def robust_control(epsilon=None, rho=None, KP=None, KD=None, P=None, payload=4.0
     -------
     scara.sim.SimResult
     """
-    gains = _robust.Gains(**_changes(epsilon=epsilon, rho=rho, KP=KP, KD=KD, P=P))
+    gains = _robust.Gains(**_changes(epsilon=epsilon, rho=rho, K_P=K_P, K_D=K_D, P=P))
     _, ref = joint_reference(dt, duration)
     return simulate(_robust.controller(gains, model), _plant(payload, friction), dt=dt, duration=duration,
                     reference=(np.arange(len(ref)) * dt, ref))
 
 
-def _adaptive_gains(K_pi, KD, Lambda, parameters):
-    changes = _changes(KD=KD, Lambda=Lambda)
+def _adaptive_gains(K_pi, K_D, Lambda, parameters):
+    changes = _changes(K_D=K_D, Lambda=Lambda)
     if isinstance(K_pi, str):
         if K_pi != "payload":
             raise ScaraValueError(f"K_pi must be a number, n numbers or 'payload', got {K_pi!r}")
@@ -80,7 +80,7 @@ def _adaptive_gains(K_pi, KD, Lambda, parameters):
     return _adaptive.Gains(**_changes(K_pi=K_pi), **changes)
 
 
-def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0, dt=1e-3, parameters="base",
+def adaptive_control(K_pi=None, K_D=None, Lambda=None, payload=4.0, duration=30.0, dt=1e-3, parameters="base",
                      friction=False, model=None):
     """The report's adaptive control (Fig. 13-14): Slotine-Li, estimate started from the model without payload.
 
@@ -89,7 +89,7 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
     K_pi : float, n floats or "payload"
         Adaptation gains; ``None``: equal eigenvalues (``Gains().K_pi``); ``"payload"``: only the
         payload-carrying parameter adapts (:meth:`scara.control.adaptive.Gains.payload_only`).
-    KD, Lambda
+    K_D, Lambda
         Gains (``None``: the :class:`scara.control.adaptive.Gains` default).
     payload : float
         Mass at the end-effector, kg.
@@ -106,7 +106,7 @@ def adaptive_control(K_pi=None, KD=None, Lambda=None, payload=4.0, duration=30.0
     scara.sim.SimResult
         ``extras["pi_hat"]`` (N, n): the estimate over time.
     """
-    gains = _adaptive_gains(K_pi, KD, Lambda, parameters)
+    gains = _adaptive_gains(K_pi, K_D, Lambda, parameters)
     ctrl = _adaptive.controller(gains, model, parameters)
     _, ref = joint_reference(dt, duration)
     reference = (np.arange(len(ref)) * dt, ref)
@@ -180,7 +180,7 @@ def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, d
     return rows
 
 
-ROBUST_GAINS = ("epsilon", "rho", "KP", "KD", "P")
+ROBUST_GAINS = ("epsilon", "rho", "K_P", "K_D", "P")
 """Keywords of :func:`robust_control` that are gains (the fields of :class:`scara.control.robust.Gains`)."""
 
 
@@ -220,7 +220,7 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
     payload, duration, dt, friction, model
         As for :func:`robust_control`.
     **gains
-        Other robust gains (``rho``, ``KP``, ``KD``, ``P``); any other keyword is refused.
+        Other robust gains (``rho``, ``K_P``, ``K_D``, ``P``); any other keyword is refused.
 
     Returns
     -------
@@ -251,8 +251,8 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
     model : ScaraParameters, optional
         The controller's model (default: the robot without payload).
     **gains
-        Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``KP``
-        (1/s^2), ``KD`` (1/s), ``P``; omitted or ``None``, the default of
+        Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``K_P``
+        (1/s^2), ``K_D`` (1/s), ``P``; omitted or ``None``, the default of
         :class:`scara.control.robust.Gains`. Any other keyword is refused.
     """
     return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, gains, "rho")
@@ -275,7 +275,7 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
         The 8 base parameters (the estimate compared is the vertical-stage mass, kg) or the report's 20
         (``m_l4``, kg); :data:`scara.control.adaptive.PAYLOAD_INDEX`. Default ``"base"``.
     **gains
-        Other keywords forwarded to :func:`adaptive_control`: the gains ``KD`` (N m s/rad, N s/m for
+        Other keywords forwarded to :func:`adaptive_control`: the gains ``K_D`` (N m s/rad, N s/m for
         joint 3) and ``Lambda`` (1/s), omitted or ``None`` for the default of
         :class:`scara.control.adaptive.Gains` (also ``friction`` and ``model``, as there).
 
@@ -297,7 +297,7 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
     return rows
 
 
-def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, KD=None,
+def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, K_D=None,
                               Lambda=None):
     """Largest stable adaptation found by simulation: bisect the factor ``c`` (``K_pi -> K_pi / c``).
 
@@ -318,8 +318,8 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
         Simulated time of each trial run and controller period, s. Default 10 s and 1 ms.
     steps : int
         Bisection steps (on a log scale) once the bracket holds. Default 12.
-    KD, Lambda : float or 4 floats, optional
-        The gains ``KD`` (N m s/rad, N s/m for joint 3) and ``Lambda`` (1/s), kept fixed while ``K_pi``
+    K_D, Lambda : float or 4 floats, optional
+        The gains ``K_D`` (N m s/rad, N s/m for joint 3) and ``Lambda`` (1/s), kept fixed while ``K_pi``
         is scaled; ``None``, the default of :class:`scara.control.adaptive.Gains`.
 
     Returns
@@ -327,7 +327,7 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     dict
         ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
     """
-    g = _adaptive_gains(K_pi, KD, Lambda, parameters)
+    g = _adaptive_gains(K_pi, K_D, Lambda, parameters)
     _, ref = joint_reference(dt, duration)
     c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=ScaraParameters().with_payload(payload),
                                             parameters=parameters)
@@ -336,7 +336,7 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     def stable(c):
         k = base / c
         try:
-            adaptive_control(K_pi=float(k) if k.ndim == 0 else tuple(k), KD=g.KD, Lambda=g.Lambda, payload=payload,
+            adaptive_control(K_pi=float(k) if k.ndim == 0 else tuple(k), K_D=g.K_D, Lambda=g.Lambda, payload=payload,
                              duration=duration, dt=dt, parameters=parameters)
         except SimulationDiverged:
             return False

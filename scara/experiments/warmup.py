@@ -29,7 +29,7 @@ def warm_up():
     z = np.zeros_like(x)
     for method in METHODS:
         run_clik(robot, t, x, z, z, method=method)
-    run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k0=1.0, kc=1.0)
+    run_clik(robot, t, x, z, method="pseudoinverse", task="xyz", k_0=1.0, k_c=1.0)
     from .. import sim
     from . import potentials
     from .interaction import force_control, impedance_control, parallel_force_position

@@ -230,7 +230,7 @@ def comparison_table(rows):
     return markdown_table(header, body)
 
 
-def _payload_run(K_pi, payload, duration, KD=None, Lambda=None, others=None):
+def _payload_run(K_pi, payload, duration, K_D=None, Lambda=None, others=None):
     """A run with ``K_pi`` on the stage mass (``others``: the other seven, ``None`` frozen); ``(result, message)``."""
     from ..control.adaptive import PAYLOAD_INDEX, Gains
     from ..errors import SimulationDiverged
@@ -240,7 +240,7 @@ def _payload_run(K_pi, payload, duration, KD=None, Lambda=None, others=None):
     if others is not None:
         k = np.where(np.arange(k.size) == PAYLOAD_INDEX["base"], k, others)
     try:
-        return adaptive_control(K_pi=tuple(k), KD=KD, Lambda=Lambda, payload=payload, duration=duration), None
+        return adaptive_control(K_pi=tuple(k), K_D=K_D, Lambda=Lambda, payload=payload, duration=duration), None
     except SimulationDiverged as exc:
         return exc.result, f"diverged at t = {exc.time:.3f} s"
 
@@ -376,7 +376,7 @@ def adaptive_live(duration=30.0):
     }
 
     def compute(K_pi, adapt_others, K_pi_others, KD_scale, Lambda, payload):
-        r, msg = _payload_run(K_pi, payload, duration, KD=tuple(KD_scale * np.asarray(default.KD)), Lambda=Lambda,
+        r, msg = _payload_run(K_pi, payload, duration, K_D=tuple(KD_scale * np.asarray(default.K_D)), Lambda=Lambda,
                               others=K_pi_others if adapt_others else None)
         truth = _truth(payload)
         if msg is None:

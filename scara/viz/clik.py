@@ -53,7 +53,7 @@ def _draw_prediction(ax, result, axis, tmax, labels=True):
     ax.axhline(0.0, color="0.6", lw=0.6)
     g = result.gains
     if result.method == "second_order":
-        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        kp, kd = float(g["K_P"][axis]), float(g["K_D"][axis])
         gains = rf"$K_P$ = {kp:g}, $K_D$ = {kd:g}: $\zeta$ = {float(damping_ratio(kp, kd)):.3g}"
     else:
         gains = f"K = {float(g['K'][axis]):g} 1/s"
@@ -294,8 +294,8 @@ def clik_live(duration=30.0):
     from .widgets import live_figure
 
     book = experiments.BOOK_GAINS
-    omega0 = float(np.sqrt(book["second_order"]["KP"]))
-    zeta0 = float(damping_ratio(book["second_order"]["KP"], book["second_order"]["KD"]))
+    omega0 = float(np.sqrt(book["second_order"]["K_P"]))
+    zeta0 = float(damping_ratio(book["second_order"]["K_P"], book["second_order"]["K_D"]))
     kw = style.slider_layout()
     controls = {
         "method": widgets.Dropdown(options=list(METHODS), value="transpose", description="method",
@@ -309,8 +309,8 @@ def clik_live(duration=30.0):
 
     def compute(method, K, zeta, omega_n, dt_ms):
         dt = dt_ms * 1e-3
-        KP, KD = _second_order_gains(zeta, omega_n)
-        gains = {"KP": KP, "KD": KD} if method == "second_order" else {"K": K}
+        K_P, K_D = _second_order_gains(zeta, omega_n)
+        gains = {"K_P": K_P, "K_D": K_D} if method == "second_order" else {"K": K}
         verdict = experiments.clik_verdict(method, dt=dt, duration=duration, **gains)
         text = ("stable: " if verdict.stable else "WARNING, unstable: ") + verdict.message
         result, note = experiments.run_or_partial(experiments.clik, method, dt=dt, duration=duration, check=False,
@@ -371,14 +371,14 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
     return static_slider(values, draw, description="transpose K [1/s]", fmt="{:.0f}", dpi=dpi)
 
 
-def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), KP=None, dt=1e-3, tmax=0.6, dpi=None):
+def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=1e-3, tmax=0.6, dpi=None):
     """A precomputed slider over the second order's damping ratio; works on a static page.
 
     Parameters
     ----------
     zetas : sequence of float
         Damping ratios, ``K_D = 2 zeta sqrt(K_P)`` (at most 10 keeps the page light).
-    KP : float, optional
+    K_P : float, optional
         Proportional gain, 1/s^2 (default :data:`scara.experiments.BOOK_GAINS`).
     dt, tmax : float
         Step and window, s.
@@ -393,10 +393,10 @@ def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), KP=None, dt=1
     """
     from .widgets import static_slider
 
-    KP = experiments.BOOK_GAINS["second_order"]["KP"] if KP is None else KP
+    K_P = experiments.BOOK_GAINS["second_order"]["K_P"] if K_P is None else K_P
 
     def draw(zeta):
-        r = experiments.clik("second_order", KP=KP, KD=2.0 * zeta * np.sqrt(KP), dt=dt, duration=tmax + dt)
+        r = experiments.clik("second_order", K_P=K_P, K_D=2.0 * zeta * np.sqrt(K_P), dt=dt, duration=tmax + dt)
         return plot_error_prediction(r, axis=0, tmax=tmax, figsize=style.figsize(0.4))
 
     return static_slider(zetas, draw, description="ζ", fmt="{:.2g}", dpi=dpi)

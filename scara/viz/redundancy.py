@@ -2,8 +2,8 @@
 
 * :func:`plot_singular_value_ratio`: ``sigma_min / sigma_max`` along the path (report Fig. 10);
 * :func:`redundancy_figure`: a null-space run against the plain minimum-norm run;
-* :func:`redundancy_live`: live tuning of ``k0``, ``kc`` and ``theta4_pref`` (needs a kernel);
-* :func:`wrist_gain_slider`: a precomputed slider over ``kc`` that works on the static page.
+* :func:`redundancy_live`: live tuning of ``k_0``, ``k_c`` and ``theta4_pref`` (needs a kernel);
+* :func:`wrist_gain_slider`: a precomputed slider over ``k_c`` that works on the static page.
 """
 
 import numpy as np
@@ -95,7 +95,7 @@ def _update_redundancy(arts, runs):
     k = slice(None, None, max(1, len(run.t) // style.LIVE_POINTS))
     arts["q4"].set_data(run.t[k], run.q[k, 3])
     arts["pref"].set_ydata([theta4_pref] * 2)
-    arts["pref"].set_visible(bool(run.gains["kc"][3] > 0))
+    arts["pref"].set_visible(bool(run.gains["k_c"][3] > 0))
     arts["ratio"].set_data(run.t[k], robot.singular_value_ratio(run.q[k], "xyz"))
     dq = np.abs(run.q - base.q).max(axis=0)
     dp = np.linalg.norm(run.x[:, :3] - base.x[:, :3], axis=1).max()
@@ -115,7 +115,7 @@ def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
     base, run : ClikResult
         From :func:`scara.experiments.redundancy` without and with secondary objectives.
     theta4_pref : float
-        Preferred wrist angle of ``run``, rad (drawn when its ``kc`` is positive).
+        Preferred wrist angle of ``run``, rad (drawn when its ``k_c`` is positive).
     robot : Scara, optional
     figsize : (float, float), optional
 
@@ -132,18 +132,18 @@ def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
     return fig
 
 
-def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
-    """Live null-space tuning (needs a kernel): the wrist gain ``kc`` and ``theta4_pref``.
+def redundancy_live(k_0=5.0, k_c=1.0, theta4_pref=0.5, duration=30.0):
+    """Live null-space tuning (needs a kernel): the wrist gain ``k_c`` and ``theta4_pref``.
 
-    The manipulability gain ``k0`` is not a control: with the position task the null space of ``J_P``
-    is the wrist axis, along which the manipulability gradient is zero, so ``k0`` cannot change the
+    The manipulability gain ``k_0`` is not a control: with the position task the null space of ``J_P``
+    is the wrist axis, along which the manipulability gradient is zero, so ``k_0`` cannot change the
     figure (the chapter shows this to round-off); it is kept at its given value.
 
     Parameters
     ----------
-    k0 : float
+    k_0 : float
         Manipulability-gradient gain of every run (see :func:`scara.experiments.redundancy`).
-    kc, theta4_pref : float
+    k_c, theta4_pref : float
         Initial values of the controls: wrist gain, 1/s, and preferred wrist angle, rad.
     duration : float
         Length of the runs, s.
@@ -162,16 +162,16 @@ def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
     base = experiments.redundancy(duration=duration, robot=robot)
     kw = style.slider_layout()
     controls = {
-        "kc": widgets.FloatSlider(kc, min=0.0, max=10.0, step=0.1, description="kc [1/s]", **kw),
+        "k_c": widgets.FloatSlider(k_c, min=0.0, max=10.0, step=0.1, description="k_c [1/s]", **kw),
         "theta4_pref": widgets.FloatSlider(theta4_pref, min=-3.0, max=3.0, step=0.1, description="θ4 pref [rad]", **kw),
     }
 
-    def compute(kc, theta4_pref):
-        run = experiments.redundancy(k0=k0, kc=kc, theta4_pref=theta4_pref, duration=duration, robot=robot)
+    def compute(k_c, theta4_pref):
+        run = experiments.redundancy(k_0=k_0, k_c=k_c, theta4_pref=theta4_pref, duration=duration, robot=robot)
         return base, run, theta4_pref, robot
 
     box = live_figure(compute, _draw_redundancy, _update_redundancy, controls,
-                      applies={"theta4_pref": lambda v: v["kc"] > 0}, figsize=style.figsize(0.6))
+                      applies={"theta4_pref": lambda v: v["k_c"] > 0}, figsize=style.figsize(0.6))
     # the wrist panel keeps the preferred angle's whole range: the curve and the target move in one frame
     pref = controls["theta4_pref"]
     lo, hi = min(pref.min, float(base.q[:, 3].min())), max(pref.max, float(base.q[:, 3].max()))
@@ -183,12 +183,12 @@ def redundancy_live(k0=5.0, kc=1.0, theta4_pref=0.5, duration=30.0):
 
 
 def wrist_gain_slider(gains=(0.0, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0), theta4_pref=0.5, dpi=None):
-    """A precomputed slider over the wrist task's gain ``kc``; works on a static page.
+    """A precomputed slider over the wrist task's gain ``k_c``; works on a static page.
 
     Parameters
     ----------
     gains : sequence of float
-        Values of ``kc``, 1/s (at most 10 keeps the page light).
+        Values of ``k_c``, 1/s (at most 10 keeps the page light).
     theta4_pref : float
         Preferred wrist angle, rad.
     dpi : int, optional
@@ -205,8 +205,8 @@ def wrist_gain_slider(gains=(0.0, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0), theta4_pref=0.
     robot = Scara()
     base = experiments.redundancy(robot=robot)
 
-    def draw(kc):
-        run = experiments.redundancy(kc=kc, theta4_pref=theta4_pref, robot=robot)
+    def draw(k_c):
+        run = experiments.redundancy(k_c=k_c, theta4_pref=theta4_pref, robot=robot)
         return redundancy_figure(base, run, theta4_pref, robot, figsize=style.figsize(0.55))
 
-    return static_slider(gains, draw, description="kc [1/s]", fmt="{:g}", dpi=dpi)
+    return static_slider(gains, draw, description="k_c [1/s]", fmt="{:g}", dpi=dpi)

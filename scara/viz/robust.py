@@ -365,15 +365,16 @@ def robust_live(duration=30.0):
     controls = {
         "epsilon": widgets.FloatLogSlider(g.epsilon, base=10, min=-5, max=-1, step=0.1, description="ε", **kw),
         "rho": widgets.FloatLogSlider(g.rho, base=10, min=-1, max=2, step=0.1, description="ρ", **kw),
-        "KP": widgets.FloatLogSlider(float(g.KP[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
+        "K_P": widgets.FloatLogSlider(float(g.K_P[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
                                      **kw),
-        "KD": widgets.FloatLogSlider(float(g.KD[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]", **kw),
+        "K_D": widgets.FloatLogSlider(float(g.K_D[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]",
+                                     **kw),
         "payload": widgets.FloatSlider(4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
     }
 
-    def compute(epsilon, rho, KP, KD, payload):
+    def compute(epsilon, rho, K_P, K_D, payload):
         try:
-            r, note = _jc.robust_control(epsilon=epsilon, rho=rho, KP=KP, KD=KD, payload=payload,
+            r, note = _jc.robust_control(epsilon=epsilon, rho=rho, K_P=K_P, K_D=K_D, payload=payload,
                                          duration=duration), None
         except SimulationDiverged as exc:
             if exc.result is None or len(exc.result.t) < 4:
