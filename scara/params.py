@@ -196,7 +196,7 @@ class ScaraParameters:
             raise ScaraValueError(f"unknown ScaraParameters field(s) {unknown}; fields are {self.field_names()}")
         return replace(self, **changes)
 
-    def with_payload(self, mass):
+    def with_payload(self, payload):
         """A copy with a point mass hung at the end-effector (on the wrist axis), kg.
 
         A point mass on the joint-4 axis adds to the wrist's mass and, on that axis, nothing to its
@@ -204,11 +204,11 @@ class ScaraParameters:
 
         Parameters
         ----------
-        mass : float
+        payload : float
             Payload mass, kg (>= 0).
         """
-        mass = real_scalar(mass, "mass", nonnegative=True, high=MASS_MAX, unit="kg")
-        m_l = self.m_l[:3] + (self.m_l[3] + mass,)
+        payload = real_scalar(payload, "payload", nonnegative=True, high=MASS_MAX, unit="kg")
+        m_l = self.m_l[:3] + (self.m_l[3] + payload,)
         return replace(self, m_l=m_l)
 
     def to_dict(self):

@@ -46,6 +46,7 @@ from . import compiled as _c
 from .errors import ScaraValueError, UnreachableError
 from .smallmat import solve4, solve_spd4
 from .task_error import TaskError
+from .validate import real_array, real_scalar
 
 __all__ = [
     "Goal", "Obstacle", "Field", "GOAL_TOLERANCE", "field_potential", "field_gradient", "check_reachable",
@@ -68,25 +69,11 @@ _jit = njit(cache=_numba_cache.ENABLED, error_model="numpy")
 
 
 def _number(name, value, positive=True):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ScaraValueError(f"{name} must be finite, got {value!r}")
-    if positive and v <= 0:
-        raise ScaraValueError(f"{name} must be > 0, got {value!r}")
-    return v
+    return real_scalar(value, name, positive=positive)
 
 
 def _point(name, value):
-    try:
-        p = tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be a point (x, y) in m, got {value!r}") from None
-    if len(p) != 2 or not all(math.isfinite(v) for v in p):
-        raise ScaraValueError(f"{name} must be a finite point (x, y) in m, got {value!r}")
-    return p
+    return tuple(real_array(value, name, shape=(2,)).tolist())
 
 
 @dataclass(frozen=True)

@@ -15,9 +15,9 @@ import numpy as np
 from . import _generated as _g
 from .errors import ScaraValueError, UnreachableError
 from .params import ScaraParameters
-from .validate import choice, real_array, real_scalar, stack_shapes
+from .validate import choice, real_array, real_scalar, show, stack_shapes
 
-__all__ = ["Scara", "TASKS"]
+__all__ = ["Scara", "TASKS", "as_robot"]
 
 TASKS = {
     "xy": (0, 1),
@@ -369,3 +369,37 @@ class Scara:
         """
         s = np.linalg.svd(self.task_jacobian(q, task), compute_uv=False)
         return s[..., -1] / s[..., 0]
+
+
+def as_robot(robot, name="robot"):
+    """The robot an experiment runs: a :class:`Scara` from ``None``, a ``Scara`` or a ``ScaraParameters``.
+
+    Parameters
+    ----------
+    robot : Scara, ScaraParameters or None
+        ``None`` is the book's robot, ``Scara()``; a :class:`ScaraParameters` becomes ``Scara(robot)``.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    Scara
+
+    Raises
+    ------
+    ScaraValueError
+        For anything else, naming ``name`` and the value.
+
+    Examples
+    --------
+    >>> as_robot(ScaraParameters(a1=0.6, a2=0.45)).params.a1
+    0.6
+    """
+    if robot is None:
+        return Scara()
+    if isinstance(robot, Scara):
+        return robot
+    if isinstance(robot, ScaraParameters):
+        return Scara(robot)
+    kind = type(robot).__name__
+    raise ScaraValueError(f"{name} must be a Scara, a ScaraParameters or None, got {show(robot)} ({kind})")

@@ -36,7 +36,7 @@ import numpy as np
 
 from .errors import ScaraValueError
 
-__all__ = ["real_scalar", "real_array", "choice", "int_index", "stack_shapes", "flag", "show"]
+__all__ = ["real_scalar", "real_array", "choice", "int_index", "stack_shapes", "flag", "show", "sample_count"]
 
 _NUMERIC_KINDS = "iuf"
 
@@ -165,7 +165,7 @@ def _spec_text(spec):
 
 
 def real_array(value, name, shape=None, *, positive=False, nonnegative=False, low=None, high=None, allow_bool=False,
-               unit="", min_size=None):
+               unit="", min_size=None, allow_inf=False):
     """``value`` as a finite float ``ndarray`` of the given shape, else :class:`ScaraValueError`.
 
     Parameters
@@ -183,6 +183,8 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
         As for :func:`real_scalar`, applied to every entry.
     min_size : int, optional
         Minimum number of entries along the first axis.
+    allow_inf : bool
+        Accept ``+inf`` entries (e.g. "no limit", "frozen"); ``nan`` and ``-inf`` are still refused.
 
     Returns
     -------
@@ -192,6 +194,8 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     if isinstance(value, (str, bytes, dict, set, frozenset)) or value is None:
         raise ScaraValueError(f"{name} must be an array of real numbers, {_got(value)}")
     if isinstance(value, (bool, np.bool_)) and not allow_bool:
+        raise ScaraValueError(f"{name} must contain real numbers, not bools, {_got(value)}")
+    if isinstance(value, (list, tuple)) and not allow_bool and _holds_bool(value):
         raise ScaraValueError(f"{name} must contain real numbers, not bools, {_got(value)}")
     try:
         a = np.asarray(value)
@@ -221,11 +225,21 @@ def real_array(value, name, shape=None, *, positive=False, nonnegative=False, lo
     if min_size is not None and (a.ndim == 0 or a.shape[0] < min_size):
         raise ScaraValueError(f"{name} must have at least {min_size} entries, got shape {a.shape}")
     finite = np.isfinite(a)
+    if allow_inf:
+        finite |= np.isposinf(a)
     if not finite.all():
         idx = tuple(int(i) for i in np.argwhere(~finite)[0])
         raise ScaraValueError(f"{name} must be finite, got {float(a[idx])!r} at index {idx}")
     _check_bounds(a, name, value, positive, nonnegative, low, high, unit)
     return a
+
+
+def _holds_bool(value):
+    """Whether a nest of lists and tuples holds a bool (numpy would turn ``[True, 0.5]`` into ``[1.0, 0.5]``)."""
+    for v in value:
+        if isinstance(v, (bool, np.bool_)) or isinstance(v, (list, tuple)) and _holds_bool(v):
+            return True
+    return False
 
 
 def choice(value, name, options):
@@ -287,6 +301,57 @@ def flag(value, name):
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise ScaraValueError(f"{name} must be True or False, {_got(value)}")
+
+
+SAMPLE_RTOL = 1e-9
+"""Relative tolerance of :func:`sample_count`: how far ``duration`` may be from a whole number of steps."""
+
+
+def sample_count(dt, duration, *, dt_name="dt", duration_name="duration"):
+    """The number of steps ``duration / dt``, refused unless it is a whole number (to :data:`SAMPLE_RTOL`).
+
+    A fixed-step loop runs whole steps only: a ``duration`` between two multiples of ``dt`` would end
+    early (or late) without a word, so it is refused with both values in the message.
+
+    Parameters
+    ----------
+    dt : float
+        Step, s, > 0.
+    duration : float
+        Length of the run, s, > 0 and ``k dt`` for an integer ``k >= 1`` within a relative
+        ``SAMPLE_RTOL`` of ``duration``.
+    dt_name, duration_name : str
+        The arguments' names, for the message.
+
+    Returns
+    -------
+    int
+        ``k = round(duration / dt)``.
+
+    Raises
+    ------
+    ScaraValueError
+        If either is not a positive finite number, ``dt > duration``, or ``duration`` is not a whole
+        number of steps.
+
+    Examples
+    --------
+    >>> sample_count(1e-3, 0.05)
+    50
+    >>> sample_count(0.7, 1.0)
+    Traceback (most recent call last):
+    ...
+    scara.errors.ScaraValueError: duration = 1.0 s must be a whole ...
+    """
+    dt = real_scalar(dt, dt_name, positive=True, unit="s")
+    duration = real_scalar(duration, duration_name, positive=True, unit="s")
+    steps = duration / dt
+    k = int(round(steps))
+    if k < 1 or abs(k * dt - duration) > SAMPLE_RTOL * duration:
+        raise ScaraValueError(
+            f"{duration_name} = {duration!r} s must be a whole number of steps {dt_name} = {dt!r} s ({steps:.3g} steps)"
+        )
+    return k
 
 
 def stack_shapes(names_and_arrays, core=1):

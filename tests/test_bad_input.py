@@ -133,9 +133,14 @@ def test_initial_yaw_error_is_kept_as_given():
     assert np.all(np.isfinite(r.e))
 
 
-def test_run_stops_at_its_duration():
-    t, *_ = experiments.reference(0.3, 1.0)
-    assert t[-1] <= 1.0 and np.allclose(t, [0.0, 0.3, 0.6, 0.9])
+def test_a_duration_between_two_samples_is_refused():
+    """A fixed-step run cannot end between two samples: 1.0 s at 0.3 s steps is refused, not cut to 0.9 s."""
+    with pytest.raises(ScaraValueError, match=r"duration = 1\.0 s must be a whole number of steps dt = 0\.3 s"):
+        experiments.reference(0.3, 1.0)
+    with pytest.raises(ScaraValueError, match="duration"):
+        experiments.clik(dt=0.6, duration=1.0)
+    t, *_ = experiments.reference(0.25, 1.0)
+    assert t[-1] == 1.0 and np.allclose(t, [0.0, 0.25, 0.5, 0.75, 1.0])
 
 
 def test_long_segment_workspace_check_is_cheap():
@@ -173,7 +178,7 @@ def test_parameter_tuples(field, value):
 @SETTINGS
 @given(value=st.one_of(bad_positive.filter(lambda v: not (isinstance(v, (int, float)) and v == 0)), absurd))
 def test_payload(value):
-    refused("mass", ScaraParameters().with_payload, value)
+    refused("payload", ScaraParameters().with_payload, value)
 
 
 def test_parameter_replace_unknown_field():

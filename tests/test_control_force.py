@@ -206,7 +206,7 @@ def test_parallel_on_the_unprojected_path_fights_its_climb():
 
 
 def test_bad_input_is_refused_with_names():
-    with pytest.raises(ScaraValueError, match="stiffness"):
+    with pytest.raises(ScaraValueError, match="K_e"):
         fc.impedance_control(K_e=0.0, duration=0.01)
     with pytest.raises(ScaraValueError, match=r"M_d\[2\].*singular"):
         fc.impedance_control(M_d=(10.0, 10.0, 0.0, 10.0), duration=0.01)

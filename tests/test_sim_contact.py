@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from scara import Scara
 from scara.errors import ScaraValueError
 from scara.experiments import interaction as fc
 from scara.sim.contact import Plane, plane_environment, plane_force
@@ -81,7 +82,7 @@ def test_engine_applies_the_plane_sign_and_zero_out_of_contact():
     # contact and separation both happen along the path
     assert (depth > 0).mean() > 0.2 and (depth < 0).mean() > 0.2
     # f_e = max(0, K_e delta + D_e delta_dot) recomputed from the logged states
-    xd = np.einsum("nij,nj->ni", fc.Scara().analytic_jacobian(r.q), r.qd)
+    xd = np.einsum("nij,nj->ni", Scara().analytic_jacobian(r.q), r.qd)
     assert np.allclose(f, plane_force(plane, r.x, xd), atol=1e-9)
     # the result's wrench is the environment's on the tip: the opposite of f_e
     assert np.array_equal(r.h[:, :3], -f)

@@ -6,17 +6,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ScaraValueError
+from ..validate import real_array, real_scalar
 
 __all__ = ["positive_scalar", "positive_vector", "check_gains", "check_model", "JointPD"]
-
-
-def _number_like(name, value):
-    """``value`` unless it is text or a bool (which numpy and ``float`` would quietly turn into numbers)."""
-    items = value if isinstance(value, (list, tuple, np.ndarray)) else [value]
-    for v in np.asarray(items, dtype=object).ravel():
-        if isinstance(v, (str, bytes, bool, np.bool_)):
-            raise ScaraValueError(f"{name} must be a number or numbers, got {value!r} ({type(v).__name__})")
-    return value
 
 
 def positive_scalar(name, value, allow_inf=False):
@@ -27,17 +19,18 @@ def positive_scalar(name, value, allow_inf=False):
     name : str
         Name of the argument being checked, quoted in the error message.
     value : float-like
-        The value to check, in whatever unit the argument has (the check is unit-free).
+        The value to check, in whatever unit the argument has (the check is unit-free); a bool or a
+        string is refused (:func:`scara.validate.real_scalar`).
     allow_inf : bool
         Accept ``inf`` (e.g. "no limit"). Default False: finite only.
+
+    Returns
+    -------
+    float
     """
-    try:
-        v = float(_number_like(name, value))
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be a positive number, got {value!r}") from None
-    if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
-        raise ScaraValueError(f"{name} must be a positive {'' if allow_inf else 'finite '}number, got {value!r}")
-    return v
+    if allow_inf and isinstance(value, (float, np.floating)) and value == math.inf:
+        return math.inf
+    return real_scalar(value, name, positive=True)
 
 
 def positive_vector(name, value, size=4, allow_inf=False):
@@ -48,24 +41,22 @@ def positive_vector(name, value, size=4, allow_inf=False):
     name : str
         Name of the argument being checked, quoted in the error message (with the index of a bad entry).
     value : float or (size,) array-like
-        A scalar, repeated ``size`` times, or one entry per joint, in the argument's unit (unit-free check).
+        A scalar, repeated ``size`` times, or one entry per joint, in the argument's unit (unit-free
+        check); bools and strings are refused (:func:`scara.validate.real_array`).
     size : int
         Number of entries expected. Default 4 (one per joint).
     allow_inf : bool
         Accept ``inf`` entries. Default False: finite only.
+
+    Returns
+    -------
+    tuple of float
     """
-    try:
-        a = np.asarray(_number_like(name, value), dtype=float)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be a positive number or {size} of them, got {value!r}") from None
+    a = real_array(value, name, positive=True, allow_inf=allow_inf)
     if a.ndim == 0:
         a = np.full(size, float(a))
     if a.shape != (size,):
         raise ScaraValueError(f"{name} must be a number or have {size} entries, got shape {a.shape}: {value!r}")
-    for i, v in enumerate(a):
-        if math.isnan(v) or v <= 0 or (math.isinf(v) and not allow_inf):
-            kind = "positive" if allow_inf else "positive and finite"
-            raise ScaraValueError(f"{name}[{i}] must be {kind}, got {float(v)!r} (in {name}={value!r})")
     return tuple(float(v) for v in a)
 
 

@@ -46,6 +46,7 @@ import numpy as np
 from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
+from ..constants import F_D
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
 from ._checks import check_gains, check_model
@@ -91,6 +92,9 @@ class PositionLoopGains:
     k_F: object = 6.7e-5
     k_I: object = 2.4e-3
 
+    def __post_init__(self):
+        self.as_array()  # checks every field when built
+
     def as_array(self):
         """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated."""
         name = type(self).__name__
@@ -115,6 +119,9 @@ class VelocityLoopGains:
     K_D: object = 800.0
     K_P: object = 16000.0
     K_F: object = 2e-4
+
+    def __post_init__(self):
+        self.as_array()  # checks every field when built
 
     def as_array(self):
         """Flat gains ``[M_d, K_D, K_P, K_F]`` (4 each, 16), validated."""
@@ -185,7 +192,7 @@ def _loop_gains(loop, gains):
     return check_gains(gains, cls, what=f"force.{cls.__name__} (loop={loop!r})")
 
 
-def controller(loop="position", gains=None, f_d=(0.0, 0.0, 40.0), model=None):
+def controller(loop="position", gains=None, f_d=F_D, model=None):
     """Direct force control ready for :func:`scara.sim.simulate`.
 
     Parameters
@@ -374,7 +381,7 @@ def payload_force_error(payload, gains=None, model=None):
     return float(payload) * model.g0 * g[2] / (B33 * g[10] * g[14])
 
 
-def predicted_force(t, loop="position", gains=None, plane=None, f_d=40.0):
+def predicted_force(t, loop="position", gains=None, plane=None, f_d=F_D[2]):
     """The linear prediction of the contact force along the normal after a step ``f_d``, N (N,).
 
     The step response of :func:`closed_loop` (python-control), to lay over a simulation started at rest

@@ -60,6 +60,9 @@ class Gains:
     K_D: object = 150.0
     K_P: object = 1000.0
 
+    def __post_init__(self):
+        self.as_array()  # checks every field when built
+
     def as_array(self):
         """Flat gains ``[M_d (4), K_D (4), K_P (4)]`` (12,), validated."""
         return np.concatenate([axis_gains(n, getattr(self, n)) for n in ("M_d", "K_D", "K_P")])

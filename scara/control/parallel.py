@@ -24,6 +24,7 @@ import numpy as np
 from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
+from ..constants import F_D
 from ..errors import ScaraValueError
 from ._checks import check_gains
 from .force import PositionLoopGains, _force, _model
@@ -51,6 +52,9 @@ class Gains:
     """
 
     force: PositionLoopGains = field(default_factory=_defaults)
+
+    def __post_init__(self):
+        self.as_array()  # checks the type of ``force`` when built (its fields check themselves)
 
     def as_array(self):
         """Flat gains ``[M_d, K_D, K_P, k_F, k_I]`` (4 each, 20), validated."""
@@ -86,7 +90,7 @@ def _x_i(state_log):
     return {"x_I": state_log.copy()}
 
 
-def controller(gains=None, f_d=(0.0, 0.0, 40.0), model=None, feedforward=False):
+def controller(gains=None, f_d=F_D, model=None, feedforward=False):
     """Parallel force/position control ready for :func:`scara.sim.simulate`.
 
     Parameters

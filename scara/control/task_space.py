@@ -21,6 +21,7 @@ from .. import _numba_cache  # first: chooses where numba caches
 from .. import compiled as _c
 from ..errors import ScaraValueError
 from ..smallmat import solve4
+from ..validate import real_array
 
 __all__ = ["CORE_WORK", "RCOND", "task_state", "task_space_torque", "contact_wrench_A", "axis_gains"]
 
@@ -120,10 +121,7 @@ def axis_gains(name, value, strict=True, owner="Gains"):
     ScaraValueError
         Naming ``owner.name`` and the value.
     """
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{owner}.{name} must be a number or 4 numbers (x, y, z, phi), got {value!r}") from None
+    a = real_array(value, f"{owner}.{name}")  # bools and strings refused
     a = np.full(4, float(a)) if a.ndim == 0 else a
     if a.shape != (4,):
         raise ScaraValueError(f"{owner}.{name} must be a number or 4 numbers (x, y, z, phi), got {value!r}")

@@ -15,14 +15,17 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..constants import DT, F_D, PATH_DURATION
 from ..control import force as _force
 from ..control import impedance as _impedance
 from ..control import parallel as _parallel
+from ..control.law import REF_SIZE
 from ..errors import ScaraValueError
-from ..robot import Scara
+from ..robot import as_robot
 from ..sim import Plant, joint_reference, simulate
 from ..sim.contact import Plane, plane_environment, point_spring
 from ..sim.reference import reference_rows
+from ..validate import choice, flag, real_array, real_scalar, sample_count, show
 
 __all__ = [
     "make_plane", "contact_plant", "surface_start", "impedance_control", "force_control",
@@ -45,6 +48,12 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
     D_e : float, optional
         Damping, N s/m.
     """
+    for name, value in (("plane_point", plane_point), ("plane_normal", plane_normal)):
+        if value is not None:
+            real_array(value, name, shape=(3,))
+    for name, value in (("K_e", K_e), ("D_e", D_e)):
+        if value is not None:
+            real_scalar(value, name, positive=name == "K_e", nonnegative=True)
     d = Plane()
     return Plane(
         point=d.point if plane_point is None else plane_point,
@@ -53,16 +62,19 @@ def make_plane(plane_point=None, plane_normal=None, K_e=None, D_e=None):
     )
 
 
-def contact_plant(plane, payload=0.0):
-    """The book's robot touching ``plane``, a :class:`~scara.sim.Plant`.
+def contact_plant(plane, payload=0.0, robot=None):
+    """The robot touching ``plane``, a :class:`~scara.sim.Plant`.
 
     Parameters
     ----------
     plane : scara.sim.contact.Plane
     payload : float
         Mass at the tip the controllers do not know, kg.
+    robot : Scara or ScaraParameters, optional
+        The robot that moves (default the book's).
     """
-    return Plant(payload=payload, environment=plane_environment, environment_params=plane.as_array())
+    params = as_robot(robot).params
+    return Plant(params=params, payload=payload, environment=plane_environment, environment_params=plane.as_array())
 
 
 def surface_start(ref, plane, robot=None):
@@ -73,9 +85,9 @@ def surface_start(ref, plane, robot=None):
     ref : (N, 24) array
         Reference rows (:func:`scara.sim.joint_reference`).
     plane : scara.sim.contact.Plane
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
     """
-    robot = Scara() if robot is None else robot
+    robot = as_robot(robot)
     x0 = np.array(ref[0, 12:16], dtype=float)
     depth = float(plane.penetration(x0[:3]))
     if depth > 0:
@@ -92,13 +104,13 @@ def joint_rates(q, xd, robot=None):
         Joint positions, rad and m.
     xd : 4 floats
         ``[xd, yd, zd, phid]``, m/s and rad/s.
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
     """
-    robot = Scara() if robot is None else robot
+    robot = as_robot(robot)
     return np.linalg.solve(robot.analytic_jacobian(np.asarray(q, dtype=float)), np.asarray(xd, dtype=float))
 
 
-def hold_reference(x_d, dt=1e-3, duration=5.0):
+def hold_reference(x_d, dt=DT, duration=5.0, robot=None):
     """A constant reference: ``(t, ref)`` for :func:`simulate`.
 
     Parameters
@@ -106,19 +118,21 @@ def hold_reference(x_d, dt=1e-3, duration=5.0):
     x_d : 4 floats
         The pose ``[x, y, z, phi]`` held, m and rad.
     dt, duration : float
-        Sample period and length, s.
+        Sample period and length, s (> 0; ``duration`` a whole number of periods).
+    robot : Scara or ScaraParameters, optional
+        The robot whose inverse kinematics gives ``q_d`` (default the book's).
     """
-    x_d = np.asarray(x_d, dtype=float)
-    if x_d.shape != (4,) or not np.all(np.isfinite(x_d)):
-        raise ScaraValueError(f"x_d must be 4 finite numbers (m, m, m, rad), got {x_d!r}")
-    n = int(round(duration / dt)) + 1
+    x_d = real_array(x_d, "x_d", shape=(4,))
+    dt = real_scalar(dt, "dt", positive=True, unit="s")
+    duration = real_scalar(duration, "duration", positive=True, unit="s")
+    n = sample_count(dt, duration) + 1
     t = np.arange(n) * dt
     x = np.tile(x_d, (n, 1))
     z = np.zeros_like(x)
-    return t, reference_rows(Scara(), t, x, z, z)
+    return t, reference_rows(as_robot(robot), t, x, z, z)
 
 
-def projected_reference(plane, dt=1e-3, duration=30.0):
+def projected_reference(plane, dt=DT, duration=PATH_DURATION, robot=None):
     """The report's path projected onto the plane's surface: ``(t, ref)`` for :func:`simulate`.
 
     Points move along the normal onto the surface, ``p - ((p - p0) . n) n``; velocity and acceleration
@@ -130,8 +144,11 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     plane : scara.sim.contact.Plane
     dt, duration : float
         Sample period and length, s.
+    robot : Scara or ScaraParameters, optional
+        The robot whose inverse kinematics gives ``q_d`` (default the book's).
     """
-    t, ref = joint_reference(dt=dt, duration=duration)
+    robot = as_robot(robot)
+    t, ref = joint_reference(dt=dt, duration=duration, robot=robot)
     n = np.asarray(plane.normal)
     x = np.array(ref[:, 12:16])
     xd = np.array(ref[:, 16:20])
@@ -139,7 +156,7 @@ def projected_reference(plane, dt=1e-3, duration=30.0):
     x[:, :3] -= ((x[:, :3] - np.asarray(plane.point)) @ n)[:, None] * n
     for a in (xd, xdd):
         a[:, :3] -= (a[:, :3] @ n)[:, None] * n
-    return t, reference_rows(Scara(), t, x, xd, xdd)
+    return t, reference_rows(robot, t, x, xd, xdd)
 
 
 def contact_force(result):
@@ -152,12 +169,25 @@ def contact_force(result):
     return -np.asarray(result.h)[:, :3]
 
 
-def _run(ctrl, plane, payload, dt, duration, reference, q0, qd0):
+def _check_reference(reference):
+    """``(t, ref)`` as float arrays of shapes (N,) and (N, 24), else :class:`ScaraValueError`."""
+    if isinstance(reference, (str, bytes)) or not isinstance(reference, (tuple, list)) or len(reference) != 2:
+        raise ScaraValueError(
+            f"reference must be a pair (t (N,), ref (N, {REF_SIZE})) as joint_reference returns, got {show(reference)}"
+        )
+    t = real_array(reference[0], "reference[0] (t)", shape=(None,), min_size=2)
+    ref = real_array(reference[1], "reference[1] (ref)", shape=(len(t), REF_SIZE))
+    return t, ref
+
+
+def _run(ctrl, plane, payload, dt, duration, reference, q0, qd0, robot):
     if reference is None:
-        reference = joint_reference(dt=dt, duration=duration)
+        reference = joint_reference(dt=dt, duration=duration, robot=robot)
+    else:
+        reference = _check_reference(reference)
     if q0 is None:
-        q0 = surface_start(reference[1], plane)
-    r = simulate(ctrl, contact_plant(plane, payload), reference=reference, dt=dt, duration=duration, q0=q0,
+        q0 = surface_start(reference[1], plane, robot)
+    r = simulate(ctrl, contact_plant(plane, payload, robot), reference=reference, dt=dt, duration=duration, q0=q0,
                  qd0=qd0)
     return replace(r, extras={**r.extras, "f_e": contact_force(r)})
 
@@ -168,7 +198,7 @@ def _pick(cls, **given):
 
 
 def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_normal=None, K_e=None, D_e=None,
-                      payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):
+                      payload=0.0, dt=DT, duration=PATH_DURATION, reference=None, q0=None, qd0=None, robot=None):
     """Impedance control along the report's path against the plane (report Fig. 15 and its video).
 
     Parameters
@@ -185,6 +215,9 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
         Default the report's path (:func:`scara.sim.joint_reference`).
     q0, qd0 : (4,) arrays, optional
         Initial state (default: at rest on the surface at the path's start).
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's): the controller's model and the plant's robot (the
+        ``payload`` is added to the plant only).
 
     Returns
     -------
@@ -197,14 +230,15 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
     >>> round(float(r.extras["f_e"][-1, 2]), 1)  # up into the ceiling, N
     8.7
     """
+    robot = as_robot(robot)
     plane = make_plane(plane_point, plane_normal, K_e, D_e)
     gains = _pick(_impedance.Gains, M_d=M_d, K_D=K_D, K_P=K_P)
-    return _run(_impedance.controller(gains), plane, payload, dt, duration, reference, q0, qd0)
+    return _run(_impedance.controller(gains, robot.params), plane, payload, dt, duration, reference, q0, qd0, robot)
 
 
-def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
-                  K_F=None, plane_point=None, plane_normal=None, K_e=None, D_e=None, payload=0.0, dt=1e-3,
-                  duration=30.0, reference=None, q0=None, qd0=None, check=True):
+def force_control(loop="position", f_d=F_D, M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
+                  K_F=None, plane_point=None, plane_normal=None, K_e=None, D_e=None, payload=0.0, dt=DT,
+                  duration=PATH_DURATION, reference=None, q0=None, qd0=None, check=True, robot=None):
     """Direct force control against the plane, inner position or velocity loop (report Figs. 16-17).
 
     Parameters
@@ -219,7 +253,7 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
         PI ``C_F`` of the position loop (m/N, m/(N s)); only for ``loop="position"``.
     K_F : optional
         Gain ``C_F`` of the velocity loop (m/N); only for ``loop="velocity"``.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
+    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0, robot
         As in :func:`impedance_control`.
     check : bool
         Refuse an ``f_d`` the plane cannot produce (default). ``False`` runs it anyway, to show what a
@@ -230,8 +264,9 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
     SimResult
         With ``extras["f_e"]`` (N, 3).
     """
-    if loop not in _force.LOOPS:
-        raise ScaraValueError(f"loop must be one of {_force.LOOPS}, got {loop!r}")
+    loop = choice(loop, "loop", _force.LOOPS)
+    check = flag(check, "check")
+    robot = as_robot(robot)
     if loop == "position":
         if K_F is not None:
             raise ScaraValueError(f"K_F = {K_F!r} is the velocity loop's gain; the position loop takes k_F and k_I")
@@ -245,12 +280,14 @@ def force_control(loop="position", f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P
     plane = make_plane(plane_point, plane_normal, K_e, D_e)
     if check:
         f_d = plane.check_force(f_d)
-    return _run(_force.controller(loop, gains, f_d), plane, payload, dt, duration, reference, q0, qd0)
+    ctrl = _force.controller(loop, gains, f_d, model=robot.params)
+    return _run(ctrl, plane, payload, dt, duration, reference, q0, qd0, robot)
 
 
-def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
+def parallel_force_position(f_d=F_D, M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
                             feedforward=False, project=True, plane_point=None, plane_normal=None, K_e=None, D_e=None,
-                            payload=0.0, dt=1e-3, duration=30.0, reference=None, q0=None, qd0=None):
+                            payload=0.0, dt=DT, duration=PATH_DURATION, reference=None, q0=None, qd0=None,
+                            robot=None):
     """Parallel force/position control: the force along the normal, the path along the plane (Figs. 18-19).
 
     Parameters
@@ -266,7 +303,7 @@ def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, 
         asks nothing along the normal that the force loop has to fight. False keeps the path as planned,
         whose climb of 13.7 cm into the default plane the integral action has to absorb (force errors of
         about 20 N while it climbs). Ignored when ``reference`` is given.
-    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0
+    plane_point, plane_normal, K_e, D_e, payload, dt, duration, reference, q0, qd0, robot
         As in :func:`impedance_control`.
 
     Returns
@@ -274,13 +311,15 @@ def parallel_force_position(f_d=(0.0, 0.0, 40.0), M_d=None, K_D=None, K_P=None, 
     SimResult
         With ``extras["f_e"]`` (N, 3) and ``extras["x_I"]`` (N, 4).
     """
+    robot = as_robot(robot)
+    project = flag(project, "project")
     plane = make_plane(plane_point, plane_normal, K_e, D_e)
     f_d = plane.check_force(f_d)
     gains = _parallel.Gains(_pick(_force.PositionLoopGains, M_d=M_d, K_D=K_D, K_P=K_P, k_F=k_F, k_I=k_I))
-    ctrl = _parallel.controller(gains, f_d, feedforward=feedforward)
+    ctrl = _parallel.controller(gains, f_d, model=robot.params, feedforward=feedforward)
     if reference is None and project:
-        reference = projected_reference(plane, dt, duration)
-    return _run(ctrl, plane, payload, dt, duration, reference, q0, qd0)
+        reference = projected_reference(plane, dt, duration, robot)
+    return _run(ctrl, plane, payload, dt, duration, reference, q0, qd0, robot)
 
 
 class TipDrag:
@@ -305,6 +344,8 @@ class TipDrag:
         Sample period and length of one step, s.
     rest : 4 floats, optional
         Rest pose ``[x, y, z, phi]`` (default the start of the report's path).
+    robot : Scara or ScaraParameters, optional
+        The robot dragged (default the book's): the controller's model and the plant's robot.
 
     Examples
     --------
@@ -318,19 +359,17 @@ class TipDrag:
     REACH = (0.15, 0.92)
     """Annulus (m) the hand's point is kept in, inside the workspace and away from its singular rims."""
 
-    def __init__(self, M_d=None, K_D=None, K_P=None, spring=2000.0, max_force=150.0, dt=1e-3, chunk=0.04,
-                 rest=None):
-        for name, v in (("spring", spring), ("max_force", max_force), ("dt", dt), ("chunk", chunk)):
-            if not (np.isfinite(v) and v > 0):
-                raise ScaraValueError(f"{name} must be finite and > 0, got {v!r}")
-        self.spring = float(spring)
-        self.max_force = float(max_force)
-        self.dt = float(dt)
-        self._robot = Scara()
+    def __init__(self, M_d=None, K_D=None, K_P=None, spring=2000.0, max_force=150.0, dt=DT, chunk=0.04,
+                 rest=None, robot=None):
+        self.spring = real_scalar(spring, "spring", positive=True, unit="N/m")
+        self.max_force = real_scalar(max_force, "max_force", positive=True, unit="N")
+        self.dt = real_scalar(dt, "dt", positive=True, unit="s")
+        chunk = real_scalar(chunk, "chunk", positive=True, unit="s")
+        self._robot = as_robot(robot)
         if rest is None:
-            rest = joint_reference(dt=dt, duration=max(2 * dt, 0.01))[1][0, 12:16]
-        self.rest = np.array(rest, dtype=float)
-        self._ref = hold_reference(self.rest, dt, chunk)
+            rest = joint_reference(dt=dt, duration=10 * dt, robot=self._robot)[1][0, 12:16]
+        self.rest = real_array(rest, "rest", shape=(4,)).copy()
+        self._ref = hold_reference(self.rest, dt, chunk, self._robot)
         self.chunk = float(self._ref[0][-1])
         self._gains = _impedance.Gains()
         self.set_gains(M_d, K_D, K_P)
@@ -355,7 +394,7 @@ class TipDrag:
         self._gains = _impedance.Gains(
             M_d=g.M_d if M_d is None else M_d, K_D=g.K_D if K_D is None else K_D, K_P=g.K_P if K_P is None else K_P
         )
-        self._controller = _impedance.controller(self._gains)
+        self._controller = _impedance.controller(self._gains, self._robot.params)
 
     @property
     def gains(self):
@@ -398,12 +437,12 @@ class TipDrag:
             Length of this chunk, s (default :attr:`chunk`).
         """
         if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
-            reference = hold_reference(self.rest, self.dt, float(duration))
+            reference = hold_reference(self.rest, self.dt, float(duration), self._robot)
         else:
             reference = self._ref
         self.target = None if target is None else self.clip(target)
         p = np.zeros(5) if self.target is None else np.r_[self.target, self.spring, self.max_force]
-        plant = Plant(environment=point_spring, environment_params=p)
+        plant = Plant(params=self._robot.params, environment=point_spring, environment_params=p)
         r = simulate(self._controller, plant, reference=reference, dt=self.dt, duration=float(reference[0][-1]),
                      q0=self.q, qd0=self.qd)
         self.q = r.q[-1].copy()
@@ -448,7 +487,7 @@ def recorded_drag(times=None, points=None, drag=None, release=1.0):
     for target, span in spans:
         n = max(1, int(round(span / drag.chunk)))
         for _ in range(n):
-            r = drag.step(target, duration=span / n)
+            r = drag.step(target, duration=max(1, round(span / n / drag.dt)) * drag.dt)
             out["t"].append(r.t[:-1])
             out["x"].append(r.x[:-1])
             out["q"].append(r.q[:-1])

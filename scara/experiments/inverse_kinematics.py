@@ -10,14 +10,15 @@ from functools import lru_cache
 import numpy as np
 
 from ..clik import BOOK_GAINS, DIVERGENCE_LIMIT, book_gains, run_clik, stability, transpose_gain_eigenvalue
+from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
-from ..robot import Scara
+from ..robot import as_robot
 from ..trajectory import PathPoint, plan, report_trajectory
-from ..validate import real_array, real_scalar, show
+from ..validate import flag, real_array, real_scalar, sample_count
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
-    "run_or_partial", "line_past_axis",
+    "run_or_partial", "line_past_axis", "wrist_gain_bound",
 ]
 
 INITIAL_ERROR = (0.02, -0.02, 0.01, 0.1)
@@ -35,7 +36,7 @@ def _reference(dt, duration):
     return t, x, xd, xdd
 
 
-def reference(dt=1e-3, duration=30.0):
+def reference(dt=DT, duration=PATH_DURATION):
     """The report's trajectory sampled every ``dt`` from 0 to ``duration``: ``(t, x, xd, xdd)``.
 
     Parameters
@@ -43,27 +44,20 @@ def reference(dt=1e-3, duration=30.0):
     dt : float
         Step, s (> 0, at most ``duration``).
     duration : float
-        Length, s, in ``(0, 30]``; the last sample is the last multiple of ``dt`` not after it.
+        Length, s, in ``(0, 30]``, a whole number of steps ``dt``.
 
     Returns
     -------
     t : (N,) array; x, xd, xdd : (N, 4) arrays of ``[x, y, z, phi]`` and derivatives (read-only, cached)
     """
+    sample_count(dt, duration)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
-    duration = real_scalar(duration, "duration", positive=True, high=30.0, unit="s")
+    duration = real_scalar(duration, "duration", positive=True, high=PATH_DURATION, unit="s")
     if dt > duration:
         raise ScaraValueError(f"dt = {dt!r} s must not exceed duration = {duration!r} s")
     if duration / dt > 3e6:
         raise ScaraValueError(f"dt = {dt!r} s over {duration!r} s is more than 3 million steps")
     return _reference(float(dt), float(duration))
-
-
-def _robot(robot):
-    if robot is None:
-        return Scara()
-    if not isinstance(robot, Scara):
-        raise ScaraValueError(f"robot must be a Scara or None, got {show(robot)} ({type(robot).__name__})")
-    return robot
 
 
 def _start(robot, x0, initial_error):
@@ -75,7 +69,7 @@ def _start(robot, x0, initial_error):
     return q0
 
 
-def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=1e-3, duration=30.0,
+def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=DT, duration=PATH_DURATION,
          initial_error=INITIAL_ERROR, check=True, robot=None):
     """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
 
@@ -97,7 +91,8 @@ def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=1e-3, du
     check : bool
         Refuse gains outside the discrete stability bound (``False`` runs anyway, e.g. to show
         divergence).
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's, ``Scara()``).
 
     Returns
     -------
@@ -105,14 +100,37 @@ def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=1e-3, du
         With ``t`` (N,), ``q`` (N, 4), ``x`` and ``x_d`` (N, 4).
     """
     gains = book_gains(method, K=K, K_P=K_P, K_D=K_D, damping=damping)
-    robot = _robot(robot)
+    robot = as_robot(robot)
     t, x, xd, xdd = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
     return run_clik(robot, t, x, xd, xdd, method=method, q0=q0, check=check, **gains)
 
 
-def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0,
-               initial_error=(0.0, 0.0, 0.0, 0.0), robot=None):
+def wrist_gain_bound(dt=DT):
+    """The largest wrist gain ``k_c`` of :func:`redundancy` that the step ``dt`` keeps stable: ``2 / dt``, 1/s.
+
+    With the position task the null space of ``J_P`` is the wrist axis (``theta4`` moves no point of
+    the arm), and the rows of ``J_P^+`` for ``theta4`` are zero, so the wrist obeys only the secondary
+    term: ``theta4' = -k_c (theta4 - theta4_pref)``. The loop integrates it with explicit Euler, so
+    ``theta4_{k+1} - theta4_pref = (1 - k_c dt) (theta4_k - theta4_pref)``: the error contracts if and only
+    if ``|1 - k_c dt| < 1``, i.e. ``0 < k_c dt < 2``, the same bound as the first-order task gain's
+    ``K dt < 2`` (:func:`scara.clik.stability`). Above ``1 / dt`` the wrist overshoots and alternates.
+
+    Parameters
+    ----------
+    dt : float
+        Step, s (> 0).
+
+    Returns
+    -------
+    float
+        ``2 / dt``, 1/s (exclusive).
+    """
+    return 2.0 / real_scalar(dt, "dt", positive=True, unit="s")
+
+
+def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=DT, duration=PATH_DURATION,
+               initial_error=(0.0, 0.0, 0.0, 0.0), robot=None, check=True):
     """Position-only CLIK (task ``[x, y, z]``, one redundant joint) with null-space objectives.
 
     ``qd = J_P^+ (pd_d + K e) + (I - J_P^+ J_P) qd_0`` with ``qd_0 = k_0 dw/dq - k_c (theta4 - theta4_pref) e_4``,
@@ -123,30 +141,44 @@ def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=1e-3, duration=30.0
     k_0 : float
         Manipulability-gradient gain (report section 5), 1/s per unit of ``w``.
     k_c : float
-        Gain pulling the wrist angle ``theta4`` to ``theta4_pref``, 1/s.
+        Gain pulling the wrist angle ``theta4`` to ``theta4_pref``, 1/s, ``>= 0`` and below
+        :func:`wrist_gain_bound` ``= 2 / dt`` (the wrist's error is multiplied by ``1 - k_c dt`` each step).
     theta4_pref : float
         Preferred wrist angle, rad.
     K : float, optional
         Task gain, 1/s (default the pseudoinverse's in :data:`BOOK_GAINS`).
     dt, duration, initial_error, robot
         As for :func:`clik` (``initial_error``'s angle entry is ignored: the angle is not a task).
+    check : bool
+        Refuse ``K`` and ``k_c`` outside their discrete stability bounds (``False`` runs anyway).
 
     Returns
     -------
     scara.clik.ClikResult
+
+    Raises
+    ------
+    ScaraValueError
+        For bad arguments, and with ``check`` for ``k_c >= 2 / dt``, before running.
     """
     K = book_gains("pseudoinverse", K=K)["K"]
-    robot = _robot(robot)
+    robot = as_robot(robot)
     k_c = real_scalar(k_c, "k_c", nonnegative=True, unit="1/s")
     theta4_pref = real_scalar(theta4_pref, "theta4_pref", unit="rad")
+    if flag(check, "check") and not k_c < wrist_gain_bound(dt):
+        raise ScaraValueError(
+            f"k_c = {k_c!r} 1/s is outside the discrete-time stability bound k_c dt < 2 (dt = {dt!r} s: "
+            f"k_c < {wrist_gain_bound(dt):g} 1/s); pass check=False to run anyway"
+        )
     t, x, xd, _ = reference(dt, duration)
     q0 = _start(robot, x[0], initial_error)
     kcv = np.array([0.0, 0.0, 0.0, k_c])
     q_pref = np.array([0.0, 0.0, 0.0, theta4_pref])
-    return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k_0=k_0, k_c=kcv, q_pref=q_pref)
+    return run_clik(robot, t, x, xd, method="pseudoinverse", q0=q0, task="xyz", K=K, k_0=k_0, k_c=kcv, q_pref=q_pref,
+                    check=check)
 
 
-def clik_verdict(method, K=None, K_P=None, K_D=None, dt=1e-3, duration=30.0, robot=None):
+def clik_verdict(method, K=None, K_P=None, K_D=None, dt=DT, duration=PATH_DURATION, robot=None):
     """The discrete-time stability verdict of a CLIK run along the report's path, before it runs.
 
     Parameters
@@ -158,7 +190,8 @@ def clik_verdict(method, K=None, K_P=None, K_D=None, dt=1e-3, duration=30.0, rob
         :data:`BOOK_GAINS`).
     dt, duration : float
         Step and length of the run, s.
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
+        The robot (default the book's); only the transpose's bound depends on it.
 
     Returns
     -------
@@ -167,15 +200,15 @@ def clik_verdict(method, K=None, K_P=None, K_D=None, dt=1e-3, duration=30.0, rob
         ``K^1/2 J J^T K^1/2`` (:func:`scara.clik.transpose_gain_eigenvalue`).
     """
     gains = book_gains(method, K=K, K_P=K_P, K_D=K_D)
-    Kv, KPv, KDv = (np.full(4, float(gains[g])) for g in ("K", "K_P", "K_D"))
+    Kv, KPv, KDv = (np.full(4, real_scalar(gains[g], g, positive=True)) for g in ("K", "K_P", "K_D"))
+    _, x, _, _ = reference(dt, duration)
     jjt = None
     if method == "transpose":
-        _, x, _, _ = reference(dt, duration)
-        jjt = transpose_gain_eigenvalue(robot or Scara(), x, Kv, 4)
+        jjt = transpose_gain_eigenvalue(as_robot(robot), x, Kv, 4)
     return stability(method, dt, Kv, KPv, KDv, jjt_max=jjt)
 
 
-def transpose_gain_bound(dt=1e-3, duration=30.0, robot=None):
+def transpose_gain_bound(dt=DT, duration=PATH_DURATION, robot=None):
     """The largest uniform transpose gain ``K`` with ``dt lambda_max(K^1/2 J J^T K^1/2) < 2`` on the path, 1/s.
 
     With the same gain on every coordinate the eigenvalue scales with ``K``, so the bound is
@@ -185,14 +218,15 @@ def transpose_gain_bound(dt=1e-3, duration=30.0, robot=None):
     ----------
     dt, duration : float
         Step and length of the path, s.
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
+        The robot (default the book's).
 
     Returns
     -------
     float
     """
     _, x, _, _ = reference(dt, duration)
-    return 2.0 / (dt * transpose_gain_eigenvalue(robot or Scara(), x, np.ones(4), 4))
+    return 2.0 / (dt * transpose_gain_eigenvalue(as_robot(robot), x, np.ones(4), 4))
 
 
 def run_or_partial(run, *args, **kwargs):
@@ -221,7 +255,7 @@ def run_or_partial(run, *args, **kwargs):
         return None, str(exc)
 
 
-def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0, dt=1e-3, height=0.5, robot=None):
+def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0, dt=DT, height=0.5, robot=None):
     """CLIK along a straight line that passes the base axis ``x = y = 0`` at a distance ``offset``.
 
     The line runs from ``(0.3, offset, height)`` to ``(-0.3, offset, height)`` in ``duration`` with a
@@ -243,7 +277,8 @@ def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0,
         Length of the line and step, s.
     height : float
         Height ``z`` of the line, m.
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
+        The robot (default the book's).
 
     Returns
     -------
@@ -255,10 +290,12 @@ def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0,
         When ``method`` needs ``J^-1`` at a configuration where it does not exist.
     """
     offset = real_scalar(offset, "offset", unit="m")
+    height = real_scalar(height, "height", unit="m")
+    steps = sample_count(dt, duration)
     duration = real_scalar(duration, "duration", positive=True, unit="s")
     gains = book_gains("dls", K=K, damping=damping)
-    robot = _robot(robot)
+    robot = as_robot(robot)
     traj = plan([PathPoint(0.0, (0.3, offset, height)), PathPoint(duration, (-0.3, offset, height))], [0])
-    t = np.arange(int(round(duration / dt)) + 1) * dt
+    t = np.arange(steps + 1) * dt
     s = traj.sample(t)
     return run_clik(robot, t, s.x, s.xd, s.xdd, method=method, **gains)

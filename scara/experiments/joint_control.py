@@ -7,12 +7,13 @@ Every gain is a keyword whose default (``None``) is the controller's ``Gains`` d
 
 import numpy as np
 
+from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import adaptive as _adaptive
 from ..control import computed_torque as _computed_torque
 from ..control import pd_gravity as _pd_gravity
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
-from ..params import ScaraParameters
+from ..robot import as_robot
 from ..sim import (
     Plant,
     chattering_power_fraction,
@@ -22,7 +23,7 @@ from ..sim import (
     torque_rms,
     torque_total_variation,
 )
-from ..validate import flag
+from ..validate import flag, int_index, real_array
 
 __all__ = [
     "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
@@ -35,17 +36,27 @@ SETTLE = 1.0
 """Time left out of the error statistics (the start-up transient), s."""
 
 
-def _plant(payload, friction):
+def _plant(payload, friction, robot):
     flag(friction, "friction")
-    return Plant(payload=payload, **(FRICTION if friction else {}))
+    return Plant(params=robot.params, payload=payload, **(FRICTION if friction else {}))
+
+
+def _model(model, robot):
+    """The controller's model: ``model`` if given, else the robot run (without the payload)."""
+    return robot.params if model is None else model
+
+
+def _reference(dt, duration, robot):
+    t, ref = joint_reference(dt, duration, robot=robot)
+    return np.arange(len(ref)) * dt, ref
 
 
 def _changes(**values):
     return {k: v for k, v in values.items() if v is not None}
 
 
-def robust_control(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=4.0, duration=30.0, dt=1e-3,
-                   friction=False, model=None):
+def robust_control(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=PAYLOAD, duration=PATH_DURATION,
+                   dt=DT, friction=False, model=None, robot=None):
     """The report's robust control (Fig. 11-12): diagonal model without payload, unit-vector term.
 
     Parameters
@@ -59,16 +70,20 @@ def robust_control(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=4
     friction : bool
         Add the joint friction :data:`FRICTION` to the plant.
     model : ScaraParameters, optional
-        The controller's model (default: the robot without payload).
+        The controller's model (default: ``robot`` without payload).
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's): the plant's robot, to which the ``payload`` is added, and
+        unless ``model`` is given the controller's model.
 
     Returns
     -------
     scara.sim.SimResult
     """
+    robot = as_robot(robot)
     gains = _robust.Gains(**_changes(epsilon=epsilon, rho=rho, K_P=K_P, K_D=K_D, P=P))
-    _, ref = joint_reference(dt, duration)
-    return simulate(_robust.controller(gains, model), _plant(payload, friction), dt=dt, duration=duration,
-                    reference=(np.arange(len(ref)) * dt, ref))
+    ctrl = _robust.controller(gains, _model(model, robot))
+    return simulate(ctrl, _plant(payload, friction, robot), dt=dt, duration=duration,
+                    reference=_reference(dt, duration, robot))
 
 
 def _adaptive_gains(K_pi, K_D, Lambda, parameters):
@@ -80,8 +95,8 @@ def _adaptive_gains(K_pi, K_D, Lambda, parameters):
     return _adaptive.Gains(**_changes(K_pi=K_pi), **changes)
 
 
-def adaptive_control(K_pi=None, K_D=None, Lambda=None, payload=4.0, duration=30.0, dt=1e-3, parameters="base",
-                     friction=False, model=None):
+def adaptive_control(K_pi=None, K_D=None, Lambda=None, payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
+                     parameters="base", friction=False, model=None, robot=None):
     """The report's adaptive control (Fig. 13-14): Slotine-Li, estimate started from the model without payload.
 
     Parameters
@@ -100,20 +115,23 @@ def adaptive_control(K_pi=None, K_D=None, Lambda=None, payload=4.0, duration=30.
     friction : bool
         Add :data:`FRICTION` to the plant.
     model : ScaraParameters, optional
+        The model the estimate starts from (default: ``robot`` without payload).
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's), as for :func:`robust_control`.
 
     Returns
     -------
     scara.sim.SimResult
         ``extras["pi_hat"]`` (N, n): the estimate over time.
     """
+    robot = as_robot(robot)
     gains = _adaptive_gains(K_pi, K_D, Lambda, parameters)
-    ctrl = _adaptive.controller(gains, model, parameters)
-    _, ref = joint_reference(dt, duration)
-    reference = (np.arange(len(ref)) * dt, ref)
-    return simulate(ctrl, _plant(payload, friction), dt=dt, duration=duration, reference=reference)
+    ctrl = _adaptive.controller(gains, _model(model, robot), parameters)
+    reference = _reference(dt, duration, robot)
+    return simulate(ctrl, _plant(payload, friction, robot), dt=dt, duration=duration, reference=reference)
 
 
-def tracking_error_norm(result):
+def tracking_error_norm(result, robot=None):
     """``||xi|| = ||[q_d - q; qd_d - qd]||`` of a run on the report's path, (N,) (mixed rad, m, rad/s, m/s).
 
     Parameters
@@ -122,8 +140,10 @@ def tracking_error_norm(result):
         A run that followed the report's joint path (:func:`scara.sim.joint_reference`) from ``t = 0``,
         e.g. of :func:`robust_control` or :func:`adaptive_control`; the reference is rebuilt at its
         ``result.dt`` (s) up to ``result.t[-1]`` (s) and compared with ``result.q``, ``result.qd``.
+    robot : Scara or ScaraParameters, optional
+        The robot the run was made with (default the book's): its inverse kinematics gives ``q_d``.
     """
-    _, ref = joint_reference(result.dt, float(result.t[-1]))
+    _, ref = joint_reference(result.dt, float(result.t[-1]), robot=as_robot(robot))
     n = len(result.t)
     return np.linalg.norm(np.hstack([ref[:n, 0:4] - result.q, ref[:n, 4:8] - result.qd]), axis=1)
 
@@ -139,7 +159,7 @@ def _summary(result, settle=SETTLE):
     }
 
 
-def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, dt=1e-3):
+def joint_space_comparison(payload=PAYLOAD, friction=(False, True), duration=PATH_DURATION, dt=DT, robot=None):
     """PD plus gravity, computed torque (exact model, payload included), robust and adaptive, side by side.
 
     PD plus gravity, robust and adaptive believe the model without payload; computed torque knows it.
@@ -153,6 +173,9 @@ def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, d
         Plants to run: without and/or with :data:`FRICTION`.
     duration, dt : float
         s.
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's): every controller's model (computed torque's with the
+        payload) and the plant's robot.
 
     Returns
     -------
@@ -162,18 +185,19 @@ def joint_space_comparison(payload=4.0, friction=(False, True), duration=30.0, d
         ``chattering`` (largest fraction of torque power above 50 Hz over the joints),
         ``total_variation`` (4,) per second.
     """
-    _, ref = joint_reference(dt, duration)
-    reference = (np.arange(len(ref)) * dt, ref)
-    truth = ScaraParameters().with_payload(payload)
+    robot = as_robot(robot)
+    reference = _reference(dt, duration, robot)
+    truth = _plant(payload, False, robot).true_params
+    model = robot.params
     controllers = {
-        "PD + gravity": _pd_gravity.controller(),
+        "PD + gravity": _pd_gravity.controller(model=model),
         "computed torque (exact)": _computed_torque.controller(model=truth),
-        "robust": _robust.controller(),
-        "adaptive": _adaptive.controller(_adaptive.Gains.payload_only()),
+        "robust": _robust.controller(model=model),
+        "adaptive": _adaptive.controller(_adaptive.Gains.payload_only(), model=model),
     }
     rows = []
     for fr in friction:
-        plant = _plant(payload, fr)
+        plant = _plant(payload, fr, robot)
         for name, ctrl in controllers.items():
             r = simulate(ctrl, plant, dt=dt, duration=duration, reference=reference)
             rows.append({"controller": name, "friction": bool(fr), **_summary(r)})
@@ -184,17 +208,19 @@ ROBUST_GAINS = ("epsilon", "rho", "K_P", "K_D", "P")
 """Keywords of :func:`robust_control` that are gains (the fields of :class:`scara.control.robust.Gains`)."""
 
 
-def _robust_rows(settings, payload, duration, dt, friction, model, gains, swept):
+def _robust_rows(settings, payload, duration, dt, friction, model, robot, gains, swept):
     unknown = sorted(set(gains) - set(ROBUST_GAINS) | set(gains) & {swept})
     if unknown:
         allowed = [g for g in ROBUST_GAINS if g != swept]
         raise ScaraValueError(f"unknown keyword {unknown[0]!r} for a sweep over {swept}: the gains are {allowed}")
     rows = []
-    plant = ScaraParameters().with_payload(payload)
+    robot = as_robot(robot)
+    plant = _plant(payload, False, robot).true_params
     for setting in settings:
         kw = {**_changes(**gains), **setting}
-        r = robust_control(payload=payload, duration=duration, dt=dt, friction=friction, model=model, **kw)
-        xi = tracking_error_norm(r)
+        r = robust_control(payload=payload, duration=duration, dt=dt, friction=friction, model=model, robot=robot,
+                           **kw)
+        xi = tracking_error_norm(r, robot)
         late = r.t >= SETTLE
         s = _summary(r)
         g = _robust.Gains(**kw)
@@ -202,22 +228,22 @@ def _robust_rows(settings, payload, duration, dt, friction, model, gains, swept)
             **{k: float(v) for k, v in setting.items()},
             "xi_rms": float(np.sqrt(np.mean(xi[late] ** 2))), "xi_max": float(xi[late].max()),
             "xi_max_all": float(xi.max()), "xi_bound": _robust.error_bound(g.epsilon, g),
-            "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, plant).max()),
+            "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, plant, model=_model(model, robot)).max()),
             "chattering": s["chattering"], "total_variation": float(np.sum(s["total_variation"])),
             "position_rms": s["position_rms"],
         })
     return rows
 
 
-def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duration=30.0, dt=1e-3, friction=False,
-                         model=None, **gains):
+def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
+                         friction=False, model=None, robot=None, **gains):
     """The boundary-layer trade-off: tracking error against chattering for several ``epsilon``.
 
     Parameters
     ----------
     epsilons : sequence of float
         Boundary-layer widths to run (units of ``z``), each > 0.
-    payload, duration, dt, friction, model
+    payload, duration, dt, friction, model, robot
         As for :func:`robust_control`.
     **gains
         Other robust gains (``rho``, ``K_P``, ``K_D``, ``P``); any other keyword is refused.
@@ -230,11 +256,13 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=4.0, duratio
         of the run), ``chattering`` (largest fraction of torque power above 50 Hz), ``total_variation`` (sum
         over joints, per second), ``position_rms`` (m).
     """
-    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, friction, model, gains, "epsilon")
+    epsilons = real_array(epsilons, "epsilons", shape=(None,), positive=True)
+    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, friction, model, robot, gains,
+                        "epsilon")
 
 
-def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duration=30.0, dt=1e-3, friction=False,
-                     model=None, **gains):
+def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
+                     friction=False, model=None, robot=None, **gains):
     """The same rows as :func:`robust_epsilon_sweep`, over ``rho`` (key ``rho``): which rho works.
 
     Parameters
@@ -250,16 +278,19 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=4.0, duratio
         Add the joint friction :data:`FRICTION` to the plant.
     model : ScaraParameters, optional
         The controller's model (default: the robot without payload).
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's), as for :func:`robust_control`.
     **gains
         Other robust gains forwarded to :func:`robust_control`: ``epsilon`` (units of ``z``), ``K_P``
         (1/s^2), ``K_D`` (1/s), ``P``; omitted or ``None``, the default of
         :class:`scara.control.robust.Gains`. Any other keyword is refused.
     """
-    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, gains, "rho")
+    rhos = real_array(rhos, "rhos", shape=(None,), positive=True)
+    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, robot, gains, "rho")
 
 
-def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30.0, dt=1e-3, parameters="base",
-                           **gains):
+def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=PATH_DURATION, dt=DT,
+                           parameters="base", robot=None, **gains):
     """Final estimate of the payload-carrying parameter against its true value, per payload.
 
     Parameters
@@ -274,6 +305,8 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
     parameters : {"base", "full"}
         The 8 base parameters (the estimate compared is the vertical-stage mass, kg) or the report's 20
         (``m_l4``, kg); :data:`scara.control.adaptive.PAYLOAD_INDEX`. Default ``"base"``.
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's), as for :func:`adaptive_control`.
     **gains
         Other keywords forwarded to :func:`adaptive_control`: the gains ``K_D`` (N m s/rad, N s/m for
         joint 3) and ``Lambda`` (1/s), omitted or ``None`` for the default of
@@ -284,11 +317,15 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
     list of dict
         ``payload``, ``estimate`` (final), ``truth``, ``relative_error``, ``position_rms`` (m, after :data:`SETTLE`).
     """
+    _adaptive.initial_estimate(None, parameters)  # checks ``parameters``
+    payloads = real_array(payloads, "payloads", shape=(None,), nonnegative=True, unit="kg")
     i = _adaptive.PAYLOAD_INDEX[parameters]
+    robot = as_robot(robot)
     rows = []
     for m in payloads:
-        r = adaptive_control(K_pi=K_pi, payload=m, duration=duration, dt=dt, parameters=parameters, **gains)
-        truth = _adaptive.initial_estimate(ScaraParameters().with_payload(m), parameters)[i]
+        r = adaptive_control(K_pi=K_pi, payload=m, duration=duration, dt=dt, parameters=parameters, robot=robot,
+                             **gains)
+        truth = _adaptive.initial_estimate(_plant(m, False, robot).true_params, parameters)[i]
         est = float(r.extras["pi_hat"][-1, i])
         rows.append({
             "payload": float(m), "estimate": est, "truth": float(truth), "relative_error": abs(est - truth) / truth,
@@ -297,8 +334,8 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=30
     return rows
 
 
-def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duration=10.0, dt=1e-3, steps=12, K_D=None,
-                              Lambda=None):
+def adaptation_gain_bisection(K_pi=None, parameters="base", payload=PAYLOAD, duration=10.0, dt=DT, steps=12,
+                              K_D=None, Lambda=None, robot=None):
     """Largest stable adaptation found by simulation: bisect the factor ``c`` (``K_pi -> K_pi / c``).
 
     A run counts as stable when it finishes without :class:`SimulationDiverged`. The bracket starts from the
@@ -321,23 +358,27 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=4.0, duratio
     K_D, Lambda : float or 4 floats, optional
         The gains ``K_D`` (N m s/rad, N s/m for joint 3) and ``Lambda`` (1/s), kept fixed while ``K_pi``
         is scaled; ``None``, the default of :class:`scara.control.adaptive.Gains`.
+    robot : Scara or ScaraParameters, optional
+        The robot run (default the book's), as for :func:`adaptive_control`.
 
     Returns
     -------
     dict
         ``c_sim`` (largest stable factor found), ``c_unstable`` (smallest unstable one), ``c_lin``.
     """
+    steps = int_index(steps, "steps", low=0)
+    robot = as_robot(robot)
     g = _adaptive_gains(K_pi, K_D, Lambda, parameters)
-    _, ref = joint_reference(dt, duration)
-    c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=ScaraParameters().with_payload(payload),
-                                            parameters=parameters)
+    _, ref = _reference(dt, duration, robot)
+    c_lin = _adaptive.adaptation_gain_limit(ref, dt, g, plant=_plant(payload, False, robot).true_params,
+                                            model=robot.params, parameters=parameters)
     base = np.asarray(g.K_pi, dtype=float)
 
     def stable(c):
         k = base / c
         try:
             adaptive_control(K_pi=float(k) if k.ndim == 0 else tuple(k), K_D=g.K_D, Lambda=g.Lambda, payload=payload,
-                             duration=duration, dt=dt, parameters=parameters)
+                             duration=duration, dt=dt, parameters=parameters, robot=robot)
         except SimulationDiverged:
             return False
         return True

@@ -41,10 +41,10 @@ from ..potentials import (
     run_kinematic,
     stationary_point,
 )
-from ..robot import Scara
+from ..robot import Scara, as_robot
 from ..sim import SUBSTEPS, SimResult, simulate
 from ..sim.fields import field_plant
-from ..validate import int_index, real_scalar
+from ..validate import flag, int_index, real_array, real_scalar
 
 __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
@@ -140,9 +140,10 @@ def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
     if not isinstance(goal, Goal):
         kw = {}
         if goal_spread is not None:
-            kw["spread"] = goal_spread
+            kw["spread"] = real_scalar(goal_spread, "goal_spread", positive=True, unit="m")
         if goal_height is not None:
-            kw["height"] = goal_height
+            kw["height"] = real_scalar(goal_height, "goal_height", positive=True, unit="J")
+        goal = real_array(goal, "goal", shape=(2,))
         goal = Goal(goal, **kw)
     if obstacles is None:
         obstacles = ()
@@ -217,7 +218,7 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
         The trap-detection rule (default ``LocalMinimumRule()``).
     payload : float
         Mass at the end-effector, kg (the compensation then uses the model with the payload).
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
         Default ``Scara()``.
 
     Returns
@@ -237,16 +238,12 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     SimulationDiverged
         If the run diverges (with the partial result).
     """
-    robot = Scara() if robot is None else robot
-    if not isinstance(robot, Scara):
-        raise ScaraValueError(f"robot must be a scara.Scara, got {robot!r}")
+    robot = as_robot(robot)
     fld = make_field(goal, obstacles, goal_spread, goal_height)
     check_reachable(fld.goal.position, robot.reach, "goal")
     if gravity not in ("compensated", "felt"):
         raise ScaraValueError(f"gravity must be 'compensated' or 'felt', got {gravity!r}")
-    tolerance = float(tolerance)
-    if not (math.isfinite(tolerance) and tolerance > 0):
-        raise ScaraValueError(f"tolerance must be a positive distance in m, got {tolerance!r}")
+    tolerance = real_scalar(tolerance, "tolerance", positive=True, unit="m")
     rule = LocalMinimumRule() if local_minimum is None else local_minimum
     if not isinstance(rule, LocalMinimumRule):
         raise ScaraValueError(f"local_minimum must be a LocalMinimumRule, got {rule!r}")
@@ -412,14 +409,14 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     switch : float
         ``w0``, m^2: with ``"dls"``, damp only where the manipulability ``a1 a2 |sin theta2|`` is below
         ``w0``; 0 (default) damps everywhere.
-    robot : Scara, optional
+    robot : Scara or ScaraParameters, optional
         Geometry of the arm, its reach and parameters. Default ``Scara()``.
 
     Returns
     -------
     scara.potentials.KinematicResult
     """
-    robot = Scara() if robot is None else robot
+    robot = as_robot(robot)
     fld = make_field(goal, obstacles, goal_spread, goal_height)
     check_reachable(fld.goal.position, robot.reach, "goal")
     q = _start(robot, start, elbow, q0)
@@ -471,7 +468,7 @@ class Chase:
     start, elbow, q0 : as in :func:`potential_field`.
     dt : float
         Step, s.
-    robot : scara.Scara, optional
+    robot : Scara or ScaraParameters, optional
         The robot chasing (default ``Scara()``); its link lengths set the reach ``(|a1 - a2|, a1 + a2)``.
 
     Attributes
@@ -497,10 +494,13 @@ class Chase:
                  robot=None):
         if model not in CHASE_MODELS:
             raise ScaraValueError(f"model must be one of {CHASE_MODELS}, got {model!r}")
-        self.robot = Scara() if robot is None else robot
-        self.model, self.damping, self.dls, self.mass, self.switch = model, damping, bool(dls), mass, switch
+        self.robot = as_robot(robot)
+        damping = real_scalar(damping, "damping", nonnegative=True, unit="N s/m")
+        mass = real_scalar(mass, "mass", positive=True, unit="kg")
+        switch = real_scalar(switch, "switch", nonnegative=True, unit="m^2")
+        self.model, self.damping, self.dls, self.mass, self.switch = model, damping, flag(dls, "dls"), mass, switch
         self.obstacles, self.goal_spread, self.goal_height = obstacles, goal_spread, goal_height
-        self.dt = float(dt)
+        self.dt = real_scalar(dt, "dt", positive=True, unit="s")
         self.q = _start(self.robot, start, elbow, q0)
         self.field = self._field(goal)
         self.qd = np.zeros(4)
@@ -513,12 +513,7 @@ class Chase:
         ``r_min + CHASE_MARGIN <= r <= r_max - CHASE_MARGIN``; a goal on the base axis (``r = 0``) goes
         out along the last goal's direction (the first one along the end-effector's, or ``x`` if that is
         on the axis too), so that the goal stays put while the robot moves."""
-        try:
-            x, y = (float(v) for v in goal)
-        except (TypeError, ValueError):
-            raise ScaraValueError(f"goal must be a point (x, y) in m, got {goal!r}") from None
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ScaraValueError(f"goal must be finite, got {goal!r}")
+        x, y = real_array(goal, "goal", shape=(2,)).tolist()
         r_min, r_max = self.robot.reach
         lo, hi = r_min + CHASE_MARGIN, r_max - CHASE_MARGIN
         r = math.hypot(x, y)

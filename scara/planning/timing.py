@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ScaraValueError
+from ..validate import real_scalar
 
 __all__ = ["Trapezoid"]
 
@@ -52,9 +53,7 @@ class Trapezoid:
 
     def __post_init__(self):
         for name in ("start", "duration", "accel", "decel"):
-            value = getattr(self, name)
-            if not np.isfinite(value):
-                raise ScaraValueError(f"{name} must be finite, got {value!r}")
+            object.__setattr__(self, name, real_scalar(getattr(self, name), name))
         if self.duration <= 0:
             raise ScaraValueError(f"duration must be positive, got {self.duration!r}")
         for name in ("accel", "decel"):

@@ -24,7 +24,6 @@ The default plane (:class:`Plane`) is horizontal, 1 cm below the start of the re
 it again as it climbs to 0.647 m (8.5-17.5 s, up to 13.7 cm deep) and touches it at the end.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +31,7 @@ from numba import njit
 
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
+from ..validate import real_array, real_scalar
 from .environment import ENV_SIG
 
 __all__ = ["Plane", "plane_environment", "plane_force", "PLANE_PARAMS", "point_spring"]
@@ -83,13 +83,7 @@ def point_spring(t, q, qd, x, xd, params, h):
 
 
 def _vec3(name, value):
-    try:
-        a = np.array(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be 3 numbers, got {value!r}") from None
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ScaraValueError(f"{name} must be 3 finite numbers, got {value!r}")
-    return a
+    return np.array(real_array(value, name, shape=(3,)))
 
 
 @dataclass(frozen=True)
@@ -129,13 +123,7 @@ class Plane:
             raise ScaraValueError(f"normal must be a non-zero vector, got {self.normal!r}")
         n = n / norm
         for name in ("stiffness", "damping"):
-            try:
-                v = float(getattr(self, name))
-            except (TypeError, ValueError):
-                raise ScaraValueError(f"{name} must be a number, got {getattr(self, name)!r}") from None
-            if not math.isfinite(v):
-                raise ScaraValueError(f"{name} must be finite, got {v!r}")
-            object.__setattr__(self, name, v)
+            object.__setattr__(self, name, real_scalar(getattr(self, name), name))
         if not self.stiffness > 0:
             raise ScaraValueError(f"stiffness must be > 0 N/m (a plane that pushes back), got {self.stiffness!r}")
         if self.damping < 0:

@@ -33,6 +33,7 @@ from .. import _numba_cache  # chooses where numba caches (before anything compi
 from .. import compiled as _c
 from ..control.law import LAW_SIG, REF_Q, REF_QD, REF_SIZE, REF_X, WRENCH_SIZE, Controller
 from ..errors import ScaraValueError, SimulationDiverged
+from ..validate import sample_count
 from .environment import ENV_SIG, accepts_signature
 from .plant import Plant
 from .reference import joint_reference
@@ -274,6 +275,7 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     ScaraValueError
         For invalid arguments, before running.
     """
+    sample_count(dt, duration)
     gains, model, state, work = _check_controller(controller)
     if plant is None:
         plant = Plant()

@@ -18,6 +18,7 @@ from numba import njit
 from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..potentials import Field, field_gradient
+from ..validate import real_scalar
 from .environment import ENV_SIG
 from .plant import Plant
 
@@ -45,12 +46,7 @@ def environment_params(fld, damping=0.0):
     """
     if not isinstance(fld, Field):
         raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
-    try:
-        D = float(damping)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"damping must be a number in N s/m, got {damping!r}") from None
-    if not (np.isfinite(D) and D >= 0):
-        raise ScaraValueError(f"damping must be finite and >= 0 N s/m, got {damping!r}")
+    D = real_scalar(damping, "damping", nonnegative=True, unit="N s/m")
     return np.concatenate([[D], fld.as_array()])
 
 

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import ScaraValueError
 from ..params import ScaraParameters
+from ..validate import real_array, real_scalar
 from .environment import ENV_SIG, accepts_signature, no_environment
 
 __all__ = ["Plant", "COULOMB_SPEED"]
@@ -34,10 +35,7 @@ COULOMB_SPEED = 0.05
 def _per_joint(name, value, default, allow_inf=False):
     if value is None:
         value = default
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"{name} must be a number or 4 numbers (one per joint), got {value!r}") from None
+    a = real_array(value, name, allow_inf=allow_inf)
     if a.ndim == 0:
         a = np.full(4, float(a))
     if a.shape != (4,):
@@ -97,21 +95,10 @@ class Plant:
     def __post_init__(self):
         if not isinstance(self.params, ScaraParameters):
             raise ScaraValueError(f"params must be a ScaraParameters, got {type(self.params).__name__}")
-        try:
-            payload = float(self.payload)
-        except (TypeError, ValueError):
-            raise ScaraValueError(f"payload must be a mass in kg, got {self.payload!r}") from None
-        if not (math.isfinite(payload) and payload >= 0):
-            raise ScaraValueError(f"payload must be finite and >= 0 kg, got {self.payload!r}")
-        object.__setattr__(self, "payload", payload)
+        object.__setattr__(self, "payload", real_scalar(self.payload, "payload", nonnegative=True, unit="kg"))
         object.__setattr__(self, "viscous", _per_joint("viscous", self.viscous, 0.0))
         object.__setattr__(self, "coulomb", _per_joint("coulomb", self.coulomb, 0.0))
-        try:
-            v_eps = float(self.coulomb_speed)
-        except (TypeError, ValueError):
-            raise ScaraValueError(f"coulomb_speed must be a speed in rad/s, got {self.coulomb_speed!r}") from None
-        if not (math.isfinite(v_eps) and v_eps > 0):
-            raise ScaraValueError(f"coulomb_speed must be finite and > 0 rad/s, got {self.coulomb_speed!r}")
+        v_eps = real_scalar(self.coulomb_speed, "coulomb_speed", positive=True, unit="rad/s")
         object.__setattr__(self, "coulomb_speed", v_eps)
         limit = None if self.torque_limit is None else _per_joint("torque_limit", self.torque_limit, None, True)
         object.__setattr__(self, "torque_limit", limit)

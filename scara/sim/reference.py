@@ -20,7 +20,7 @@ import numpy as np
 
 from ..control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_XDD
 from ..errors import ScaraValueError, SingularJacobianError
-from ..robot import Scara
+from ..robot import Scara, as_robot
 from ..trajectory import report_trajectory
 from ..validate import real_scalar
 
@@ -89,16 +89,16 @@ def reference_rows(robot, t, x, xd, xdd, elbow=1):
 
 
 @lru_cache(maxsize=8)
-def _report_reference(dt, n, elbow):
+def _report_reference(dt, n, elbow, params):
     t = np.arange(n) * dt
     s = report_trajectory().sample(t)
-    ref = reference_rows(Scara(), t, s.x, s.xd, s.xdd, elbow)
+    ref = reference_rows(Scara(params), t, s.x, s.xd, s.xdd, elbow)
     t.setflags(write=False)
     ref.setflags(write=False)
     return t, ref
 
 
-def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
+def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1, robot=None):
     """The reference sampled every ``dt`` from 0 to ``duration``: times and rows ``(t, ref)``.
 
     Parameters
@@ -111,6 +111,8 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
         A planned trajectory; default the report's (:func:`scara.trajectory.report_trajectory`).
     elbow : {1, -1}
         Arm configuration of the inverse kinematics.
+    robot : Scara or ScaraParameters, optional
+        The robot whose inverse kinematics gives ``q_d`` (default the book's, ``Scara()``).
 
     Returns
     -------
@@ -128,12 +130,13 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
     """
     if elbow not in (1, -1):
         raise ScaraValueError(f"elbow must be 1 or -1, got {elbow!r}")
+    robot = as_robot(robot)
     if trajectory is None:
         dt, duration, n = _check(dt, duration, 30.0)
-        return _report_reference(dt, n, elbow)
+        return _report_reference(dt, n, elbow, robot.params)
     if not hasattr(trajectory, "sample") or not hasattr(trajectory, "duration"):
         raise ScaraValueError(f"trajectory must be a scara.planning.Trajectory, got {type(trajectory).__name__}")
     dt, duration, n = _check(dt, duration, float(trajectory.duration) - float(trajectory.start))
     t = np.arange(n) * dt
     s = trajectory.sample(t + float(trajectory.start))
-    return t, reference_rows(Scara(), t, s.x, s.xd, s.xdd, elbow)
+    return t, reference_rows(robot, t, s.x, s.xd, s.xdd, elbow)

@@ -14,6 +14,7 @@ the time plots from :mod:`scara.viz.timeseries`.
 
 import numpy as np
 
+from ..constants import PAYLOAD
 from . import style
 from . import timeseries as vts
 from .blitting import steady_limits
@@ -252,7 +253,8 @@ def _truth(payload):
     return float(initial_estimate(ScaraParameters().with_payload(payload))[_stage_index()])
 
 
-def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=4.0, duration=3.0, dpi=None):
+def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=PAYLOAD, duration=3.0,
+                        dpi=None):
     """Static slider over the stage-mass entry of ``K_pi`` (the others frozen): estimate and height error.
 
     Parameters

@@ -6,6 +6,7 @@ test should check. The impedance's figures are in :mod:`scara.viz.impedance`, th
 :mod:`scara.viz.drag`.
 """
 
+from ..constants import F_D
 from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider
@@ -18,7 +19,7 @@ def _fz(result):
     return result.extras["f_e"][:, 2]
 
 
-def plot_force_tracking(results, labels=None, f_d=40.0, tlim=None, predictions=None, figsize=None):
+def plot_force_tracking(results, labels=None, f_d=F_D[2], tlim=None, predictions=None, figsize=None):
     """Force along ``z0`` against its reference (report Figs. 16-18).
 
     Parameters
@@ -111,7 +112,7 @@ def force_live(duration=3.0):
 
     def draw(fig, res):
         ax = fig.subplots()
-        ax.axhline(40.0, color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="$f_d$")
+        ax.axhline(F_D[2], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="$f_d$")
         (line,) = ax.plot(*res[0], color=style.CONTROLLER_COLORS["force"], label="simulation")
         (pred,) = ax.plot(*res[1], "--", color=style.REFERENCE_COLOR, lw=0.9, label="linear model (no payload)")
         ax.set(xlabel="t [s]", ylabel=r"$f_{e,z}$ [N]")

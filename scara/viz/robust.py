@@ -12,6 +12,7 @@ the shared time plots (path, error norm against a bound) from :mod:`scara.viz.ti
 
 import numpy as np
 
+from ..constants import PAYLOAD
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
@@ -369,7 +370,7 @@ def robust_live(duration=30.0):
                                      **kw),
         "K_D": widgets.FloatLogSlider(float(g.K_D[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]",
                                      **kw),
-        "payload": widgets.FloatSlider(4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
+        "payload": widgets.FloatSlider(PAYLOAD, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
     }
 
     def compute(epsilon, rho, K_P, K_D, payload):
