@@ -100,3 +100,62 @@ def test_bisection_refuses_unknown_keywords():
 def test_friction_must_be_a_bool(value):
     with pytest.raises(ScaraValueError, match="friction"):
         ex.robust_control(friction=value, **SHORT)
+
+
+# --- the issue's examples: each one got through before, each now gets our error naming the argument ----------
+def _examples():
+    from scara import ScaraParameters
+    from scara.control import force
+    from scara.experiments.interaction import hold_reference
+    from scara.planning.timing import Trapezoid
+    from scara.sim import Plant, simulate
+
+    hold = (0.5, 0.2, 0.5, 0.0)
+    return [
+        ("Plant(payload=True)", "payload", lambda: Plant(payload=True)),
+        ("Plant(payload='4')", "payload", lambda: Plant(payload="4")),
+        ("force_control(check='no')", "check", lambda: ex.force_control(check="no", **SHORT)),
+        ("simulate(dt=0.7, duration=1.0)", "duration",
+         lambda: simulate(pd_gravity.controller(), dt=0.7, duration=1.0)),
+        ("clik(dt=0.6, duration=1.0)", "duration", lambda: ex.clik(dt=0.6, duration=1.0)),
+        ("hold_reference(x, dt=0)", "dt", lambda: hold_reference(hold, dt=0)),
+        ("impedance_control(reference='path')", "reference", lambda: ex.impedance_control(reference="path")),
+        ("Trapezoid(0.0, 'a', 0.25, 0.25)", "duration", lambda: Trapezoid(0.0, "a", 0.25, 0.25)),
+        ("ScaraParameters().with_payload(-1.0)", "payload", lambda: ScaraParameters().with_payload(-1.0)),
+        ("redundancy(k_c=1e6)", "k_c", lambda: ex.redundancy(k_c=1e6)),
+        ("impedance.Gains(M_d=0)", "M_d", lambda: impedance.Gains(M_d=0)),
+        ("force.PositionLoopGains(k_F=-1)", "k_F", lambda: force.PositionLoopGains(k_F=-1)),
+    ]
+
+
+@pytest.mark.parametrize("case", range(12), ids=[c[0] for c in _examples()])
+def test_the_issue_examples_get_our_error_naming_the_argument(case):
+    _, name, call = _examples()[case]
+    with pytest.raises(ScaraValueError) as info:
+        call()
+    assert str(info.value).startswith(name) or f"{name} " in str(info.value) or f".{name}" in str(info.value)
+
+
+def test_a_whole_number_of_samples_runs_to_its_end():
+    """The duration check refuses only what cannot be run: 0.01 s at 2 ms steps ends at 0.01 s, 1.0 s at 10 ms too."""
+    from scara.sim import simulate
+
+    r = simulate(pd_gravity.controller(), dt=2e-3, duration=0.01)
+    assert r.t[-1] == pytest.approx(0.01, rel=1e-12) and len(r.t) == 6
+    assert len(ex.clik(dt=0.01, duration=1.0).t) == 101
+
+
+@pytest.mark.parametrize("dt", [1e-3, 4e-3])
+def test_the_wrist_gain_bound_holds_just_inside_and_fails_just_outside(dt):
+    """theta4 - pref is multiplied by 1 - k_c dt each step: |.| < 1 just below 2 / dt, > 1 just above."""
+    bound = ex.wrist_gain_bound(dt)
+    assert bound == pytest.approx(2.0 / dt, rel=1e-15)
+    inside = ex.redundancy(k_c=0.99 * bound, theta4_pref=0.5, dt=dt, duration=200 * dt)
+    err = inside.q[:, 3] - 0.5
+    assert err[1:] == pytest.approx(err[:-1] * (1 - 0.99 * bound * dt), rel=1e-9, abs=1e-13)
+    assert abs(err[-1]) < abs(err[0]) * 0.99**199
+    with pytest.raises(ScaraValueError, match="k_c"):
+        ex.redundancy(k_c=1.01 * bound, dt=dt, duration=200 * dt)
+    outside = ex.redundancy(k_c=1.01 * bound, theta4_pref=0.5, dt=dt, duration=200 * dt, check=False)
+    err = outside.q[:, 3] - 0.5
+    assert abs(err[-1]) > abs(err[0]) * 1.01**199 * 0.999  # grows by |1 - k_c dt| = 1.02 a step

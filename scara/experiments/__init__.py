@@ -26,6 +26,7 @@ from .inverse_kinematics import (
     reference,
     run_or_partial,
     transpose_gain_bound,
+    wrist_gain_bound,
 )
 from .joint_control import (
     FRICTION,
@@ -43,7 +44,7 @@ from .warmup import warm_up
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "clik_verdict", "reference", "redundancy", "run_or_partial",
-    "line_past_axis", "transpose_gain_bound", "warm_up",
+    "line_past_axis", "transpose_gain_bound", "wrist_gain_bound", "warm_up",
     "FRICTION", "robust_control", "robust_epsilon_sweep", "robust_rho_sweep",
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
     "tracking_error_norm", "potential_field", "potential_kinematic", "Chase",
