@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import DT
 from ..control import gravity_compensation
 from ..errors import ScaraValueError, SimulationDiverged
 from ..potentials import (
@@ -181,7 +182,7 @@ def _derived(robot, fld, q, qd, x):
 
 
 def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], damping=DAMPING, goal_spread=None,
-                    goal_height=None, start=START, elbow=1, q0=None, qd0=None, duration=20.0, dt=1e-3,
+                    goal_height=None, start=START, elbow=1, q0=None, qd0=None, duration=20.0, dt=DT,
                     substeps=SUBSTEPS, gravity="compensated", stop=True, tolerance=GOAL_TOLERANCE,
                     local_minimum=None, payload=0.0, robot=None):
     """The robot in a potential field: gravity compensated, pushed by ``-grad U - D pd`` through ``J^T``.
@@ -367,7 +368,7 @@ def obstacle_clearance(result):
 
 
 def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], method="dls", order=1,
-                        goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, duration=10.0, dt=1e-3,
+                        goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, duration=10.0, dt=DT,
                         gain=KINEMATIC_GAIN, mass=1.0, damping=0.0, dls_damping=DLS_DAMPING, switch=0.0,
                         robot=None):
     """The kinematic variant: joints moved by ``J^#`` of the field's velocity (or acceleration) command.
@@ -490,7 +491,7 @@ class Chase:
     """
 
     def __init__(self, goal=(0.3, 0.6), obstacles=(), model="kinematic", damping=0.0, dls=True, mass=CHASE_MASS,
-                 switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, dt=1e-3,
+                 switch=CHASE_SWITCH, goal_spread=None, goal_height=None, start=START, elbow=1, q0=None, dt=DT,
                  robot=None):
         if model not in CHASE_MODELS:
             raise ScaraValueError(f"model must be one of {CHASE_MODELS}, got {model!r}")

@@ -18,6 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..constants import DT, PATH_DURATION
 from ..control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_XDD
 from ..errors import ScaraValueError, SingularJacobianError
 from ..robot import Scara, as_robot
@@ -98,7 +99,7 @@ def _report_reference(dt, n, elbow, params):
     return t, ref
 
 
-def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1, robot=None):
+def joint_reference(dt=DT, duration=PATH_DURATION, trajectory=None, elbow=1, robot=None):
     """The reference sampled every ``dt`` from 0 to ``duration``: times and rows ``(t, ref)``.
 
     Parameters
@@ -132,7 +133,7 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1, robot=None
         raise ScaraValueError(f"elbow must be 1 or -1, got {elbow!r}")
     robot = as_robot(robot)
     if trajectory is None:
-        dt, duration, n = _check(dt, duration, 30.0)
+        dt, duration, n = _check(dt, duration, PATH_DURATION)
         return _report_reference(dt, n, elbow, robot.params)
     if not hasattr(trajectory, "sample") or not hasattr(trajectory, "duration"):
         raise ScaraValueError(f"trajectory must be a scara.planning.Trajectory, got {type(trajectory).__name__}")

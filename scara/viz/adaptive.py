@@ -14,7 +14,7 @@ the time plots from :mod:`scara.viz.timeseries`.
 
 import numpy as np
 
-from ..constants import PAYLOAD
+from ..constants import PATH_DURATION, PAYLOAD
 from . import style
 from . import timeseries as vts
 from .blitting import steady_limits
@@ -339,7 +339,7 @@ class _Run:
         self.t, self.e, self.extras, self.payload_truth = result.t, result.e, result.extras, truth
 
 
-def adaptive_live(duration=30.0):
+def adaptive_live(duration=PATH_DURATION):
     """Live adaptive control (needs a kernel): ``K_pi`` of the stage mass and the others, ``K_D``, ``Lambda``, payload.
 
     ``K_D`` is a factor on the book's default (per joint, :class:`scara.control.adaptive.Gains`); the other

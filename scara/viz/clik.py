@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import experiments
 from ..clik import METHODS, damping_ratio, error_responses
+from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError
 from . import style
 from .blitting import steady_limits
@@ -127,7 +128,7 @@ def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
     return fig
 
 
-def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=1e-3, figsize=None):
+def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=DT, figsize=None):
     """Responses of python-control error models to an initial error ``e0`` (no input).
 
     Parameters
@@ -270,7 +271,7 @@ def _second_order_gains(zeta, omega_n):
     return omega_n**2, 2.0 * zeta * omega_n
 
 
-def clik_live(duration=30.0):
+def clik_live(duration=PATH_DURATION):
     """Live CLIK tuning (needs a kernel): method, gains and step.
 
     Controls: the method; ``K`` (first-order methods only); ``zeta`` and ``omega_n`` (second order
@@ -325,7 +326,7 @@ def clik_live(duration=30.0):
 
 
 # ----------------------------------------------------------------------------- static sliders
-def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), dt=1e-3, duration=5.0, dpi=None):
+def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), dt=DT, duration=5.0, dpi=None):
     """A precomputed slider over the transpose gain, up to and beyond its bound; works on a static page.
 
     Parameters
@@ -371,7 +372,7 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
     return static_slider(values, draw, description="transpose K [1/s]", fmt="{:.0f}", dpi=dpi)
 
 
-def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=1e-3, tmax=0.6, dpi=None):
+def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=DT, tmax=0.6, dpi=None):
     """A precomputed slider over the second order's damping ratio; works on a static page.
 
     Parameters

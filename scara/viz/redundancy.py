@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.ticker import FormatStrFormatter
 
 from .. import experiments
+from ..constants import PATH_DURATION
 from . import style
 from .blitting import steady_limits
 from .timeseries import as_list, legend_above, result_labels
@@ -132,7 +133,7 @@ def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
     return fig
 
 
-def redundancy_live(k_0=5.0, k_c=1.0, theta4_pref=0.5, duration=30.0):
+def redundancy_live(k_0=5.0, k_c=1.0, theta4_pref=0.5, duration=PATH_DURATION):
     """Live null-space tuning (needs a kernel): the wrist gain ``k_c`` and ``theta4_pref``.
 
     The manipulability gain ``k_0`` is not a control: with the position task the null space of ``J_P``

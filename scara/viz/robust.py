@@ -12,7 +12,7 @@ the shared time plots (path, error norm against a bound) from :mod:`scara.viz.ti
 
 import numpy as np
 
-from ..constants import PAYLOAD
+from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
@@ -258,7 +258,7 @@ def _run_summary(r):
     return float(np.sqrt(np.mean(pos**2))), tv
 
 
-def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,
+def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=DT, joint=0,
                    dpi=None):
     """A precomputed slider over ``epsilon``: error and torque of each run; works on a static page.
 
@@ -338,7 +338,7 @@ def _update_live(arts, r):
     steady_limits(a2, float(tau.min()), float(tau.max()))
 
 
-def robust_live(duration=30.0):
+def robust_live(duration=PATH_DURATION):
     """Live robust control (needs a kernel): ``epsilon``, ``rho``, ``K_P``, ``K_D`` and the payload.
 
     Each change re-runs :func:`scara.experiments.joint_control.robust_control` on the report's path; the
