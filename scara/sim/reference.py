@@ -23,7 +23,7 @@ from ..control.law import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_X
 from ..errors import ScaraValueError, SingularJacobianError
 from ..robot import Scara, as_robot
 from ..trajectory import report_trajectory
-from ..validate import real_scalar
+from ..validate import real_scalar, sample_count
 
 __all__ = ["joint_reference", "MAX_SAMPLES"]
 
@@ -34,6 +34,7 @@ MAX_SAMPLES = 3_000_000
 def _check(dt, duration, total):
     dt = real_scalar(dt, "dt", positive=True, unit="s")
     duration = real_scalar(duration, "duration", positive=True, unit="s")
+    sample_count(dt, duration)  # a whole number of samples, or refused
     if duration > total + 1e-12:
         raise ScaraValueError(f"duration must be in (0, {total:g}] s (the trajectory's length), got {duration!r}")
     n = int(round(duration / dt)) + 1
