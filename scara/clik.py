@@ -17,8 +17,8 @@ null-space term vanishes); the redundant task uses the first-order pseudoinverse
 
 integrated by explicit Euler, ``q_{k+1} = q_k + dt qd_k`` (and ``qd_{k+1} = qd_k + dt qdd_k``).
 The secondary velocity is the gradient of an objective,
-``qd_0 = k0 dw/dq - kc * (q - q_pref)`` with ``w = sqrt(det(J_P J_P^T))`` the manipulability of the
-positional Jacobian (finite differences) and ``kc`` per-joint weights pulling towards ``q_pref``.
+``qd_0 = k_0 dw/dq - k_c * (q - q_pref)`` with ``w = sqrt(det(J_P J_P^T))`` the manipulability of the
+positional Jacobian (finite differences) and ``k_c`` per-joint weights pulling towards ``q_pref``.
 
 The loop runs as one numba kernel; the reference is sampled beforehand at every step.
 """
@@ -51,11 +51,11 @@ BOOK_GAINS = {
     "transpose": {"K": 100.0},
     "pseudoinverse": {"K": 100.0},
     "dls": {"K": 100.0, "damping": 0.05},
-    "second_order": {"KP": 2500.0, "KD": 100.0},
+    "second_order": {"K_P": 2500.0, "K_D": 100.0},
 }
-"""The book's gains per method, the only place they are written: K in 1/s; KP = 2500 1/s^2 with
-KD = 2 sqrt(KP) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
-GAIN_NAMES = ("K", "KP", "KD", "damping")
+"""The book's gains per method, the only place they are written: K in 1/s; K_P = 2500 1/s^2 with
+K_D = 2 sqrt(K_P) = 100 1/s (coincident poles at -50 1/s, critically damped); damping in m."""
+GAIN_NAMES = ("K", "K_P", "K_D", "damping")
 STATUS_OK, STATUS_SINGULAR, STATUS_DIVERGED = _loop.STATUS_OK, _loop.STATUS_SINGULAR, _loop.STATUS_ERROR_LIMIT
 """The kernel's status codes (:mod:`scara.loop`): done, singular Jacobian (``SingularJacobianError``), task
 error beyond :data:`DIVERGENCE_LIMIT` (``SimulationDiverged``)."""
@@ -86,8 +86,8 @@ def _manipulability(q, P, J, a):
 
 
 @_jit
-def _secondary(q, P, k0, kc, q_pref, J, a, qq, out):
-    """``qd_0 = k0 dw/dq - kc (q - q_pref)``, central differences for ``dw/dq`` (h = 1e-6).
+def _secondary(q, P, k_0, k_c, q_pref, J, a, qq, out):
+    """``qd_0 = k_0 dw/dq - k_c (q - q_pref)``, central differences for ``dw/dq`` (h = 1e-6).
 
     ``J`` (4, 4), ``a`` (3, 3) and ``qq`` (4,) are work buffers.
     """
@@ -96,14 +96,14 @@ def _secondary(q, P, k0, kc, q_pref, J, a, qq, out):
         qq[i] = q[i]
     for i in range(4):
         g = 0.0
-        if k0 != 0.0:
+        if k_0 != 0.0:
             qq[i] = q[i] + h
             wp = _manipulability(qq, P, J, a)
             qq[i] = q[i] - h
             wm = _manipulability(qq, P, J, a)
             qq[i] = q[i]
             g = (wp - wm) / (2.0 * h)
-        out[i] = k0 * g - kc[i] * (q[i] - q_pref[i])
+        out[i] = k_0 * g - k_c[i] * (q[i] - q_pref[i])
 
 
 @_jit
@@ -121,8 +121,8 @@ def _weighted_solve(J, m, lam2, r, y, A, work):
 
 
 @_jit_inline
-def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD, r, work, qdd):
-    """``qdd = J^-1 (xdd_d + KD (xd_d - J qd) + KP e - Jd qd)`` at sample ``k``; False when ``J`` is singular."""
+def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, K_P, K_D, r, work, qdd):
+    """``qdd = J^-1 (xdd_d + K_D (xd_d - J qd) + K_P e - Jd qd)`` at sample ``k``; False when ``J`` is singular."""
     _c.analytic_jacobian_dot(q, qd, P, Jd)
     for i in range(m):
         jq = 0.0
@@ -130,14 +130,14 @@ def _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD
         for j in range(4):
             jq += J[i, j] * qd[j]
             jdq += Jd[i, j] * qd[j]
-        r[i] = xdd_ref[k, i] + KD[i] * (xd_ref[k, i] - jq) + KP[i] * e[i] - jdq
+        r[i] = xdd_ref[k, i] + K_D[i] * (xd_ref[k, i] - jq) + K_P[i] * e[i] - jdq
     return solve4(J, r, qdd, work, 1e-9)
 
 
 @_jit_inline
-def _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot):
+def _add_null_space(m, q, P, J, k_0, k_c, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot):
     """``qdot += (I - J^+ J) qd_0`` with the secondary velocity ``qd_0`` (:func:`_secondary`); False when singular."""
-    _secondary(q, P, k0, kc, q_pref, Jw, Aw, qw, v0)
+    _secondary(q, P, k_0, k_c, q_pref, Jw, Aw, qw, v0)
     for i in range(m):  # project v0 on the null space: v0 - J^+ J v0
         s = 0.0
         for j in range(4):
@@ -154,7 +154,7 @@ def _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, q
 
 
 @_jit_inline
-def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z, A, work,
+def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k_0, k_c, q_pref, Jw, Aw, qw, v0, r, y, z, A, work,
                       qdot):
     """The joint rate ``qdot`` of the transpose, pseudoinverse or DLS at sample ``k``; False when singular.
 
@@ -177,13 +177,14 @@ def _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, 
         for i in range(m):
             s += J[i, j] * y[i]
         qdot[j] = s
-    if method == METHOD_PSEUDOINVERSE and (k0 != 0.0 or kc[0] != 0.0 or kc[1] != 0.0 or kc[2] != 0.0 or kc[3] != 0.0):
-        return _add_null_space(m, q, P, J, k0, kc, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot)
+    null_space = k_0 != 0.0 or k_c[0] != 0.0 or k_c[1] != 0.0 or k_c[2] != 0.0 or k_c[3] != 0.0
+    if method == METHOD_PSEUDOINVERSE and null_space:
+        return _add_null_space(m, q, P, J, k_0, k_c, q_pref, Jw, Aw, qw, v0, r, z, A, work, qdot)
     return True
 
 
 @_jit
-def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0, kc, q_pref, P, dt,
+def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, K_P, K_D, lam, k_0, k_c, q_pref, P, dt,
                  q_out, qd_out, x_out):
     """The loop; returns ``(status, k)`` (:mod:`scara.loop`): ``(STATUS_OK, N)``, else the failing sample ``k``
     (rows ``< k`` valid)."""
@@ -221,7 +222,7 @@ def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0,
             break
         _c.analytic_jacobian(q, P, J)
         if method == METHOD_SECOND_ORDER:
-            if not _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, KP, KD, r, work, qdd):
+            if not _second_order_acceleration(k, m, J, Jd, q, qd, P, e, xd_ref, xdd_ref, K_P, K_D, r, work, qdd):
                 return STATUS_SINGULAR, k
             for i in range(4):
                 qd_out[k, i] = qd[i]
@@ -233,7 +234,7 @@ def _clik_kernel(method, m, x_ref, xd_ref, xdd_ref, q0, qd0, K, KP, KD, lam, k0,
                 r[i] = K[i] * e[i] + xd_ref[k, i]
             ok = solve4(J, r, qdot, work, 1e-9)
         else:
-            ok = _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k0, kc, q_pref, Jw, Aw, qw, v0, r, y, z,
+            ok = _first_order_rate(method, k, m, J, q, P, e, xd_ref, K, lam, k_0, k_c, q_pref, Jw, Aw, qw, v0, r, y, z,
                                    A, work, qdot)
         if not ok:
             return STATUS_SINGULAR, k
@@ -307,7 +308,7 @@ class Stability:
     message: str
 
 
-def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
+def error_dynamics(method, dt, K=None, K_P=None, K_D=None, JJt=None):
     """The linearised discrete error map ``e_{k+1} = A e_k`` of one task coordinate or channel.
 
     Parameters
@@ -316,7 +317,7 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
         One of :data:`METHODS`.
     dt : float
         Step, s.
-    K, KP, KD : float
+    K, K_P, K_D : float
         Gains of the channel (1/s; 1/s^2 and 1/s for the second-order algorithm).
     JJt : float
         For the transpose method: an eigenvalue of ``K^1/2 J J^T K^1/2 / K`` (the channel's
@@ -326,7 +327,7 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     -------
     A : ndarray, (1, 1) or (2, 2)
         For first-order methods ``[[1 - dt K]]`` (``[[1 - dt K JJt]]`` for the transpose);
-        for the second order, on ``(e, ed)``: ``[[1, dt], [-dt KP, 1 - dt KD]]``.
+        for the second order, on ``(e, ed)``: ``[[1, dt], [-dt K_P, 1 - dt K_D]]``.
 
     Raises
     ------
@@ -337,8 +338,8 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
     if method == "second_order":
-        KP, KD = _channel_gain(KP, "KP", method), _channel_gain(KD, "KD", method)
-        return np.array([[1.0, dt], [-dt * KP, 1.0 - dt * KD]])
+        K_P, K_D = _channel_gain(K_P, "K_P", method), _channel_gain(K_D, "K_D", method)
+        return np.array([[1.0, dt], [-dt * K_P, 1.0 - dt * K_D]])
     K = _channel_gain(K, "K", method)
     if method == "transpose":
         JJt = real_scalar(_channel_gain(JJt, "JJt", method), "JJt", nonnegative=True)
@@ -346,7 +347,7 @@ def error_dynamics(method, dt, K=None, KP=None, KD=None, JJt=None):
     return np.array([[1.0 - dt * K]])
 
 
-def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
+def stability(method, dt, K=None, K_P=None, K_D=None, jjt_max=None, jjt_min=0.0):
     """Whether the discrete algorithm's error decays, checked before a run.
 
     Parameters
@@ -355,7 +356,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
         One of :data:`METHODS`.
     dt : float
         Step, s.
-    K, KP, KD : array_like (m,)
+    K, K_P, K_D : array_like (m,)
         Gains per task coordinate.
     jjt_max, jjt_min : float
         Transpose method only: the largest and smallest eigenvalues of ``K^1/2 J J^T K^1/2`` along
@@ -373,7 +374,7 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
     Stability
         The first-order error map is ``1 - dt K``: stable for ``0 < K dt < 2``. The transpose's is
         ``I - dt J J^T K``: stable for ``dt lambda_max(K^1/2 J J^T K^1/2) < 2``. The second order's
-        is ``[[1, dt], [-dt KP, 1 - dt KD]]`` per coordinate.
+        is ``[[1, dt], [-dt K_P, 1 - dt K_D]]`` per coordinate.
     """
     method = choice(method, "method", METHODS)
     dt = real_scalar(dt, "dt", positive=True, unit="s")
@@ -390,16 +391,16 @@ def stability(method, dt, K=None, KP=None, KD=None, jjt_max=None, jjt_min=0.0):
                f"stable below 2")
         return Stability(bool(ok), float(rho), msg + ("" if ok else ": the error grows, expect divergence"))
     if method == "second_order":
-        for name, g in (("KP", KP), ("KD", KD)):
+        for name, g in (("K_P", K_P), ("K_D", K_D)):
             if g is None:
                 raise ScaraValueError(f"method {method!r} needs the gain {name}")
-        KP, KD = (np.atleast_1d(real_array(g, n)) for g, n in ((KP, "KP"), (KD, "KD")))
-        if KP.ndim != 1 or KD.ndim != 1 or (KP.shape != KD.shape and 1 not in (KP.size, KD.size)):
+        K_P, K_D = (np.atleast_1d(real_array(g, n)) for g, n in ((K_P, "K_P"), (K_D, "K_D")))
+        if K_P.ndim != 1 or K_D.ndim != 1 or (K_P.shape != K_D.shape and 1 not in (K_P.size, K_D.size)):
             raise ScaraValueError(
-                f"KP and KD must be numbers or 1-D arrays of one length, got shapes {KP.shape}, {KD.shape}"
+                f"K_P and K_D must be numbers or 1-D arrays of one length, got shapes {K_P.shape}, {K_D.shape}"
             )
-        KP, KD = np.broadcast_arrays(KP, KD)
-        rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, KP=kp, KD=kd)))) for kp, kd in zip(KP, KD))
+        K_P, K_D = np.broadcast_arrays(K_P, K_D)
+        rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, K_P=kp, K_D=kd)))) for kp, kd in zip(K_P, K_D))
         ok = rho < 1.0
         msg = f"second order: spectral radius of the Euler error map {rho:.6f}"
         verdict = " < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"
@@ -460,7 +461,7 @@ def book_gains(method, **given):
     """Every gain of :func:`run_clik` for ``method``: the given ones, the book's (:data:`BOOK_GAINS`) for the rest.
 
     A gain the method does not use takes the book's value of a method that does (``K`` of the
-    first-order methods, ``KP``, ``KD`` of the second-order one, ``damping`` of ``"dls"``), so that a
+    first-order methods, ``K_P``, ``K_D`` of the second-order one, ``damping`` of ``"dls"``), so that a
     result records numbers only.
 
     Parameters
@@ -468,12 +469,12 @@ def book_gains(method, **given):
     method : str
         One of :data:`METHODS`.
     **given
-        ``K``, ``KP``, ``KD``, ``damping``: a value, or ``None`` for the book's.
+        ``K``, ``K_P``, ``K_D``, ``damping``: a value, or ``None`` for the book's.
 
     Returns
     -------
     dict
-        ``{"K": ..., "KP": ..., "KD": ..., "damping": ...}``.
+        ``{"K": ..., "K_P": ..., "K_D": ..., "damping": ...}``.
 
     Raises
     ------
@@ -494,7 +495,7 @@ def book_gains(method, **given):
 
 
 def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, qd0=None, task="xyzphi",
-             K=None, KP=None, KD=None, damping=None, k0=0.0, kc=0.0, q_pref=None, check=True):
+             K=None, K_P=None, K_D=None, damping=None, k_0=0.0, k_c=0.0, q_pref=None, check=True):
     """Run a CLIK algorithm along a sampled reference.
 
     Parameters
@@ -510,16 +511,16 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     q0, qd0 : (4,) arrays
         Initial joint positions (default: inverse kinematics of ``x_ref[0]``) and velocities.
     task : {"xyzphi", "xyz"}
-    K, KP, KD : float or (m,) array, optional
-        Gains, 1/s (``K``, ``KD``) and 1/s^2 (``KP``); ``None``: the book's (:func:`book_gains`).
+    K, K_P, K_D : float or (m,) array, optional
+        Gains, 1/s (``K``, ``K_D``) and 1/s^2 (``K_P``); ``None``: the book's (:func:`book_gains`).
     damping : float, optional
         ``lambda`` of damped least squares, m; ``None``: the book's.
-    k0 : float
+    k_0 : float
         Gain of the manipulability gradient in the null space (pseudoinverse only).
-    kc : float or (4,) array
+    k_c : float or (4,) array
         Per-joint gains pulling ``q`` towards ``q_pref`` in the null space (pseudoinverse only).
     q_pref : (4,) array
-        Preferred joint positions for ``kc``.
+        Preferred joint positions for ``k_c``.
     check : bool
         Check the discrete stability bound first and raise :class:`ScaraValueError` if it fails.
 
@@ -534,8 +535,8 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     SimulationDiverged
         With the time and the partial result, when the error exceeds :data:`DIVERGENCE_LIMIT`.
     scara.errors.ScaraValueError
-        If ``q_pref``, ``qd0``, ``q0``, ``kc``, ``xdd_ref``, ``xd_ref``, ``x_ref`` or ``t`` are not
-        real arrays of their shapes and ranges, or ``k0`` or ``damping`` are not real numbers in
+        If ``q_pref``, ``qd0``, ``q0``, ``k_c``, ``xdd_ref``, ``xd_ref``, ``x_ref`` or ``t`` are not
+        real arrays of their shapes and ranges, or ``k_0`` or ``damping`` are not real numbers in
         their ranges, or ``check`` is not a bool, or ``task`` or ``method`` are not among their
         options.
     """
@@ -544,7 +545,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     method = choice(method, "method", METHODS)
     task = choice(task, "task", TASK_SIZE)
     check = flag(check, "check")
-    K, KP, KD, damping = book_gains(method, K=K, KP=KP, KD=KD, damping=damping).values()
+    K, K_P, K_D, damping = book_gains(method, K=K, K_P=K_P, K_D=K_D, damping=damping).values()
     m = TASK_SIZE[task]
     if method in ("inverse", "second_order") and m != 4:
         raise ScaraValueError(
@@ -552,13 +553,13 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
         )
     t, dt = _check_times(t)
     x_ref, xd_ref, xdd_ref = _check_references(len(t), x_ref, xd_ref, xdd_ref)
-    Kv, KPv, KDv = _gain(K, "K", m), _gain(KP, "KP", m), _gain(KD, "KD", m)
+    Kv, KPv, KDv = _gain(K, "K", m), _gain(K_P, "K_P", m), _gain(K_D, "K_D", m)
     damping = real_scalar(damping, "damping", nonnegative=True, unit="m")
-    k0, kcv = _null_space_gains(method, k0, kc)
+    k_0, kcv = _null_space_gains(method, k_0, k_c)
     q0 = robot.ikine(x_ref[0]) if q0 is None else real_array(q0, "q0", shape=(4,))
     qd0 = np.zeros(4) if qd0 is None else real_array(qd0, "qd0", shape=(4,))
     q_pref = np.zeros(4) if q_pref is None else real_array(q_pref, "q_pref", shape=(4,))
-    gains = {"K": Kv[:m], "KP": KPv[:m], "KD": KDv[:m], "damping": damping, "k0": k0, "kc": kcv}
+    gains = {"K": Kv[:m], "K_P": KPv[:m], "K_D": KDv[:m], "damping": damping, "k_0": k_0, "k_c": kcv}
     if check:
         _check_bound(robot, method, dt, x_ref, Kv, KPv, KDv, m)
     out = np.zeros((3, len(t), 4))  # q, qd, x
@@ -566,7 +567,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     # kernel for every caller (read-only cached references would compile a second one)
     vec = [np.array(a, dtype=np.float64, order="C") for a in (q0, qd0, Kv, KPv, KDv, kcv, q_pref, robot.P)]
     status, k = _clik_kernel(METHODS.index(method), m, x_ref, xd_ref, xdd_ref, vec[0], vec[1], vec[2], vec[3], vec[4],
-                             float(damping), float(k0), vec[5], vec[6], vec[7], float(dt), out[0], out[1], out[2])
+                             float(damping), float(k_0), vec[5], vec[6], vec[7], float(dt), out[0], out[1], out[2])
     return _finish(t, out, x_ref, method, task, gains, dt, status, k)
 
 
@@ -598,18 +599,18 @@ def _check_references(n, x_ref, xd_ref, xdd_ref):
     return out
 
 
-def _null_space_gains(method, k0, kc):
-    """``k0`` and ``kc`` (4,) of the null-space objective, refused for a method other than the pseudoinverse."""
-    k0 = real_scalar(k0, "k0")
-    kcv = real_array(kc, "kc", nonnegative=True)
+def _null_space_gains(method, k_0, k_c):
+    """``k_0`` and ``k_c`` (4,) of the null-space objective, refused for a method other than the pseudoinverse."""
+    k_0 = real_scalar(k_0, "k_0")
+    kcv = real_array(k_c, "k_c", nonnegative=True)
     if kcv.shape not in ((), (4,)):
-        raise ScaraValueError(f"kc must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
+        raise ScaraValueError(f"k_c must be a number or 4 numbers (one per joint), got shape {kcv.shape}")
     kcv = np.broadcast_to(kcv, (4,)).copy()
-    if (k0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
+    if (k_0 != 0 or np.any(kcv != 0)) and method != "pseudoinverse":
         raise ScaraValueError(
-            f"k0 and kc act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
+            f"k_0 and k_c act through the null space: only method 'pseudoinverse' uses them, got {method!r}"
         )
-    return k0, kcv
+    return k_0, kcv
 
 
 def _check_bound(robot, method, dt, x_ref, Kv, KPv, KDv, m):
@@ -637,64 +638,64 @@ def _finish(t, out, x_ref, method, task, gains, dt, status, k):
     raise _loop.failure(status, time, partial, message)
 
 
-def damping_ratio(KP, KD):
-    """``zeta = KD / (2 sqrt(KP))`` of the second-order error dynamics ``ed' + KD ed + KP e = 0``.
+def damping_ratio(K_P, K_D):
+    """``zeta = K_D / (2 sqrt(K_P))`` of the second-order error dynamics ``ed' + K_D ed + K_P e = 0``.
 
-    ``KP`` (1/s^2) and ``KD`` (1/s) are positive numbers or arrays; zero or negative gains are
+    ``K_P`` (1/s^2) and ``K_D`` (1/s) are positive numbers or arrays; zero or negative gains are
     refused (:class:`ScaraValueError`).
 
     Parameters
     ----------
-    KP, KD : float or array_like
+    K_P, K_D : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
 
     Returns
     -------
     ndarray or float
-        ``zeta``, dimensionless, the broadcast shape of ``KP`` and ``KD``.
+        ``zeta``, dimensionless, the broadcast shape of ``K_P`` and ``K_D``.
 
     Raises
     ------
     scara.errors.ScaraValueError
-        If ``KD`` or ``KP`` are not real arrays of their shapes and ranges.
+        If ``K_D`` or ``K_P`` are not real arrays of their shapes and ranges.
     """
-    KP = real_array(KP, "KP", positive=True, unit="1/s^2")
-    KD = real_array(KD, "KD", positive=True, unit="1/s")
-    return KD / (2.0 * np.sqrt(KP))
+    K_P = real_array(K_P, "K_P", positive=True, unit="1/s^2")
+    K_D = real_array(K_D, "K_D", positive=True, unit="1/s")
+    return K_D / (2.0 * np.sqrt(K_P))
 
 
-def predicted_overshoot(KP, KD):
+def predicted_overshoot(K_P, K_D):
     """Overshoot of ``e`` released from rest, as a fraction of the initial error.
 
     ``exp(-zeta pi / sqrt(1 - zeta^2))``, 0 for ``zeta >= 1``.
 
     Parameters
     ----------
-    KP, KD : float or array_like
+    K_P, K_D : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains, broadcast together.
 
     Returns
     -------
     ndarray
-        Overshoot as a fraction of the initial error, the broadcast shape of ``KP`` and ``KD``.
+        Overshoot as a fraction of the initial error, the broadcast shape of ``K_P`` and ``K_D``.
     """
-    zeta = damping_ratio(KP, KD)
+    zeta = damping_ratio(K_P, K_D)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(zeta < 1, np.exp(-zeta * np.pi / np.sqrt(np.clip(1 - zeta**2, 1e-300, None))), 0.0)
 
 
-def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
+def error_system(method, K=None, K_P=None, K_D=None, dt=None, JJt=1.0):
     """State-space model of one channel's error dynamics (:class:`scara.lti.StateModel`).
 
     Parameters
     ----------
     method : str
         One of :data:`METHODS`.
-    K, KP, KD : float
+    K, K_P, K_D : float
         Gains of the channel.
     dt : float, optional
         Step, s: the discrete Euler error map of :func:`error_dynamics`; ``None``: continuous time
-        (``ed = -K e``, or ``ed' = -KD ed - KP e`` on the state ``(e, ed)``).
+        (``ed = -K e``, or ``ed' = -K_D ed - K_P e`` on the state ``(e, ed)``).
     JJt : float
         Transpose method: the channel's ``J J^T`` eigenvalue.
 
@@ -713,9 +714,9 @@ def error_system(method, K=None, KP=None, KD=None, dt=None, JJt=1.0):
     method = choice(method, "method", METHODS)
     JJt = real_scalar(JJt, "JJt", nonnegative=True)
     if dt is not None:
-        A = error_dynamics(method, dt, K=K, KP=KP, KD=KD, JJt=JJt)
+        A = error_dynamics(method, dt, K=K, K_P=K_P, K_D=K_D, JJt=JJt)
     elif method == "second_order":
-        A = np.array([[0.0, 1.0], [-_channel_gain(KP, "KP", method), -_channel_gain(KD, "KD", method)]])
+        A = np.array([[0.0, 1.0], [-_channel_gain(K_P, "K_P", method), -_channel_gain(K_D, "K_D", method)]])
     else:
         A = np.array([[-_channel_gain(K, "K", method) * (JJt if method == "transpose" else 1.0)]])
     return lti.StateModel(A, dt=0.0 if dt is None else dt)
@@ -750,9 +751,10 @@ def channel_models(result, axis):
     g = result.gains
     e = result.e[:, axis]
     if result.method == "second_order":
-        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        kp, kd = float(g["K_P"][axis]), float(g["K_D"][axis])
         x0 = [e[0], (e[1] - e[0]) / result.dt]
-        return error_system("second_order", KP=kp, KD=kd), error_system("second_order", KP=kp, KD=kd, dt=result.dt), x0
+        continuous = error_system("second_order", K_P=kp, K_D=kd)
+        return continuous, error_system("second_order", K_P=kp, K_D=kd, dt=result.dt), x0
     if result.method in ("inverse", "pseudoinverse", "dls"):
         k = float(g["K"][axis])
         return error_system(result.method, K=k), error_system(result.method, K=k, dt=result.dt), [e[0]]
@@ -830,7 +832,7 @@ def overshoot_comparison(result, axis=0, tmax=0.6):
     def swing(y):
         return max(0.0, float(-(y.min() if e0 > 0 else y.max()) / e0))
 
-    kp, kd = float(result.gains["KP"][axis]), float(result.gains["KD"][axis])
+    kp, kd = float(result.gains["K_P"][axis]), float(result.gains["K_D"][axis])
     pred = float(predicted_overshoot(kp, kd))
     sim = swing(e)
     return {

@@ -49,6 +49,15 @@ class SingularJacobianError(ScaraValueError):
 
     Damped least squares (``damping > 0``) solves the same problem robustly.
 
+    Parameters
+    ----------
+    message : str
+        Where the Jacobian is singular, and what to do instead.
+    time : float, optional
+        When a loop met the singularity, s.
+    result : object, optional
+        A loop's run up to then.
+
     Attributes
     ----------
     time : float or None

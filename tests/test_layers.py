@@ -33,7 +33,8 @@ MODULES = {
     "scara.symbolic": "symbolic",
     "scara": "core", "scara.errors": "core", "scara.validate": "core", "scara._numba_cache": "core",
     "scara.smallmat": "core", "scara._generated": "core", "scara.compiled": "core", "scara.params": "core",
-    "scara.robot": "core", "scara.task_error": "core", "scara.lti": "core",
+    "scara.robot": "core", "scara.task_error": "core", "scara.lti": "core", "scara.constants": "core",
+    "scara.loop": "core",
     "scara.planning": "algorithms", "scara.trajectory": "algorithms", "scara.manipulability": "algorithms",
     "scara.clik": "algorithms", "scara.potentials": "algorithms",
     "scara.loop_interface": "interface",
@@ -221,7 +222,7 @@ for loop in force.LOOPS:
 force.design_pi(plane), force.design_velocity_gain(plane), force.payload_force_error(4.0)
 impedance.normal_force_tf(plane), impedance.contact_step_info(plane), impedance.predicted_contact_force(t, plane)
 from scara import clik, lti
-for m in (clik.error_system("second_order", KP=2500.0, KD=20.0), clik.error_system("inverse", K=1900.0, dt=1e-3)):
+for m in (clik.error_system("second_order", K_P=2500.0, K_D=20.0), clik.error_system("inverse", K=1900.0, dt=1e-3)):
     m.poles(), lti.initial_response(m, np.arange(11) * 1e-3, [0.02] + [0.0] * (m.nstates - 1))
 print(sorted(m for m in ("matplotlib", "matplotlib.pyplot", "ipywidgets", "control") if m in sys.modules))
 """

@@ -108,7 +108,7 @@ def test_warm_up_leaves_each_loop_kernel_one_specialisation():
     experiments.warm_up()
     experiments.clik(duration=0.05)
     experiments.clik("second_order", duration=0.05)
-    experiments.redundancy(k0=1.0, kc=1.0, duration=0.05)
+    experiments.redundancy(k_0=1.0, k_c=1.0, duration=0.05)
     experiments.line_past_axis(0.05, "dls", duration=0.05)
     experiments.potential_kinematic(duration=0.05)
     experiments.potential_kinematic(duration=0.05, order=2, method="inverse")

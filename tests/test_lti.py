@@ -113,8 +113,8 @@ def test_bad_input_is_refused_by_name(call, name):
 
 
 @pytest.mark.parametrize("args", [
-    dict(method="inverse", K=100.0), dict(method="second_order", KP=2500.0, KD=20.0),
-    dict(method="inverse", K=1900.0, dt=1e-3), dict(method="second_order", KP=2500.0, KD=20.0, dt=1e-3),
+    dict(method="inverse", K=100.0), dict(method="second_order", K_P=2500.0, K_D=20.0),
+    dict(method="inverse", K=1900.0, dt=1e-3), dict(method="second_order", K_P=2500.0, K_D=20.0, dt=1e-3),
     dict(method="transpose", K=50.0, JJt=0.3, dt=1e-3),
 ])
 def test_error_models_agree_with_python_control(args):

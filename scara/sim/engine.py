@@ -52,6 +52,7 @@ from ..loop_interface import (
     Controller,
     accepts_signature,
 )
+from ..validate import sample_count
 from .plant import Plant
 from .reference import joint_reference
 from .result import SimResult
@@ -310,6 +311,7 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     ScaraValueError
         For invalid arguments, before running.
     """
+    sample_count(dt, duration)
     gains, model, state, work = _check_controller(controller)
     if plant is None:
         plant = Plant()

@@ -19,6 +19,7 @@ from .. import _numba_cache  # first: chooses where numba caches
 from ..errors import ScaraValueError
 from ..loop_interface import ENV_SIG
 from ..potentials import Field, field_gradient
+from ..validate import real_scalar
 from .plant import Plant
 
 __all__ = ["potential_environment", "environment_params", "field_plant"]
@@ -70,12 +71,7 @@ def environment_params(fld, damping=0.0):
     """
     if not isinstance(fld, Field):
         raise ScaraValueError(f"fld must be a scara.potentials.Field, got {fld!r}")
-    try:
-        D = float(damping)
-    except (TypeError, ValueError):
-        raise ScaraValueError(f"damping must be a number in N s/m, got {damping!r}") from None
-    if not (np.isfinite(D) and D >= 0):
-        raise ScaraValueError(f"damping must be finite and >= 0 N s/m, got {damping!r}")
+    D = real_scalar(damping, "damping", nonnegative=True, unit="N s/m")
     return np.concatenate([[D], fld.as_array()])
 
 

@@ -18,11 +18,12 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError, SingularJacobianError
 from ..loop_interface import REF_Q, REF_QD, REF_QDD, REF_SIZE, REF_X, REF_XD, REF_XDD
-from ..robot import Scara
+from ..robot import Scara, as_robot
 from ..trajectory import report_trajectory
-from ..validate import real_scalar
+from ..validate import real_scalar, sample_count
 
 __all__ = ["joint_reference", "MAX_SAMPLES"]
 
@@ -33,6 +34,7 @@ MAX_SAMPLES = 3_000_000
 def _check(dt, duration, total):
     dt = real_scalar(dt, "dt", positive=True, unit="s")
     duration = real_scalar(duration, "duration", positive=True, unit="s")
+    sample_count(dt, duration)  # a whole number of samples, or refused
     if duration > total + 1e-12:
         raise ScaraValueError(f"duration must be in (0, {total:g}] s (the trajectory's length), got {duration!r}")
     n = int(round(duration / dt)) + 1
@@ -89,16 +91,16 @@ def reference_rows(robot, t, x, xd, xdd, elbow=1):
 
 
 @lru_cache(maxsize=8)
-def _report_reference(dt, n, elbow):
+def _report_reference(dt, n, elbow, params):
     t = np.arange(n) * dt
     s = report_trajectory().sample(t)
-    ref = reference_rows(Scara(), t, s.x, s.xd, s.xdd, elbow)
+    ref = reference_rows(Scara(params), t, s.x, s.xd, s.xdd, elbow)
     t.setflags(write=False)
     ref.setflags(write=False)
     return t, ref
 
 
-def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
+def joint_reference(dt=DT, duration=PATH_DURATION, trajectory=None, elbow=1, robot=None):
     """The reference sampled every ``dt`` from 0 to ``duration``: times and rows ``(t, ref)``.
 
     Parameters
@@ -111,6 +113,8 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
         A planned trajectory; default the report's (:func:`scara.trajectory.report_trajectory`).
     elbow : {1, -1}
         Arm configuration of the inverse kinematics.
+    robot : Scara or ScaraParameters, optional
+        The robot whose inverse kinematics gives ``q_d`` (default the book's, ``Scara()``).
 
     Returns
     -------
@@ -133,12 +137,13 @@ def joint_reference(dt=1e-3, duration=30.0, trajectory=None, elbow=1):
     """
     if elbow not in (1, -1):
         raise ScaraValueError(f"elbow must be 1 or -1, got {elbow!r}")
+    robot = as_robot(robot)
     if trajectory is None:
-        dt, duration, n = _check(dt, duration, 30.0)
-        return _report_reference(dt, n, elbow)
+        dt, duration, n = _check(dt, duration, PATH_DURATION)
+        return _report_reference(dt, n, elbow, robot.params)
     if not hasattr(trajectory, "sample") or not hasattr(trajectory, "duration"):
         raise ScaraValueError(f"trajectory must be a scara.planning.Trajectory, got {type(trajectory).__name__}")
     dt, duration, n = _check(dt, duration, float(trajectory.duration) - float(trajectory.start))
     t = np.arange(n) * dt
     s = trajectory.sample(t + float(trajectory.start))
-    return t, reference_rows(Scara(), t, s.x, s.xd, s.xdd, elbow)
+    return t, reference_rows(robot, t, s.x, s.xd, s.xdd, elbow)

@@ -14,6 +14,7 @@ the time plots from :mod:`scara.viz.timeseries`.
 
 import numpy as np
 
+from ..constants import PATH_DURATION, PAYLOAD
 from . import style
 from . import timeseries as vts
 from .blitting import steady_limits
@@ -230,7 +231,7 @@ def comparison_table(rows):
     return markdown_table(header, body)
 
 
-def _payload_run(K_pi, payload, duration, KD=None, Lambda=None, others=None):
+def _payload_run(K_pi, payload, duration, K_D=None, Lambda=None, others=None):
     """A run with ``K_pi`` on the stage mass (``others``: the other seven, ``None`` frozen); ``(result, message)``."""
     from ..control.adaptive import PAYLOAD_INDEX, Gains
     from ..errors import SimulationDiverged
@@ -240,7 +241,7 @@ def _payload_run(K_pi, payload, duration, KD=None, Lambda=None, others=None):
     if others is not None:
         k = np.where(np.arange(k.size) == PAYLOAD_INDEX["base"], k, others)
     try:
-        return adaptive_control(K_pi=tuple(k), KD=KD, Lambda=Lambda, payload=payload, duration=duration), None
+        return adaptive_control(K_pi=tuple(k), K_D=K_D, Lambda=Lambda, payload=payload, duration=duration), None
     except SimulationDiverged as exc:
         return exc.result, f"diverged at t = {exc.time:.3f} s"
 
@@ -252,7 +253,8 @@ def _truth(payload):
     return float(initial_estimate(ScaraParameters().with_payload(payload))[_stage_index()])
 
 
-def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=4.0, duration=3.0, dpi=None):
+def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), payload=PAYLOAD, duration=3.0,
+                        dpi=None):
     """Static slider over the stage-mass entry of ``K_pi`` (the others frozen): estimate and height error.
 
     Parameters
@@ -337,7 +339,7 @@ class _Run:
         self.t, self.e, self.extras, self.payload_truth = result.t, result.e, result.extras, truth
 
 
-def adaptive_live(duration=30.0):
+def adaptive_live(duration=PATH_DURATION):
     """Live adaptive control (needs a kernel): ``K_pi`` of the stage mass and the others, ``K_D``, ``Lambda``, payload.
 
     ``K_D`` is a factor on the book's default (per joint, :class:`scara.control.adaptive.Gains`); the other
@@ -376,7 +378,7 @@ def adaptive_live(duration=30.0):
     }
 
     def compute(K_pi, adapt_others, K_pi_others, KD_scale, Lambda, payload):
-        r, msg = _payload_run(K_pi, payload, duration, KD=tuple(KD_scale * np.asarray(default.KD)), Lambda=Lambda,
+        r, msg = _payload_run(K_pi, payload, duration, K_D=tuple(KD_scale * np.asarray(default.K_D)), Lambda=Lambda,
                               others=K_pi_others if adapt_others else None)
         truth = _truth(payload)
         if msg is None:

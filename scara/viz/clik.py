@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import experiments
 from ..clik import METHODS, damping_ratio, error_responses
+from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError
 from ..loop import end_time
 from . import style
@@ -54,7 +55,7 @@ def _draw_prediction(ax, result, axis, tmax, labels=True):
     ax.axhline(0.0, color="0.6", lw=0.6)
     g = result.gains
     if result.method == "second_order":
-        kp, kd = float(g["KP"][axis]), float(g["KD"][axis])
+        kp, kd = float(g["K_P"][axis]), float(g["K_D"][axis])
         gains = rf"$K_P$ = {kp:g}, $K_D$ = {kd:g}: $\zeta$ = {float(damping_ratio(kp, kd)):.3g}"
     else:
         gains = f"K = {float(g['K'][axis]):g} 1/s"
@@ -133,7 +134,7 @@ def plot_second_order_errors(result, axes=(0, 3), tmax=0.6, figsize=None):
     return fig
 
 
-def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=1e-3, figsize=None):
+def plot_model_responses(systems, labels, e0=0.02, tmax=0.6, dt=DT, figsize=None):
     """Responses of error models (:func:`scara.clik.error_system`) to an initial error ``e0`` (no input).
 
     Parameters
@@ -277,7 +278,7 @@ def _second_order_gains(zeta, omega_n):
     return omega_n**2, 2.0 * zeta * omega_n
 
 
-def clik_live(duration=30.0):
+def clik_live(duration=PATH_DURATION):
     """Live CLIK tuning (needs a kernel): method, gains and step.
 
     Controls: the method; ``K`` (first-order methods only); ``zeta`` and ``omega_n`` (second order
@@ -301,8 +302,8 @@ def clik_live(duration=30.0):
     from .widgets import live_figure
 
     book = experiments.BOOK_GAINS
-    omega0 = float(np.sqrt(book["second_order"]["KP"]))
-    zeta0 = float(damping_ratio(book["second_order"]["KP"], book["second_order"]["KD"]))
+    omega0 = float(np.sqrt(book["second_order"]["K_P"]))
+    zeta0 = float(damping_ratio(book["second_order"]["K_P"], book["second_order"]["K_D"]))
     kw = style.slider_layout()
     controls = {
         "method": widgets.Dropdown(options=list(METHODS), value="transpose", description="method",
@@ -316,8 +317,8 @@ def clik_live(duration=30.0):
 
     def compute(method, K, zeta, omega_n, dt_ms):
         dt = dt_ms * 1e-3
-        KP, KD = _second_order_gains(zeta, omega_n)
-        gains = {"KP": KP, "KD": KD} if method == "second_order" else {"K": K}
+        K_P, K_D = _second_order_gains(zeta, omega_n)
+        gains = {"K_P": K_P, "K_D": K_D} if method == "second_order" else {"K": K}
         verdict = experiments.clik_verdict(method, dt=dt, duration=duration, **gains)
         text = ("stable: " if verdict.stable else "WARNING, unstable: ") + verdict.message
         result, note = experiments.run_or_partial(experiments.clik, method, dt=dt, duration=duration, check=False,
@@ -332,7 +333,7 @@ def clik_live(duration=30.0):
 
 
 # ----------------------------------------------------------------------------- static sliders
-def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), dt=1e-3, duration=5.0, dpi=None):
+def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), dt=DT, duration=5.0, dpi=None):
     """A precomputed slider over the transpose gain, up to and beyond its bound; works on a static page.
 
     Parameters
@@ -378,14 +379,14 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
     return static_slider(values, draw, description="transpose K [1/s]", fmt="{:.0f}", dpi=dpi)
 
 
-def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), KP=None, dt=1e-3, tmax=0.6, dpi=None):
+def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=DT, tmax=0.6, dpi=None):
     """A precomputed slider over the second order's damping ratio; works on a static page.
 
     Parameters
     ----------
     zetas : sequence of float
         Damping ratios, ``K_D = 2 zeta sqrt(K_P)`` (at most 10 keeps the page light).
-    KP : float, optional
+    K_P : float, optional
         Proportional gain, 1/s^2 (default :data:`scara.experiments.BOOK_GAINS`).
     dt, tmax : float
         Step and window, s.
@@ -400,10 +401,10 @@ def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), KP=None, dt=1
     """
     from .widgets import static_slider
 
-    KP = experiments.BOOK_GAINS["second_order"]["KP"] if KP is None else KP
+    K_P = experiments.BOOK_GAINS["second_order"]["K_P"] if K_P is None else K_P
 
     def draw(zeta):
-        r = experiments.clik("second_order", KP=KP, KD=2.0 * zeta * np.sqrt(KP), dt=dt, duration=tmax + dt)
+        r = experiments.clik("second_order", K_P=K_P, K_D=2.0 * zeta * np.sqrt(K_P), dt=dt, duration=tmax + dt)
         return plot_error_prediction(r, axis=0, tmax=tmax, figsize=style.figsize(0.4))
 
     return static_slider(zetas, draw, description="ζ", fmt="{:.2g}", dpi=dpi)

@@ -12,6 +12,7 @@ the shared time plots (path, error norm against a bound) from :mod:`scara.viz.ti
 
 import numpy as np
 
+from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
 from ..experiments import joint_control as _jc
@@ -284,7 +285,7 @@ def _run_summary(r):
     return tracking_summary(r, settle=_settle(r))
 
 
-def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=1e-3, joint=0,
+def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), duration=10.0, dt=DT, joint=0,
                    dpi=None):
     """A precomputed slider over ``epsilon``: error and torque of each run; works on a static page.
 
@@ -369,7 +370,7 @@ def _update_live(arts, r):
     steady_limits(a2, float(tau.min()), float(tau.max()))
 
 
-def robust_live(duration=30.0):
+def robust_live(duration=PATH_DURATION):
     """Live robust control (needs a kernel): ``epsilon``, ``rho``, ``K_P``, ``K_D`` and the payload.
 
     Each change re-runs :func:`scara.experiments.joint_control.robust_control` on the report's path; the
@@ -397,15 +398,16 @@ def robust_live(duration=30.0):
     controls = {
         "epsilon": widgets.FloatLogSlider(g.epsilon, base=10, min=-5, max=-1, step=0.1, description="ε", **kw),
         "rho": widgets.FloatLogSlider(g.rho, base=10, min=-1, max=2, step=0.1, description="ρ", **kw),
-        "KP": widgets.FloatLogSlider(float(g.KP[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
+        "K_P": widgets.FloatLogSlider(float(g.K_P[0]), base=10, min=1, max=3.5, step=0.1, description="K_P [1/s²]",
                                      **kw),
-        "KD": widgets.FloatLogSlider(float(g.KD[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]", **kw),
-        "payload": widgets.FloatSlider(4.0, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
+        "K_D": widgets.FloatLogSlider(float(g.K_D[0]), base=10, min=0, max=2.5, step=0.1, description="K_D [1/s]",
+                                     **kw),
+        "payload": widgets.FloatSlider(PAYLOAD, min=0.0, max=10.0, step=0.5, description="payload [kg]", **kw),
     }
 
-    def compute(epsilon, rho, KP, KD, payload):
+    def compute(epsilon, rho, K_P, K_D, payload):
         try:
-            r, note = _jc.robust_control(epsilon=epsilon, rho=rho, KP=KP, KD=KD, payload=payload,
+            r, note = _jc.robust_control(epsilon=epsilon, rho=rho, K_P=K_P, K_D=K_D, payload=payload,
                                          duration=duration), None
         except SimulationDiverged as exc:
             if exc.result is None or len(exc.result.t) < 4:
