@@ -133,5 +133,5 @@ def test_bad_state_names_the_argument(robot):
         robot.forward_dynamics(np.zeros(4), np.zeros(4), [0, np.inf, 0, 0])
     with pytest.raises(ScaraValueError, match="params must be a ScaraParameters"):
         Scara({"a1": 0.5})
-    with pytest.raises(ScaraValueError, match="mass must be >= 0 and <= 1e\\+06 kg, got -1"):
+    with pytest.raises(ScaraValueError, match="payload must be >= 0 and <= 1e\\+06 kg, got -1"):
         robot.params.with_payload(-1)
