@@ -180,5 +180,5 @@ def axis_gains(name, value, strict=True, owner="Gains"):
         i = int(bad[0])
         what = "> 0" if strict else ">= 0"
         extra = " (a zero makes the matrix singular)" if strict and a[i] == 0 else ""
-        raise ScaraValueError(f"{owner}.{name}[{i}] must be {what}{extra}, got {a[i]!r} in {value!r}")
+        raise ScaraValueError(f"{owner}.{name}[{i}] must be {what}{extra}, got {float(a[i])!r} in {value!r}")
     return a
