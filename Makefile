@@ -1,6 +1,7 @@
 # Build and test the SCARA robot-control book.
-#   make book    build the static site into _build/html (executes every notebook)
-#   make test    unit, notebook (nbval) and browser tests; builds the book first
+#   make book    build the static site into _build/html (executes every notebook); nothing to do when
+#                no input of the build changed since the last successful one (make book FORCE=1 rebuilds)
+#   make test    unit, notebook (nbval) and browser tests; builds the book first when it is out of date
 #   make lab     open the notebooks in JupyterLab
 #   make clean   remove the build outputs (make distclean also removes .venv and node_modules)
 
@@ -14,6 +15,13 @@ STAMP  := $(VENV)/.stamp
 NPM_STAMP    := node_modules/.package-lock.json
 VENDOR_STAMP := book/_vendor/.stamp
 CHROMIUM := /usr/bin/chromium
+# Written after a successful book build; older than any input of the build means the book is out of date.
+BOOK_STAMP := _build/html/.book-stamp
+# Everything the build reads: the notebooks, the prose pages and their files, the package (the notebooks
+# import it, the API page documents it), the book's configuration, the vendored browser assets and the
+# installed requirements.
+BOOK_INPUTS := $(shell find notebooks book scara -name '.*' -prune -o -name __pycache__ -prune -o \
+	-name _vendor -prune -o -type f -print 2>/dev/null) _config.yml _toc.yml
 
 # tools of the virtualenv first (jupyter, the kernel, ffmpeg wrappers)
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
@@ -21,6 +29,8 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 	--nbval-sanitize-with tests/nbval_sanitize.cfg --nbval-current-env \
 	-p no:randomly
+# the browser tests print the time of every test that took a second or more
+BROWSER_ARGS := -p no:randomly --durations=0 --durations-min=1
 
 .PHONY: all venv npm chromium book test lab clean distclean
 
@@ -55,8 +65,23 @@ chromium:
 		$$sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y chromium fonts-dejavu-core; \
 	fi
 
-book: venv npm
+# The book is a file target: `make book` then `make test` executes every notebook once. The build runs
+# with --all (every page rebuilt, every notebook executed: execute_notebooks: force in _config.yml) whenever
+# any input changed, so a changed package module re-executes the notebooks that import it. (myst-nb's
+# `cache` mode would re-execute only notebooks whose own code changed, and miss a change in scara.)
+# The stamp is taken before the build starts and moved into place only after it succeeded: a file edited
+# during the build, or a failed build, leaves the book out of date. FORCE=1 rebuilds whatever the stamp.
+book: $(BOOK_STAMP)
+
+ifneq ($(FORCE),)
+.PHONY: $(BOOK_STAMP)
+endif
+
+$(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
+	@mkdir -p _build
+	@touch _build/.book-stamp.new
 	$(VENV)/bin/jupyter-book build --all .
+	@mv _build/.book-stamp.new $@
 
 # pytest exits non-zero on failures and with 5 when it collects nothing:
 # both stop make.
@@ -67,7 +92,7 @@ book: venv npm
 # The browser test runs after the rest, on its own.
 test: venv npm chromium book
 	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests
-	$(PYTHON) -m pytest -p no:randomly tests/browser
+	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
 # listing); the kernels import this checkout's scara. --allow-root when run as root.
