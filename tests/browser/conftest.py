@@ -1,22 +1,72 @@
-"""Fixtures of the browser test: the built site served on 127.0.0.1 and headless Chromium.
+"""Fixtures of the browser test: the built site served on 127.0.0.1 and headless Chromium, and one
+JupyterLab server with its own headless Chromium page for every test of the live widgets.
 
 The site must already be built (``make book``; ``make test`` builds it first).
 Chromium is the Debian package at ``/usr/bin/chromium``, driven by Playwright
 for Python; Playwright's own browser downloads are never used.
+
+Each notebook runs once in JupyterLab: a test module about one notebook's widget (one that names it in
+``NOTEBOOK``, e.g. ``test_lab_force.py``) runs right before ``test_lab.py``'s repaint test of that notebook,
+on a fresh run with the book's defaults, and leaves the notebook open when it passes; the repaint test
+then checks the same run (``LabBrowser.run_once``) instead of running every cell again.
 """
 
 from __future__ import annotations
 
 import functools
 import http.server
+import os
 import threading
 from pathlib import Path
 
 import pytest
-from lab import CHROMIUM, CHROMIUM_ARGS, LOCAL_HOST, is_local  # one definition, shared with the JupyterLab harness
+from lab import (  # one definition, shared with the JupyterLab harness
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    LOCAL_HOST,
+    LabBrowser,
+    LabServer,
+    is_local,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "_build" / "html"
+LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
+REPAINT_TEST = "test_live_widgets_repaint"
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Move the tests of a module that names its notebook in ``NOTEBOOK`` to right before the repaint test
+    of that notebook (when it is selected), so the notebook runs once for both."""
+    by_notebook: dict[str, list] = {}
+    for item in items:
+        notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
+        if notebook:
+            by_notebook.setdefault(notebook, []).append(item)
+
+    def repainted(item):
+        callspec = getattr(item, "callspec", None)
+        if getattr(item, "originalname", None) == REPAINT_TEST and callspec is not None:
+            return callspec.params.get("path")
+        return None
+
+    targets = {repainted(item) for item in items} - {None}
+    moved = {item.nodeid for notebook, group in by_notebook.items() if notebook in targets for item in group}
+    ordered = []
+    for item in items:
+        if item.nodeid in moved:
+            continue
+        ordered.extend(by_notebook.get(repainted(item), []) if repainted(item) in targets else [])
+        ordered.append(item)
+    items[:] = ordered
+
+
+@pytest.fixture(scope="session")
+def lab_browser():
+    """One JupyterLab server on 127.0.0.1 (``SCARA_LAB_ROOT``, the repository by default) and one headless
+    Chromium page on it, for every JupyterLab test of the session."""
+    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
+        yield browser
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):

@@ -362,6 +362,8 @@ class LabBrowser:
         self._pw = None
         self._browser = None
         self.page = None
+        self.path = None
+        """The notebook open now, run whole by :meth:`open_and_run` (None once its kernel is shut down)."""
 
     def __enter__(self) -> Self:
         try:
@@ -459,10 +461,18 @@ class LabBrowser:
             if time.monotonic() - t0 > timeout:
                 raise TimeoutError(f"{path}: cells still running after {timeout:g} s ({state})")
             time.sleep(0.25)
+        self.path = path
         return time.monotonic() - t0
+
+    def run_once(self, path: str, timeout: float = 300.0) -> None:
+        """Make ``path`` the open notebook, run whole: :meth:`open_and_run`, unless it is the notebook open now
+        (run by an earlier caller that left its kernel running), whose cells then are not run again."""
+        if self.path != path:
+            self.open_and_run(path, timeout=timeout)
 
     def shutdown_kernel(self) -> None:
         """Shut down the kernel of the open notebook and close it unsaved (frees the CPU for the next one)."""
+        self.path = None
         self.page.evaluate(
             """async () => { const w = window.__labNotebook;
                 window.__labNotebook = null;

@@ -2,8 +2,11 @@
 the figure change without ever going blank; no request leaves 127.0.0.1. Not timed (the latencies are
 measured by ``benchmarks/bench_live.py``).
 
-One JupyterLab server (``tests/browser/lab.py``) and one headless Chromium serve every notebook; each
-notebook's kernel is shut down before the next one opens. Needs ``/usr/bin/chromium``; not the built book.
+One JupyterLab server (``tests/browser/lab.py``) and one headless Chromium serve every notebook (the
+session fixture ``lab_browser`` of ``conftest.py``, shared with the other JupyterLab tests); each
+notebook's kernel is shut down before the next one opens. A notebook that a test of its own widget
+(``test_lab_force.py``, ``test_lab_potentials.py``) has just run is checked on that run, not run again.
+Needs ``/usr/bin/chromium``; not the built book.
 ``SCARA_LAB_ROOT`` points the server at another checkout (its notebooks, its ``scara`` on ``PYTHONPATH``).
 """
 
@@ -13,7 +16,7 @@ import os
 from pathlib import Path
 
 import pytest
-from lab import ROOT, LabBrowser, LabServer, notebook_paths
+from lab import ROOT, LabBrowser, notebook_paths
 
 pytestmark = pytest.mark.browser
 
@@ -25,16 +28,9 @@ DRAG = 0.25
 _seen: dict[str, int] = {}
 
 
-@pytest.fixture(scope="module")
-def lab_browser():
-    """One JupyterLab server on 127.0.0.1 and one headless Chromium page on it, for the whole module."""
-    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
-        yield browser
-
-
 @pytest.mark.parametrize("path", NOTEBOOKS)
 def test_live_widgets_repaint(lab_browser: LabBrowser, path: str):
-    lab_browser.open_and_run(path)  # raises on a cell error or when the cells do not finish
+    lab_browser.run_once(path)  # raises on a cell error or when the cells do not finish
     try:
         widgets = lab_browser.live_widgets()
         _seen[path] = len(widgets)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from lab import ROOT, LabBrowser, LabServer
+from lab import ROOT, LabBrowser
 
 from scara.experiments.interaction import TipDrag
 
@@ -51,15 +51,10 @@ def _wait_settled(page, box, timeout=20.0):
     raise AssertionError(f"the tip did not settle within {timeout} s: last state {last}")
 
 
-@pytest.fixture(scope="module")
-def lab_browser():
-    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
-        yield browser
-
-
 def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
-    lab_browser.open_and_run(NOTEBOOK, timeout=600.0)
+    lab_browser.open_and_run(NOTEBOOK, timeout=600.0)  # a fresh run: the book's gains
     page = lab_browser.page
+    passed = False
     try:
         box = page.locator(".scara-drag")
         assert box.count() == 1, "notebook 07 must show one drag figure"
@@ -84,5 +79,8 @@ def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
         assert hand is None
         assert np.abs(back - drag.rest[:2]).max() < 0.005, f"released, the tip stays at {back}"
         assert not lab_browser.external_requests()
+        passed = True
     finally:
-        lab_browser.shutdown_kernel()
+        if not passed:  # the repaint test of test_lab.py then runs the notebook afresh
+            page.mouse.up()
+            lab_browser.shutdown_kernel()

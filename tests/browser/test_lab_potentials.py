@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
-from lab import ROOT, LabBrowser, LabServer
+from lab import ROOT, LabBrowser
 
 pytestmark = pytest.mark.browser
 
@@ -57,39 +57,42 @@ def _drag(page, canvas_box, start, end, steps=12):
     page.mouse.up()
 
 
-def test_drag_moves_the_goal_and_the_robot_follows():
-    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
-        browser.open_and_run(NOTEBOOK)
-        try:
-            browser.wait_for_figures()
-            chase = [w for w in browser.live_widgets() if [s["label"] for s in w["sliders"]] == ["damping [N s/m]"]]
-            assert len(chase) == 1, f"one chase figure expected, found {browser.live_widgets()}"
-            index = chase[0]["index"]
-            page = browser.page
-            box = page.locator(f'[data-lab-live="{index}"]')
-            assert "DLS switch" in box.inner_text()
-            r = browser.move(index, 0, 1.0)  # damping to the top of its range: the robot settles
-            assert r["changes"] and not r["timed_out"], r
-            canvas = box.locator(".scara-live-figure canvas").last
-            canvas.scroll_into_view_if_needed()
-            area = canvas.bounding_box()
+def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser):
+    browser = lab_browser
+    browser.open_and_run(NOTEBOOK)  # a fresh run: the chase starts at its first goal
+    passed = False
+    try:
+        browser.wait_for_figures()
+        chase = [w for w in browser.live_widgets() if [s["label"] for s in w["sliders"]] == ["damping [N s/m]"]]
+        assert len(chase) == 1, f"one chase figure expected, found {browser.live_widgets()}"
+        index = chase[0]["index"]
+        page = browser.page
+        box = page.locator(f'[data-lab-live="{index}"]')
+        assert "DLS switch" in box.inner_text()
+        r = browser.move(index, 0, 1.0)  # damping to the top of its range: the robot settles
+        assert r["changes"] and not r["timed_out"], r
+        canvas = box.locator(".scara-live-figure canvas").last
+        canvas.scroll_into_view_if_needed()
+        area = canvas.bounding_box()
 
-            _drag(page, area, (0.45, 0.5), (0.7, 0.3))  # right and up
-            first = _wait(box, lambda m: m["t"] > 0.5)
-            assert (first["gx"], first["gy"]) != START_GOAL
-            settled = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > first["t"] + 1.0)
-            assert abs(settled["x"] - settled["gx"]) < 0.03 and abs(settled["y"] - settled["gy"]) < 0.03
+        _drag(page, area, (0.45, 0.5), (0.7, 0.3))  # right and up
+        first = _wait(box, lambda m: m["t"] > 0.5)
+        assert (first["gx"], first["gy"]) != START_GOAL
+        settled = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > first["t"] + 1.0)
+        assert abs(settled["x"] - settled["gx"]) < 0.03 and abs(settled["y"] - settled["gy"]) < 0.03
 
-            _drag(page, area, (0.7, 0.3), (0.4, 0.75))  # left and down: the goal follows the mouse
-            moved = _wait(box, lambda m: abs(m["gx"] - settled["gx"]) > 0.1)
-            assert moved["gx"] < settled["gx"] - 0.1 and moved["gy"] < settled["gy"] - 0.1
-            assert moved["d"] > 0.1  # the robot is left behind for a moment...
-            t_move, wall = moved["t"], time.monotonic()
-            # ...and catches up (the mouse's last moves may still be arriving when the first new goal is read)
-            again = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > t_move + 0.5)
-            assert again["gx"] < settled["gx"] - 0.1 and again["gy"] < settled["gy"] - 0.1
-            assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
-            assert "Traceback" not in box.inner_text()
-        finally:
+        _drag(page, area, (0.7, 0.3), (0.4, 0.75))  # left and down: the goal follows the mouse
+        moved = _wait(box, lambda m: abs(m["gx"] - settled["gx"]) > 0.1)
+        assert moved["gx"] < settled["gx"] - 0.1 and moved["gy"] < settled["gy"] - 0.1
+        assert moved["d"] > 0.1  # the robot is left behind for a moment...
+        t_move, wall = moved["t"], time.monotonic()
+        # ...and catches up (the mouse's last moves may still be arriving when the first new goal is read)
+        again = _wait(box, lambda m: m["d"] < 0.03 and m["t"] > t_move + 0.5)
+        assert again["gx"] < settled["gx"] - 0.1 and again["gy"] < settled["gy"] - 0.1
+        assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
+        assert "Traceback" not in box.inner_text()
+        passed = True
+    finally:
+        if not passed:  # the repaint test of test_lab.py then runs the notebook afresh
             browser.shutdown_kernel()
-        assert not browser.external_requests()
+    assert not browser.external_requests()
