@@ -62,10 +62,10 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 @pytest.fixture(scope="session")
-def lab_browser():
+def lab_browser(playwright):
     """One JupyterLab server on 127.0.0.1 (``SCARA_LAB_ROOT``, the repository by default) and one headless
     Chromium page on it, for every JupyterLab test of the session."""
-    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server) as browser:
+    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server, playwright=playwright) as browser:
         yield browser
 
 
@@ -102,8 +102,9 @@ def base_url(site: Path):
 
 
 @pytest.fixture(scope="session")
-def browser():
-    """Headless Debian Chromium driven by Playwright's sync API."""
+def playwright():
+    """Playwright's sync API, once for the session (a process can run only one): the built site's browser
+    and the JupyterLab tests' browser are both launched from it."""
     if not CHROMIUM.exists():
         pytest.fail(
             f"{CHROMIUM} is missing: install the Debian package `chromium` (`make chromium`).",
@@ -112,13 +113,17 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as pw:
-        chromium = pw.chromium.launch(
-            executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS
-        )
-        try:
-            yield chromium
-        finally:
-            chromium.close()
+        yield pw
+
+
+@pytest.fixture(scope="session")
+def browser(playwright):
+    """Headless Debian Chromium driven by Playwright's sync API."""
+    chromium = playwright.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS)
+    try:
+        yield chromium
+    finally:
+        chromium.close()
 
 
 class Visit:

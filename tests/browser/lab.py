@@ -351,11 +351,15 @@ class LabBrowser:
         A running server.
     viewport : tuple of int
         Width and height of the page, px.
+    playwright : playwright.sync_api.Playwright, optional
+        A running Playwright to launch Chromium with (one process holds only one of the sync API: the
+        browser tests share theirs); by default one is started here and stopped on exit.
     """
 
-    def __init__(self, server: LabServer, viewport=(1400, 1000)):
+    def __init__(self, server: LabServer, viewport=(1400, 1000), playwright=None):
         self.server = server
         self.viewport = viewport
+        self._shared_pw = playwright
         self.requests: list[str] = []
         self.blocked: list[str] = []
         self.console_errors: list[str] = []
@@ -381,7 +385,7 @@ class LabBrowser:
             raise FileNotFoundError(f"{CHROMIUM} is missing: install the Debian package `chromium` (`make chromium`)")
         from playwright.sync_api import sync_playwright
 
-        self._pw = sync_playwright().start()
+        self._pw = self._shared_pw or sync_playwright().start()
         self._browser = self._pw.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS)
         context = self._browser.new_context(viewport={"width": self.viewport[0], "height": self.viewport[1]})
         context.route("**/*", self._route)
@@ -416,9 +420,9 @@ class LabBrowser:
                 self._browser.close()
         finally:
             self._browser = None
-            if self._pw is not None:
+            if self._pw is not None and self._pw is not self._shared_pw:
                 self._pw.stop()
-                self._pw = None
+            self._pw = None
 
     # -- notebooks -----------------------------------------------------------------------------------------
 

@@ -170,7 +170,8 @@ def page_reports(browser, base_url, site):
                 ),
             )
             response = page.goto(base_url + path, wait_until="networkidle", timeout=120_000)
-            if page.locator("div.math, span.math").count():
+            math = page.locator("div.math, span.math").count()
+            if math:
                 page.wait_for_selector("mjx-container", state="attached", timeout=20_000)
                 page.evaluate(
                     "() => (window.MathJax && MathJax.startup ? MathJax.startup.promise.then(() => true) : true)"
@@ -183,6 +184,9 @@ def page_reports(browser, base_url, site):
                 page.wait_for_timeout(2_000)
             report = page.evaluate(_CONTENT_JS)
             report["status"] = response.status if response else None
+            report["math"] = page.locator("mjx-container").count() if math else 0
+            report["tex_errors"] = page.locator("mjx-merror").count()
+            report["widget_views"] = page.locator(WIDGET_VIEW).count()
             report["images"] = page.eval_on_selector_all("img", _IMAGES_JS)
             page.evaluate(
                 "() => { window.__state = () => JSON.stringify(["
@@ -268,10 +272,11 @@ def test_every_visible_control_works(page_reports):
     )
 
 
-def test_model_page_math_is_typeset(visit, site: Path):
-    visit.goto(MODEL)
-    visit.page.wait_for_selector("mjx-container", state="attached", timeout=20_000)
-    assert visit.page.locator("mjx-merror").count() == 0, "MathJax reported a TeX error"
+def test_model_page_math_is_typeset(page_reports):
+    """The model page's math typeset (``page_reports`` waits for MathJax on every page with math), without a
+    TeX error there or on any other page."""
+    assert page_reports[MODEL]["math"], f"{MODEL}: no typeset math"
+    _fail_listing({p: r["tex_errors"] for p, r in page_reports.items()}, "MathJax TeX errors")
 
 
 def test_intro_and_model_show_the_robot_drawing(page_reports):
@@ -298,13 +303,11 @@ def test_download_button_serves_the_notebook(visit, site: Path):
     assert nb["nbformat"] == 4 and len(nb["cells"]) > 10
 
 
-def test_widgets_render(visit, site: Path):
+def test_widgets_render(page_reports):
+    """Every page with widget state shows widget views (``page_reports`` waits for the first one)."""
     pages = _widget_pages()
     assert pages, f"no built page contains widget state ({WIDGET_STATE})"
-    for page in pages:
-        visit.goto(page)
-        visit.page.wait_for_selector(WIDGET_VIEW, state="attached", timeout=20_000)
-        assert visit.page.locator(WIDGET_VIEW).count() > 0, f"no widget view rendered on {page}"
+    _fail_listing({p: page_reports[p]["widget_views"] == 0 for p in pages}, "pages where no widget view rendered")
 
 
 def _visible_image_sources(visit) -> list[str]:
