@@ -7,8 +7,9 @@ for Python; Playwright's own browser downloads are never used.
 
 Each notebook runs once in JupyterLab: a test module about one notebook's widget (one that names it in
 ``NOTEBOOK``, e.g. ``test_lab_force.py``) runs right before ``test_lab.py``'s repaint test of that notebook,
-on a fresh run with the book's defaults, and leaves the notebook open when it passes; the repaint test
-then checks the same run (``LabBrowser.run_once``) instead of running every cell again.
+on a fresh run with the book's defaults; one that leaves the notebook open (``test_lab_force.py``, when it
+passes) has the repaint test check the same run (``LabBrowser.run_once``) instead of running every cell
+again. ``test_lab_potentials.py`` shuts its kernel down (the chase is left settled), so 08 runs again.
 """
 
 from __future__ import annotations

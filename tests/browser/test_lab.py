@@ -4,8 +4,8 @@ measured by ``benchmarks/bench_live.py``).
 
 One JupyterLab server (``tests/browser/lab.py``) and one headless Chromium serve every notebook (the
 session fixture ``lab_browser`` of ``conftest.py``, shared with the other JupyterLab tests); each
-notebook's kernel is shut down before the next one opens. A notebook that a test of its own widget
-(``test_lab_force.py``, ``test_lab_potentials.py``) has just run is checked on that run, not run again.
+notebook's kernel is shut down before the next one opens. Notebook 07, which ``test_lab_force.py`` has just
+run and left open, is checked on that run, not run again.
 Needs ``/usr/bin/chromium``; not the built book.
 ``SCARA_LAB_ROOT`` points the server at another checkout (its notebooks, its ``scara`` on ``PYTHONPATH``).
 """

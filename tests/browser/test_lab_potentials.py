@@ -60,7 +60,6 @@ def _drag(page, canvas_box, start, end, steps=12):
 def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser):
     browser = lab_browser
     browser.open_and_run(NOTEBOOK)  # a fresh run: the chase starts at its first goal
-    passed = False
     try:
         browser.wait_for_figures()
         chase = [w for w in browser.live_widgets() if [s["label"] for s in w["sliders"]] == ["damping [N s/m]"]]
@@ -91,8 +90,8 @@ def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser):
         assert again["gx"] < settled["gx"] - 0.1 and again["gy"] < settled["gy"] - 0.1
         assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
         assert "Traceback" not in box.inner_text()
-        passed = True
     finally:
-        if not passed:  # the repaint test of test_lab.py then runs the notebook afresh
-            browser.shutdown_kernel()
+        # always: the chase is left settled at its goal, where a move of its damping slider need not repaint,
+        # so the repaint test of test_lab.py runs the notebook afresh
+        browser.shutdown_kernel()
     assert not browser.external_requests()
