@@ -1,22 +1,73 @@
-"""Fixtures of the browser test: the built site served on 127.0.0.1 and headless Chromium.
+"""Fixtures of the browser test: the built site served on 127.0.0.1 and headless Chromium, and one
+JupyterLab server with its own headless Chromium page for every test of the live widgets.
 
 The site must already be built (``make book``; ``make test`` builds it first).
 Chromium is the Debian package at ``/usr/bin/chromium``, driven by Playwright
 for Python; Playwright's own browser downloads are never used.
+
+Each notebook runs once in JupyterLab: a test module about one notebook's widget (one that names it in
+``NOTEBOOK``, e.g. ``test_lab_force.py``) runs right before ``test_lab.py``'s repaint test of that notebook,
+on a fresh run with the book's defaults; one that leaves the notebook open (``test_lab_force.py``, when it
+passes) has the repaint test check the same run (``LabBrowser.run_once``) instead of running every cell
+again. ``test_lab_potentials.py`` shuts its kernel down (the chase is left settled), so 08 runs again.
 """
 
 from __future__ import annotations
 
 import functools
 import http.server
+import os
 import threading
 from pathlib import Path
 
 import pytest
-from lab import CHROMIUM, CHROMIUM_ARGS, LOCAL_HOST, is_local  # one definition, shared with the JupyterLab harness
+from lab import (  # one definition, shared with the JupyterLab harness
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    LOCAL_HOST,
+    LabBrowser,
+    LabServer,
+    is_local,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "_build" / "html"
+LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
+REPAINT_TEST = "test_live_widgets_repaint"
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Move the tests of a module that names its notebook in ``NOTEBOOK`` to right before the repaint test
+    of that notebook (when it is selected), so the notebook runs once for both."""
+    by_notebook: dict[str, list] = {}
+    for item in items:
+        notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
+        if notebook:
+            by_notebook.setdefault(notebook, []).append(item)
+
+    def repainted(item):
+        callspec = getattr(item, "callspec", None)
+        if getattr(item, "originalname", None) == REPAINT_TEST and callspec is not None:
+            return callspec.params.get("path")
+        return None
+
+    targets = {repainted(item) for item in items} - {None}
+    moved = {item.nodeid for notebook, group in by_notebook.items() if notebook in targets for item in group}
+    ordered = []
+    for item in items:
+        if item.nodeid in moved:
+            continue
+        ordered.extend(by_notebook.get(repainted(item), []) if repainted(item) in targets else [])
+        ordered.append(item)
+    items[:] = ordered
+
+
+@pytest.fixture(scope="session")
+def lab_browser(playwright):
+    """One JupyterLab server on 127.0.0.1 (``SCARA_LAB_ROOT``, the repository by default) and one headless
+    Chromium page on it, for every JupyterLab test of the session."""
+    with LabServer(root_dir=LAB_ROOT) as server, LabBrowser(server, playwright=playwright) as browser:
+        yield browser
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
@@ -52,8 +103,9 @@ def base_url(site: Path):
 
 
 @pytest.fixture(scope="session")
-def browser():
-    """Headless Debian Chromium driven by Playwright's sync API."""
+def playwright():
+    """Playwright's sync API, once for the session (a process can run only one): the built site's browser
+    and the JupyterLab tests' browser are both launched from it."""
     if not CHROMIUM.exists():
         pytest.fail(
             f"{CHROMIUM} is missing: install the Debian package `chromium` (`make chromium`).",
@@ -62,13 +114,17 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as pw:
-        chromium = pw.chromium.launch(
-            executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS
-        )
-        try:
-            yield chromium
-        finally:
-            chromium.close()
+        yield pw
+
+
+@pytest.fixture(scope="session")
+def browser(playwright):
+    """Headless Debian Chromium driven by Playwright's sync API."""
+    chromium = playwright.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS)
+    try:
+        yield chromium
+    finally:
+        chromium.close()
 
 
 class Visit:

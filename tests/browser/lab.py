@@ -351,17 +351,23 @@ class LabBrowser:
         A running server.
     viewport : tuple of int
         Width and height of the page, px.
+    playwright : playwright.sync_api.Playwright, optional
+        A running Playwright to launch Chromium with (one process holds only one of the sync API: the
+        browser tests share theirs); by default one is started here and stopped on exit.
     """
 
-    def __init__(self, server: LabServer, viewport=(1400, 1000)):
+    def __init__(self, server: LabServer, viewport=(1400, 1000), playwright=None):
         self.server = server
         self.viewport = viewport
+        self._shared_pw = playwright
         self.requests: list[str] = []
         self.blocked: list[str] = []
         self.console_errors: list[str] = []
         self._pw = None
         self._browser = None
         self.page = None
+        self.path = None
+        """The notebook open now, run whole by :meth:`open_and_run` (None once its kernel is shut down)."""
 
     def __enter__(self) -> Self:
         try:
@@ -379,7 +385,7 @@ class LabBrowser:
             raise FileNotFoundError(f"{CHROMIUM} is missing: install the Debian package `chromium` (`make chromium`)")
         from playwright.sync_api import sync_playwright
 
-        self._pw = sync_playwright().start()
+        self._pw = self._shared_pw or sync_playwright().start()
         self._browser = self._pw.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS)
         context = self._browser.new_context(viewport={"width": self.viewport[0], "height": self.viewport[1]})
         context.route("**/*", self._route)
@@ -414,9 +420,9 @@ class LabBrowser:
                 self._browser.close()
         finally:
             self._browser = None
-            if self._pw is not None:
+            if self._pw is not None and self._pw is not self._shared_pw:
                 self._pw.stop()
-                self._pw = None
+            self._pw = None
 
     # -- notebooks -----------------------------------------------------------------------------------------
 
@@ -459,10 +465,18 @@ class LabBrowser:
             if time.monotonic() - t0 > timeout:
                 raise TimeoutError(f"{path}: cells still running after {timeout:g} s ({state})")
             time.sleep(0.25)
+        self.path = path
         return time.monotonic() - t0
+
+    def run_once(self, path: str, timeout: float = 300.0) -> None:
+        """Make ``path`` the open notebook, run whole: :meth:`open_and_run`, unless it is the notebook open now
+        (run by an earlier caller that left its kernel running), whose cells then are not run again."""
+        if self.path != path:
+            self.open_and_run(path, timeout=timeout)
 
     def shutdown_kernel(self) -> None:
         """Shut down the kernel of the open notebook and close it unsaved (frees the CPU for the next one)."""
+        self.path = None
         self.page.evaluate(
             """async () => { const w = window.__labNotebook;
                 window.__labNotebook = null;
