@@ -261,6 +261,20 @@ def test_tip_drag_settles_between_the_springs_and_chunks_add_up():
     assert drag.tip[:2] == pytest.approx(rest[:2], abs=1e-5)
 
 
+def test_tip_drag_chunks_of_any_wall_clock_length_run_whole_samples():
+    """A live figure steps by the wall-clock time since its last tick: any span runs, rounded to samples."""
+    spans = (0.0537, 0.0004, 0.2, 0.04)
+    drag = fc.TipDrag()
+    for span in spans:
+        t0 = drag.t
+        r = drag.step((0.8, 0.4), duration=span)
+        whole = max(1, round(span / drag.dt)) * drag.dt
+        assert drag.t - t0 == pytest.approx(whole, abs=1e-12)
+        assert r.t[-1] == pytest.approx(drag.t, abs=1e-12)
+    with pytest.raises(ScaraValueError, match="duration"):
+        drag.step((0.8, 0.4), duration=-0.01)
+
+
 def test_tip_drag_gains_and_limits():
     soft, stiff = fc.TipDrag(K_P=300.0), fc.TipDrag()
     for d in (soft, stiff):

@@ -528,15 +528,26 @@ class TipDrag:
         target : 2 or 3 floats, optional
             The hand's point (m, :meth:`clip`); None releases the tip.
         duration : float, optional
-            Length of this chunk, s (default :attr:`chunk`).
+            Length of this chunk, s (default :attr:`chunk`), rounded to a whole number of samples ``dt``
+            (at least one): a live figure passes the wall-clock time since its last tick.
 
         Returns
         -------
         scara.sim.SimResult
             The chunk's run, times continuing from :attr:`t`.
+
+        Raises
+        ------
+        scara.errors.ScaraValueError
+            If ``duration`` is not a positive number of seconds, or ``target`` not 2 or 3 numbers.
+        scara.errors.SimulationDiverged
+            If the chunk diverges (too stiff a band for the impedance), with the partial run.
         """
-        if duration is not None and abs(float(duration) - self.chunk) > 1e-12:
-            reference = hold_reference(self.rest, self.dt, float(duration), self._robot)
+        if duration is not None:
+            duration = real_scalar(duration, "duration", positive=True, unit="s")
+            duration = max(1, round(duration / self.dt)) * self.dt
+        if duration is not None and abs(duration - self.chunk) > 1e-12:
+            reference = hold_reference(self.rest, self.dt, duration, self._robot)
         else:
             reference = self._ref
         self.target = None if target is None else self.clip(target)
