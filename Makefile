@@ -89,9 +89,21 @@ $(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
 # tests/test_notebook_outputs.py then makes nbval's comparison of the marked cells on the build's
 # executed copies (_build/jupyter_execute) instead of executing every notebook again with
 # `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
-# The browser test runs after the rest, on its own.
-test: venv npm chromium book
-	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser tests
+# The book build executes one notebook at a time and keeps about one core busy, so the unit and property
+# tests (which do not read the book) run beside it; its log goes to _build/book.log and its end is printed.
+# Then the checked notebook outputs, which read the build's copies, and the browser test on its own.
+BOOK_LOG := _build/book.log
+test: venv npm chromium
+	@mkdir -p _build
+	@echo "make test: the book builds (log: $(BOOK_LOG)) while the unit and property tests run"
+	@$(MAKE) --no-print-directory book > $(BOOK_LOG) 2>&1 & book=$$!; \
+	status=0; \
+	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py tests \
+		|| status=$$?; \
+	if wait $$book; then tail -n 3 $(BOOK_LOG); \
+	else tail -n 80 $(BOOK_LOG); echo "make test: the book build failed (log: $(BOOK_LOG))"; exit 1; fi; \
+	exit $$status
+	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py
 	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
