@@ -30,15 +30,19 @@ def test_import_scara_does_not_import_sympy_or_numba():
     assert out.stdout.strip() == "[]"
 
 
-def test_codegen_is_deterministic_across_hash_seeds(tmp_path):
-    """Two processes with different hash seeds generate the same text."""
+def test_codegen_is_deterministic_across_hash_seeds():
+    """A process with another hash seed generates the committed text too.
+
+    :func:`test_generated_module_is_fresh` generates it in this process; one child with a different
+    ``PYTHONHASHSEED`` (sets and dicts of symbols iterate in another order) must write the same file.
+    """
+    from scara.symbolic import codegen
+
+    seed = "2" if os.environ.get("PYTHONHASHSEED") == "1" else "1"
     code = "from scara.symbolic import codegen; import sys; sys.stdout.write(codegen.generate())"
-    outs = []
-    for seed in ("1", "2"):
-        env = dict(os.environ, PYTHONHASHSEED=seed)
-        outs.append(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                                   env=env, cwd=ROOT).stdout)
-    assert outs[0] == outs[1]
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env, cwd=ROOT)
+    assert out.stdout == codegen.TARGET.read_text()
 
 
 def test_compiled_functions_match_vectorised(robot):
