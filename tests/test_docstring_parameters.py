@@ -33,6 +33,7 @@ from numpydoc.docscrape import ClassDoc, FunctionDoc
 
 import scara
 import scara.validate
+from scara import loop_interface
 from scara.errors import ScaraValueError
 
 EXEMPT_MODULES = {"scara.compiled", "scara._generated"}
@@ -242,6 +243,26 @@ def _parameter_problems(params, documented, where="", variadic=()):
     return problems
 
 
+_INTERFACE_DOC = inspect.getdoc(loop_interface)
+_INTERFACE_ARGS = {
+    "LAW_SIG": ("t", "dt", "q", "qd", "ref", "h", "gains", "model", "state", "work", "tau"),
+    "ENV_SIG": ("t", "q", "qd", "x", "xd", "params", "h"),
+}
+
+
+def _interface_of(func, params):
+    """``"LAW_SIG"`` or ``"ENV_SIG"`` when ``func`` is a control law or an environment that says so.
+
+    Their arguments are documented once, in the tables of :mod:`scara.loop_interface`; a law's docstring
+    names the signature instead of repeating them.
+    """
+    doc = inspect.getdoc(func) or ""
+    for name, args in _INTERFACE_ARGS.items():
+        if tuple(params) == args and f"scara.loop_interface.{name}" in doc:
+            return name
+    return None
+
+
 def function_problems(func, is_method=False):
     """Everything missing or wrong in a function's numpydoc docstring, as sentences."""
     if not inspect.getdoc(func):
@@ -253,8 +274,14 @@ def function_problems(func, is_method=False):
         except Exception as exc:  # numpydoc refuses a malformed docstring
             return [f"numpydoc cannot parse the docstring: {exc}"]
     drop_first = is_method and next(iter(inspect.signature(func).parameters), None) in ("self", "cls")
-    problems = _parameter_problems(_signature_params(func, drop_first), doc["Parameters"] + doc["Other Parameters"],
-                                   variadic=_variadic(func))
+    params = _signature_params(func, drop_first)
+    interface = _interface_of(func, params)
+    if interface is not None:  # a law or an environment: its arguments are the interface's table
+        problems = [f"argument {a!r} is not in scara.loop_interface's table of {interface}"
+                    for a in params if f"``{a}``" not in _INTERFACE_DOC and f"``{a}," not in _INTERFACE_DOC
+                    and f", {a}``" not in _INTERFACE_DOC]
+    else:
+        problems = _parameter_problems(params, doc["Parameters"] + doc["Other Parameters"], variadic=_variadic(func))
     returns, yields, raised, validates = _behaviour(func)
     if returns and not doc["Returns"]:
         problems.append("returns a value but has no Returns section")
@@ -400,3 +427,20 @@ def test_the_checks_find_planted_defects():
         assert part in problems
     assert function_problems(_complete) == []
     assert class_problems(_PlantedData) == ["parameters not documented (dataclass fields): ['b']"]
+
+
+def _law_naming_its_signature(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """A law whose arguments are those of :data:`scara.loop_interface.LAW_SIG`."""
+
+
+def _law_naming_nothing(t, dt, q, qd, ref, h, gains, model, state, work, tau):
+    """A law that documents none of its arguments."""
+
+
+def test_a_law_is_documented_by_the_interface_only_when_it_says_so():
+    assert _interface_of(_law_naming_its_signature, _signature_params(_law_naming_its_signature, False)) == "LAW_SIG"
+    assert function_problems(_law_naming_its_signature) == []
+    assert "not documented" in " ".join(function_problems(_law_naming_nothing))
+    for args in _INTERFACE_ARGS.values():  # the interface's tables do list every argument
+        assert all(f"``{a}``" in _INTERFACE_DOC or f"``{a}," in _INTERFACE_DOC or f", {a}``" in _INTERFACE_DOC
+                   for a in args)

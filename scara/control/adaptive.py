@@ -214,28 +214,8 @@ def _apply(dt, Y, gains, sigma, state, tau):
 def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Slotine-Li law on the 8 base parameters; ``state`` is ``pi_hat`` (8,).
 
-    Parameters
-    ----------
-    t : float
-        Sample time, s.
-    dt : float
-        Controller sample period, s (integrates the internal state).
-    q, qd : (4,) ndarray
-        Measured joint positions (rad, m) and velocities (rad/s, m/s).
-    ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
-    h : (6,) ndarray
-        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
-    gains : (G,) ndarray
-        The flat gains, ``Gains.as_array()`` of this module.
-    model : (27,) ndarray
-        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
-    state : (S,) ndarray
-        Internal state, updated in place (may be empty).
-    work : (W,) ndarray
-        Scratch space.
-    tau : (4,) ndarray
-        Output: joint torques and force, N m and N, written in place.
+    Its arguments are every law's, documented once with
+    :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).
     """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]
@@ -249,28 +229,8 @@ def adaptive_law_base(t, dt, q, qd, ref, h, gains, model, state, work, tau):
 def adaptive_law_full(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Slotine-Li law on the report's 20 parameters (Eq. 23); ``state`` is ``pi_hat`` (20,).
 
-    Parameters
-    ----------
-    t : float
-        Sample time, s.
-    dt : float
-        Controller sample period, s (integrates the internal state).
-    q, qd : (4,) ndarray
-        Measured joint positions (rad, m) and velocities (rad/s, m/s).
-    ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
-    h : (6,) ndarray
-        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
-    gains : (G,) ndarray
-        The flat gains, ``Gains.as_array()`` of this module.
-    model : (27,) ndarray
-        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
-    state : (S,) ndarray
-        Internal state, updated in place (may be empty).
-    work : (W,) ndarray
-        Scratch space.
-    tau : (4,) ndarray
-        Output: joint torques and force, N m and N, written in place.
+    Its arguments are every law's, documented once with
+    :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).
     """
     n = state.shape[0]
     qd_r, qdd_r, sigma = work[0:4], work[4:8], work[8:12]

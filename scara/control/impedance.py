@@ -80,28 +80,8 @@ class Gains:
 def impedance_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Impedance control, Eqs. 10-11 corrected (signature ``LAW_SIG``).
 
-    Parameters
-    ----------
-    t : float
-        Sample time, s.
-    dt : float
-        Controller sample period, s (integrates the internal state).
-    q, qd : (4,) ndarray
-        Measured joint positions (rad, m) and velocities (rad/s, m/s).
-    ref : (24,) ndarray
-        Reference at this sample, laid out by the ``REF_*`` offsets of :mod:`scara.loop_interface`.
-    h : (6,) ndarray
-        Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
-    gains : (G,) ndarray
-        The flat gains, ``Gains.as_array()`` of this module.
-    model : (27,) ndarray
-        The parameters the controller believes, :meth:`scara.ScaraParameters.as_array`.
-    state : (S,) ndarray
-        Internal state, updated in place (may be empty).
-    work : (W,) ndarray
-        Scratch space.
-    tau : (4,) ndarray
-        Output: joint torques and force, N m and N, written in place.
+    Its arguments are every law's, documented once with
+    :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).
     """
     x, xd = task_state(q, qd, model, work)
     a = work[CORE_WORK : CORE_WORK + 4]

@@ -46,19 +46,8 @@ def plane_environment(t, q, qd, x, xd, params, h):
 
     ``params = [p0_x, p0_y, p0_z, n_x, n_y, n_z, K_e, D_e]`` (m, unit vector, N/m, N s/m).
 
-    Parameters
-    ----------
-    t : float
-        Time, s.
-    q, qd : (4,) ndarray
-        Joint positions (rad, m) and velocities (rad/s, m/s).
-    x, xd : (4,) ndarray
-        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
-    params : (P,) ndarray
-        The environment's parameters (layout defined by its module).
-    h : (6,) ndarray
-        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
-        written in place.
+    Its arguments are every environment's, documented once with
+    :data:`scara.loop_interface.ENV_SIG` (the table in :mod:`scara.loop_interface`).
     """
     delta = 0.0
     rate = 0.0
@@ -82,19 +71,8 @@ def point_spring(t, q, qd, x, xd, params, h):
     ``params = [p_x, p_y, p_z, K_s, f_max]``: the force on the end-effector is ``K_s (p - x)`` (N), its
     magnitude capped at ``f_max``; ``K_s = 0`` releases it. A hand dragging the tip through a rubber band.
 
-    Parameters
-    ----------
-    t : float
-        Time, s.
-    q, qd : (4,) ndarray
-        Joint positions (rad, m) and velocities (rad/s, m/s).
-    x, xd : (4,) ndarray
-        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
-    params : (P,) ndarray
-        The environment's parameters (layout defined by its module).
-    h : (6,) ndarray
-        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
-        written in place.
+    Its arguments are every environment's, documented once with
+    :data:`scara.loop_interface.ENV_SIG` (the table in :mod:`scara.loop_interface`).
     """
     f0 = params[3] * (params[0] - x[0])
     f1 = params[3] * (params[1] - x[1])

@@ -17,19 +17,8 @@ __all__ = ["no_environment"]
 def no_environment(t, q, qd, x, xd, params, h):
     """Free space: the wrench is zero.
 
-    Parameters
-    ----------
-    t : float
-        Time, s.
-    q, qd : (4,) ndarray
-        Joint positions (rad, m) and velocities (rad/s, m/s).
-    x, xd : (4,) ndarray
-        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
-    params : (P,) ndarray
-        The environment's parameters (layout defined by its module).
-    h : (6,) ndarray
-        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
-        written in place.
+    Its arguments are every environment's, documented once with
+    :data:`scara.loop_interface.ENV_SIG` (the table in :mod:`scara.loop_interface`).
     """
     for i in range(6):
         h[i] = 0.0

@@ -29,19 +29,8 @@ __all__ = ["potential_environment", "environment_params", "field_plant"]
 def potential_environment(t, q, qd, x, xd, params, h):
     """``h = [-grad U(x, y) - D (xd, yd), 0, 0, 0, 0]`` with ``params = [D, *field]`` (signature ``ENV_SIG``).
 
-    Parameters
-    ----------
-    t : float
-        Time, s.
-    q, qd : (4,) ndarray
-        Joint positions (rad, m) and velocities (rad/s, m/s).
-    x, xd : (4,) ndarray
-        End-effector ``[x, y, z, phi]`` (m, rad) and its rate (m/s, rad/s).
-    params : (P,) ndarray
-        The environment's parameters (layout defined by its module).
-    h : (6,) ndarray
-        Output: the wrench on the end-effector, base frame ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m,
-        written in place.
+    Its arguments are every environment's, documented once with
+    :data:`scara.loop_interface.ENV_SIG` (the table in :mod:`scara.loop_interface`).
     """
     gx, gy = field_gradient(x[0], x[1], params[1:])
     h[0] = -gx - params[0] * xd[0]
