@@ -7,10 +7,10 @@
 #   notebooks/02_trajectory                trajectory planning (and Appendix B)
 #   notebooks/03_inverse_kinematics        closed-loop inverse kinematics
 #   notebooks/04_redundancy                redundancy resolution
-#   notebooks/05_robust_control            robust (sliding-mode) control
-#   notebooks/06_adaptive_control          adaptive control
-#   notebooks/07_impedance_force_control   impedance and force control
-#   notebooks/08_potentials                artificial potentials
+#   notebooks/06_robust_control            robust (sliding-mode) control
+#   notebooks/07_adaptive_control          adaptive control
+#   notebooks/08_impedance_force_control   impedance and force control
+#   notebooks/09_potentials                artificial potentials
 # then the conclusion and the back matter: book/references, book/api.
 #
 # The chapters are numbered across parts (html.use_multitoc_numbering in
@@ -36,13 +36,13 @@ parts:
   - caption: Dynamics
     numbered: true
     chapters:
-      - file: notebooks/05_robust_control
-      - file: notebooks/06_adaptive_control
+      - file: notebooks/06_robust_control
+      - file: notebooks/07_adaptive_control
   - caption: Interaction and planning
     numbered: true
     chapters:
-      - file: notebooks/07_impedance_force_control
-      - file: notebooks/08_potentials
+      - file: notebooks/08_impedance_force_control
+      - file: notebooks/09_potentials
   - caption: Conclusion
     numbered: true
     chapters:

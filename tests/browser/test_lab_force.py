@@ -1,6 +1,6 @@
 """Drag the robot's tip with the mouse in a real JupyterLab (notebook 07): the tip follows the hand.
 
-Opens ``notebooks/07_impedance_force_control.ipynb`` in JupyterLab (``tests/browser/lab.py``), runs it, finds
+Opens ``notebooks/08_impedance_force_control.ipynb`` in JupyterLab (``tests/browser/lab.py``), runs it, finds
 the drag figure (class ``scara-drag``: a live figure and the ``scara-drag-tip`` line), and drags on its canvas with the
 mouse: press, move, hold still, release. While held, the tip must settle where the two springs balance,
 ``(K_s hand + K_P rest) / (K_s + K_P)``, read from the figure's own text line; once released it must return
@@ -23,7 +23,7 @@ from scara.experiments.interaction import TipDrag
 pytestmark = pytest.mark.browser
 
 LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
-NOTEBOOK = "notebooks/07_impedance_force_control.ipynb"
+NOTEBOOK = "notebooks/08_impedance_force_control.ipynb"
 _NUMBER = r"(-?\d+\.\d+)"
 
 

@@ -1,4 +1,4 @@
-"""The chase of ``08_potentials`` in a real JupyterLab: a scripted mouse drag moves the goal and the robot follows.
+"""The chase of ``09_potentials`` in a real JupyterLab: a scripted mouse drag moves the goal and the robot follows.
 
 One JupyterLab server and one headless Chromium (``tests/browser/lab.py``); the notebook runs whole, then the
 test raises the chase's damping (so that the robot settles instead of swinging), drags the goal twice on the
@@ -19,7 +19,7 @@ from lab import ROOT, LabBrowser
 pytestmark = pytest.mark.browser
 
 LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
-NOTEBOOK = "notebooks/08_potentials.ipynb"
+NOTEBOOK = "notebooks/09_potentials.ipynb"
 MESSAGE = re.compile(
     r"goal \((?P<gx>-?[\d.]+), (?P<gy>-?[\d.]+)\) m; end-effector \((?P<x>-?[\d.]+), (?P<y>-?[\d.]+)\) m; "
     r"(?P<d>[\d.]+) m apart; t = (?P<t>[\d.]+) s"
