@@ -1,5 +1,7 @@
 """Impedance, direct force and parallel force/position control: the chapter's claims as numbers."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -8,6 +10,7 @@ from scara.control import force, impedance, parallel
 from scara.errors import ScaraValueError
 from scara.experiments import interaction as fc
 from scara.loop_interface import REF_X
+from scara.params import ScaraParameters
 from scara.robot import Scara
 from scara.sim import simulate
 from scara.sim.contact import Plane
@@ -172,6 +175,51 @@ def test_force_along_the_plane_makes_the_velocity_loop_drift():
     r = fc.force_control("position", f_d=(2.0, 0.0, 40.0), check=False, duration=3.0)
     speed = np.polyfit(r.t[r.t > 1.0], r.x[r.t > 1.0, 0], 1)[0]
     assert speed == pytest.approx(force.PositionLoopGains().k_I * 2.0, rel=0.01)
+
+
+def test_unknown_payload_makes_the_velocity_loop_drift_along_the_plate():
+    """With 4 kg the model ignores, the velocity loop slides along the frictionless plate at a steady rate.
+
+    No tangential force acts (the plate has no friction and f_d has no tangential part): the cause is the
+    task acceleration the core asks for to hold the weight, ``a = J_A B^-1 m_p g0 e_3``, which has parts
+    along the plate because ``B`` couples joint 3 with joints 1 and 2; the velocity loop meets them with its
+    damping alone, at ``xd = -M_d a / K_D``. The prediction neglects terms quadratic in the drift speed
+    (1e-4 m/s) and is averaged over the drift's own slow change of configuration: 1e-3 relative covers both.
+    """
+    r = fc.force_control("velocity", payload=4.0, duration=30.0)
+    assert np.abs(r.extras["f_e"][:, :2]).max() == 0.0
+    moved = np.linalg.norm(r.x[-1, :2] - r.x[0, :2])
+    assert 1.5e-3 < moved < 2.5e-3  # about 2 mm in 30 s
+    late = r.t >= 5.0
+    rate = np.polyfit(r.t[late], r.x[late], 1)[0]
+    predicted = np.mean([force.payload_drift(q, 4.0) for q in r.q[late][::500]], axis=0)
+    free = [0, 1, 3]
+    assert rate[free] == pytest.approx(predicted[free], rel=1e-3)
+    assert abs(rate[2]) < 1e-9 and predicted[2] == 0.0
+    # the position loop meets the same a with its spring: a steady offset -M_d a / K_P from the start
+    p = fc.force_control("position", payload=4.0, duration=5.0)
+    g = force.PositionLoopGains()
+    offset = -g.M_d * force.payload_task_acceleration(p.q[-1], 4.0) / g.K_P
+    assert (p.x[-1] - p.x[0])[free] == pytest.approx(offset[free], rel=1e-4)
+    assert np.abs(p.x[-1, :2] - p.x[0, :2]).max() < 5e-6
+
+
+def test_payload_drift_comes_from_the_screw_rotor_coupling():
+    """Without motor 3's rotor inertia (b_13 = b_23 = I_m3 k_r3 = 0) the payload no longer drifts the tip."""
+    params = ScaraParameters()
+    no_rotor = dataclasses.replace(params, I_m=(params.I_m[0], params.I_m[1], 0.0, params.I_m[3]))
+    B = Scara(params).inertia(np.zeros(4))
+    assert B[0, 2] == pytest.approx(params.I_m[2] * params.k_r[2]) and B[0, 2] > 0
+    r = fc.force_control("velocity", payload=4.0, duration=10.0, robot=no_rotor)
+    assert np.abs(r.x[:, [0, 1, 3]] - r.x[0, [0, 1, 3]]).max() < 1e-9
+    assert np.abs(force.payload_drift(r.q[-1], 4.0, model=no_rotor)).max() < 1e-15
+    assert np.abs(force.payload_drift(r.q[-1], 0.0)).max() == 0.0
+    with pytest.raises(ScaraValueError, match="payload"):
+        force.payload_drift(r.q[-1], -1.0)
+    with pytest.raises(ScaraValueError, match="payload"):
+        force.payload_task_acceleration(r.q[-1], True)
+    with pytest.raises(ScaraValueError, match="q"):
+        force.payload_drift((0.0, 1.0, 0.2), 4.0)
 
 
 # --- parallel force/position control (Figs. 18-19) -----------------------------------------------------

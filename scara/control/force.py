@@ -30,8 +30,10 @@ unmodelled payload (a force ``m_p g0`` at the tip) therefore leaves the error
 integrating before the disturbance, still removes it.
 
 Along the directions where ``f_d`` and ``f_e`` vanish (the plane's tangent), ``x_F`` stays put: with the
-position loop the end-effector holds its initial ``x, y``; with the velocity loop it stands still only
-because nothing pushes it, and any tangential disturbance makes it drift (report footnote 2).
+position loop the end-effector holds its initial ``x, y``; with the velocity loop nothing holds it, and any
+steady bias of the task acceleration there makes it drift (report footnote 2). The unmodelled payload is
+one: through the model's coupling of joint 3 with joints 1 and 2 it biases the task acceleration along
+the plate (:func:`payload_task_acceleration`), and the velocity loop drifts at :func:`payload_drift`.
 
 Default gains: the inner loop ``M_d = 10`` kg, ``K_D = 800`` N s/m, ``K_P = 16000`` N/m (a double pole at
 -40 rad/s), on every axis. Position loop: the PI placing a triple pole at ``-K_D / (3 M_d) = -26.7`` rad/s
@@ -51,7 +53,7 @@ from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, Controller
 from ..lti import feedback, step_response, transfer_function
 from ..params import ScaraParameters
-from ..validate import real_scalar
+from ..validate import real_array, real_scalar
 from ._checks import check_gains, check_model
 from .impedance import contact_axis
 from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torque, task_state
@@ -59,7 +61,7 @@ from .task_space import CORE_WORK, axis_gains, contact_wrench_A, task_space_torq
 __all__ = [
     "PositionLoopGains", "VelocityLoopGains", "controller", "position_loop_law", "velocity_loop_law",
     "normal_loop", "closed_loop", "closed_loop_poles", "design_pi", "design_velocity_gain",
-    "payload_force_error", "predicted_force", "WORK_SIZE", "LOOPS",
+    "payload_force_error", "payload_task_acceleration", "payload_drift", "predicted_force", "WORK_SIZE", "LOOPS",
 ]
 
 WORK_SIZE = CORE_WORK + 4
@@ -439,6 +441,85 @@ def payload_force_error(payload, gains=None, model=None):
     g = gains.as_array()
     B33 = Scara(model).inertia(np.zeros(4))[2, 2]
     return float(payload) * model.g0 * g[2] / (B33 * g[10] * g[14])
+
+
+def payload_task_acceleration(q, payload, model=None):
+    """Task acceleration the direct schemes' core asks for at rest at ``q`` to hold up an unmodelled payload.
+
+    The payload's weight ``m_p g0`` is a force on joint 3 that the believed model does not cancel. At rest,
+    with the plate holding the tip, the core's torque ``B y + n + J^T h_e`` (:mod:`scara.control.task_space`)
+    makes up for it only if ``B y = m_p g0 e_3``: the law asks for the joint acceleration
+    ``y = m_p g0 B^-1 e_3``, which never happens. In the model, pushing joint 3 also turns joints 1 and 2
+    (``b_13 = b_23 = I_m3 k_r3``, the reaction of the screw's rotor, which turns on the forearm), so ``y``
+    is not along joint 3 alone and the task acceleration ``a = J_A y`` the law believes it asks for has
+    components along the plate, in ``x``, ``y`` and ``phi``. Those are the ones no force error answers:
+    the velocity loop meets them with a steady velocity (:func:`payload_drift`), the position loop with
+    the steady offset ``-M_d a / K_P`` of the tip from ``x_F``.
+
+    Parameters
+    ----------
+    q : (4,) array_like
+        Joint positions, rad, rad, m, rad.
+    payload : float
+        Unmodelled mass at the tip, kg, >= 0.
+    model : ScaraParameters, optional
+        The parameters the controller believes (default the book's).
+
+    Returns
+    -------
+    (4,) ndarray
+        ``a = [x, y, z, phi]''``, m/s^2 and rad/s^2.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``q`` is not 4 finite numbers or ``payload`` is not a number >= 0.
+    """
+    from ..robot import Scara
+
+    q = real_array(q, "q", shape=(4,), unit="rad, rad, m, rad")
+    payload = real_scalar(payload, "payload", nonnegative=True, unit="kg")
+    model = ScaraParameters() if model is None else model
+    robot = Scara(model)
+    y = np.linalg.solve(robot.inertia(q), np.array([0.0, 0.0, payload * model.g0, 0.0]))
+    return robot.analytic_jacobian(q) @ y
+
+
+def payload_drift(q, payload, gains=None, model=None):
+    """Steady drift of the velocity-loop scheme along a horizontal plate with an unmodelled payload.
+
+    Along the plate ``f_d = f_e = 0``, so the velocity loop's task acceleration there is its damping alone,
+    ``-K_D xd / M_d``. To hold the payload it must equal :func:`payload_task_acceleration` ``a`` (nonzero
+    along the plate through the screw's rotor coupling), and it does only while the tip moves at
+    ``xd = -M_d a / K_D``: a constant drift with no tangential force error. Along the normal (``z``) the
+    force loop answers instead, with the error of :func:`payload_force_error`.
+
+    Parameters
+    ----------
+    q : (4,) array_like
+        Joint positions, rad, rad, m, rad.
+    payload : float
+        Unmodelled mass at the tip, kg, >= 0.
+    gains : VelocityLoopGains, optional
+        Default the book's.
+    model : ScaraParameters, optional
+        The parameters the controller believes (default the book's).
+
+    Returns
+    -------
+    (4,) ndarray
+        ``[xd, yd, 0, phid]``, m/s and rad/s (0 along the plate's normal ``z``).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``q`` is not 4 finite numbers, ``payload`` is not a number >= 0, or a gain is out of range.
+    """
+    a = payload_task_acceleration(q, payload, model)
+    g = (VelocityLoopGains() if gains is None else gains).as_array()
+    rate = -g[0:4] * a / g[4:8]
+    rate[2] = 0.0
+    return rate
 
 
 def predicted_force(t, plane, loop="position", gains=None, f_d=F_D[2]):
