@@ -40,7 +40,7 @@ MODULES = {
     "scara.loop_interface": "interface",
     "scara.sim": "sim",
     "scara.control": "control",
-    "scara.experiments": "experiments",
+    "scara.experiments": "experiments", "scara.experiments.motion_control": "experiments",
     "scara.viz": "viz",
 }
 """Where each module belongs: a module, or a package standing for every module in it."""

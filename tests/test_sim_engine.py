@@ -242,8 +242,8 @@ def test_warm_up_runs_the_controllers_it_is_given():
 
 
 def test_the_books_joint_controllers_are_kept_by_the_experiments():
-    """The list the notebooks' warm-up runs in the engine: every joint-space law of the book."""
+    """The list the notebooks' warm-up runs in the engine: every law of the motion-control and joint-space chapters."""
     from scara.experiments.warmup import joint_controllers
 
     names = [c.name for c in joint_controllers()]
-    assert names == ["computed_torque", "pd_gravity", "robust", "adaptive_base", "adaptive_full"]
+    assert names == ["computed_torque", "operational_space", "pd_gravity", "robust", "adaptive_base", "adaptive_full"]

@@ -27,9 +27,10 @@ from .. import _numba_cache  # chooses where numba caches (before anything compi
 from .. import compiled as _c
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, REF_Q, REF_QD, Controller
+from ..validate import real_array
 from ._checks import JointPD, check_gains, check_model
 
-__all__ = ["Gains", "controller", "pd_gravity_law", "joint_poles", "WORK_SIZE"]
+__all__ = ["Gains", "controller", "pd_gravity_law", "joint_poles", "lyapunov", "dissipation", "WORK_SIZE"]
 
 WORK_SIZE = 4
 """Scratch the law needs: ``g`` (4)."""
@@ -111,3 +112,106 @@ def controller(gains=None, model=None):
         name="pd_gravity", law=pd_gravity_law, gains=gains.as_array(), model=model,
         state0=np.zeros(0), work_size=WORK_SIZE,
     )
+
+
+def _states(q, qd):
+    q = real_array(q, "q", shape=(..., 4))
+    qd = real_array(qd, "qd", shape=(..., 4))
+    if q.shape != qd.shape:
+        raise ScaraValueError(f"q and qd must have the same shape (..., 4), got {q.shape} and {qd.shape}")
+    return q, qd
+
+
+def lyapunov(q, qd, q_goal, gains=None, params=None):
+    """The Lyapunov function of PD + gravity for a set point, ``V = qd^T B(q) qd / 2 + e^T K_P e / 2``, J.
+
+    ``e = q_goal - q``. Along the closed loop with an exact gravity model, no friction and a constant
+    ``q_goal``, ``Vdot = -qd^T K_D qd <= 0`` in continuous time (the Coriolis term drops out since
+    ``Bdot - 2 C`` is skew-symmetric); :func:`dissipation` integrates that rate.
+
+    Parameters
+    ----------
+    q : (..., 4) array
+        Joint positions (rad, m), e.g. ``result.q`` of a run (N, 4).
+    qd : (..., 4) array
+        Joint velocities (rad/s, m/s), the shape of ``q``.
+    q_goal : (4,) array
+        The set point (rad, m).
+    gains : Gains, optional
+        Default :class:`Gains`: ``K_P`` in N m/rad (N/m for joint 3).
+    params : ScaraParameters, optional
+        The robot whose inertia ``B(q)`` counts (the plant's, with any payload it carries); default the
+        book's robot, ``ScaraParameters()``.
+
+    Returns
+    -------
+    (...) ndarray
+        ``V`` per sample, J.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``q``, ``qd`` are not finite arrays of one shape (..., 4), ``q_goal`` not 4 finite numbers,
+        ``gains`` not a :class:`Gains` or ``params`` not a ScaraParameters.
+
+    Examples
+    --------
+    >>> q, goal = [0.0, 1.0, 0.1, 0.0], [0.0, 1.0, 0.2, 0.0]
+    >>> float(lyapunov(q, np.zeros(4), goal))  # at rest: 3400 * 0.1^2 / 2
+    17.0
+    """
+    from ..params import ScaraParameters
+    from ..robot import Scara
+
+    q, qd = _states(q, qd)
+    q_goal = real_array(q_goal, "q_goal", shape=(4,))
+    K_P = np.array(check_gains(gains, Gains).K_P)
+    params = ScaraParameters() if params is None else params
+    if not isinstance(params, ScaraParameters):
+        raise ScaraValueError(f"params must be a ScaraParameters, got {type(params).__name__}")
+    e = q_goal - q
+    return Scara(params).kinetic_energy(q, qd) + 0.5 * np.einsum("...i,i,...i->...", e, K_P, e)
+
+
+def dissipation(t, qd, gains=None):
+    """The energy the damping has taken, ``D(t) = integral_0^t qd^T K_D qd dt`` (trapezoid rule), J.
+
+    For a set point with an exact gravity model and no friction, ``V(t) - V(0) = -D(t)`` in continuous
+    time (:func:`lyapunov`). Sampled control breaks it slightly: the torque held over each sample lags the
+    continuous law by ``dt / 2`` on average, which feeds the energy ``(dt / 2) integral qd^T K_P qd dt`` back
+    (to first order in ``dt``; with the book's gains a fraction ``omega dt / 4`` = 0.5 % of ``D``).
+
+    Parameters
+    ----------
+    t : (N,) array
+        Sample times, s, increasing (e.g. ``result.t``).
+    qd : (N, 4) array
+        Joint velocities at those times (rad/s, m/s).
+    gains : Gains, optional
+        Default :class:`Gains`: ``K_D`` in N m s/rad (N s/m for joint 3).
+
+    Returns
+    -------
+    (N,) ndarray
+        ``D`` at each sample, J, from ``D[0] = 0``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``t`` is not increasing and finite, ``qd`` not a finite (N, 4) array or ``gains`` not a :class:`Gains`.
+
+    Examples
+    --------
+    >>> qd = [[0.0, 0.0, 1.0, 0.0]] * 2  # 1 m/s on joint 3, K_D,3 = 340
+    >>> dissipation([0.0, 1.0], qd).tolist()
+    [0.0, 340.0]
+    """
+    t = real_array(t, "t", shape=(None,), min_size=1)
+    qd = real_array(qd, "qd", shape=(len(t), 4))
+    if len(t) > 1 and not np.all(np.diff(t) > 0):
+        raise ScaraValueError(f"t must be increasing, got steps down to {float(np.diff(t).min())!r} s")
+    K_D = np.array(check_gains(gains, Gains).K_D)
+    power = np.einsum("ni,i,ni->n", qd, K_D, qd)
+    out = np.zeros(len(t))
+    out[1:] = np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))
+    return out

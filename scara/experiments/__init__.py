@@ -4,6 +4,7 @@ Every gain is a keyword whose default comes from one table (:data:`BOOK_GAINS` f
 algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
+* :mod:`scara.experiments.motion_control`: PD + gravity and computed torque (joint and operational space);
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
 * :mod:`scara.experiments.interaction`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
@@ -39,6 +40,7 @@ from .joint_control import (
     robust_rho_sweep,
     tracking_error_norm,
 )
+from .motion_control import error_response, path_tracking, payload_offset, set_point
 from .potentials import Chase, potential_field, potential_kinematic
 from .warmup import warm_up
 
@@ -49,4 +51,5 @@ __all__ = [
     "adaptive_control", "adaptive_payload_sweep", "adaptation_gain_bisection", "joint_space_comparison",
     "tracking_error_norm", "potential_field", "potential_kinematic", "Chase",
     "impedance_control", "force_control", "parallel_force_position", "TipDrag",
+    "set_point", "path_tracking", "error_response", "payload_offset",
 ]

@@ -11,12 +11,12 @@ def joint_controllers():
     Returns
     -------
     list of scara.loop_interface.Controller
-        Computed torque, PD with gravity compensation, robust, and adaptive with the base and the
-        full parameter vector.
+        Computed torque (in joint and in operational space), PD with gravity compensation, robust, and
+        adaptive with the base and the full parameter vector.
     """
-    from ..control import adaptive, computed_torque, pd_gravity, robust
+    from ..control import adaptive, computed_torque, operational_space, pd_gravity, robust
 
-    controllers = [m.controller() for m in (computed_torque, pd_gravity, robust)]
+    controllers = [m.controller() for m in (computed_torque, operational_space, pd_gravity, robust)]
     return controllers + [adaptive.controller(parameters=p) for p in ("base", "full")]
 
 
