@@ -63,15 +63,26 @@ def _constant_run(omega_n, zeta, e0, duration):
 @pytest.mark.parametrize("zeta", [1.0, 0.3])
 def test_the_engine_converges_below_the_limit_and_diverges_above(zeta):
     """At 0.95 x the limit the error decays like the spectral radius rho^k (envelope within 10 e0 rho^k, the
-    transient's constant; plus round-off); at 1.05 x it grows and the engine stops the run."""
+    transient's constant; plus round-off); at 1.05 x it grows until the engine stops the run, by rho(1.05 x)
+    per sample. The engine's plant differs from the double integrator only through B and C changing within a
+    sample while the law holds their values at t_k: a relative gain change of ``B(q_k+1)^-1 B(q_k) - I``, whose
+    entries stay below 1e-3 in the converging run (asserted; a few 1e-3 in the diverging one before it stops),
+    so the 5 % margin either side is far outside it; the measured growth (envelope over 10 samples, joint 3,
+    whose inertia is constant) is within 1e-3 of rho."""
     e0 = np.full(4, 1e-3)
     w = sampled_gains.max_stable_omega(zeta, DT)
     rho = sampled_gains.spectral_radius((0.95 * w) ** 2, 2 * zeta * 0.95 * w, DT)
     r = _constant_run(0.95 * w, zeta, e0, 0.5)
     late = np.abs(r.joint_error[-50:]).max()
     assert late <= 10 * 1e-3 * rho ** (len(r.t) - 50) + 1e-12
-    with pytest.raises(SimulationDiverged, match="diverged"):
+    B = Scara().inertia(r.q)
+    assert np.abs(np.linalg.solve(B[1:], B[:-1]) - np.eye(4)).max() <= 1e-3
+    with pytest.raises(SimulationDiverged, match="diverged") as err:
         _constant_run(1.05 * w, zeta, e0, 0.5)
+    e = np.abs(err.value.result.joint_error[:, 2])
+    k, a, m = len(e), len(e) // 3, 10
+    growth = (e[k - m :].max() / e[a : a + m].max()) ** (1.0 / (k - m - a))
+    assert growth == pytest.approx(sampled_gains.spectral_radius((1.05 * w) ** 2, 2 * zeta * 1.05 * w, DT), rel=1e-3)
 
 
 # ------------------------------------------------------------------ PD + gravity: Lyapunov and LaSalle
@@ -125,6 +136,15 @@ def test_payload_offset_matches_the_engines_settled_error(controller):
     predicted = mc.payload_offset(controller, 4.0)
     assert r.joint_error[-1, 2] == pytest.approx(predicted, rel=1e-5)
     assert predicted == pytest.approx(0.0115, rel=0.01)  # the 11.5 mm of the chapters
+    others = np.abs(r.joint_error[-1, [0, 1, 3]])
+    if controller == "pd_gravity":  # gravity acts on joint 3 alone: the others return to the goal once the
+        assert others.max() <= 1e-9  # sag's transient, felt through B_13 and B_23, has decayed (exp(-20) after 2 s)
+    else:  # B K_P e = [0, 0, m_p g0, 0] in full, through the rotor coupling B_13, B_23
+        robot = Scara()
+        w = np.array([0.0, 0.0, 4.0 * robot.params.g0, 0.0])
+        full = np.linalg.solve(robot.inertia(goal), w) / computed_torque.Gains().K_P[2]
+        np.testing.assert_allclose(r.joint_error[-1], full, rtol=1e-4)
+        assert full[2] * robot.inertia(goal)[2, 2] / (w[2] / computed_torque.Gains().K_P[2]) - 1 < 3e-6
 
 
 # ------------------------------------------------------------------ computed torque: the error response
@@ -144,10 +164,11 @@ def _hold_correction(omega_n, zeta, t, e0):
 @pytest.mark.parametrize("space", ["joint", "operational"])
 @pytest.mark.parametrize("omega_n, zeta", [(20.0, 1.0), (50.0, 0.5)])
 def test_error_response_matches_the_linear_prediction(space, omega_n, zeta):
-    """The error follows the continuous prediction up to the hold's first-order correction (relative size
-    about 0.2 omega_n dt = 0.4 % at the defaults, asserted: below omega_n dt / 2); what is left after the
-    correction is of relative order omega_n dt (next order) plus the plant's nonlinear change over a sample,
-    asserted within 10 % of the correction."""
+    """The error follows the continuous prediction up to the hold's first-order correction d (its peak is
+    0.19 omega_n dt |e0| at zeta = 1, 0.30 at zeta = 0.5: 0.4 % of e0 at the defaults; asserted: the error is
+    within omega_n dt |e0| / 2 of the prediction). What is left after the correction is of relative order
+    omega_n dt = 2-5 % of d (the next order in dt) plus the plant's change within a sample (below 1e-3 of
+    the gains); asserted within 10 % of d."""
     r, predicted = mc.error_response(omega_n=omega_n, zeta=zeta, duration=0.5, space=space)
     e = r.joint_error if space == "joint" else r.e
     e0 = np.array(mc.ERROR_JOINT if space == "joint" else mc.ERROR_TASK)

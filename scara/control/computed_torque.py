@@ -10,7 +10,8 @@ Default gains (:class:`Gains`): ``K_P = 400 1/s^2``, ``K_D = 40 1/s`` on every j
 characteristic polynomial ``s^2 + 40 s + 400 = (s + 20)^2``: a double closed-loop pole at
 ``-20 rad/s`` (critically damped, settling in about ``4.7 / 20 = 0.24 s`` to 1 %). At the 1 kHz
 sample rate, ``20 rad/s * 1 ms = 0.02``: the zero-order hold's delay (``dt / 2``) barely shifts these
-poles.
+poles, and ``omega_n`` sits 50 times below the sampled-time limit ``min(1 / zeta, 4 zeta) / dt`` = 1000 rad/s
+(:mod:`scara.control.sampled_gains`).
 
 With a wrong model, e.g. an unknown payload ``m_p`` on the end-effector, the prismatic joint 3 (whose
 inertia ``B_33`` is constant and whose gravity term is ``(m_3 + m_p) g0``) obeys
@@ -38,6 +39,11 @@ WORK_SIZE = 40
 @dataclass(frozen=True)
 class Gains(JointPD):
     """Gains of computed torque, the book's defaults.
+
+    The defaults place the error's poles: ``K_P = omega_n^2`` and ``K_D = 2 zeta omega_n`` with
+    ``omega_n = 20 rad/s`` and ``zeta = 1`` give ``400 1/s^2`` and ``40 1/s``, the double pole at ``-20 rad/s``
+    (settling to 1 % in ``4.7 / omega_n = 0.24 s``), on every joint alike since the model's inertia is
+    cancelled.
 
     Parameters
     ----------

@@ -42,10 +42,11 @@ WORK_SIZE = CORE_WORK + 4
 """Scratch of the law: the task-space core's and the task acceleration (4)."""
 
 SINGULAR_SIN = 1e-3
-"""Smallest ``|sin(theta2)|`` at which the law runs (``|det J_A| = a1 a2 |sin(theta2)|``). Below it ``J_A``'s
-condition number exceeds about ``1 / |sin(theta2)|`` = 1000: a 1 mm task error across the singular
-direction already asks some ``1 mm / (a2 |sin(theta2)|)`` = 2 rad of elbow motion (``a2`` = 0.5 m), far
-outside the small-error regime the law's linear error dynamics describe."""
+"""Smallest ``|sin(theta2)|`` at which the law runs (``|det J_A| = a1 a2 |sin(theta2)|``). ``J_A``'s smallest
+singular value shrinks in proportion to ``|sin(theta2)|`` (0.20 ``|sin(theta2)|`` m for the book's arm, a
+condition number near 10^4 at the threshold): there a 1 mm task error across the singular direction asks
+for some 5 rad of joint motion, far outside the small errors the law's linear error dynamics describe.
+The report's path keeps ``|sin(theta2)| >= 0.39``."""
 
 
 @dataclass(frozen=True)

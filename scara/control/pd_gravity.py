@@ -40,6 +40,13 @@ WORK_SIZE = 4
 class Gains(JointPD):
     """Gains of PD with gravity compensation, the book's defaults.
 
+    The law does not cancel the inertia, so the gains carry it: joint ``i`` alone behaves as
+    ``B_ii s^2 + K_D,i s + K_P,i``, and ``K_P,i = B_ii omega^2``, ``K_D,i = 2 B_ii omega`` place its double
+    pole at ``-omega = -20 rad/s``, as computed torque's. With ``B_ii`` at the report path's start
+    (14.06, 2.727, 8.474, 0.006 in kg m^2 and kg), rounded to two figures: for the vertical axis
+    ``K_P,3 = 8.474 kg * (20 rad/s)^2 = 3390``, i.e. 3400 N/m, and ``K_D,3 = 2 * 8.474 * 20 = 339``, i.e.
+    340 N s/m (the module docstring gives the poles this rounding leaves).
+
     Parameters
     ----------
     K_P : float or 4-tuple

@@ -260,12 +260,15 @@ def error_response(omega_n=20.0, zeta=1.0, e0=None, duration=1.0, dt=DT, space="
 def payload_offset(controller, payload=PAYLOAD, gains=None, robot=None):
     """The steady height error an unknown payload leaves at rest, ``q_d,3 - d3`` (m), in closed form.
 
-    At rest joint 3 (the vertical prismatic joint, decoupled from the others: ``B_3j = 0`` for
-    ``j != 3``) must hold the payload's weight ``m_p g0`` that the model's gravity does not cancel:
+    At rest joint 3 (the vertical prismatic joint, the only one gravity acts on) must hold the
+    payload's weight ``m_p g0`` that the model's gravity does not cancel:
 
-    * PD + gravity: ``K_P,3 e_3 = m_p g0``, so ``e_3 = m_p g0 / K_P,3`` (``K_P,3`` in N/m);
-    * computed torque, in joint or operational space (``z = d3``): ``B_33 K_P,3 e_3 = m_p g0``, so
-      ``e_3 = m_p g0 / (B_33 K_P,3)`` with the model's constant ``B_33`` (kg) and ``K_P,3`` in 1/s^2.
+    * PD + gravity: ``K_P,3 e_3 = m_p g0``, so ``e_3 = m_p g0 / K_P,3`` (``K_P,3`` in N/m), exactly;
+    * computed torque, in joint or operational space (``z = d3``): ``B K_P e = [0, 0, m_p g0, 0]``, so
+      ``e_3 = m_p g0 / (B_33 K_P,3)`` with the model's constant ``B_33`` (kg) and ``K_P,3`` in 1/s^2. This
+      takes ``(B^-1)_33 = 1 / B_33``: the rotor of motor 3 couples joint 3 to joints 1 and 2
+      (``B_13 = B_23 = 6.3e-3`` kg m for the book's robot), which changes the offset by a relative
+      2.2e-6 and leaves errors of 1e-5 to 5e-5 rad on the other joints (``e = K_P^-1 B^-1 [0, 0, m_p g0, 0]``).
 
     Parameters
     ----------
