@@ -13,7 +13,16 @@ import numpy as np
 import pytest
 
 from scara import ScaraParameters, experiments
-from scara.control import adaptive, computed_torque, force, impedance, pd_gravity, robust
+from scara.control import (
+    adaptive,
+    computed_torque,
+    force,
+    impedance,
+    operational_space,
+    pd_gravity,
+    robust,
+    sampled_gains,
+)
 from scara.experiments.interaction import TipDrag, hold_reference, make_plane
 from scara.planning import PathPoint, PathSegment, plan
 from scara.planning.timing import Trapezoid
@@ -55,6 +64,21 @@ TARGETS = {
     "adaptation_gain_bisection": (experiments.adaptation_gain_bisection, {**SHORT, "steps": 0},
                                   {"K_pi": None, "payload": None, "duration": None, "dt": None, "steps": None,
                                    "K_D": None, "Lambda": None}),
+    "set_point": (experiments.set_point, SHORT,
+                  {"q_start": (0.3, 0.6, 0.5, -0.9), "q_goal": (0.7, 1.0, 0.4, -0.4), "payload": None, "duration": None,
+                   "dt": None}),
+    "set_point computed torque": (lambda **kw: experiments.set_point("computed_torque", **kw), SHORT,
+                                  {"payload": None, "duration": None, "dt": None}),
+    "path_tracking": (lambda **kw: experiments.path_tracking("operational_space", **kw), SHORT,
+                      {"payload": None, "duration": None, "dt": None}),
+    "error_response": (experiments.error_response, SHORT,
+                       {"omega_n": None, "zeta": None, "e0": (0.05, -0.05, 0.02, 0.1), "duration": None, "dt": None}),
+    "payload_offset": (lambda **kw: experiments.payload_offset("computed_torque", **kw), {}, {"payload": None}),
+    "sampled_error_model": (lambda **kw: sampled_gains.sampled_error_model(**{"K_P": 400.0, "K_D": 40.0,
+                                                                              "dt": 1e-3, **kw}), {},
+                            {"K_P": None, "K_D": None, "dt": None}),
+    "max_stable_omega": (lambda **kw: sampled_gains.max_stable_omega(**{"zeta": 1.0, "dt": 1e-3, **kw}), {},
+                         {"zeta": None, "dt": None}),
     "potential_field": (experiments.potential_field, {**SHORT, "stop": False},
                         {"damping": None, "goal_spread": None, "goal_height": None, "duration": None, "dt": None,
                          "tolerance": None, "payload": None, "start": (0.8, -0.4), "goal": (-0.5, 0.55)}),
@@ -88,6 +112,7 @@ TARGETS = {
     "adaptive.Gains": (adaptive.Gains, {}, {"K_D": None, "Lambda": None, "K_pi": None}),
     "computed_torque.Gains": (computed_torque.Gains, {}, {"K_P": None, "K_D": None}),
     "pd_gravity.Gains": (pd_gravity.Gains, {}, {"K_P": None, "K_D": None}),
+    "operational_space.Gains": (operational_space.Gains, {}, {"K_P": None, "K_D": None}),
     "impedance.Gains": (impedance.Gains, {}, {"M_d": None, "K_D": None, "K_P": None}),
     "force.PositionLoopGains": (force.PositionLoopGains, {},
                                 {"M_d": None, "K_D": None, "K_P": None, "k_F": None, "k_I": None}),
@@ -138,6 +163,9 @@ NEGATIVE_LEGAL = {
     "f_d": "a force along the plane's normal: -1 in the first entry is a legal tangential component, "
            "refused only by the plane's check (tested in test_control_force)",
     "switch": "a distance threshold of 0 or less turns the switch off",
+    "q_start": "a configuration, either sign",
+    "q_goal": "a configuration, either sign",
+    "e0": "an error of either sign",
 }
 
 BAD = {"True": True, "numeric string": "1", "NaN": math.nan, "negative": -1.0}
@@ -178,6 +206,9 @@ def test_the_table_names_real_arguments():
     wrapped = {"PathPoint": PathPoint, "PathSegment": PathSegment, "Trapezoid": Trapezoid,
                "hold_reference": hold_reference, "with_payload": ScaraParameters().with_payload,
                "line_past_axis": experiments.line_past_axis, "clik_verdict": experiments.clik_verdict,
+               "set_point computed torque": experiments.set_point, "path_tracking": experiments.path_tracking,
+               "payload_offset": experiments.payload_offset, "sampled_error_model": sampled_gains.sampled_error_model,
+               "max_stable_omega": sampled_gains.max_stable_omega,
                "clik_verdict transpose": experiments.clik_verdict, "force_control velocity": experiments.force_control}
     for target, (call, _, args) in TARGETS.items():
         call = wrapped.get(target, call)

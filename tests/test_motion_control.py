@@ -3,13 +3,16 @@ offsets, computed torque's linear error dynamics (joint and operational space) a
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from scara import Scara, ScaraValueError
 from scara.control import computed_torque, operational_space, pd_gravity, sampled_gains
 from scara.errors import SimulationDiverged
+from scara.experiments import FRICTION
 from scara.experiments import motion_control as mc
 from scara.lti import initial_response
-from scara.sim import Plant, joint_reference, simulate
+from scara.sim import COULOMB_SPEED, Plant, joint_reference, simulate
 
 DT = 1e-3
 
@@ -46,18 +49,34 @@ def test_max_stable_omega_is_where_the_spectral_radius_reaches_one(zeta):
         assert (rho < 1.0) == stable, (f, rho)
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.floats(1e-2, 1e7), st.floats(1e-2, 1e4), st.sampled_from([1e-4, 1e-3, 5e-3]))
+def test_the_stability_region_is_jurys(K_P, K_D, dt):
+    """Any gains (not only K_P = omega^2, K_D = 2 zeta omega): spectral radius < 1 exactly when K_D dt < 2 and
+    K_P dt < 2 K_D (away from the boundary by 1e-6 relative, where round-off decides)."""
+    a, b = K_P * dt, K_D * dt
+    margin = min(abs(b - 2.0) / 2.0, abs(a - 2 * K_D) / (2 * K_D))
+    if margin < 1e-6:
+        return
+    rho = sampled_gains.spectral_radius(K_P, K_D, dt)
+    assert (rho < 1.0) == (b < 2.0 and a < 2 * K_D), (rho, a, b)
+
+
+def _standing_reference(duration):
+    """A reference at rest at the report path's start: q_d and x_d its first row's, no rates."""
+    n = int(round(duration / DT)) + 1
+    _, ref = joint_reference(DT, DT)
+    ref = np.repeat(ref[:1], n, axis=0)
+    for offset in (4, 8, 16, 20):  # qd_d, qdd_d, xd_d, xdd_d
+        ref[:, offset : offset + 4] = 0.0
+    return np.arange(n) * DT, ref
+
+
 def _constant_run(omega_n, zeta, e0, duration):
     """Computed torque, exact model, standing reference at the path's start, released at rest from ``e0``."""
-    robot = Scara()
-    goal = mc.start_configuration(robot)
-    n = int(round(duration / DT)) + 1
-    t, ref = joint_reference(DT, DT)
-    ref = np.repeat(ref[:1], n, axis=0)
-    ref[:, 4:12] = 0.0  # at rest: no velocity nor acceleration
-    ref[:, 0:4] = goal
+    t, ref = _standing_reference(duration)
     ctrl = computed_torque.controller(computed_torque.Gains(K_P=omega_n**2, K_D=2 * zeta * omega_n))
-    return simulate(ctrl, Plant(), reference=(np.arange(n) * DT, ref), duration=duration, q0=goal - e0,
-                    qd0=np.zeros(4))
+    return simulate(ctrl, Plant(), reference=(t, ref), duration=duration, q0=ref[0, :4] - e0, qd0=np.zeros(4))
 
 
 @pytest.mark.parametrize("zeta", [1.0, 0.3])
@@ -100,6 +119,25 @@ def test_energy_balance_of_pd_gravity_holds_to_the_hold_correction(pd_run):
     residual = V - V[0] + D
     assert np.abs(residual - r1).max() <= 0.05 * np.abs(r1).max()
     assert np.abs(r1).max() <= 0.01 * D[-1]  # the balance itself holds to 1 % of the energy dissipated
+
+
+def test_friction_only_adds_dissipation():
+    """With the book's joint friction the balance gains the friction's work ``F = int qd^T tau_f dt``:
+    V(t) - V(0) + D(t) + F(t) = r1 to the same 5 %. F (3.9 J here) is larger than that tolerance (0.15 J),
+    so the balance sees it; the smooth Coulomb term has no stiction and the error still vanishes."""
+    r = mc.set_point("pd_gravity", duration=3.0, friction=True)
+    g = pd_gravity.Gains()
+    V = pd_gravity.lyapunov(r.q, r.qd, r.q_d[0], g)
+    D = pd_gravity.dissipation(r.t, r.qd, g)
+    tau_f = np.array(FRICTION["viscous"]) * r.qd + np.array(FRICTION["coulomb"]) * np.tanh(r.qd / COULOMB_SPEED)
+    pf = np.einsum("ni,ni->n", r.qd, tau_f)
+    F = np.concatenate([[0.0], np.cumsum(0.5 * (pf[1:] + pf[:-1]) * DT)])
+    P = np.einsum("ni,i,ni->n", r.qd, np.array(g.K_P), r.qd)
+    Q = np.einsum("ni,i,ni->n", r.qd, np.array(g.K_D), r.qd)
+    r1 = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * DT)]) * DT / 2 + DT / 4 * Q
+    tolerance = 0.05 * np.abs(r1).max()
+    assert np.abs(V - V[0] + D + F - r1).max() <= tolerance < F[-1]
+    assert np.abs(r.joint_error[-1]).max() <= 1e-10
 
 
 def test_lyapunov_function_never_increases_beyond_the_hold_excess(pd_run):
@@ -145,6 +183,15 @@ def test_payload_offset_matches_the_engines_settled_error(controller):
         full = np.linalg.solve(robot.inertia(goal), w) / computed_torque.Gains().K_P[2]
         np.testing.assert_allclose(r.joint_error[-1], full, rtol=1e-4)
         assert full[2] * robot.inertia(goal)[2, 2] / (w[2] / computed_torque.Gains().K_P[2]) - 1 < 3e-6
+
+
+def test_payload_offset_in_operational_space():
+    """Computed torque in operational space sags by the same height (z = d3): its formula is joint space's."""
+    t, ref = _standing_reference(2.0)
+    r = simulate(operational_space.controller(), Plant(payload=4.0), reference=(t, ref), duration=2.0)
+    predicted = mc.payload_offset("operational_space", 4.0)
+    assert predicted == mc.payload_offset("computed_torque", 4.0)
+    assert r.e[-1, 2] == pytest.approx(predicted, rel=1e-5)
 
 
 # ------------------------------------------------------------------ computed torque: the error response
