@@ -1,4 +1,4 @@
-"""Computed torque (inverse dynamics control) in joint space.
+"""Computed torque (inverse dynamics control) in joint space (Siciliano et al., *Robotics*, section 8.5.2).
 
 ``tau = B(q) (qdd_d + K_D (qd_d - qd) + K_P (q_d - q)) + C(q, qd) qd + g(q)``
 

@@ -1,6 +1,7 @@
 """Computed torque in operational space: inverse dynamics control of the task coordinates.
 
-The law commands the task acceleration (Siciliano et al., section 8.6.x and Eq. 9.26)
+The law commands the task acceleration (Siciliano et al., *Robotics*, section 8.6.3;
+the inner core is the interaction chapter's, Eq. 9.26 ff.)
 
 ``a = xdd_d + K_D (xd_d - xd) + K_P (x_d - x)``,   ``x = [x, y, z, phi]``,
 

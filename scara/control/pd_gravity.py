@@ -1,4 +1,4 @@
-"""PD control with gravity compensation in joint space.
+"""PD control with gravity compensation in joint space (Siciliano et al., *Robotics*, section 8.5.1).
 
 ``tau = K_P (q_d - q) + K_D (qd_d - qd) + g(q)``
 
@@ -15,7 +15,8 @@ Default gains (:class:`Gains`): ``K_P = B_ii omega^2`` and ``K_D = 2 B_ii omega`
 every joint (the rounding moves the double pole: -22.0 and -18.3 rad/s on joint 2, -19.9 +- 1.3j on
 joint 1). Joint 1's inertia falls to 4.10 kg m^2 when the elbow folds along the path, which moves its
 poles to about ``-10.9`` and ``-126 rad/s`` (over-damped); the fastest pole times the 1 ms sample
-stays far below the discrete stability limit.
+stays far below the discrete stability limit (:mod:`scara.control.sampled_gains` with ``K_P,i / B_ii`` and
+``K_D,i / B_ii`` for one joint alone: ``K_D,1 dt / B_11`` = 0.14 at the folded elbow, where 2 is the limit).
 """
 
 from dataclasses import dataclass

@@ -153,6 +153,10 @@ def max_stable_omega(zeta, dt):
     spectral radius is exactly 1 (an eigenvalue at ``z = -1`` for ``zeta >= 1/2``, a pair on the unit circle
     for ``zeta < 1/2``); every ``omega_n`` below it is stable, every one above it unstable.
 
+    It holds for the engine's timing (:func:`scara.sim.simulate`): the state measured at ``t_k``, the
+    torque computed from it with no delay and held until ``t_k + dt``. A law whose torque came one sample
+    late would have a lower limit.
+
     Parameters
     ----------
     zeta : float

@@ -79,6 +79,20 @@ def _controller(name, options, gains, robot):
     return name, _MODULES[name].controller(gains, robot.params)
 
 
+def _check_sampled(name, ctrl, dt):
+    """Refuse computed-torque gains outside the sampled-time stability region, before running."""
+    if name == "pd_gravity":  # its normalised gains K / B_ii change with the configuration
+        return
+    K_P, K_D = ctrl.gains[:4], ctrl.gains[4:]
+    for i in range(4):
+        rho = _sampled.spectral_radius(K_P[i], K_D[i], dt)
+        if rho >= 1.0:
+            raise ScaraValueError(
+                f"gains K_P[{i}] = {K_P[i]!r} 1/s^2, K_D[{i}] = {K_D[i]!r} 1/s are unstable at dt = {dt!r} s: the "
+                f"sampled error's spectral radius is {rho:.4g} >= 1 (stable when K_D dt < 2 and K_P dt < 2 K_D)"
+            )
+
+
 def _constant_reference(q_goal, dt, duration, robot):
     """Times and rows of a reference standing at ``q_goal`` (joint part) and its pose (task part)."""
     n = sample_count(dt, duration) + 1
@@ -126,12 +140,14 @@ def set_point(controller="pd_gravity", q_start=None, q_goal=None, gains=None, pa
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (named in the message), before running.
+        If an argument is invalid (named in the message), or computed torque's gains lie outside the
+        sampled-time stability region (:mod:`scara.control.sampled_gains`), before running.
     scara.errors.SimulationDiverged
         If the run diverges.
     """
     robot = as_robot(robot)
-    _, ctrl = _controller(controller, JOINT_CONTROLLERS, gains, robot)
+    name, ctrl = _controller(controller, JOINT_CONTROLLERS, gains, robot)
+    _check_sampled(name, ctrl, dt)
     start = start_configuration(robot)
     q_start = start if q_start is None else real_array(q_start, "q_start", shape=(4,))
     q_goal = start + GOAL_OFFSET if q_goal is None else real_array(q_goal, "q_goal", shape=(4,))
@@ -170,12 +186,14 @@ def path_tracking(controller="pd_gravity", gains=None, payload=0.0, friction=Fal
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (named in the message), before running.
+        If an argument is invalid (named in the message), or computed torque's gains lie outside the
+        sampled-time stability region (:mod:`scara.control.sampled_gains`), before running.
     scara.errors.SimulationDiverged
         If the run diverges.
     """
     robot = as_robot(robot)
-    _, ctrl = _controller(controller, PATH_CONTROLLERS, gains, robot)
+    name, ctrl = _controller(controller, PATH_CONTROLLERS, gains, robot)
+    _check_sampled(name, ctrl, dt)
     plant = _plant(payload, friction, robot)
     return simulate(ctrl, plant, reference=_reference(dt, duration, robot), dt=dt, duration=duration)
 
