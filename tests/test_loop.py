@@ -113,5 +113,8 @@ def test_warm_up_leaves_each_loop_kernel_one_specialisation():
     experiments.potential_kinematic(duration=0.05)
     experiments.potential_kinematic(duration=0.05, order=2, method="inverse")
     experiments.robust_control(duration=0.05)
+    experiments.set_point(duration=0.05)
+    experiments.path_tracking("operational_space", duration=0.05)
+    experiments.error_response(duration=0.05, space="operational")
     for kernel in (clik._clik_kernel, potentials._kinematic_kernel, engine._engine):
         assert len(kernel.signatures) == 1, kernel.signatures
