@@ -154,8 +154,8 @@ def test_lyapunov_function_never_increases_beyond_the_hold_excess(pd_run):
 
 
 def test_lasalle_set_point_error_vanishes_with_exact_gravity(pd_run):
-    """With an exact gravity model the set-point error goes to zero (LaSalle): after 3 s, 40 time constants of
-    the slowest pole (-13.6 rad/s on joint 3), nothing is left above round-off."""
+    """With an exact gravity model the set-point error goes to zero (LaSalle): after 3 s, 45 time constants of
+    the slowest pole (-14.9 rad/s, joint 1 taken alone at the goal), nothing is left above round-off."""
     e = pd_run.joint_error
     assert np.abs(e[0]).max() == pytest.approx(0.5)
     assert np.abs(e[-1]).max() <= 1e-10
@@ -168,7 +168,8 @@ def test_payload_offset_matches_the_engines_settled_error(controller):
     """Standing at the set point with 4 kg the model does not know, the height sags to the formula. The
     transient decays like exp(-13.6 t) for both laws (poles -13.6 +- 9.3j: B_33 K_D / (B_33 + m_p) / 2 and
     K_D,3 / (B_33 + m_p) / 2), amplitude at most 2 e_ss; after 2 s that is 2 e_ss exp(-27) ~ 4e-12 e_ss.
-    Computed torque's formula neglects B_13 = B_23 = 6.3e-3 kg m (the rotor of motor 3), a relative 2.2e-6."""
+    Computed torque's formula neglects B_13 = B_23 = 6.3e-3 kg m (the rotor of motor 3), a relative 2.2e-6:
+    the height is asserted to 1e-5 relative."""
     goal = mc.start_configuration()
     r = mc.set_point(controller, q_start=goal, q_goal=goal, payload=4.0, duration=2.0)
     predicted = mc.payload_offset(controller, 4.0)
