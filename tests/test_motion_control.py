@@ -243,12 +243,13 @@ def test_operational_space_error_poles_are_the_double_pole():
     np.testing.assert_allclose(np.sort(poles[1].real), [-20 - np.sqrt(300), -20 + np.sqrt(300)])
 
 
-def test_operational_space_stops_at_a_singular_jacobian():
-    """Started with the elbow straight (theta2 = 0), the law returns NaN torques and the engine stops at once
-    with the loop's status, instead of commanding unbounded torques."""
+@pytest.mark.parametrize("theta2", [0.0, 5e-4, -5e-4, np.pi])
+def test_operational_space_stops_at_a_singular_jacobian(theta2):
+    """Started with the elbow straight or folded, or within SINGULAR_SIN of it, the law returns NaN torques and
+    the engine stops at once with the loop's status, instead of commanding unbounded torques."""
     t, ref = joint_reference(DT, 0.1)
     q0 = ref[0, :4].copy()
-    q0[1] = 0.0
+    q0[1] = theta2
     with pytest.raises(SimulationDiverged, match="non-finite torque") as err:
         simulate(operational_space.controller(), reference=(t, ref), duration=0.1, q0=q0)
     assert err.value.time == 0.0

@@ -144,6 +144,14 @@ def set_point(controller="pd_gravity", q_start=None, q_goal=None, gains=None, pa
         sampled-time stability region (:mod:`scara.control.sampled_gains`), before running.
     scara.errors.SimulationDiverged
         If the run diverges.
+
+    Examples
+    --------
+    >>> from scara.control import pd_gravity
+    >>> r = set_point(duration=1.0)
+    >>> V = pd_gravity.lyapunov(r.q, r.qd, r.q_d[0])  # J
+    >>> round(float(V[0]), 1), bool(V[-1] < 1e-4 * V[0])
+    (553.3, True)
     """
     robot = as_robot(robot)
     name, ctrl = _controller(controller, JOINT_CONTROLLERS, gains, robot)
@@ -250,6 +258,13 @@ def error_response(omega_n=20.0, zeta=1.0, e0=None, duration=1.0, dt=DT, space="
     scara.errors.ScaraValueError
         If an argument is invalid, or ``omega_n`` is at or beyond the sampled-time stability limit for
         ``zeta`` and ``dt`` (said before running).
+
+    Examples
+    --------
+    >>> r, predicted = error_response(duration=0.5)
+    >>> e = r.joint_error  # rad, rad, m, rad
+    >>> bool(abs(e - predicted).max() < 0.01 * abs(e[0]).max())
+    True
     """
     robot = as_robot(robot)
     space = choice(space, "space", ("joint", "operational"))
