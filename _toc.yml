@@ -21,6 +21,7 @@ root: book/intro
 parts:
   - caption: Getting started
     chapters:
+      - file: book/how_to_use
       - file: book/how_to_run
   - caption: Model
     numbered: true
