@@ -250,7 +250,8 @@ def counts(chapter):
     Returns
     -------
     dict
-        ``words`` (prose, without math, code and folded hints and solutions), ``equations`` (display
+        ``words`` (prose without display math, code blocks and folded hints and solutions; an inline
+        formula or code span counts as one word), ``equations`` (display
         math blocks), ``code_cells``, ``live_widgets`` (code cells tagged ``skip-execution``) and
         ``exercises``.
     """

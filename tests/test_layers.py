@@ -35,6 +35,7 @@ MODULES = {
     "scara.smallmat": "core", "scara._generated": "core", "scara.compiled": "core", "scara.params": "core",
     "scara.robot": "core", "scara.task_error": "core", "scara.lti": "core", "scara.constants": "core",
     "scara.loop": "core",
+    "scara.course": "core",  # reads the course's own sources (toc, notebooks): standard library only
     "scara.planning": "algorithms", "scara.trajectory": "algorithms", "scara.manipulability": "algorithms",
     "scara.clik": "algorithms", "scara.potentials": "algorithms",
     "scara.loop_interface": "interface",
