@@ -1,7 +1,11 @@
 # Build and test the SCARA robot-control book.
 #   make book    build the static site into _build/html (executes every notebook); nothing to do when
 #                no input of the build changed since the last successful one (make book FORCE=1 rebuilds)
-#   make test    unit, notebook (nbval) and browser tests; builds the book first when it is out of date
+#   make student build the student edition (the same book without the exercises' solutions) into
+#                _build/student/html from the full build's executed notebooks, executing nothing again;
+#                nothing to do when neither the full book nor book/student_edition.py changed
+#   make test    unit, notebook (nbval) and browser tests; builds the book and its student edition first
+#                when they are out of date
 #   make lab     open the notebooks in JupyterLab
 #   make clean   remove the build outputs (make distclean also removes .venv and node_modules)
 
@@ -17,11 +21,14 @@ VENDOR_STAMP := book/_vendor/.stamp
 CHROMIUM := /usr/bin/chromium
 # Written after a successful book build; older than any input of the build means the book is out of date.
 BOOK_STAMP := _build/html/.book-stamp
+# The same for the student edition, whose inputs are the full build and the script that strips it.
+STUDENT_STAMP := _build/student/html/.student-stamp
 # Everything the build reads: the notebooks, the prose pages and their files, the package (the notebooks
 # import it, the API page documents it), the book's configuration, the vendored browser assets and the
-# installed requirements.
+# installed requirements. (book/student_edition.py is not read by the full build: only the student edition's.)
 BOOK_INPUTS := $(shell find notebooks book scara -name '.*' -prune -o -name __pycache__ -prune -o \
-	-name _vendor -prune -o -type f -print 2>/dev/null) _config.yml _toc.yml
+	-name _vendor -prune -o -path book/student_edition.py -prune -o -type f -print 2>/dev/null) \
+	_config.yml _toc.yml
 
 # tools of the virtualenv first (jupyter, the kernel, ffmpeg wrappers)
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
@@ -32,7 +39,7 @@ PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 # the browser tests print the time of every test that took a second or more
 BROWSER_ARGS := -p no:randomly --durations=0 --durations-min=1
 
-.PHONY: all venv npm chromium book test lab clean distclean
+.PHONY: all venv npm chromium book student test lab clean distclean
 
 all: book
 
@@ -74,7 +81,7 @@ chromium:
 book: $(BOOK_STAMP)
 
 ifneq ($(FORCE),)
-.PHONY: $(BOOK_STAMP)
+.PHONY: $(BOOK_STAMP) $(STUDENT_STAMP)
 endif
 
 $(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
@@ -82,6 +89,18 @@ $(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
 	@touch _build/.book-stamp.new
 	$(VENV)/bin/jupyter-book build --all .
 	@mv _build/.book-stamp.new $@
+
+# The student edition: book/student_edition.py writes _build/student/src (every page the full build
+# rendered, its executed copy where there is one, without the solutions; the configuration with
+# execution off and a "Student edition" banner) and builds it into _build/student/html. The stamp
+# works as the book's: taken before, moved into place after a successful build.
+student: $(STUDENT_STAMP)
+
+$(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
+	@mkdir -p _build/student
+	@touch _build/student/.student-stamp.new
+	$(PYTHON) book/student_edition.py
+	@mv _build/student/.student-stamp.new $@
 
 # pytest exits non-zero on failures and with 5 when it collects nothing:
 # both stop make.
@@ -91,19 +110,21 @@ $(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
 # `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
 # The book build executes one notebook at a time and keeps about one core busy, so the unit and property
 # tests (which do not read the book) run beside it; its log goes to _build/book.log and its end is printed.
-# Then the checked notebook outputs, which read the build's copies, and the browser test on its own.
+# The student edition is built after the book, in the same background job.
+# Then the checked notebook outputs, which read the build's copies, the student edition's test (solutions
+# gone, hints kept, same pages, widget state kept), and the browser test on its own.
 BOOK_LOG := _build/book.log
 test: venv npm chromium
 	@mkdir -p _build
-	@echo "make test: the book builds (log: $(BOOK_LOG)) while the unit and property tests run"
-	@$(MAKE) --no-print-directory book > $(BOOK_LOG) 2>&1 & book=$$!; \
+	@echo "make test: the book and its student edition build (log: $(BOOK_LOG)) while the unit and property tests run"
+	@$(MAKE) --no-print-directory book student > $(BOOK_LOG) 2>&1 & book=$$!; \
 	status=0; \
-	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py tests \
-		|| status=$$?; \
+	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py \
+		--ignore=tests/test_student_edition.py tests || status=$$?; \
 	if wait $$book; then tail -n 3 $(BOOK_LOG); \
 	else tail -n 80 $(BOOK_LOG); echo "make test: the book build failed (log: $(BOOK_LOG))"; exit 1; fi; \
 	exit $$status
-	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py
+	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py tests/test_student_edition.py
 	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
