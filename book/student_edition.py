@@ -211,7 +211,21 @@ def write_sources(root: Path = ROOT, src: Path = OUT / "src") -> list[Path]:
     return pages
 
 
-def build(src: Path = OUT / "src", html: Path = OUT / "html") -> None:
+def _downloads(root: Path, html: Path) -> None:
+    """Make each notebook's ``.ipynb`` download the repository's notebook (no outputs), as in the full edition.
+
+    Sphinx copies the page's source to ``_sources``; here that source is the executed copy. The full
+    edition offers the notebook as it is in the repository, so the student edition offers the same,
+    without its solutions.
+    """
+    for file in toc_files(root):
+        source, target = root / (file + ".ipynb"), html / "_sources" / (file + ".ipynb")
+        if source.is_file() and target.is_file():
+            nb = strip_notebook(json.loads(source.read_text(encoding="utf-8")))
+            target.write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+
+
+def build(src: Path = OUT / "src", html: Path = OUT / "html", root: Path = ROOT) -> None:
     """Build the source tree with Sphinx (through Jupyter Book's configuration) into ``html``."""
     from jupyter_book.sphinx import build_sphinx
 
@@ -222,6 +236,7 @@ def build(src: Path = OUT / "src", html: Path = OUT / "html") -> None:
                           doctreedir=html.parent / ".doctrees", freshenv=True, quiet=True)
     if result:
         raise SystemExit(f"the student edition did not build: {result}")
+    _downloads(root, html)
 
 
 def main(argv=None) -> int:

@@ -254,3 +254,14 @@ def test_the_student_edition_keeps_the_widget_state_and_works_offline():
         assert (STUDENT / asset).is_file(), f"{asset} not in the student edition"
     intro = (STUDENT / "book" / "intro.html").read_text(encoding="utf-8")
     assert not re.search(r'(src|href)="(https?:)?//', intro), "the student edition links another host"
+
+
+def test_the_notebook_downloads_are_the_repository_notebooks_without_solutions():
+    if not (FULL_STAMP.is_file() and STUDENT_STAMP.is_file()):
+        pytest.skip("the editions are not built (make book, make student)")
+    notebooks = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    assert notebooks
+    for nb in notebooks:
+        download = STUDENT / "_sources" / "notebooks" / nb.name
+        want = se.strip_notebook(json.loads(nb.read_text(encoding="utf-8")))
+        assert json.loads(download.read_text(encoding="utf-8")) == want, download

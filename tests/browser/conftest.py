@@ -31,7 +31,9 @@ from lab import (  # one definition, shared with the JupyterLab harness
 )
 
 ROOT = Path(__file__).resolve().parents[2]
-SITE = ROOT / "_build" / "html"
+# the site under test: the full edition, or another build of the book (make test checks the student
+# edition's static sliders with SCARA_SITE=_build/student/html); relative to the repository root
+SITE = (ROOT / os.environ.get("SCARA_SITE", "_build/html")).resolve()
 LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 REPAINT_TEST = "test_live_widgets_repaint"
 

@@ -21,13 +21,15 @@ scroll sideways to read a line, and every case met so far could be broken into l
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 
 import pytest
 from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
-SITE = Path(__file__).resolve().parents[2] / "_build" / "html"
+# the full edition unless SCARA_SITE names another build (as in tests/browser/conftest.py)
+SITE = (Path(__file__).resolve().parents[2] / os.environ.get("SCARA_SITE", "_build/html")).resolve()
 
 pytestmark = pytest.mark.browser
 
