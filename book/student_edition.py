@@ -135,15 +135,28 @@ def _cell_source(cell) -> str:
     return "".join(source) if isinstance(source, list) else source
 
 
-def strip_notebook(nb: dict) -> dict:
+def relink(markdown: str, renamed: set[str]) -> str:
+    """Links to the ``.md`` pages named in ``renamed`` (file names without suffix) pointed at their ``.ipynb``.
+
+    A MyST-markdown page with code cells is taken from its executed copy, a notebook: the links of
+    other pages to it must name the notebook.
+    """
+    if not renamed:
+        return markdown
+    names = "|".join(re.escape(n) for n in sorted(renamed))
+    return re.sub(rf"(\]\((?:[^)\s]*/)?(?:{names}))\.md(?=[#)])", r"\1.ipynb", markdown)
+
+
+def strip_notebook(nb: dict, renamed: set[str] = frozenset()) -> dict:
     """A notebook (nbformat dict) with the solutions removed from its markdown cells.
 
     A markdown cell left empty is dropped; code cells, outputs and metadata (the widget state) are kept.
+    Links to the pages of ``renamed`` are pointed at their notebooks (:func:`relink`).
     """
     cells = []
     for cell in nb["cells"]:
         if cell["cell_type"] == "markdown":
-            text = strip_solutions(_cell_source(cell))
+            text = relink(strip_solutions(_cell_source(cell)), renamed)
             if not text.strip():
                 continue
             cell = dict(cell, source=text.splitlines(keepends=True))
@@ -198,15 +211,17 @@ def write_sources(root: Path = ROOT, src: Path = OUT / "src") -> list[Path]:
     shutil.copy2(root / "_toc.yml", src / "_toc.yml")
     (src / "_config.yml").write_text(_config(root), encoding="utf-8")
     pages = []
-    for file in toc_files(root):
-        page = _page_source(root, file)
+    sources = {file: _page_source(root, file) for file in toc_files(root)}
+    renamed = {Path(f).name for f, page in sources.items() if page.suffix == ".ipynb"
+               and (root / (f + ".md")).is_file()}
+    for file, page in sources.items():
         target = src / (file + page.suffix)
         target.parent.mkdir(parents=True, exist_ok=True)
         if page.suffix == ".ipynb":
-            nb = strip_notebook(json.loads(page.read_text(encoding="utf-8")))
+            nb = strip_notebook(json.loads(page.read_text(encoding="utf-8")), renamed)
             target.write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
         else:
-            target.write_text(strip_solutions(page.read_text(encoding="utf-8")), encoding="utf-8")
+            target.write_text(relink(strip_solutions(page.read_text(encoding="utf-8")), renamed), encoding="utf-8")
         pages.append(target)
     return pages
 
@@ -232,7 +247,7 @@ def build(src: Path = OUT / "src", html: Path = OUT / "html", root: Path = ROOT)
     if html.exists():
         shutil.rmtree(html)
     result = build_sphinx(src, html, noconfig=True, path_config=str(src / "_config.yml"),
-                          confoverrides={"external_toc_path": str(src / "_toc.yml")},
+                          confoverrides={"external_toc_path": str(src / "_toc.yml"), "latex_individualpages": False},
                           doctreedir=html.parent / ".doctrees", freshenv=True, quiet=True)
     if result:
         raise SystemExit(f"the student edition did not build: {result}")

@@ -146,11 +146,15 @@ def _runs(body: str, words: int) -> list[str]:
 
 
 def _needle(body: str, forbidden: str) -> str:
-    """A run of plain words from ``body`` that does not occur in ``forbidden``."""
+    """A run of plain words from ``body`` that does not occur in ``forbidden``; for a block of formulas
+    only, its longest formula (the HTML keeps the TeX for MathJax to typeset in the browser)."""
     for words in (5, 3):
         for run in _runs(body, words):
             if run not in forbidden:
                 return run
+    for formula in sorted(re.findall(r"\$([^$]{12,})\$", body), key=len, reverse=True):
+        if _normal(formula) not in forbidden:
+            return _normal(formula)
     raise AssertionError(f"no distinctive plain text to look for in the block: {body[:200]!r}")
 
 
@@ -234,9 +238,9 @@ def test_both_editions_have_the_same_pages_and_the_student_one_says_so(editions)
     full, student = editions
     student_pages = sorted(name for name in student if name.endswith(".html"))
     assert student_pages == sorted(full)
-    for page in ("index.html", "book/intro.html", "notebooks/00_model.html"):
-        if page in student:
-            assert se.BANNER in student[page] and se.TITLE_SUFFIX.strip() in student[page]
+    for page in ("book/intro.html", "notebooks/00_model.html", "book/how_to_use.html"):
+        assert se.BANNER in student[page] and se.TITLE_SUFFIX.strip() in student[page], page
+        assert se.BANNER not in full[page]
 
 
 def test_the_student_edition_keeps_the_widget_state_and_works_offline():
