@@ -29,7 +29,8 @@ Modules:
 * :mod:`scara.viz.chase`: the robot chasing a goal dragged with the mouse (section 9's last video);
 * :mod:`scara.viz.widgets`: the live-figure helper (Jupyter) and precomputed sliders for the static book;
 * :mod:`scara.viz.blitting`: repainting a live figure by redrawing only what changed;
-* :mod:`scara.viz.animation`: animations as inline videos.
+* :mod:`scara.viz.animation`: animations as inline videos;
+* :mod:`scara.viz.course_map`: the map of the course's chapters (front matter, "How to use this course").
 
 Importing this package imports neither sympy nor matplotlib; each helper imports what it needs.
 """
