@@ -123,7 +123,7 @@ test: venv npm chromium
 	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py \
 		--ignore=tests/test_student_edition.py tests || status=$$?; \
 	if wait $$book; then tail -n 3 $(BOOK_LOG); \
-	else tail -n 80 $(BOOK_LOG); echo "make test: the book build failed (log: $(BOOK_LOG))"; exit 1; fi; \
+	else tail -n 80 $(BOOK_LOG); echo "make test: the book or student edition build failed (log: $(BOOK_LOG))"; exit 1; fi; \
 	exit $$status
 	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py tests/test_student_edition.py
 	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser

@@ -227,7 +227,8 @@ def test_the_folded_blocks_as_rendered(blocks):
         pytest.skip("the editions are not built (make book, make student)")
 
     def count(site, title):
-        pattern = re.compile(rf'sd-summary-text">\s*{title}\b')
+        # a sphinx-design dropdown's title, or the summary of a raw <details> block
+        pattern = re.compile(rf'(?:sd-summary-text">|<summary[^>]*>)\s*{title}\b')
         return sum(len(pattern.findall(p.read_text(encoding="utf-8"))) for p in site.rglob("*.html"))
 
     assert count(FULL, "Solution") == len(blocks["solution"]) and count(STUDENT, "Solution") == 0
