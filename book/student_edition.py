@@ -10,7 +10,12 @@ anything again:
    executed, a notebook or a MyST-markdown page with code cells, is taken from its executed copy, so
    its outputs and its widget state, which the static sliders need, come along);
 2. it builds that tree with Sphinx into ``_build/student/html``, a site that works offline like the
-   full edition (the same vendored browser assets of ``book/_vendor``).
+   full edition (the same vendored browser assets of ``book/_vendor``), and makes each notebook's
+   ``.ipynb`` download the repository's notebook without its solutions (no outputs, as in the full
+   edition; Sphinx would offer the executed copy).
+
+Links to a MyST-markdown page taken from its executed copy (``book/intro``, ``book/how_to_use``) are
+pointed at the ``.ipynb`` it became.
 
 A solution is a ``{dropdown}`` fence whose title starts with "Solution" (``:::{dropdown} Solution``,
 with any number of colons or backticks, indented or not, as MyST writes it) or an HTML
