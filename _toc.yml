@@ -1,5 +1,8 @@
 # Table of contents of the SCARA robot-control book (Jupyter Book 1.x).
 #
+# Front matter ("Getting started"): book/how_to_use (prerequisites, time per
+# chapter and the map of the chapters, computed from the chapters' sources by
+# scara/course.py), then book/how_to_run.
 # Order of the course (one notebook per section, in report order); add each
 # notebook to its part as it is written:
 #   notebooks/00_model                     the symbolic model (Appendix A)

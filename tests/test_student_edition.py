@@ -116,6 +116,13 @@ def test_a_notebook_keeps_its_code_outputs_and_widget_state():
     assert out["cells"][1] == nb["cells"][2] and out["metadata"] == nb["metadata"]
 
 
+def test_links_follow_a_page_that_became_a_notebook():
+    text = "[use](how_to_use.md), [intro](../book/intro.md#the-course), [errata](errata.md), [x](not_intro.md)"
+    assert se.relink(text, {"how_to_use", "intro"}) == (
+        "[use](how_to_use.ipynb), [intro](../book/intro.ipynb#the-course), [errata](errata.md), [x](not_intro.md)")
+    assert se.relink(text, set()) == text
+
+
 # --- the two built editions --------------------------------------------------------------------------
 
 def _normal(text: str) -> str:
