@@ -41,7 +41,7 @@ MODULES = {
     "scara.sim": "sim",
     "scara.control": "control",
     "scara.experiments": "experiments",
-    "scara.viz": "viz",
+    "scara.viz": "viz", "scara.viz.motion_control": "viz",
 }
 """Where each module belongs: a module, or a package standing for every module in it."""
 

@@ -1,0 +1,115 @@
+"""The motion-control figures draw what they claim, legibly (Agg backend, short runs)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.colors import to_rgba  # noqa: E402
+from matplotlib.text import Text  # noqa: E402
+
+from scara.control import computed_torque, pd_gravity  # noqa: E402
+from scara.errors import ScaraValueError  # noqa: E402
+from scara.sim import Plant, simulate  # noqa: E402
+from scara.viz import motion_control as vm  # noqa: E402
+from scara.viz import style  # noqa: E402
+
+
+def assert_legible(fig, dpi=style.DPI, min_texts=6):
+    fig.canvas.draw()
+    texts = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    width = fig.get_figwidth()
+    small = sorted({t.get_text() for t in texts if style.shown_px(t.get_fontsize(), width, dpi) < style.MIN_TEXT_PX})
+    assert len(texts) >= min_texts, f"the figure draws {len(texts)} texts, expected at least {min_texts}"
+    assert not small, f"texts under {style.MIN_TEXT_PX} px at the shown width: {small}"
+
+
+@pytest.fixture(scope="module")
+def runs():
+    """PD + gravity and computed torque over the first second of the path with the 4 kg payload."""
+    plant = Plant(payload=4.0)
+    return [simulate(pd_gravity.controller(), plant, duration=1.0),
+            simulate(computed_torque.controller(), plant, duration=1.0)]
+
+
+def test_lyapunov_panels_hold_V_and_the_balance():
+    t = np.linspace(0.0, 2.0, 201)
+    V = 50.0 * np.exp(-3 * t)
+    D = V[0] - V + 1e-3 * t
+    fig = vm.plot_lyapunov(t, V, D)
+    a1, a2 = fig.axes
+    assert a1.get_yscale() == "log"
+    np.testing.assert_allclose(a1.get_lines()[0].get_ydata(), V)
+    balance, dissipated = a2.get_lines()
+    np.testing.assert_allclose(balance.get_ydata(), V[0] - V)
+    np.testing.assert_allclose(dissipated.get_ydata(), D)
+    assert dissipated.get_linestyle() == "--"
+    assert_legible(fig)
+    plt.close(fig)
+    with pytest.raises(ScaraValueError, match="dissipated"):
+        vm.plot_lyapunov(t, V, D[:-1])
+
+
+def test_prediction_draws_simulated_predicted_and_difference():
+    t = np.linspace(0.0, 1.0, 101)
+    pred = np.stack([np.exp(-20 * t), 0.5 * np.exp(-20 * t)], axis=1)
+    sim = pred + 1e-6 * t[:, None]
+    fig = vm.plot_prediction({"joint space": (t, sim, pred, ["$e_1$", "$e_2$"], "rad"),
+                              "operational space": (t, sim[:, :1], pred[:, :1], ["$e_x$"], "m")})
+    top, other_top, bottom, other_bottom = fig.axes
+    lines = top.get_lines()
+    np.testing.assert_allclose(lines[0].get_ydata(), sim[:, 0])
+    np.testing.assert_allclose(lines[1].get_ydata(), pred[:, 0])
+    np.testing.assert_allclose(lines[3].get_ydata(), pred[:, 1])
+    np.testing.assert_allclose(bottom.get_lines()[1].get_ydata(), 1e-6 * t)
+    assert top.get_title() == "joint space" and other_top.get_title() == "operational space"
+    assert len(other_bottom.get_lines()) == 1
+    assert_legible(fig)
+    plt.close(fig)
+    with pytest.raises(ScaraValueError, match="joint space"):
+        vm.plot_prediction({"joint space": (t, sim, pred[:-1], ["a", "b"], "rad")})
+    with pytest.raises(ScaraValueError, match="panels"):
+        vm.plot_prediction({})
+
+
+def test_spectral_radius_lines_and_limits():
+    w = np.linspace(0.01, 2.5, 50)
+    radii = {"ζ = 1": np.abs(1 - w), "ζ = 0.5": np.abs(1 - w / 2)}
+    fig = vm.plot_spectral_radius(w, radii, limits={"ζ = 1": 2.0})
+    ax = fig.axes[0]
+    lines = ax.get_lines()
+    np.testing.assert_allclose(lines[0].get_ydata(), radii["ζ = 1"])
+    np.testing.assert_allclose(lines[1].get_ydata(), radii["ζ = 0.5"])
+    dotted = [ln for ln in lines if ln.get_linestyle() == ":"]
+    assert len(dotted) == 1 and dotted[0].get_xdata()[0] == pytest.approx(2.0)
+    assert to_rgba(dotted[0].get_color()) == to_rgba(lines[0].get_color())
+    assert any(np.allclose(ln.get_ydata(), 1.0) for ln in lines)  # the stability level
+    assert_legible(fig)
+    plt.close(fig)
+    with pytest.raises(ScaraValueError, match="radii"):
+        vm.plot_spectral_radius(w, {"a": w[:-1]})
+
+
+def test_height_error_lines_are_the_runs_in_mm(runs):
+    offsets = [0.0115, 0.0116]
+    fig = vm.plot_height_error(runs, offsets=offsets)
+    ax = fig.axes[0]
+    lines = ax.get_lines()
+    for r, line in zip(runs, lines[0::2]):
+        np.testing.assert_allclose(line.get_ydata(), 1e3 * (r.x_d[:, 2] - r.x[:, 2]))
+        assert to_rgba(line.get_color()) == to_rgba(vm.COLORS[r.controller])
+    assert [ln.get_ydata()[0] for ln in lines[1::2]] == pytest.approx([11.5, 11.6])
+    # the payload pulls both down by about m g0 / K_P,3 within the first second (a physical check of the data)
+    assert 1e3 * (runs[0].x_d[-1, 2] - runs[0].x[-1, 2]) == pytest.approx(11.5, abs=1.0)
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["PD + gravity", "computed torque"]
+    assert_legible(fig, min_texts=4)
+    plt.close(fig)
+    with pytest.raises(ScaraValueError, match="one entry per run"):
+        vm.plot_height_error(runs, offsets=[0.01])
+
+
+def test_pd_gains_follow_the_book_rule():
+    g = vm._pd_gains_like(400.0, 40.0)
+    assert g == pd_gravity.Gains()  # B_ii omega^2 and 2 B_ii omega at 20 rad/s, two figures: the book's defaults
