@@ -7,6 +7,7 @@
 #   notebooks/02_trajectory                trajectory planning (and Appendix B)
 #   notebooks/03_inverse_kinematics        closed-loop inverse kinematics
 #   notebooks/04_redundancy                redundancy resolution
+#   notebooks/05_motion_control            PD with gravity compensation, inverse dynamics
 #   notebooks/06_robust_control            robust (sliding-mode) control
 #   notebooks/07_adaptive_control          adaptive control
 #   notebooks/08_impedance_force_control   impedance and force control
@@ -36,6 +37,7 @@ parts:
   - caption: Dynamics
     numbered: true
     chapters:
+      - file: notebooks/05_motion_control
       - file: notebooks/06_robust_control
       - file: notebooks/07_adaptive_control
   - caption: Interaction and planning
