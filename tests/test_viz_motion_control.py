@@ -113,3 +113,30 @@ def test_height_error_lines_are_the_runs_in_mm(runs):
 def test_pd_gains_follow_the_book_rule():
     g = vm._pd_gains_like(400.0, 40.0)
     assert g == pd_gravity.Gains()  # B_ii omega^2 and 2 B_ii omega at 20 rad/s, two figures: the book's defaults
+
+
+def test_payload_slider_holds_one_image_per_payload():
+    box = vm.payload_slider(payloads=(0.0, 4.0), duration=1.0)
+    slider, stack = box.children
+    assert "scara-static" in box._dom_classes
+    assert list(slider.options) == ["0", "4"]
+    assert len(stack.children) == 2 and all(im.value[:4] == b"\x89PNG" for im in stack.children)
+    assert stack.children[0].value != stack.children[1].value
+
+
+def test_live_figure_follows_the_payload_and_reports_the_sampled_limit():
+    box = vm.motion_live(duration=1.0)
+    live = box.live
+    assert "scara-live" in box._dom_classes
+    assert set(box.controls) == {"K_P", "K_D", "payload"}
+    assert box.controls["K_P"].value == pytest.approx(400.0)
+    assert "spectral radius" in live.message.value and "(unstable)" not in live.message.value
+    sag = live.artists["sag"]
+    # the predicted sags of the book's gains, m_p g0 / K_P,3 and m_p g0 / (B_33 K_P), in mm
+    assert [ln.get_ydata()[0] for ln in sag] == pytest.approx([11.54, 11.58], abs=0.01)
+    box.controls["payload"].value = 0.0
+    assert live.runs == 2
+    assert [ln.get_ydata()[0] for ln in sag] == [0.0, 0.0]
+    box.controls["K_D"].value = 10 ** 3.5  # K_D dt = 3.2 > 2: the sampled loop is unstable
+    assert "(unstable)" in live.message.value
+    assert_legible(box.figure, dpi=style.LIVE_DPI, min_texts=4)

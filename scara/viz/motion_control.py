@@ -40,6 +40,7 @@ LABELS = {
 
 _LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
 _SAG_FLOOR = 1e-7  # m: exact zeros of a log axis are drawn here
+_ROUND_OFF = 1e-13  # V below this fraction of V(0) is round-off and not drawn
 
 
 def _check_same_length(t, named):
@@ -65,7 +66,8 @@ def plot_lyapunov(t, V, dissipated, figsize=None):
     Returns
     -------
     matplotlib.figure.Figure
-        Axes ``[V (log), balance]``: the first holds ``V``; the second ``V(0) - V`` (solid) and
+        Axes ``[V (log), balance]``: the first holds ``V`` (values below ``1e-13 V(0)``, round-off, left
+        out as NaN); the second ``V(0) - V`` (solid) and
         ``dissipated`` (dashed), which coincide when the derivative term is the only loss.
 
     Raises
@@ -78,7 +80,8 @@ def plot_lyapunov(t, V, dissipated, figsize=None):
     t, V, dissipated = (np.asarray(a, dtype=float) for a in (t, V, dissipated))
     _check_same_length(t, {"V": V, "dissipated": dissipated})
     fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.38), layout="constrained")
-    a1.semilogy(t, np.maximum(V, 1e-12), color=COLORS["pd_gravity"], lw=1.2)
+    shown = np.where(V > _ROUND_OFF * V[0], V, np.nan)  # below it, V is the round-off of its terms
+    a1.semilogy(t, shown, color=COLORS["pd_gravity"], lw=1.2)
     a1.set(xlabel="t [s]", ylabel="$V$ [J]", title="Lyapunov function")
     a2.plot(t, V[0] - V, color=COLORS["pd_gravity"], lw=2.2, alpha=0.6, label="$V(0) - V(t)$")
     a2.plot(t, dissipated, color="k", lw=1.0, ls="--", label=r"$\int \dot q^T K_D \dot q\, dt$")
@@ -103,7 +106,8 @@ def plot_prediction(panels, figsize=None):
     -------
     matplotlib.figure.Figure
         Two rows of axes: on top, per column, line ``2 i`` is component ``i`` simulated and ``2 i + 1``
-        its prediction (dashed black); below, line ``i`` is ``simulated - predicted`` of component ``i``.
+        its prediction (dashed black); below (``difference``), line ``i`` is ``simulated - predicted`` of
+        component ``i``.
 
     Raises
     ------
@@ -125,13 +129,14 @@ def plot_prediction(panels, figsize=None):
         top, bottom = axes[:, col]
         for i, name in enumerate(names):
             c = colors[i % len(colors)]
-            top.plot(t, sim[:, i], color=c, lw=2.2, alpha=0.7, label=f"{name} simulated")
-            top.plot(t, pred[:, i], color="k", lw=0.9, ls="--", label="predicted" if i == 0 else None)
+            top.plot(t, sim[:, i], color=c, lw=2.2, alpha=0.7, label=name)
+            top.plot(t, pred[:, i], color="k", lw=0.9, ls="--", label="predicted" if i == len(names) - 1 else None)
             bottom.plot(t, sim[:, i] - pred[:, i], color=c, lw=1.0, label=name)
         top.set(title=title, ylabel=f"error [{unit}]")
-        bottom.set(xlabel="t [s]", ylabel=f"simulated − predicted [{unit}]")
-        bottom.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
-        top.legend(fontsize=style.SMALL_FONT, loc="upper right")
+        bottom.set(xlabel="t [s]", ylabel=f"difference [{unit}]")
+        for ax in (top, bottom):
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+        top.legend(fontsize=style.SMALL_FONT, loc="upper right", ncols=2)
         for ax in (top, bottom):
             ax.grid(True, alpha=0.3)
     return fig
@@ -233,21 +238,35 @@ def plot_height_error(results, offsets=None, labels=None, figsize=None):
     return fig
 
 
-def _tracking_pair(payload, K_P=None, K_D=None, duration=PATH_DURATION, dt=DT):
-    """PD + gravity and computed torque on the path with one payload; gains as in :func:`motion_live`."""
+def _gains(controller, K_P, K_D):
+    """The chapter's gains of ``controller``: the book's when ``K_P`` is None, else as in :func:`motion_live`."""
     from ..control import computed_torque as _ct
     from ..control import pd_gravity as _pd
+
+    if controller == "pd_gravity":
+        return _pd.Gains() if K_P is None else _pd_gains_like(K_P, K_D)
+    return _ct.Gains() if K_P is None else _ct.Gains(K_P=K_P, K_D=K_D)
+
+
+def _tracking_pair(payload, K_P=None, K_D=None, duration=PATH_DURATION, dt=DT, partial=False):
+    """PD + gravity and computed torque on the path with one payload, and their predicted sags (m).
+
+    With ``partial``, a run that diverges is kept up to where it did, and the second value also holds
+    one note per diverged run."""
     from ..experiments import motion_control as _mc
 
-    ct_gains = _ct.Gains() if K_P is None else _ct.Gains(K_P=K_P, K_D=K_D)
-    pd_gains = _pd.Gains() if K_P is None else _pd_gains_like(K_P, K_D)
-    runs = [
-        _mc.path_tracking(controller="pd_gravity", gains=pd_gains, payload=payload, duration=duration, dt=dt),
-        _mc.path_tracking(controller="computed_torque", gains=ct_gains, payload=payload, duration=duration, dt=dt),
-    ]
-    offsets = [_mc.payload_offset("pd_gravity", payload=payload, gains=pd_gains),
-               _mc.payload_offset("computed_torque", payload=payload, gains=ct_gains)]
-    return runs, offsets
+    runs, offsets, notes = [], [], []
+    for name in ("pd_gravity", "computed_torque"):
+        gains = _gains(name, K_P, K_D)
+        try:
+            runs.append(_mc.path_tracking(controller=name, gains=gains, payload=payload, duration=duration, dt=dt))
+        except SimulationDiverged as exc:
+            if not partial or exc.result is None or len(exc.result.t) < 2:
+                raise
+            runs.append(exc.result)
+            notes.append(f"{LABELS[name]} diverged at t = {exc.time:.3f} s (partial run shown)")
+        offsets.append(_mc.payload_offset(name, payload=payload, gains=gains))
+    return (runs, offsets, notes) if partial else (runs, offsets)
 
 
 def _two_figures(x):
@@ -347,23 +366,16 @@ def _update_live(arts, pair):
 
 
 def _live_compute(K_P, K_D, payload, duration):
-    """Both runs of the live figure, or the partial run of whichever diverged, and the message line."""
-    from ..control import sampled_limit as _sl
+    """Both runs of the live figure (a diverged one up to where it did) and the message line."""
+    from ..control import sampled as _sl
 
     rho = float(_sl.spectral_radius(K_P, K_D, DT))
-    try:
-        pair, note = _tracking_pair(payload, K_P, K_D, duration=duration), None
-    except SimulationDiverged as exc:
-        if exc.result is None or len(exc.result.t) < 4:
-            raise ScaraValueError(f"the run diverged at once (t = {exc.time:.3f} s): K_P = {K_P:.3g} 1/s², "
-                                  f"K_D = {K_D:.3g} 1/s, sampled spectral radius {rho:.3f}") from None
-        r = exc.result
-        pair, note = ([r, r], [0.0, 0.0]), f"{LABELS.get(r.controller, r.controller)} diverged at t = {exc.time:.3f} s"
-    rms = [float(np.sqrt(np.mean(np.sum((r.x_d - r.x)[:, :3] ** 2, axis=1)))) for r in pair[0]]
+    runs, offsets, notes = _tracking_pair(payload, K_P, K_D, duration=duration, partial=True)
+    rms = [float(np.sqrt(np.mean(np.sum((r.x_d - r.x)[:, :3] ** 2, axis=1)))) for r in runs]
     text = (f"ω_n = {np.sqrt(K_P):.3g} rad/s, ζ = {K_D / (2 * np.sqrt(K_P)):.2f}; sampled spectral radius "
             f"{rho:.3f}{' (unstable)' if rho >= 1 else ''}; position error RMS: PD + gravity "
-            f"{1e3 * rms[0]:.2f} mm, computed torque {1e3 * rms[1]:.2f} mm")
-    return pair, text + (f". {note}; partial run shown" if note else "")
+            f"{1e3 * rms[0]:.3g} mm, computed torque {1e3 * rms[1]:.3g} mm")
+    return (runs, offsets), "; ".join([text, *notes])
 
 
 def motion_live(duration=PATH_DURATION):
