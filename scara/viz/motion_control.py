@@ -367,7 +367,7 @@ def _update_live(arts, pair):
 
 def _live_compute(K_P, K_D, payload, duration):
     """Both runs of the live figure (a diverged one up to where it did) and the message line."""
-    from ..control import sampled as _sl
+    from ..control import sampled_gains as _sl
 
     rho = float(_sl.spectral_radius(K_P, K_D, DT))
     runs, offsets, notes = _tracking_pair(payload, K_P, K_D, duration=duration, partial=True)
