@@ -40,7 +40,7 @@ LABELS = {
 
 _LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
 _SAG_FLOOR = 1e-7  # m: exact zeros of a log axis are drawn here
-_ROUND_OFF = 1e-13  # V below this fraction of V(0) is round-off and not drawn
+_ROUND_OFF = 1e-26  # V below this fraction of V(0) is the round-off of its terms (q to 1e-14) and not drawn
 
 
 def _check_same_length(t, named):
@@ -66,7 +66,7 @@ def plot_lyapunov(t, V, dissipated, figsize=None):
     Returns
     -------
     matplotlib.figure.Figure
-        Axes ``[V (log), balance]``: the first holds ``V`` (values below ``1e-13 V(0)``, round-off, left
+        Axes ``[V (log), balance]``: the first holds ``V`` (values below ``1e-26 V(0)``, round-off, left
         out as NaN); the second ``V(0) - V`` (solid) and
         ``dissipated`` (dashed), which coincide when the derivative term is the only loss.
 
@@ -82,7 +82,7 @@ def plot_lyapunov(t, V, dissipated, figsize=None):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.38), layout="constrained")
     shown = np.where(V > _ROUND_OFF * V[0], V, np.nan)  # below it, V is the round-off of its terms
     a1.semilogy(t, shown, color=COLORS["pd_gravity"], lw=1.2)
-    a1.set(xlabel="t [s]", ylabel="$V$ [J]", title="Lyapunov function")
+    a1.set(xlabel="t [s]", ylabel="$V$ [J]", title="Lyapunov function", xlim=(t[0], t[-1]))
     a2.plot(t, V[0] - V, color=COLORS["pd_gravity"], lw=2.2, alpha=0.6, label="$V(0) - V(t)$")
     a2.plot(t, dissipated, color="k", lw=1.0, ls="--", label=r"$\int \dot q^T K_D \dot q\, dt$")
     a2.set(xlabel="t [s]", ylabel="energy [J]", title="energy balance")
