@@ -3,13 +3,16 @@ offsets, computed torque's linear error dynamics (joint and operational space) a
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from scara import Scara, ScaraValueError
 from scara.control import computed_torque, operational_space, pd_gravity, sampled_gains
 from scara.errors import SimulationDiverged
+from scara.experiments import FRICTION
 from scara.experiments import motion_control as mc
 from scara.lti import initial_response
-from scara.sim import Plant, joint_reference, simulate
+from scara.sim import COULOMB_SPEED, Plant, joint_reference, simulate
 
 DT = 1e-3
 
@@ -46,32 +49,59 @@ def test_max_stable_omega_is_where_the_spectral_radius_reaches_one(zeta):
         assert (rho < 1.0) == stable, (f, rho)
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.floats(1e-2, 1e7), st.floats(1e-2, 1e4), st.sampled_from([1e-4, 1e-3, 5e-3]))
+def test_the_stability_region_is_jurys(K_P, K_D, dt):
+    """Any gains (not only K_P = omega^2, K_D = 2 zeta omega): spectral radius < 1 exactly when K_D dt < 2 and
+    K_P dt < 2 K_D (away from the boundary by 1e-6 relative, where round-off decides)."""
+    a, b = K_P * dt, K_D * dt
+    margin = min(abs(b - 2.0) / 2.0, abs(a - 2 * K_D) / (2 * K_D))
+    if margin < 1e-6:
+        return
+    rho = sampled_gains.spectral_radius(K_P, K_D, dt)
+    assert (rho < 1.0) == (b < 2.0 and a < 2 * K_D), (rho, a, b)
+
+
+def _standing_reference(duration):
+    """A reference at rest at the report path's start: q_d and x_d its first row's, no rates."""
+    n = int(round(duration / DT)) + 1
+    _, ref = joint_reference(DT, DT)
+    ref = np.repeat(ref[:1], n, axis=0)
+    for offset in (4, 8, 16, 20):  # qd_d, qdd_d, xd_d, xdd_d
+        ref[:, offset : offset + 4] = 0.0
+    return np.arange(n) * DT, ref
+
+
 def _constant_run(omega_n, zeta, e0, duration):
     """Computed torque, exact model, standing reference at the path's start, released at rest from ``e0``."""
-    robot = Scara()
-    goal = mc.start_configuration(robot)
-    n = int(round(duration / DT)) + 1
-    t, ref = joint_reference(DT, DT)
-    ref = np.repeat(ref[:1], n, axis=0)
-    ref[:, 4:12] = 0.0  # at rest: no velocity nor acceleration
-    ref[:, 0:4] = goal
+    t, ref = _standing_reference(duration)
     ctrl = computed_torque.controller(computed_torque.Gains(K_P=omega_n**2, K_D=2 * zeta * omega_n))
-    return simulate(ctrl, Plant(), reference=(np.arange(n) * DT, ref), duration=duration, q0=goal - e0,
-                    qd0=np.zeros(4))
+    return simulate(ctrl, Plant(), reference=(t, ref), duration=duration, q0=ref[0, :4] - e0, qd0=np.zeros(4))
 
 
 @pytest.mark.parametrize("zeta", [1.0, 0.3])
 def test_the_engine_converges_below_the_limit_and_diverges_above(zeta):
     """At 0.95 x the limit the error decays like the spectral radius rho^k (envelope within 10 e0 rho^k, the
-    transient's constant; plus round-off); at 1.05 x it grows and the engine stops the run."""
+    transient's constant; plus round-off); at 1.05 x it grows until the engine stops the run, by rho(1.05 x)
+    per sample. The engine's plant differs from the double integrator only through B and C changing within a
+    sample while the law holds their values at t_k: a relative gain change of ``B(q_k+1)^-1 B(q_k) - I``, whose
+    entries stay below 1e-3 in the converging run (asserted; a few 1e-3 in the diverging one before it stops),
+    so the 5 % margin either side is far outside it; the measured growth (envelope over 10 samples, joint 3,
+    whose inertia is constant) is within 1e-3 of rho."""
     e0 = np.full(4, 1e-3)
     w = sampled_gains.max_stable_omega(zeta, DT)
     rho = sampled_gains.spectral_radius((0.95 * w) ** 2, 2 * zeta * 0.95 * w, DT)
     r = _constant_run(0.95 * w, zeta, e0, 0.5)
     late = np.abs(r.joint_error[-50:]).max()
     assert late <= 10 * 1e-3 * rho ** (len(r.t) - 50) + 1e-12
-    with pytest.raises(SimulationDiverged, match="diverged"):
+    B = Scara().inertia(r.q)
+    assert np.abs(np.linalg.solve(B[1:], B[:-1]) - np.eye(4)).max() <= 1e-3
+    with pytest.raises(SimulationDiverged, match="diverged") as err:
         _constant_run(1.05 * w, zeta, e0, 0.5)
+    e = np.abs(err.value.result.joint_error[:, 2])
+    k, a, m = len(e), len(e) // 3, 10
+    growth = (e[k - m :].max() / e[a : a + m].max()) ** (1.0 / (k - m - a))
+    assert growth == pytest.approx(sampled_gains.spectral_radius((1.05 * w) ** 2, 2 * zeta * 1.05 * w, DT), rel=1e-3)
 
 
 # ------------------------------------------------------------------ PD + gravity: Lyapunov and LaSalle
@@ -91,6 +121,25 @@ def test_energy_balance_of_pd_gravity_holds_to_the_hold_correction(pd_run):
     assert np.abs(r1).max() <= 0.01 * D[-1]  # the balance itself holds to 1 % of the energy dissipated
 
 
+def test_friction_only_adds_dissipation():
+    """With the book's joint friction the balance gains the friction's work ``F = int qd^T tau_f dt``:
+    V(t) - V(0) + D(t) + F(t) = r1 to the same 5 %. F (3.9 J here) is larger than that tolerance (0.15 J),
+    so the balance sees it; the smooth Coulomb term has no stiction and the error still vanishes."""
+    r = mc.set_point("pd_gravity", duration=3.0, friction=True)
+    g = pd_gravity.Gains()
+    V = pd_gravity.lyapunov(r.q, r.qd, r.q_d[0], g)
+    D = pd_gravity.dissipation(r.t, r.qd, g)
+    tau_f = np.array(FRICTION["viscous"]) * r.qd + np.array(FRICTION["coulomb"]) * np.tanh(r.qd / COULOMB_SPEED)
+    pf = np.einsum("ni,ni->n", r.qd, tau_f)
+    F = np.concatenate([[0.0], np.cumsum(0.5 * (pf[1:] + pf[:-1]) * DT)])
+    P = np.einsum("ni,i,ni->n", r.qd, np.array(g.K_P), r.qd)
+    Q = np.einsum("ni,i,ni->n", r.qd, np.array(g.K_D), r.qd)
+    r1 = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * DT)]) * DT / 2 + DT / 4 * Q
+    tolerance = 0.05 * np.abs(r1).max()
+    assert np.abs(V - V[0] + D + F - r1).max() <= tolerance < F[-1]
+    assert np.abs(r.joint_error[-1]).max() <= 1e-10
+
+
 def test_lyapunov_function_never_increases_beyond_the_hold_excess(pd_run):
     """Per sample, V_{k+1} - V_k = -dt qd^T K_D qd - (dt^2 / 2) qd^T K_D qdd + (dt^2 / 2) qd^T K_P qd + O(dt^3);
     maximised over qd this is at most ``(dt^3 / 16) qdd^T K_D qdd`` (the K_P term, omega dt / 4 = 0.5 % of the
@@ -105,8 +154,8 @@ def test_lyapunov_function_never_increases_beyond_the_hold_excess(pd_run):
 
 
 def test_lasalle_set_point_error_vanishes_with_exact_gravity(pd_run):
-    """With an exact gravity model the set-point error goes to zero (LaSalle): after 3 s, 40 time constants of
-    the slowest pole (-13.6 rad/s on joint 3), nothing is left above round-off."""
+    """With an exact gravity model the set-point error goes to zero (LaSalle): after 3 s, 45 time constants of
+    the slowest pole (-14.9 rad/s, joint 1 taken alone at the goal), nothing is left above round-off."""
     e = pd_run.joint_error
     assert np.abs(e[0]).max() == pytest.approx(0.5)
     assert np.abs(e[-1]).max() <= 1e-10
@@ -119,12 +168,31 @@ def test_payload_offset_matches_the_engines_settled_error(controller):
     """Standing at the set point with 4 kg the model does not know, the height sags to the formula. The
     transient decays like exp(-13.6 t) for both laws (poles -13.6 +- 9.3j: B_33 K_D / (B_33 + m_p) / 2 and
     K_D,3 / (B_33 + m_p) / 2), amplitude at most 2 e_ss; after 2 s that is 2 e_ss exp(-27) ~ 4e-12 e_ss.
-    Computed torque's formula neglects B_13 = B_23 = 6.3e-3 kg m (the rotor of motor 3), a relative 2.2e-6."""
+    Computed torque's formula neglects B_13 = B_23 = 6.3e-3 kg m (the rotor of motor 3), a relative 2.2e-6:
+    the height is asserted to 1e-5 relative."""
     goal = mc.start_configuration()
     r = mc.set_point(controller, q_start=goal, q_goal=goal, payload=4.0, duration=2.0)
     predicted = mc.payload_offset(controller, 4.0)
     assert r.joint_error[-1, 2] == pytest.approx(predicted, rel=1e-5)
     assert predicted == pytest.approx(0.0115, rel=0.01)  # the 11.5 mm of the chapters
+    others = np.abs(r.joint_error[-1, [0, 1, 3]])
+    if controller == "pd_gravity":  # gravity acts on joint 3 alone: the others return to the goal once the
+        assert others.max() <= 1e-9  # sag's transient, felt through B_13 and B_23, has decayed (exp(-20) after 2 s)
+    else:  # B K_P e = [0, 0, m_p g0, 0] in full, through the rotor coupling B_13, B_23
+        robot = Scara()
+        w = np.array([0.0, 0.0, 4.0 * robot.params.g0, 0.0])
+        full = np.linalg.solve(robot.inertia(goal), w) / computed_torque.Gains().K_P[2]
+        np.testing.assert_allclose(r.joint_error[-1], full, rtol=1e-4)
+        assert full[2] * robot.inertia(goal)[2, 2] / (w[2] / computed_torque.Gains().K_P[2]) - 1 < 3e-6
+
+
+def test_payload_offset_in_operational_space():
+    """Computed torque in operational space sags by the same height (z = d3): its formula is joint space's."""
+    t, ref = _standing_reference(2.0)
+    r = simulate(operational_space.controller(), Plant(payload=4.0), reference=(t, ref), duration=2.0)
+    predicted = mc.payload_offset("operational_space", 4.0)
+    assert predicted == mc.payload_offset("computed_torque", 4.0)
+    assert r.e[-1, 2] == pytest.approx(predicted, rel=1e-5)
 
 
 # ------------------------------------------------------------------ computed torque: the error response
@@ -144,10 +212,11 @@ def _hold_correction(omega_n, zeta, t, e0):
 @pytest.mark.parametrize("space", ["joint", "operational"])
 @pytest.mark.parametrize("omega_n, zeta", [(20.0, 1.0), (50.0, 0.5)])
 def test_error_response_matches_the_linear_prediction(space, omega_n, zeta):
-    """The error follows the continuous prediction up to the hold's first-order correction (relative size
-    about 0.2 omega_n dt = 0.4 % at the defaults, asserted: below omega_n dt / 2); what is left after the
-    correction is of relative order omega_n dt (next order) plus the plant's nonlinear change over a sample,
-    asserted within 10 % of the correction."""
+    """The error follows the continuous prediction up to the hold's first-order correction d (its peak is
+    0.19 omega_n dt |e0| at zeta = 1, 0.30 at zeta = 0.5: 0.4 % of e0 at the defaults; asserted: the error is
+    within omega_n dt |e0| / 2 of the prediction). What is left after the correction is of relative order
+    omega_n dt = 2-5 % of d (the next order in dt) plus the plant's change within a sample (below 1e-3 of
+    the gains); asserted within 10 % of d."""
     r, predicted = mc.error_response(omega_n=omega_n, zeta=zeta, duration=0.5, space=space)
     e = r.joint_error if space == "joint" else r.e
     e0 = np.array(mc.ERROR_JOINT if space == "joint" else mc.ERROR_TASK)
@@ -174,12 +243,13 @@ def test_operational_space_error_poles_are_the_double_pole():
     np.testing.assert_allclose(np.sort(poles[1].real), [-20 - np.sqrt(300), -20 + np.sqrt(300)])
 
 
-def test_operational_space_stops_at_a_singular_jacobian():
-    """Started with the elbow straight (theta2 = 0), the law returns NaN torques and the engine stops at once
-    with the loop's status, instead of commanding unbounded torques."""
+@pytest.mark.parametrize("theta2", [0.0, 5e-4, -5e-4, np.pi])
+def test_operational_space_stops_at_a_singular_jacobian(theta2):
+    """Started with the elbow straight or folded, or within SINGULAR_SIN of it, the law returns NaN torques and
+    the engine stops at once with the loop's status, instead of commanding unbounded torques."""
     t, ref = joint_reference(DT, 0.1)
     q0 = ref[0, :4].copy()
-    q0[1] = 0.0
+    q0[1] = theta2
     with pytest.raises(SimulationDiverged, match="non-finite torque") as err:
         simulate(operational_space.controller(), reference=(t, ref), duration=0.1, q0=q0)
     assert err.value.time == 0.0
@@ -216,6 +286,10 @@ def test_path_tracking_in_operational_space_matches_joint_space():
     (lambda: mc.set_point(duration=0.0105), "duration"),
     (lambda: mc.set_point(gains=operational_space.Gains()), "gains"),
     (lambda: mc.path_tracking("pid"), "controller"),
+    (lambda: mc.set_point("computed_torque", gains=computed_torque.Gains(K_P=1e6, K_D=400.0)), "K_P.*unstable"),
+    (lambda: mc.path_tracking("operational_space", gains=operational_space.Gains(K_D=2500.0)), "K_D.*unstable"),
+    (lambda: sampled_gains.continuous_error_model(400.0, "40"), "K_D"),
+    (lambda: mc.start_configuration(robot=1.0), "robot"),
     (lambda: mc.path_tracking(duration=31.0), "duration"),
     (lambda: mc.error_response(omega_n=1000.0), "omega_n"),
     (lambda: mc.error_response(zeta=-1.0), "zeta"),

@@ -1,4 +1,4 @@
-"""PD control with gravity compensation in joint space.
+"""PD control with gravity compensation in joint space (Siciliano et al., *Robotics*, section 8.5.1).
 
 ``tau = K_P (q_d - q) + K_D (qd_d - qd) + g(q)``
 
@@ -15,7 +15,8 @@ Default gains (:class:`Gains`): ``K_P = B_ii omega^2`` and ``K_D = 2 B_ii omega`
 every joint (the rounding moves the double pole: -22.0 and -18.3 rad/s on joint 2, -19.9 +- 1.3j on
 joint 1). Joint 1's inertia falls to 4.10 kg m^2 when the elbow folds along the path, which moves its
 poles to about ``-10.9`` and ``-126 rad/s`` (over-damped); the fastest pole times the 1 ms sample
-stays far below the discrete stability limit.
+stays far below the discrete stability limit (:mod:`scara.control.sampled_gains` with ``K_P,i / B_ii`` and
+``K_D,i / B_ii`` for one joint alone: ``K_D,1 dt / B_11`` = 0.14 at the folded elbow, where 2 is the limit).
 """
 
 from dataclasses import dataclass
@@ -39,6 +40,13 @@ WORK_SIZE = 4
 @dataclass(frozen=True)
 class Gains(JointPD):
     """Gains of PD with gravity compensation, the book's defaults.
+
+    The law does not cancel the inertia, so the gains carry it: joint ``i`` alone behaves as
+    ``B_ii s^2 + K_D,i s + K_P,i``, and ``K_P,i = B_ii omega^2``, ``K_D,i = 2 B_ii omega`` place its double
+    pole at ``-omega = -20 rad/s``, as computed torque's. With ``B_ii`` at the report path's start
+    (14.06, 2.727, 8.474, 0.006 in kg m^2 and kg), rounded to two figures: for the vertical axis
+    ``K_P,3 = 8.474 kg * (20 rad/s)^2 = 3390``, i.e. 3400 N/m, and ``K_D,3 = 2 * 8.474 * 20 = 339``, i.e.
+    340 N s/m (the module docstring gives the poles this rounding leaves).
 
     Parameters
     ----------

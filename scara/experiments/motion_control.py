@@ -79,6 +79,20 @@ def _controller(name, options, gains, robot):
     return name, _MODULES[name].controller(gains, robot.params)
 
 
+def _check_sampled(name, ctrl, dt):
+    """Refuse computed-torque gains outside the sampled-time stability region, before running."""
+    if name == "pd_gravity":  # its normalised gains K / B_ii change with the configuration
+        return
+    K_P, K_D = ctrl.gains[:4], ctrl.gains[4:]
+    for i in range(4):
+        rho = _sampled.spectral_radius(K_P[i], K_D[i], dt)
+        if rho >= 1.0:
+            raise ScaraValueError(
+                f"gains K_P[{i}] = {K_P[i]!r} 1/s^2, K_D[{i}] = {K_D[i]!r} 1/s are unstable at dt = {dt!r} s: the "
+                f"sampled error's spectral radius is {rho:.4g} >= 1 (stable when K_D dt < 2 and K_P dt < 2 K_D)"
+            )
+
+
 def _constant_reference(q_goal, dt, duration, robot):
     """Times and rows of a reference standing at ``q_goal`` (joint part) and its pose (task part)."""
     n = sample_count(dt, duration) + 1
@@ -126,12 +140,22 @@ def set_point(controller="pd_gravity", q_start=None, q_goal=None, gains=None, pa
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (named in the message), before running.
+        If an argument is invalid (named in the message), or computed torque's gains lie outside the
+        sampled-time stability region (:mod:`scara.control.sampled_gains`), before running.
     scara.errors.SimulationDiverged
         If the run diverges.
+
+    Examples
+    --------
+    >>> from scara.control import pd_gravity
+    >>> r = set_point(duration=1.0)
+    >>> V = pd_gravity.lyapunov(r.q, r.qd, r.q_d[0])  # J
+    >>> round(float(V[0]), 1), bool(V[-1] < 1e-4 * V[0])
+    (553.3, True)
     """
     robot = as_robot(robot)
-    _, ctrl = _controller(controller, JOINT_CONTROLLERS, gains, robot)
+    name, ctrl = _controller(controller, JOINT_CONTROLLERS, gains, robot)
+    _check_sampled(name, ctrl, dt)
     start = start_configuration(robot)
     q_start = start if q_start is None else real_array(q_start, "q_start", shape=(4,))
     q_goal = start + GOAL_OFFSET if q_goal is None else real_array(q_goal, "q_goal", shape=(4,))
@@ -170,12 +194,14 @@ def path_tracking(controller="pd_gravity", gains=None, payload=0.0, friction=Fal
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (named in the message), before running.
+        If an argument is invalid (named in the message), or computed torque's gains lie outside the
+        sampled-time stability region (:mod:`scara.control.sampled_gains`), before running.
     scara.errors.SimulationDiverged
         If the run diverges.
     """
     robot = as_robot(robot)
-    _, ctrl = _controller(controller, PATH_CONTROLLERS, gains, robot)
+    name, ctrl = _controller(controller, PATH_CONTROLLERS, gains, robot)
+    _check_sampled(name, ctrl, dt)
     plant = _plant(payload, friction, robot)
     return simulate(ctrl, plant, reference=_reference(dt, duration, robot), dt=dt, duration=duration)
 
@@ -232,6 +258,13 @@ def error_response(omega_n=20.0, zeta=1.0, e0=None, duration=1.0, dt=DT, space="
     scara.errors.ScaraValueError
         If an argument is invalid, or ``omega_n`` is at or beyond the sampled-time stability limit for
         ``zeta`` and ``dt`` (said before running).
+
+    Examples
+    --------
+    >>> r, predicted = error_response(duration=0.5)
+    >>> e = r.joint_error  # rad, rad, m, rad
+    >>> bool(abs(e - predicted).max() < 0.01 * abs(e[0]).max())
+    True
     """
     robot = as_robot(robot)
     space = choice(space, "space", ("joint", "operational"))
@@ -260,12 +293,15 @@ def error_response(omega_n=20.0, zeta=1.0, e0=None, duration=1.0, dt=DT, space="
 def payload_offset(controller, payload=PAYLOAD, gains=None, robot=None):
     """The steady height error an unknown payload leaves at rest, ``q_d,3 - d3`` (m), in closed form.
 
-    At rest joint 3 (the vertical prismatic joint, decoupled from the others: ``B_3j = 0`` for
-    ``j != 3``) must hold the payload's weight ``m_p g0`` that the model's gravity does not cancel:
+    At rest joint 3 (the vertical prismatic joint, the only one gravity acts on) must hold the
+    payload's weight ``m_p g0`` that the model's gravity does not cancel:
 
-    * PD + gravity: ``K_P,3 e_3 = m_p g0``, so ``e_3 = m_p g0 / K_P,3`` (``K_P,3`` in N/m);
-    * computed torque, in joint or operational space (``z = d3``): ``B_33 K_P,3 e_3 = m_p g0``, so
-      ``e_3 = m_p g0 / (B_33 K_P,3)`` with the model's constant ``B_33`` (kg) and ``K_P,3`` in 1/s^2.
+    * PD + gravity: ``K_P,3 e_3 = m_p g0``, so ``e_3 = m_p g0 / K_P,3`` (``K_P,3`` in N/m), exactly;
+    * computed torque, in joint or operational space (``z = d3``): ``B K_P e = [0, 0, m_p g0, 0]``, so
+      ``e_3 = m_p g0 / (B_33 K_P,3)`` with the model's constant ``B_33`` (kg) and ``K_P,3`` in 1/s^2. This
+      takes ``(B^-1)_33 = 1 / B_33``: the rotor of motor 3 couples joint 3 to joints 1 and 2
+      (``B_13 = B_23 = 6.3e-3`` kg m for the book's robot), which changes the offset by a relative
+      2.2e-6 and leaves errors of 1e-5 to 5e-5 rad on the other joints (``e = K_P^-1 B^-1 [0, 0, m_p g0, 0]``).
 
     Parameters
     ----------
