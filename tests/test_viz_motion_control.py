@@ -130,13 +130,15 @@ def test_live_figure_follows_the_payload_and_reports_the_sampled_limit():
     assert "scara-live" in box._dom_classes
     assert set(box.controls) == {"K_P", "K_D", "payload"}
     assert box.controls["K_P"].value == pytest.approx(400.0)
-    assert "spectral radius" in live.message.value and "(unstable)" not in live.message.value
+    assert "spectral radius" in live.message.value and "unstable" not in live.message.value
     sag = live.artists["sag"]
     # the predicted sags of the book's gains, m_p g0 / K_P,3 and m_p g0 / (B_33 K_P), in mm
     assert [ln.get_ydata()[0] for ln in sag] == pytest.approx([11.54, 11.58], abs=0.01)
     box.controls["payload"].value = 0.0
     assert live.runs == 2
     assert [ln.get_ydata()[0] for ln in sag] == [0.0, 0.0]
+    err = live.artists["err"][1].get_ydata().copy()
     box.controls["K_D"].value = 10 ** 3.5  # K_D dt = 3.2 > 2: the sampled loop is unstable
-    assert "(unstable)" in live.message.value
+    assert "not run" in live.message.value and "unstable" in live.message.value
+    np.testing.assert_array_equal(live.artists["err"][1].get_ydata(), err)  # the last run stays
     assert_legible(box.figure, dpi=style.LIVE_DPI, min_texts=4)

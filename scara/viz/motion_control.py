@@ -11,6 +11,8 @@ the sampled-time limit from :mod:`scara.control`; this module only draws them:
 * :func:`motion_live`: ``K_P``, ``K_D`` and the payload, live (needs a kernel).
 """
 
+import functools
+
 import numpy as np
 
 from ..constants import DT, PATH_DURATION, PAYLOAD
@@ -274,15 +276,21 @@ def _two_figures(x):
     return np.array([float(f"{v:.2g}") for v in np.ravel(x)])
 
 
+@functools.lru_cache(maxsize=1)
+def _start_inertia():
+    """Diagonal of the book's robot's ``B`` at the report path's start (kg m^2, kg), computed once."""
+    from .. import Scara
+    from ..experiments import motion_control as _mc
+
+    return tuple(np.diag(Scara().inertia(_mc.start_configuration())))
+
+
 def _pd_gains_like(K_P, K_D):
     """PD + gravity gains ``B_ii K_P``, ``B_ii K_D`` (``B`` at the path's start, rounded to two figures):
     computed torque's error dynamics for each joint treated alone, the rule of the book's defaults."""
-    from .. import Scara
     from ..control import pd_gravity as _pd
-    from ..sim import joint_reference
 
-    _, ref = joint_reference(DT, DT)
-    b = np.diag(Scara().inertia(ref[0, :4]))
+    b = np.array(_start_inertia())
     return _pd.Gains(K_P=tuple(_two_figures(b * K_P)), K_D=tuple(_two_figures(b * K_D)))
 
 
@@ -370,11 +378,15 @@ def _live_compute(K_P, K_D, payload, duration):
     from ..control import sampled_gains as _sl
 
     rho = float(_sl.spectral_radius(K_P, K_D, DT))
+    omega, zeta = np.sqrt(K_P), K_D / (2 * np.sqrt(K_P))
+    if rho >= 1.0:
+        raise ScaraValueError(f"not run: K_P = {K_P:.3g} 1/s², K_D = {K_D:.3g} 1/s (ω_n = {omega:.3g} rad/s, "
+                              f"ζ = {zeta:.2f}) are unstable at 1 kHz, the sampled spectral radius is {rho:.3f} "
+                              f"(stable when K_D Δt < 2 and K_P Δt < 2 K_D)")
     runs, offsets, notes = _tracking_pair(payload, K_P, K_D, duration=duration, partial=True)
     rms = [float(np.sqrt(np.mean(np.sum((r.x_d - r.x)[:, :3] ** 2, axis=1)))) for r in runs]
-    text = (f"ω_n = {np.sqrt(K_P):.3g} rad/s, ζ = {K_D / (2 * np.sqrt(K_P)):.2f}; sampled spectral radius "
-            f"{rho:.3f}{' (unstable)' if rho >= 1 else ''}; position error RMS: PD + gravity "
-            f"{1e3 * rms[0]:.3g} mm, computed torque {1e3 * rms[1]:.3g} mm")
+    text = (f"ω_n = {omega:.3g} rad/s, ζ = {zeta:.2f}; sampled spectral radius {rho:.4f}; position error "
+            f"RMS: PD + gravity {1e3 * rms[0]:.3g} mm, computed torque {1e3 * rms[1]:.3g} mm")
     return (runs, offsets), "; ".join([text, *notes])
 
 
@@ -383,9 +395,12 @@ def motion_live(duration=PATH_DURATION):
 
     ``K_P`` (1/s²) and ``K_D`` (1/s) are computed torque's error-dynamics gains; PD + gravity runs with
     ``B_ii K_P`` and ``B_ii K_D`` per joint (``B`` at the path's start, rounded to two significant figures
-as the book's defaults are), the same error dynamics for each
-    joint treated alone. Both controllers believe the robot without payload. The message line gives
-    ``omega_n``, ``zeta``, the spectral radius of the sampled error model at 1 kHz and both position errors.
+    as the book's defaults are), the same error dynamics for each joint treated alone. Both controllers
+    believe the robot without payload. The message line gives ``omega_n``, ``zeta``, the spectral radius
+    of the sampled error model at 1 kHz and both position errors;
+    gains whose radius is 1 or more are refused before running (the message says why, the figure keeps
+    the last run), and a run that diverges anyway (PD + gravity, whose normalised gains change along the
+    path) is shown up to where it did.
 
     Parameters
     ----------
