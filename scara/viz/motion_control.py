@@ -25,7 +25,7 @@ style.apply()
 
 __all__ = [
     "COLORS", "LABELS", "plot_lyapunov", "plot_prediction", "plot_spectral_radius", "plot_height_error",
-    "payload_slider", "motion_live",
+    "payload_slider", "LIVE_DURATION", "motion_live",
 ]
 
 COLORS = {
@@ -369,8 +369,9 @@ def _update_live(arts, pair):
         tmax = max(tmax, float(r.t[-1]))
     for ax in (a1, a2):
         steady_limits(ax, 0.0, tmax, axis="x", slack=0.0, pad=0.0)
-    steady_limits(a1, lo, max(hi, lo * 1.01), slack=0.5, pad=0.5)
-    steady_limits(a2, zlo, max(zhi, zlo + 1e-3))
+    # views with room to spare, kept while the curves fit them: more updates blit (no full redraw)
+    steady_limits(a1, lo, max(hi, lo * 1.01), slack=0.9, pad=0.9)
+    steady_limits(a2, zlo, max(zhi, zlo + 1e-3), slack=0.6, pad=0.3)
 
 
 def _live_compute(K_P, K_D, payload, duration):
@@ -390,7 +391,12 @@ def _live_compute(K_P, K_D, payload, duration):
     return (runs, offsets), "; ".join([text, *notes])
 
 
-def motion_live(duration=PATH_DURATION):
+LIVE_DURATION = 10.0
+"""Length of each live run, s: the first 10 s of the report's path hold its first accelerations and the
+stage's first move (8 to 11 s), at a third of the whole path's cost."""
+
+
+def motion_live(duration=LIVE_DURATION):
     """Live PD + gravity and computed torque on the path (needs a kernel): ``K_P``, ``K_D`` and the payload.
 
     ``K_P`` (1/s²) and ``K_D`` (1/s) are computed torque's error-dynamics gains; PD + gravity runs with
@@ -405,7 +411,7 @@ def motion_live(duration=PATH_DURATION):
     Parameters
     ----------
     duration : float
-        Length of each run, s (at most 30).
+        Length of each run from the path's start, s (at most 30); default :data:`LIVE_DURATION`.
 
     Returns
     -------
