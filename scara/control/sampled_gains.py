@@ -77,9 +77,12 @@ def continuous_error_model(K_P, K_D):
 def sampled_error_model(K_P, K_D, dt):
     """The exact discrete model of one joint's error under computed torque with a zero-order hold.
 
-    The double integrator ``edd = u`` is discretised exactly (scipy's ``cont2discrete``, method ``zoh``:
-    ``x[k+1] = A_d x[k] + B_d u[k]`` with ``A_d = [[1, dt], [0, 1]]``, ``B_d = [dt^2 / 2, dt]``), then the
-    loop is closed with the held command ``u[k] = -(K_P e[k] + K_D ed[k])``: ``Phi = A_d - B_d [K_P, K_D]``.
+    The double integrator ``edd = u`` with ``u`` held over each sample is discretised exactly, in closed
+    form (its matrix exponential is a polynomial): ``x[k+1] = A_d x[k] + B_d u[k]`` with
+    ``A_d = [[1, dt], [0, 1]]``, ``B_d = [dt^2 / 2, dt]``; the tests compare it with python-control's
+    zero-order-hold ``c2d``. The loop is closed with the held command ``u[k] = -(K_P e[k] + K_D ed[k])``:
+    ``Phi = A_d - B_d [K_P, K_D]``. (The closed form, not ``scipy.signal.cont2discrete``: the live figure
+    checks the gains on every move, and the matrix exponential cost 10-25 ms a call.)
 
     Parameters
     ----------
@@ -107,11 +110,8 @@ def sampled_error_model(K_P, K_D, dt):
     [[0.9998, 0.00098], [-0.4, 0.96]]
     """
     K_P, K_D, dt = _gains(K_P, K_D, dt)
-    from scipy import signal
-
-    A = np.array([[0.0, 1.0], [0.0, 0.0]])
-    B = np.array([[0.0], [1.0]])
-    Ad, Bd, _, _, _ = signal.cont2discrete((A, B, np.eye(2), np.zeros((2, 1))), dt, method="zoh")
+    Ad = np.array([[1.0, dt], [0.0, 1.0]])
+    Bd = np.array([[0.5 * dt * dt], [dt]])
     Phi = Ad - Bd @ np.array([[K_P, K_D]])
     return StateModel(Phi, np.array([[1.0, 0.0]]), dt)
 

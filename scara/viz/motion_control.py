@@ -42,6 +42,7 @@ LABELS = {
 
 _LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
 _SAG_FLOOR = 1e-7  # m: exact zeros of a log axis are drawn here
+_ERROR_CEIL = 1.0  # m: top of the live error axis (fixed, so a gain move repaints the curves only)
 _ROUND_OFF = 1e-26  # V below this fraction of V(0) is the round-off of its terms (q to 1e-14) and not drawn
 
 
@@ -355,22 +356,22 @@ def _draw_live(fig, pair):
 def _update_live(arts, pair):
     runs, offsets = pair
     a1, a2 = arts["axes"]
-    lo, hi, zlo, zhi, tmax = np.inf, 0.0, 0.0, 0.0, 1e-3
+    zlo, zhi, tmax = 0.0, 0.0, 1e-3
     for r, off, le, lz, ls in zip(runs, offsets, arts["err"], arts["z"], arts["sag"]):
         k = slice(None, None, max(1, len(r.t) // _LIVE_POINTS))
         t = r.t[k]
-        e = np.maximum(np.linalg.norm((r.x_d - r.x)[k, :3], axis=1), _SAG_FLOOR)
+        e = np.clip(np.linalg.norm((r.x_d - r.x)[k, :3], axis=1), _SAG_FLOOR, _ERROR_CEIL)
         z = 1e3 * (r.x_d[k, 2] - r.x[k, 2])
         le.set_data(t, e)
         lz.set_data(t, z)
         ls.set_ydata([1e3 * off, 1e3 * off])
-        lo, hi = min(lo, float(e.min())), max(hi, float(e.max()))
         zlo, zhi = min(zlo, float(z.min()), 1e3 * off), max(zhi, float(z.max()), 1e3 * off)
         tmax = max(tmax, float(r.t[-1]))
     for ax in (a1, a2):
         steady_limits(ax, 0.0, tmax, axis="x", slack=0.0, pad=0.0)
-    # views with room to spare, kept while the curves fit them: more updates blit (no full redraw)
-    steady_limits(a1, lo, max(hi, lo * 1.01), slack=0.9, pad=0.9)
+    # the error's log axis is fixed and the height's view has room to spare, kept while the curves fit
+    # it: most updates blit (no full redraw)
+    a1.set_ylim(_SAG_FLOOR, _ERROR_CEIL)
     steady_limits(a2, zlo, max(zhi, zlo + 1e-3), slack=0.6, pad=0.3)
 
 
