@@ -75,6 +75,10 @@ latex:
     targetname: scara-book.tex
 
 sphinx:
+  # book/ on sys.path for the local extension figure_links (also listed in
+  # config.extensions below, which replaces Jupyter Book's list)
+  local_extensions:
+    figure_links: book/
   config:
     # numeric labels [1], [2], ... sorted by author: the report has no year
     # (an "alpha" label would read [Not]) and the alpha label of {\AA}str{\"o}m
@@ -104,6 +108,9 @@ sphinx:
       # [source] links from the API page to the highlighted package source, on this site
       - sphinx.ext.viewcode
       - sphinx_multitoc_numbering
+      # the notebooks' figure links [Fig. 6.2](#fig-x) as numbered references,
+      # as {numref} makes them (book/figure_links.py)
+      - figure_links
     # a notebook cell that raises fails the build
     nb_execution_raise_on_error: true
     # Local copies of the browser assets (book/vendor.py fills book/_vendor;
