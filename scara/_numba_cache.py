@@ -17,6 +17,16 @@ to ``njit``. The choice, made once per process:
 
 The outcome is in :data:`MODE` (``"user"``, ``"package"``, ``"per-user"``, ``"off"``) and
 :data:`CACHE_DIR` (the directory used, or ``None`` when caching is off).
+
+A cold cache costs about a minute at a notebook's start (part of it while ``scara.experiments`` is
+imported: the control laws have explicit signatures and compile when their modules load). So that
+minute does not pass without a word, this module listens to numba's ``"numba:compile"`` event, which
+numba broadcasts only when it really compiles (not when it loads a function from the cache): at the
+first compilation of a function of the package it prints :data:`NOTICE` once, and
+:func:`end_compile_notice` (called at the end of :func:`scara.experiments.warm_up`) prints the time it
+took and stops listening. With a warm cache nothing is printed. In a Jupyter kernel the lines go to
+stdout (a plain line under the cell; the book's pages drop it with the first cell's tag
+``remove-stdout``); elsewhere to stderr, so that they never mix with what a program prints.
 """
 
 import hashlib
@@ -24,10 +34,12 @@ import os
 import shutil
 import sys
 import tempfile
+import time
 import warnings
 from pathlib import Path
 
-__all__ = ["CACHE_DIR", "ENABLED", "MODE", "PACKAGE_DIR", "cache_subpath", "user_cache_root"]
+__all__ = ["CACHE_DIR", "ENABLED", "MODE", "NOTICE", "PACKAGE_DIR", "cache_subpath", "end_compile_notice",
+           "user_cache_root"]
 
 ENV = "NUMBA_CACHE_DIR"
 PACKAGE_DIR = Path(os.path.abspath(os.path.dirname(__file__)))  # as numba spells source paths
@@ -124,3 +136,69 @@ def _configure():
 
 MODE, CACHE_DIR = _configure()
 ENABLED = MODE != "off"
+
+
+NOTICE = (
+    "compiling the simulation kernels once (about a minute on first use; cached for later sessions)..."
+    if ENABLED
+    else "compiling the simulation kernels (about a minute; numba's cache is off, so every session compiles them)..."
+)
+"""The line printed when a function of the package first compiles in a process."""
+
+
+def _say(line):
+    """Print ``line`` to stdout in a Jupyter kernel, to stderr elsewhere, at once."""
+    in_kernel = type(sys.stdout).__module__.startswith("ipykernel")
+    print(line, file=sys.stdout if in_kernel else sys.stderr, flush=True)
+
+
+def _ours(dispatcher):
+    module = getattr(getattr(dispatcher, "py_func", None), "__module__", None) or ""
+    return module == __package__ or module.startswith(__package__ + ".")
+
+
+def _listen():
+    """Register, after the cache folder is chosen (importing numba reads it), the listener that prints
+    :data:`NOTICE` at the first compilation of a function of the package; returns it."""
+    from numba.core import event
+
+    class CompileNotice(event.Listener):
+        started = None  # time.monotonic() of the first compilation, once there was one
+
+        def on_start(self, ev):
+            if self.started is None and _ours(ev.data.get("dispatcher")):
+                self.started = time.monotonic()
+                _say(NOTICE)
+
+        def on_end(self, ev):
+            pass
+
+    listener = CompileNotice()
+    event.register("numba:compile", listener)
+    return listener
+
+
+_notice = _listen()
+
+
+def end_compile_notice():
+    """Stop announcing compilations; if :data:`NOTICE` was printed, print how long the compilation took.
+
+    Returns
+    -------
+    float or None
+        Seconds from the first compilation to now, or None when nothing compiled since the import (a warm
+        cache) or the notice was already ended.
+    """
+    global _notice
+    if _notice is None:
+        return None
+    from numba.core import event
+
+    event.unregister("numba:compile", _notice)
+    started, _notice = _notice.started, None
+    if started is None:
+        return None
+    elapsed = time.monotonic() - started
+    _say(f"compiled in {elapsed:.0f} s.")
+    return elapsed

@@ -5,7 +5,9 @@ earlier and say which cell: a live widget (it needs a kernel) must carry the cel
 ``remove-output`` and ``skip-execution`` (the build then leaves it out of the static page instead of
 storing an ipympl model no page can load), nothing else may skip execution, every code line fits the
 book's 76-character column, and each notebook that runs the compiled kernels (all but the model
-chapter, which derives the model and runs no experiment) warms them in its first code cell.
+chapter, which derives the model and runs no experiment) warms them in its first code cell, tagged
+``remove-stdout``: with a cold numba cache ``warm_up`` says that it compiles and how long it took, a
+word for the reader in Jupyter that the book's page leaves out.
 """
 
 import json
@@ -50,6 +52,8 @@ def test_code_lines_fit_the_column(path):
 def test_first_code_cell_warms_up(path):
     i, first = _code_cells(path)[0]
     assert "warm_up()" in "".join(first["source"]), f"cell {i}, the first code cell, does not call warm_up()"
+    tags = first.get("metadata", {}).get("tags", [])
+    assert "remove-stdout" in tags, f"cell {i}, which calls warm_up(), lacks the tag remove-stdout (tags: {tags})"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)

@@ -25,14 +25,16 @@ def warm_up():
     simulation engine, every controller law, the contact environment and the potential-field kernels.
 
     Each kernel runs once on a short reference (a few steps), so that the first interactive run of a
-    fresh kernel costs what every later one does.
+    fresh kernel costs what every later one does. When something had to compile (a cold numba cache:
+    about a minute), a line said so when it started (:data:`scara._numba_cache.NOTICE`) and this
+    prints how long it took; with a warm cache it prints nothing.
 
     Returns
     -------
     list of str
         What was warmed: ``["model", "clik", "sim", "force", "potentials"]``.
     """
-    from .. import compiled
+    from .. import _numba_cache, compiled
     from ..clik import METHODS, run_clik
     from ..robot import Scara
 
@@ -55,4 +57,5 @@ def warm_up():
     impedance_control(duration=0.002)
     parallel_force_position(duration=0.002)
     potentials.warm_up()
+    _numba_cache.end_compile_notice()
     return ["model", "clik", "sim", "force", "potentials"]
