@@ -5,18 +5,28 @@ The site must already be built (``make book``; ``make test`` builds it first).
 Chromium is the Debian package at ``/usr/bin/chromium``, driven by Playwright
 for Python; Playwright's own browser downloads are never used.
 
-Each notebook runs once in JupyterLab: a test module about one notebook's widget (one that names it in
-``NOTEBOOK``, e.g. ``test_lab_force.py``) runs right before ``test_lab.py``'s repaint test of that notebook,
-on a fresh run with the book's defaults; one that leaves the notebook open (``test_lab_force.py``, when it
-passes) has the repaint test check the same run (``LabBrowser.run_once``) instead of running every cell
-again. ``test_lab_potentials.py`` shuts its kernel down (the chase is left settled), so 08 runs again.
+Each notebook runs once in JupyterLab, for all the tests about it, which run one after another: a test
+module about one notebook's widget (one that names it in ``NOTEBOOK``, e.g. ``test_lab_force.py``) first, on
+a fresh run with the book's defaults, then ``test_lab.py``'s markdown test and repaint test of that notebook;
+one that leaves the notebook open (``test_lab_force.py``, when it passes) has the next tests check the same run
+(``LabBrowser.run_once``) instead of running every cell again. ``test_lab_potentials.py`` shuts its kernel
+down (the chase is left settled), so 09 runs again.
+
+With pytest-xdist (``make test`` runs ``-n 2 --dist loadgroup``) every worker has its own JupyterLab server,
+Chromium and kernel (session fixtures); the tests of one notebook carry the ``xdist_group`` mark of that
+notebook, so they stay together, in that order, on one worker. The groups are put in the order of their
+expected cost, the notebooks with a drag test first, then by their number of widgets and animations, so
+that the longest ones start first and the two workers finish close together (the built site's tests,
+short and ungrouped, fill in at the end).
 """
 
 from __future__ import annotations
 
 import functools
 import http.server
+import json
 import os
+import re
 import threading
 from pathlib import Path
 
@@ -36,30 +46,61 @@ LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 REPAINT_TEST = "test_live_widgets_repaint"
 
 
+MARKDOWN_TEST = "test_markdown_renders_as_myst"
+NOTEBOOK_TESTS = (MARKDOWN_TEST, REPAINT_TEST)
+"""The tests of ``test_lab.py`` parametrized by ``path``, in the order they run for one notebook."""
+
+
+def _notebook_of(item):
+    """The notebook ``item`` is about (its module's ``NOTEBOOK`` or its ``path`` parameter), or None."""
+    notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
+    if notebook:
+        return notebook
+    callspec = getattr(item, "callspec", None)
+    if getattr(item, "originalname", None) in NOTEBOOK_TESTS and callspec is not None:
+        return callspec.params.get("path")
+    return None
+
+
+WIDGET_CALL = re.compile(r"\b\w+_(?:live|slider)\(|\banimat")
+"""What makes a notebook slow to run in Lab: live widgets, precomputed static sweeps, animations."""
+
+
+def _cost(notebook: str, group: list) -> tuple:
+    """Sort key of a notebook's tests, the more expensive first: a drag test, then more widgets and
+    animations (measured: these, not the number of cells, set how long a notebook runs in Lab)."""
+    try:
+        cells = json.loads((LAB_ROOT / notebook).read_text(encoding="utf-8"))["cells"]
+        widgets = sum(len(WIDGET_CALL.findall("".join(c["source"]))) for c in cells if c["cell_type"] == "code")
+    except (OSError, ValueError):
+        widgets = 0
+    drags = sum(getattr(getattr(item, "module", None), "NOTEBOOK", None) is not None for item in group)
+    return (-drags, -widgets, notebook)
+
+
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist reads the xdist_group marks
 def pytest_collection_modifyitems(session, config, items):
-    """Move the tests of a module that names its notebook in ``NOTEBOOK`` to right before the repaint test
-    of that notebook (when it is selected), so the notebook runs once for both."""
-    by_notebook: dict[str, list] = {}
+    """Put the tests of each notebook together (its own modules' tests, then the markdown and the repaint
+    test), mark them with the notebook's ``xdist_group``, and order the notebooks most expensive first; the
+    other tests (the built site's) follow in their order."""
+    groups: dict[str, list] = {}
+    others = []
     for item in items:
-        notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
-        if notebook:
-            by_notebook.setdefault(notebook, []).append(item)
+        notebook = _notebook_of(item)
+        (groups.setdefault(notebook, []) if notebook else others).append(item)
 
-    def repainted(item):
-        callspec = getattr(item, "callspec", None)
-        if getattr(item, "originalname", None) == REPAINT_TEST and callspec is not None:
-            return callspec.params.get("path")
-        return None
+    def rank(item):
+        if getattr(getattr(item, "module", None), "NOTEBOOK", None):
+            return 0
+        return 1 + NOTEBOOK_TESTS.index(item.originalname)
 
-    targets = {repainted(item) for item in items} - {None}
-    moved = {item.nodeid for notebook, group in by_notebook.items() if notebook in targets for item in group}
     ordered = []
-    for item in items:
-        if item.nodeid in moved:
-            continue
-        ordered.extend(by_notebook.get(repainted(item), []) if repainted(item) in targets else [])
-        ordered.append(item)
-    items[:] = ordered
+    for notebook, group in sorted(groups.items(), key=lambda kv: _cost(*kv)):
+        group.sort(key=rank)  # stable: a module's own order stays
+        for item in group:
+            item.add_marker(pytest.mark.xdist_group(Path(notebook).stem))
+        ordered.extend(group)
+    items[:] = ordered + others
 
 
 @pytest.fixture(scope="session")
