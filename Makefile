@@ -29,8 +29,12 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 	--nbval-sanitize-with tests/nbval_sanitize.cfg --nbval-current-env \
 	-p no:randomly
-# the browser tests print the time of every test that took a second or more
-BROWSER_ARGS := -p no:randomly --durations=0 --durations-min=1
+# The browser tests run on two pytest-xdist workers, each with its own JupyterLab server, Chromium and
+# kernel: most of their time is the JupyterLab tests running every notebook, one kernel busy at a time per
+# worker, so two workers keep both cores busy. --dist loadgroup keeps the tests of one notebook together
+# on one worker (tests/browser/conftest.py marks them, most expensive notebooks first; a new notebook is
+# picked up by itself). They print the time of every test that took a second or more.
+BROWSER_ARGS := -n 2 --dist loadgroup -p no:randomly --durations=0 --durations-min=1
 
 .PHONY: all venv npm chromium book test lab clean distclean
 

@@ -16,8 +16,8 @@ With pytest-xdist (``make test`` runs ``-n 2 --dist loadgroup``) every worker ha
 Chromium and kernel (session fixtures); the tests of one notebook carry the ``xdist_group`` mark of that
 notebook, so they stay together, in that order, on one worker. The groups are put in the order of their
 expected cost, the notebooks with a drag test first, then by their number of widgets and animations, so
-that the longest ones start first and the two workers finish close together (the built site's tests,
-short and ungrouped, fill in at the end).
+that the longest ones start first and the two workers finish close together. The built site's tests are
+one more group (one worker opens every page once for all of them), after the notebooks with a drag test.
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 REPAINT_TEST = "test_live_widgets_repaint"
 
 
+SITE_GROUP = "site"
 MARKDOWN_TEST = "test_markdown_renders_as_myst"
 NOTEBOOK_TESTS = (MARKDOWN_TEST, REPAINT_TEST)
 """The tests of ``test_lab.py`` parametrized by ``path``, in the order they run for one notebook."""
@@ -82,7 +83,8 @@ def _cost(notebook: str, group: list) -> tuple:
 def pytest_collection_modifyitems(session, config, items):
     """Put the tests of each notebook together (its own modules' tests, then the markdown and the repaint
     test), mark them with the notebook's ``xdist_group``, and order the notebooks most expensive first; the
-    other tests (the built site's) follow in their order."""
+    other tests (the built site's, in their order) form one group, placed after the notebooks with a drag
+    test (about as long as one of them)."""
     groups: dict[str, list] = {}
     others = []
     for item in items:
@@ -94,13 +96,21 @@ def pytest_collection_modifyitems(session, config, items):
             return 0
         return 1 + NOTEBOOK_TESTS.index(item.originalname)
 
+    ranked = sorted(groups.items(), key=lambda kv: _cost(*kv))
+    dragged = sum(_cost(*kv)[0] < 0 for kv in ranked)
     ordered = []
-    for notebook, group in sorted(groups.items(), key=lambda kv: _cost(*kv)):
+    for k, (notebook, group) in enumerate(ranked):
+        if k == dragged:
+            ordered.extend(others)
         group.sort(key=rank)  # stable: a module's own order stays
         for item in group:
             item.add_marker(pytest.mark.xdist_group(Path(notebook).stem))
         ordered.extend(group)
-    items[:] = ordered + others
+    if dragged >= len(ranked):
+        ordered.extend(others)
+    for item in others:  # one worker opens the site's pages once (the session fixture page_reports)
+        item.add_marker(pytest.mark.xdist_group(SITE_GROUP))
+    items[:] = ordered
 
 
 @pytest.fixture(scope="session")
