@@ -40,8 +40,9 @@ NUMREF = re.compile(r"\{numref\}`(?P<label>[\w-]+)`")
 LINK = re.compile(r"\[Fig\. (?P<number>\d+(?:\.\d+)*)\]\(#(?P<label>[\w-]+)\)")
 """A figure link as this module writes it."""
 _LINK_TEXT = re.compile(r"^Fig\. (\d+(?:\.\d+)*)$")
-_FIGURE_DIRECTIVE = re.compile(r"^[ \t]*(?:`{3,}|:{3,})\{figure\}[^\n]*\n(?:[ \t]*:[^\n]*\n)*?[ \t]*:name:\s*(\S+)",
-                               re.M)
+_FIGURE_DIRECTIVE = re.compile(r"^[ \t]*(?:`{3,}|:{3,})\{figure\}[^\n]*\n((?:[ \t]*:[\w-]+:[^\n]*\n)*)", re.M)
+"""A ``{figure}`` directive of a markdown cell, with its option lines (group 1)."""
+_NAME_OPTION = re.compile(r":name:[ \t]*(\S+)")
 
 
 def chapter_numbers(toc: Path = TOC) -> dict[str, int]:
@@ -92,7 +93,9 @@ def figure_labels(nb: dict) -> list[str]:
             if isinstance(figure, dict):
                 labels.append(str(figure.get("name", "")))
         elif cell["cell_type"] == "markdown":
-            labels.extend(_FIGURE_DIRECTIVE.findall("".join(cell["source"])))
+            for options in _FIGURE_DIRECTIVE.findall("".join(cell["source"])):
+                name = _NAME_OPTION.search(options)
+                labels.append(name[1] if name else "")
     return labels
 
 

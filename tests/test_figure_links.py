@@ -47,6 +47,18 @@ def test_the_rewrite_is_what_the_notebooks_hold():
     assert figure_links.main(["--check"]) == 0
 
 
+def test_every_figure_takes_a_number_in_cell_order():
+    """Code cells' figures and markdown {figure} directives, named or not, numbered in the order of the cells."""
+    nb = {"cells": [
+        {"cell_type": "markdown", "source": ["```{figure} a.png\n", ":name: fig-m\n", ":width: 50%\n", "\n",
+                                             "cap\n", "```\n", "\n", ":::{figure} b.png\n", "c\n", ":::\n"]},
+        {"cell_type": "code", "metadata": {"mystnb": {"figure": {"name": "fig-c", "caption": "x"}}}, "source": []},
+        {"cell_type": "code", "metadata": {}, "source": []},
+    ]}
+    assert figure_links.figure_labels(nb) == ["fig-m", "", "fig-c"]
+    assert figure_links.figure_numbers(nb, 3) == {"fig-m": "3.1", "fig-c": "3.3"}
+
+
 def test_rewrite_turns_roles_into_links_and_renumbers():
     text = "See {numref}`fig-a` and [Fig. 9.9](#fig-b); {numref}`fig-z` is elsewhere."
     problems = []
