@@ -72,6 +72,9 @@ _JS_MYST = """() => {
     katexErrors: all('.katex-error').map(e => e.textContent).concat(
       [...window.__labNotebook.node.querySelectorAll('.jp-OutputArea .katex-error')].map(e => e.textContent)),
     text: rendered.map(m => (m ? text(m) : '')),
+    // Markdown a cell displays (the errata tables with their dropdowns): rendered by the same renderer
+    outputs: [...window.__labNotebook.node.querySelectorAll('.jp-OutputArea-output[data-mime-type="text/markdown"]')]
+      .map(o => ({text: text(o), open: o.querySelectorAll('details[open]').length})),
   };
 }"""
 
@@ -89,8 +92,9 @@ def _shows_live_widgets(path: str) -> bool:
 @pytest.mark.parametrize("path", NOTEBOOKS)
 def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
     """Every hint and solution a folded <details>, every admonition a box, every figure link a link reading
-    "Fig. N.M" and every citation a citation element (no role as code or as text), math typeset without
-    error, and no request off the machine."""
+    "Fig. N.M" and every citation a citation element (no role as code or as text), markdown outputs (the
+    errata) rendered with their dropdowns folded, math typeset without error, and no request off the
+    machine."""
     source = _markdown(path)
     expected = [title.strip() for text in source for title in DROPDOWN.findall(text)]
     if not expected:
@@ -125,6 +129,11 @@ def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
     raw = sorted({m for text in r["text"] for m in RAW_MYST.findall(text)})
     if raw:
         failures.append(f"raw MyST markup in the rendered text: {raw}")
+    raw_out = sorted({m for o in r["outputs"] for m in RAW_MYST.findall(o["text"])})
+    if raw_out:
+        failures.append(f"raw MyST markup in markdown outputs: {raw_out}")
+    if any(o["open"] for o in r["outputs"]):
+        failures.append("dropdowns of markdown outputs (errata) shown open")
     if r["katexErrors"]:
         failures.append(f"math that KaTeX could not typeset: {r['katexErrors'][:5]}")
     external = lab_browser.external_requests()
