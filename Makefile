@@ -31,10 +31,11 @@ PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 	-p no:randomly
 # The browser tests run on two pytest-xdist workers, each with its own JupyterLab server, Chromium and
 # kernel: most of their time is the JupyterLab tests running every notebook, one kernel busy at a time per
-# worker, so two workers keep both cores busy. --dist loadgroup keeps the tests of one notebook together
-# on one worker (tests/browser/conftest.py marks them, most expensive notebooks first; a new notebook is
-# picked up by itself). They print the time of every test that took a second or more.
-BROWSER_ARGS := -n 2 --dist loadgroup -p no:randomly --durations=0 --durations-min=1
+# worker, so two workers keep both cores busy. tests/browser/conftest.py schedules them (its
+# pytest_xdist_make_scheduler, whatever --dist says): the tests of one notebook go together to one worker,
+# most expensive notebooks first, the built site's tests as one more unit; a new notebook is picked up by
+# itself. They print the time of every test that took a second or more.
+BROWSER_ARGS := -n 2 -p no:randomly --durations=0 --durations-min=1
 
 .PHONY: all venv npm chromium book test lab clean distclean
 

@@ -12,12 +12,15 @@ one that leaves the notebook open (``test_lab_force.py``, when it passes) has th
 (``LabBrowser.run_once``) instead of running every cell again. ``test_lab_potentials.py`` shuts its kernel
 down (the chase is left settled), so 09 runs again.
 
-With pytest-xdist (``make test`` runs ``-n 2 --dist loadgroup``) every worker has its own JupyterLab server,
-Chromium and kernel (session fixtures); the tests of one notebook carry the ``xdist_group`` mark of that
-notebook, so they stay together, in that order, on one worker. The groups are put in the order of their
-expected cost, the notebooks with a drag test first, then by their number of widgets and animations, so
-that the longest ones start first and the two workers finish close together. The built site's tests are
-one more group (one worker opens every page once for all of them), after the notebooks with a drag test.
+With pytest-xdist (``make test`` runs ``-n 2``) every worker has its own JupyterLab server, Chromium and
+kernel (session fixtures), and the scheduler of this file (``pytest_xdist_make_scheduler``: xdist's
+``loadscope`` with a notebook as the scope) sends all the tests of one notebook to one worker, in order, so
+that the notebook still runs once for them. (``--dist loadgroup`` with ``xdist_group`` marks would say the
+same, but pytest-xdist 3.8 groups by rewriting ``item._nodeid``, which pytest 9 no longer reads: the marks
+are silently ignored.) The notebooks are put in the order of their expected cost, those with a drag test
+first, then by their number of widgets and animations, so that the longest ones start first and the two
+workers finish close together. The built site's tests are one more scope (one worker opens every page
+once for all of them), after the notebooks with a drag test.
 """
 
 from __future__ import annotations
@@ -79,12 +82,10 @@ def _cost(notebook: str, group: list) -> tuple:
     return (-drags, -widgets, notebook)
 
 
-@pytest.hookimpl(tryfirst=True)  # before pytest-xdist reads the xdist_group marks
 def pytest_collection_modifyitems(session, config, items):
     """Put the tests of each notebook together (its own modules' tests, then the markdown and the repaint
-    test), mark them with the notebook's ``xdist_group``, and order the notebooks most expensive first; the
-    other tests (the built site's, in their order) form one group, placed after the notebooks with a drag
-    test (about as long as one of them)."""
+    test) and order the notebooks most expensive first; the other tests (the built site's, in their order)
+    come after the notebooks with a drag test (together about as long as one of them)."""
     groups: dict[str, list] = {}
     others = []
     for item in items:
@@ -99,18 +100,47 @@ def pytest_collection_modifyitems(session, config, items):
     ranked = sorted(groups.items(), key=lambda kv: _cost(*kv))
     dragged = sum(_cost(*kv)[0] < 0 for kv in ranked)
     ordered = []
-    for k, (notebook, group) in enumerate(ranked):
+    for k, (_notebook, group) in enumerate(ranked):
         if k == dragged:
             ordered.extend(others)
         group.sort(key=rank)  # stable: a module's own order stays
-        for item in group:
-            item.add_marker(pytest.mark.xdist_group(Path(notebook).stem))
         ordered.extend(group)
     if dragged >= len(ranked):
         ordered.extend(others)
-    for item in others:  # one worker opens the site's pages once (the session fixture page_reports)
-        item.add_marker(pytest.mark.xdist_group(SITE_GROUP))
     items[:] = ordered
+
+
+_MODULE_NOTEBOOK = re.compile(r'^NOTEBOOK\s*=\s*"([^"]+)"', re.M)
+
+
+@functools.cache
+def _module_notebook(module: str) -> str | None:
+    """The ``NOTEBOOK`` a test module names (read from its source: the controller does not import tests)."""
+    try:
+        found = _MODULE_NOTEBOOK.search((ROOT / module).read_text(encoding="utf-8"))
+    except OSError:
+        return None
+    return found[1] if found else None
+
+
+def notebook_scope(nodeid: str) -> str:
+    """The scheduling scope of a test: the stem of the notebook it is about, or ``SITE_GROUP``."""
+    module, _, rest = nodeid.partition("::")
+    notebook = _module_notebook(module)
+    if notebook is None and rest.split("[", 1)[0] in NOTEBOOK_TESTS and "[" in rest:
+        notebook = rest.split("[", 1)[1].rstrip("]")
+    return Path(notebook).stem if notebook else SITE_GROUP
+
+
+def pytest_xdist_make_scheduler(config, log):
+    """xdist's ``loadscope`` scheduling with one notebook's tests (or the built site's) as the scope."""
+    from xdist.scheduler import LoadScopeScheduling
+
+    class NotebookScheduling(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return notebook_scope(nodeid)
+
+    return NotebookScheduling(config, log)
 
 
 @pytest.fixture(scope="session")
