@@ -5,18 +5,31 @@ The site must already be built (``make book``; ``make test`` builds it first).
 Chromium is the Debian package at ``/usr/bin/chromium``, driven by Playwright
 for Python; Playwright's own browser downloads are never used.
 
-Each notebook runs once in JupyterLab: a test module about one notebook's widget (one that names it in
-``NOTEBOOK``, e.g. ``test_lab_force.py``) runs right before ``test_lab.py``'s repaint test of that notebook,
-on a fresh run with the book's defaults; one that leaves the notebook open (``test_lab_force.py``, when it
-passes) has the repaint test check the same run (``LabBrowser.run_once``) instead of running every cell
-again. ``test_lab_potentials.py`` shuts its kernel down (the chase is left settled), so 08 runs again.
+Each notebook runs once in JupyterLab, for all the tests about it, which run one after another: a test
+module about one notebook's widget (one that names it in ``NOTEBOOK``, e.g. ``test_lab_force.py``) first, on
+a fresh run with the book's defaults, then ``test_lab.py``'s markdown test and repaint test of that notebook;
+one that leaves the notebook open (``test_lab_force.py``, when it passes) has the next tests check the same run
+(``LabBrowser.run_once``) instead of running every cell again. ``test_lab_potentials.py`` shuts its kernel
+down (the chase is left settled), so 09 runs again.
+
+With pytest-xdist (``make test`` runs ``-n 2``) every worker has its own JupyterLab server, Chromium and
+kernel (session fixtures), and the scheduler of this file (``pytest_xdist_make_scheduler``: xdist's
+``loadscope`` with a notebook as the scope) sends all the tests of one notebook to one worker, in order, so
+that the notebook still runs once for them. (``--dist loadgroup`` with ``xdist_group`` marks would say the
+same, but pytest-xdist 3.8 groups by rewriting ``item._nodeid``, which pytest 9 no longer reads: the marks
+are silently ignored.) The notebooks are put in the order of their expected cost, those with a drag test
+first, then by their number of widgets and animations, so that the longest ones start first and the two
+workers finish close together. The built site's tests are one more scope (one worker opens every page
+once for all of them), after the notebooks with a drag test.
 """
 
 from __future__ import annotations
 
 import functools
 import http.server
+import json
 import os
+import re
 import threading
 from pathlib import Path
 
@@ -38,30 +51,98 @@ LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 REPAINT_TEST = "test_live_widgets_repaint"
 
 
+SITE_GROUP = "site"
+MARKDOWN_TEST = "test_markdown_renders_as_myst"
+NOTEBOOK_TESTS = (MARKDOWN_TEST, REPAINT_TEST)
+"""The tests of ``test_lab.py`` parametrized by ``path``, in the order they run for one notebook."""
+
+
+def _notebook_of(item):
+    """The notebook ``item`` is about (its module's ``NOTEBOOK`` or its ``path`` parameter), or None."""
+    notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
+    if notebook:
+        return notebook
+    callspec = getattr(item, "callspec", None)
+    if getattr(item, "originalname", None) in NOTEBOOK_TESTS and callspec is not None:
+        return callspec.params.get("path")
+    return None
+
+
+WIDGET_CALL = re.compile(r"\b\w+_(?:live|slider)\(|\banimat")
+"""What makes a notebook slow to run in Lab: live widgets, precomputed static sweeps, animations."""
+
+
+def _cost(notebook: str, group: list) -> tuple:
+    """Sort key of a notebook's tests, the more expensive first: a drag test, then more widgets and
+    animations (measured: these, not the number of cells, set how long a notebook runs in Lab)."""
+    try:
+        cells = json.loads((LAB_ROOT / notebook).read_text(encoding="utf-8"))["cells"]
+        widgets = sum(len(WIDGET_CALL.findall("".join(c["source"]))) for c in cells if c["cell_type"] == "code")
+    except (OSError, ValueError):
+        widgets = 0
+    drags = sum(getattr(getattr(item, "module", None), "NOTEBOOK", None) is not None for item in group)
+    return (-drags, -widgets, notebook)
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """Move the tests of a module that names its notebook in ``NOTEBOOK`` to right before the repaint test
-    of that notebook (when it is selected), so the notebook runs once for both."""
-    by_notebook: dict[str, list] = {}
+    """Put the tests of each notebook together (its own modules' tests, then the markdown and the repaint
+    test) and order the notebooks most expensive first; the other tests (the built site's, in their order)
+    come after the notebooks with a drag test (together about as long as one of them)."""
+    groups: dict[str, list] = {}
+    others = []
     for item in items:
-        notebook = getattr(getattr(item, "module", None), "NOTEBOOK", None)
-        if notebook:
-            by_notebook.setdefault(notebook, []).append(item)
+        notebook = _notebook_of(item)
+        (groups.setdefault(notebook, []) if notebook else others).append(item)
 
-    def repainted(item):
-        callspec = getattr(item, "callspec", None)
-        if getattr(item, "originalname", None) == REPAINT_TEST and callspec is not None:
-            return callspec.params.get("path")
-        return None
+    def rank(item):
+        if getattr(getattr(item, "module", None), "NOTEBOOK", None):
+            return 0
+        return 1 + NOTEBOOK_TESTS.index(item.originalname)
 
-    targets = {repainted(item) for item in items} - {None}
-    moved = {item.nodeid for notebook, group in by_notebook.items() if notebook in targets for item in group}
+    ranked = sorted(groups.items(), key=lambda kv: _cost(*kv))
+    dragged = sum(_cost(*kv)[0] < 0 for kv in ranked)
     ordered = []
-    for item in items:
-        if item.nodeid in moved:
-            continue
-        ordered.extend(by_notebook.get(repainted(item), []) if repainted(item) in targets else [])
-        ordered.append(item)
+    for k, (_notebook, group) in enumerate(ranked):
+        if k == dragged:
+            ordered.extend(others)
+        group.sort(key=rank)  # stable: a module's own order stays
+        ordered.extend(group)
+    if dragged >= len(ranked):
+        ordered.extend(others)
     items[:] = ordered
+
+
+_MODULE_NOTEBOOK = re.compile(r'^NOTEBOOK\s*=\s*"([^"]+)"', re.M)
+
+
+@functools.cache
+def _module_notebook(module: str) -> str | None:
+    """The ``NOTEBOOK`` a test module names (read from its source: the controller does not import tests)."""
+    try:
+        found = _MODULE_NOTEBOOK.search((ROOT / module).read_text(encoding="utf-8"))
+    except OSError:
+        return None
+    return found[1] if found else None
+
+
+def notebook_scope(nodeid: str) -> str:
+    """The scheduling scope of a test: the stem of the notebook it is about, or ``SITE_GROUP``."""
+    module, _, rest = nodeid.partition("::")
+    notebook = _module_notebook(module)
+    if notebook is None and rest.split("[", 1)[0] in NOTEBOOK_TESTS and "[" in rest:
+        notebook = rest.split("[", 1)[1].rstrip("]")
+    return Path(notebook).stem if notebook else SITE_GROUP
+
+
+def pytest_xdist_make_scheduler(config, log):
+    """xdist's ``loadscope`` scheduling with one notebook's tests (or the built site's) as the scope."""
+    from xdist.scheduler import LoadScopeScheduling
+
+    class NotebookScheduling(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return notebook_scope(nodeid)
+
+    return NotebookScheduling(config, log)
 
 
 @pytest.fixture(scope="session")
