@@ -63,3 +63,14 @@ def test_every_cell_has_a_unique_id(path):
     missing = [i for i, v in enumerate(ids) if not v]
     repeated = len(ids) - len(set(ids))
     assert not missing and not repeated, f"cells without an id: {missing}; ids repeated: {repeated}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_no_saved_run_state(path):
+    """A committed notebook holds no saved widget state and no execution timestamps: the build makes the
+    page's widget state, and a saved one only grows the file (a saved state made one notebook 300 kB)."""
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    extra = sorted(set(nb["metadata"]) - {"kernelspec", "language_info"})
+    stamped = [i for i, c in enumerate(nb["cells"]) if "execution" in c.get("metadata", {})]
+    assert not extra, f"notebook metadata beyond the kernel's: {extra}"
+    assert not stamped, f"cells with execution timestamps in their metadata: {stamped}"
