@@ -13,15 +13,15 @@ failure happened at ``t = k dt``. Their wrappers then keep one contract:
   result of the same type holding the ``k`` samples before (``len(result) == k``, every
   ``result.t < time``), whose ``status`` says what happened (:func:`failure`).
 
-=========================  ====  ===========================================================
-:data:`STATUS_OK`             0  the run reached its end
-:data:`STATUS_SINGULAR`       1  the Jacobian could not be inverted
-:data:`STATUS_ERROR_LIMIT`    2  the task error left the loop's bound
-:data:`STATUS_NOT_FINITE`     3  the state became non-finite (NaN or inf)
-:data:`STATUS_TOO_FAST`       4  a joint speed exceeded the speed limit
-:data:`STATUS_BAD_TORQUE`     5  the control law returned a non-finite torque
-:data:`STATUS_INERTIA`        6  the plant's inertia matrix lost positive definiteness
-=========================  ====  ===========================================================
+==========================  ====  ===========================================================
+:data:`STATUS_OK`              0  the run reached its end
+:data:`STATUS_SINGULAR`        1  the Jacobian could not be inverted
+:data:`STATUS_ERROR_LIMIT`     2  the task error left the loop's bound
+:data:`STATUS_NOT_FINITE`      3  the state became non-finite (NaN or inf)
+:data:`STATUS_TOO_FAST`        4  a joint speed exceeded the speed limit
+:data:`STATUS_BAD_TORQUE`      5  the control law returned a non-finite torque
+:data:`STATUS_INERTIA`         6  the plant's inertia matrix lost positive definiteness
+==========================  ====  ===========================================================
 
 The codes are plain module-level integers: numba reads them as compile-time constants inside the
 kernels.

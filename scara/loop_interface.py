@@ -38,16 +38,16 @@ module-level numba function compiled with the explicit signature :data:`ENV_SIG`
     def environment(t, q, qd, x, xd, params, h):
         ...
 
-=========  =====  ====================================================================
-argument   shape  meaning
-=========  =====  ====================================================================
-``t``      -      time, s
-``q, qd``  (4,)   joint positions and velocities (rad, m; rad/s, m/s)
-``x, xd``  (4,)   end-effector ``[x, y, z, phi]`` and its rate (m, rad; m/s, rad/s)
-``params`` (P,)   the environment's parameters (stiffness, plane height...), any length
-``h``      (6,)   output: wrench the environment exerts on the end-effector, base frame
-                  ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m
-=========  =====  ====================================================================
+==========  =====  ====================================================================
+argument    shape  meaning
+==========  =====  ====================================================================
+``t``       -      time, s
+``q, qd``   (4,)   joint positions and velocities (rad, m; rad/s, m/s)
+``x, xd``   (4,)   end-effector ``[x, y, z, phi]`` and its rate (m, rad; m/s, rad/s)
+``params``  (P,)   the environment's parameters (stiffness, plane height...), any length
+``h``       (6,)   output: wrench the environment exerts on the end-effector, base frame
+                   ``[f_x, f_y, f_z, mu_x, mu_y, mu_z]``, N and N m
+==========  =====  ====================================================================
 
 The plant applies it as the joint torques ``J(q)^T h`` (geometric Jacobian, base frame) and the
 control law measures it as ``h``.
