@@ -2,7 +2,7 @@
 
 A table whose text runs past its column's rule or an unclosed literal renders as an error box on the
 API page; Sphinx only warns. docutils parses each docstring here, with Sphinx's roles (``:func:`x```)
-replaced by literals of the same width so that tables keep their columns.
+replaced by literals of the same width (filled, not padded with blanks) so that tables keep their columns.
 """
 
 import importlib
@@ -20,7 +20,7 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(scara.__path__, "scara.")
 
 
 def _same_width_literal(match):
-    return "``" + match.group(2) + "``" + " " * len(match.group(1))
+    return "``" + match.group(2) + "x" * len(match.group(1)) + "``"
 
 
 @pytest.mark.parametrize("name", MODULES)
