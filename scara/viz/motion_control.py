@@ -298,6 +298,8 @@ def _pd_gains_like(K_P, K_D):
 def payload_slider(payloads=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0), duration=PATH_DURATION, dt=DT, dpi=None):
     """A precomputed slider over the unknown payload: the height error of both controllers along the path.
 
+    It opens on the payload closest to the book's :data:`scara.constants.PAYLOAD`.
+
     Parameters
     ----------
     payloads : sequence of float
@@ -333,7 +335,9 @@ def payload_slider(payloads=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0), duration=P
                      f"{1e3 * offs[1]:.1f} mm (computed torque)", fontsize=style.FONT)
         return fig
 
-    return static_slider(list(payloads), draw, description="payload [kg]", fmt="{:g}", dpi=dpi)
+    # opens on the book's payload when the sweep holds it
+    initial = min(range(len(payloads)), key=lambda i: abs(payloads[i] - PAYLOAD))
+    return static_slider(list(payloads), draw, description="payload [kg]", fmt="{:g}", dpi=dpi, initial=initial)
 
 
 def _draw_live(fig, pair):
