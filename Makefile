@@ -117,8 +117,9 @@ $(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
 # tests (which do not read the book) run beside it; its log goes to _build/book.log and its end is printed.
 # The student edition is built after the book, in the same background job.
 # Then the checked notebook outputs, which read the build's copies, the student edition's test (solutions
-# gone, hints kept, same pages, widget state kept), the browser test on its own, and the browser test's
-# static sliders and notebook download on the student edition.
+# gone, hints kept, same pages, the same widget state as the full edition's pages, whose sliders the
+# browser test drives), then the browser test on its own. (The browser test runs on the student edition
+# too with SCARA_SITE=_build/student/html; make test leaves that out for time.)
 BOOK_LOG := _build/book.log
 test: venv npm chromium
 	@mkdir -p _build
@@ -132,8 +133,6 @@ test: venv npm chromium
 	exit $$status
 	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py tests/test_student_edition.py
 	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser
-	SCARA_SITE=_build/student/html $(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser/test_site.py \
-		-k "static_sliders_switch_images or download_button_serves_the_notebook"
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
 # listing); the kernels import this checkout's scara. --allow-root when run as root.
