@@ -88,8 +88,8 @@ def _check_sampled(name, ctrl, dt):
         rho = _sampled.spectral_radius(K_P[i], K_D[i], dt)
         if rho >= 1.0:
             raise ScaraValueError(
-                f"gains K_P[{i}] = {K_P[i]!r} 1/s^2, K_D[{i}] = {K_D[i]!r} 1/s are unstable at dt = {dt!r} s: the "
-                f"sampled error's spectral radius is {rho:.4g} >= 1 (stable when K_D dt < 2 and K_P dt < 2 K_D)"
+                f"gains K_P[{i}] = {float(K_P[i]):g} 1/s^2, K_D[{i}] = {float(K_D[i]):g} 1/s are unstable at "
+                f"dt = {dt:g} s: the sampled error's spectral radius is {rho:.4g} >= 1 (stable when K_D dt < 2 and K_P dt < 2 K_D)"
             )
 
 
