@@ -89,7 +89,8 @@ def _check_sampled(name, ctrl, dt):
         if rho >= 1.0:
             raise ScaraValueError(
                 f"gains K_P[{i}] = {float(K_P[i]):g} 1/s^2, K_D[{i}] = {float(K_D[i]):g} 1/s are unstable at "
-                f"dt = {dt:g} s: the sampled error's spectral radius is {rho:.4g} >= 1 (stable when K_D dt < 2 and K_P dt < 2 K_D)"
+                f"dt = {dt:g} s: the sampled error's spectral radius is {rho:.4g} >= 1 "
+                f"(stable when K_D dt < 2 and K_P dt < 2 K_D)"
             )
 
 
