@@ -136,9 +136,28 @@ def test_live_figure_follows_the_payload_and_reports_the_sampled_limit():
     assert [ln.get_ydata()[0] for ln in sag] == pytest.approx([11.54, 11.58], abs=0.01)
     box.controls["payload"].value = 0.0
     assert live.runs == 2
-    assert [ln.get_ydata()[0] for ln in sag] == [0.0, 0.0]
+    assert not any(ln.get_visible() for ln in sag)  # no payload: no sag drawn on the log axis
     err = live.artists["err"][1].get_ydata().copy()
     box.controls["K_D"].value = 10 ** 3.5  # K_D dt = 3.2 > 2: the sampled loop is unstable
     assert "not run" in live.message.value and "unstable" in live.message.value
     np.testing.assert_array_equal(live.artists["err"][1].get_ydata(), err)  # the last run stays
     assert_legible(box.figure, dpi=style.LIVE_DPI, min_texts=4)
+
+
+def test_gain_and_payload_moves_repaint_by_blitting():
+    """Both error axes are fixed log axes: a move over the gains' and the payload's ranges changes the
+    curves only, so every repaint is a blit, never a full draw (the cost of a full draw is what kept the
+    first version of the figure over the latency budget)."""
+    box = vm.motion_live(duration=1.0)
+    live = box.live
+    live.canvas.draw()  # the first image, as the browser's request makes it: saves the background
+    draws = live.blitter.full_draws
+    moves = [("K_P", 10.0), ("K_P", 1e4), ("payload", 10.0), ("K_P", 400.0), ("K_D", 3.0), ("payload", 0.5)]
+    for name, value in moves:
+        box.controls[name].value = value
+        assert "not run" not in live.message.value and "diverged" not in live.message.value, (name, value)
+    assert live.blitter.blits == len(moves)
+    assert live.blitter.full_draws == draws
+    for ln in live.artists["z"]:
+        z = ln.get_ydata()
+        assert np.all(np.isfinite(z)) and z.min() >= 1e3 * vm._SAG_FLOOR and z.max() <= 1e3 * vm._ERROR_CEIL

@@ -342,14 +342,17 @@ def payload_slider(payloads=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0), duration=P
 
 def _draw_live(fig, pair):
     a1, a2 = fig.subplots(1, 2)
+    a1.set(yscale="log", ylim=(_SAG_FLOOR, _ERROR_CEIL))
+    a2.set(yscale="log", ylim=(1e3 * _SAG_FLOOR, 1e3 * _ERROR_CEIL))
     arts = {"axes": (a1, a2), "err": [], "z": [], "sag": []}
     for name in ("pd_gravity", "computed_torque"):
         c = COLORS[name]
-        arts["err"].append(a1.semilogy([], [], color=c, lw=0.9, label=LABELS[name])[0])
+        arts["err"].append(a1.plot([], [], color=c, lw=0.9, label=LABELS[name])[0])
         arts["z"].append(a2.plot([], [], color=c, lw=0.9)[0])
-        arts["sag"].append(a2.axhline(0.0, color=c, ls="--", lw=0.8))
+        arts["sag"].append(a2.axhline(1e3 * _SAG_FLOOR, color=c, ls="--", lw=0.8))
     a1.set(xlabel="t [s]", ylabel=r"$\|p_d - p\|$ [m]")
-    a2.set(xlabel="t [s]", ylabel=r"$z_d - z$ [mm] (dashed: predicted sag)")
+    a2.set(xlabel="t [s]", ylabel=r"$|z_d - z|$ [mm]")
+    a2.set_title("dashed: predicted sag", fontsize=style.SMALL_FONT, loc="right")
     for ax in (a1, a2):
         ax.grid(True, alpha=0.3)
     _update_live(arts, pair)
@@ -360,23 +363,23 @@ def _draw_live(fig, pair):
 def _update_live(arts, pair):
     runs, offsets = pair
     a1, a2 = arts["axes"]
-    zlo, zhi, tmax = 0.0, 0.0, 1e-3
+    tmax = 1e-3
     for r, off, le, lz, ls in zip(runs, offsets, arts["err"], arts["z"], arts["sag"]):
         k = slice(None, None, max(1, len(r.t) // _LIVE_POINTS))
         t = r.t[k]
         e = np.clip(np.linalg.norm((r.x_d - r.x)[k, :3], axis=1), _SAG_FLOOR, _ERROR_CEIL)
-        z = 1e3 * (r.x_d[k, 2] - r.x[k, 2])
+        z = np.clip(np.abs(r.x_d[k, 2] - r.x[k, 2]), _SAG_FLOOR, _ERROR_CEIL)
         le.set_data(t, e)
-        lz.set_data(t, z)
-        ls.set_ydata([1e3 * off, 1e3 * off])
-        zlo, zhi = min(zlo, float(z.min()), 1e3 * off), max(zhi, float(z.max()), 1e3 * off)
+        lz.set_data(t, 1e3 * z)
+        ls.set_ydata([1e3 * max(abs(off), _SAG_FLOOR)] * 2)
+        ls.set_visible(abs(off) >= _SAG_FLOOR)  # no payload, no sag to predict
         tmax = max(tmax, float(r.t[-1]))
     for ax in (a1, a2):
         steady_limits(ax, 0.0, tmax, axis="x", slack=0.0, pad=0.0)
-    # the error's log axis is fixed and the height's view has room to spare, kept while the curves fit
-    # it: most updates blit (no full redraw)
+    # both log axes are fixed (the height's in mm), so a move repaints the curves only: every update
+    # of a run that did not diverge blits (no full redraw)
     a1.set_ylim(_SAG_FLOOR, _ERROR_CEIL)
-    steady_limits(a2, zlo, max(zhi, zlo + 1e-3), slack=0.6, pad=0.3)
+    a2.set_ylim(1e3 * _SAG_FLOOR, 1e3 * _ERROR_CEIL)
 
 
 def _live_compute(K_P, K_D, payload, duration):
