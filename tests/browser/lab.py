@@ -8,7 +8,9 @@ Used by ``benchmarks/bench_live.py`` (timings) and ``tests/browser/test_lab.py``
   root; it stops the server (and so its kernels) on exit, whatever happens.
 * :class:`LabBrowser` opens Debian's Chromium through Playwright with a route handler that lets through
   only requests to 127.0.0.1 (or inline ``data:``/``blob:`` URLs) and records every other one, opens a
-  notebook, runs all its cells, finds its live widgets and moves their sliders.
+  notebook, runs its cells (all, or all but the static page's media: :func:`media_cells`), opens a
+  notebook to read without running it (:meth:`LabBrowser.view`), finds its live widgets and moves their
+  sliders.
 
 A live widget is found in the page, never named here:
 
@@ -28,8 +30,10 @@ more than one colour, or a decoded image): a frame without one counts as blank.
 
 from __future__ import annotations
 
+import ast
 import json
 import os
+import re
 import secrets
 import shutil
 import signal
@@ -229,7 +233,9 @@ _JS_NOTEBOOK_READY = """async (path) => {
 _JS_KERNEL_STATE = """() => {
   const w = window.__labNotebook;
   const kernel = w && w.sessionContext && w.sessionContext.session && w.sessionContext.session.kernel;
+  const skip = new Set(window.__labSkip || []);  // indices (among all cells) of cells not run
   const cells = w && w.content ? w.content.widgets.filter(c => c.model.type === 'code') : [];
+  const run = w && w.content ? w.content.widgets.filter((c, i) => c.model.type === 'code' && !skip.has(i)) : [];
   const errors = [];
   cells.forEach((c, i) => {
     const outputs = c.model.outputs;
@@ -239,8 +245,25 @@ _JS_KERNEL_STATE = """() => {
     }
   });
   return {status: kernel ? kernel.status : 'none',
-          pending: cells.filter(c => c.model.executionCount === null || c.model.executionState === 'running').length,
+          pending: run.filter(c => c.model.executionCount === null || c.model.executionState === 'running').length,
           cells: cells.length, errors};
+}"""
+
+# Runs the code cells in order, one at a time, except those of `skip` (indices among all cells), and
+# returns at once: the caller polls the kernel state. A failed cell stops the run (as run-all does).
+_JS_RUN_EXCEPT = """(skip) => {
+  const app = window.jupyterapp, w = window.__labNotebook, nb = w.content;
+  window.__labSkip = skip;
+  app.shell.activateById(w.id);
+  window.__labRun = (async () => {
+    for (let i = 0; i < nb.widgets.length; i++) {
+      if (nb.widgets[i].model.type !== 'code' || skip.includes(i)) continue;
+      nb.activeCellIndex = i;
+      nb.deselectAll();
+      const ok = await app.commands.execute('notebook:run-cell');
+      if (ok === false) return;
+    }
+  })();
 }"""
 
 _JS_DISCOVER = """() => {
@@ -429,11 +452,18 @@ class LabBrowser:
     def kernel_state(self) -> dict:
         return self.page.evaluate(_JS_KERNEL_STATE)
 
-    def open_and_run(self, path: str, timeout: float = 300.0) -> float:
-        """Open ``path`` (relative to the server root), run all cells, wait until every cell has run and the
-        kernel is idle. Returns the seconds it took; raises if a cell failed or the time ran out."""
+    def open_and_run(self, path: str, timeout: float = 300.0, skip_media: bool = True) -> float:
+        """Open ``path`` (relative to the server root), run its cells, wait until every cell has run and the
+        kernel is idle. Returns the seconds it took; raises if a cell failed or the time ran out.
+
+        With ``skip_media`` the cells that only render media for the static page (:func:`media_cells`:
+        videos and precomputed static sliders, which the book build executes and the site's tests check)
+        are not run, and the others run one by one in order; without, the notebook runs whole
+        (``notebook:run-all-cells``)."""
         page = self.page
         self.shutdown_kernel()  # the notebook opened before, if any
+        skip = media_cells(json.loads((self.server.root_dir / path).read_text(encoding="utf-8"))["cells"]) \
+            if skip_media else []
         page.evaluate(_JS_NOTEBOOK_READY, path)
         try:
             page.wait_for_function(
@@ -447,10 +477,13 @@ class LabBrowser:
                 f"{page.locator('.jp-Dialog').all_inner_texts()}"
             ) from exc
         t0 = time.monotonic()
-        page.evaluate(
-            "() => { window.jupyterapp.shell.activateById(window.__labNotebook.id);"
-            " window.jupyterapp.commands.execute('notebook:run-all-cells'); }"
-        )
+        if skip:
+            page.evaluate(_JS_RUN_EXCEPT, skip)
+        else:
+            page.evaluate(
+                "() => { window.__labSkip = []; window.jupyterapp.shell.activateById(window.__labNotebook.id);"
+                " window.jupyterapp.commands.execute('notebook:run-all-cells'); }"
+            )
         idle_since = None
         while True:
             state = self.kernel_state()
@@ -473,6 +506,42 @@ class LabBrowser:
         (run by an earlier caller that left its kernel running), whose cells then are not run again."""
         if self.path != path:
             self.open_and_run(path, timeout=timeout)
+
+    def view(self, path: str, script: str, timeout: float = 120.0):
+        """Open ``path`` beside the open notebook, wait until all its markdown cells are rendered, evaluate
+        ``script`` (a JavaScript function of the notebook widget) on it, close it, and return the result.
+        Nothing is run (its kernel is shut down unused); the open notebook and its kernel stay as they were.
+        """
+        page = self.page
+        page.evaluate(
+            """async (path) => {
+              const app = window.jupyterapp;
+              const w = await app.commands.execute('docmanager:open', {path, factory: 'Notebook',
+                                                                      options: {mode: 'split-right'}});
+              await w.context.ready;
+              app.shell.activateById(w.id);
+              window.__labView = w; }""",
+            path,
+        )
+        try:
+            page.wait_for_function(
+                """() => { const w = window.__labView;
+                  const md = w.content.widgets.filter(c => c.model.type === 'markdown');
+                  return md.length > 0
+                    && md.every(c => c.rendered && c.node.querySelector('.jp-InputArea .myst')); }""",
+                timeout=timeout * 1000,
+            )
+            return page.evaluate(f"() => ({script})(window.__labView)")
+        finally:
+            page.evaluate(
+                """async () => { const w = window.__labView;
+                    window.__labView = null;
+                    if (!w) return;
+                    await w.sessionContext.shutdown();
+                    w.context.model.dirty = false;
+                    w.dispose();
+                    if (window.__labNotebook) window.jupyterapp.shell.activateById(window.__labNotebook.id); }"""
+            )
 
     def shutdown_kernel(self) -> None:
         """Shut down the kernel of the open notebook and close it unsaved (frees the CPU for the next one)."""
@@ -565,6 +634,30 @@ class LabBrowser:
             "message_ms": since(st["messageAt"]),
             "timed_out": st["timedOut"],
         }
+
+
+MEDIA_CALL = re.compile(r"(?:^|\.)(?:animate_\w+|\w+_animation|\w+_slider)$")
+"""A function that renders media for the static page: a video (``animate_*``, ``*_animation``) or a
+precomputed static slider (``*_slider``; the live widgets are ``*_live``)."""
+
+
+def media_cells(cells: list[dict]) -> list[int]:
+    """Indices (among all ``cells`` of a notebook's JSON) of the code cells that only render media for the
+    static page: a cell whose code is one call of a :data:`MEDIA_CALL` function, with no assignment, so
+    that not running it changes nothing the later cells see (``tests/test_notebook_conventions.py`` keeps
+    every such call alone in its cell)."""
+    out = []
+    for i, cell in enumerate(cells):
+        if cell["cell_type"] != "code":
+            continue
+        try:
+            body = ast.parse("".join(cell["source"])).body
+        except SyntaxError:
+            continue
+        if len(body) == 1 and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Call) \
+                and MEDIA_CALL.search(ast.unparse(body[0].value.func)):
+            out.append(i)
+    return out
 
 
 def notebook_paths(root_dir=ROOT) -> list[str]:

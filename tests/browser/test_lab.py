@@ -6,11 +6,16 @@ ever going blank; no request leaves 127.0.0.1. Not timed (the latencies are meas
 
 A JupyterLab server (``tests/browser/lab.py``) and a headless Chromium page serve the notebooks (the session
 fixture ``lab_browser`` of ``conftest.py``, shared with the other JupyterLab tests of the process: one per
-pytest-xdist worker); each notebook runs once for all its tests: ``test_markdown_renders_as_myst`` runs it,
-``test_live_widgets_repaint`` checks the same run (``conftest.py`` keeps the tests of one notebook together,
-in that order, on one worker); each notebook's kernel is shut down before the next one opens. Notebook 08,
-which ``test_lab_force.py`` has just run and left open, is checked on that run, not run again.
-Needs ``/usr/bin/chromium``; not the built book.
+pytest-xdist worker). ``test_markdown_renders_as_myst`` reads the book build's executed copy of a notebook
+(``_build/jupyter_execute``, when ``make book`` has written one with the same cells: its markdown outputs,
+the errata, are there without running anything again), opened beside the notebook under test; without a
+build it runs the notebook. ``test_live_widgets_repaint`` runs the notebook once for all its tests (the cells
+that only render the static page's videos and static sliders left out: ``lab.media_cells``; the book build
+runs those and the site's tests check them) and moves the sliders; a notebook without a live widget is not
+run. ``conftest.py`` keeps the tests of one notebook together, in that order, on one worker; each
+notebook's kernel is shut down before the next one opens. Notebook 08, which ``test_lab_force.py`` has just
+run and left open, is checked on that run, not run again.
+Needs ``/usr/bin/chromium``; the built book only for the executed copies.
 ``SCARA_LAB_ROOT`` points the server at another checkout (its notebooks, its ``scara`` on ``PYTHONPATH``).
 
 The MyST renderer is ``jupyterlab-myst`` (pinned in ``requirements.txt``). It renders each markdown cell, and
@@ -33,6 +38,8 @@ pytestmark = pytest.mark.browser
 
 LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 NOTEBOOKS = notebook_paths(LAB_ROOT)
+EXECUTED = LAB_ROOT / "_build" / "jupyter_execute" / "notebooks"
+"""Where the book build writes the executed notebooks (``make book``)."""
 DRAG = 0.25
 """Length of the drag, as a fraction of the slider's track."""
 
@@ -47,8 +54,8 @@ RAW_MYST = re.compile(r"\{(?:numref|dropdown|cite|ref|doc|eq|admonition|note|fig
 # What the markdown cells show once rendered: for every markdown cell (in order) its rendered MyST element
 # (``.myst``, null while the cell shows its source), and over them all: the <details> with their summary and
 # whether they are open, the admonition boxes, the links, the citations, KaTeX's errors, and the text.
-_JS_MYST = """() => {
-  const cells = [...window.__labNotebook.node.querySelectorAll('.jp-MarkdownCell')];
+_JS_MYST = """(w) => {
+  const cells = [...w.node.querySelectorAll('.jp-MarkdownCell')];
   const rendered = cells.map(c => c.querySelector('.jp-InputArea .myst'));
   const all = sel => rendered.flatMap(m => (m ? [...m.querySelectorAll(sel)] : []));
   const text = el => {
@@ -70,10 +77,10 @@ _JS_MYST = """() => {
     unresolved: all('[title="Cross Reference Not Found"]').map(e => e.textContent.trim()),
     code: all('code').map(c => c.textContent),
     katexErrors: all('.katex-error').map(e => e.textContent).concat(
-      [...window.__labNotebook.node.querySelectorAll('.jp-OutputArea .katex-error')].map(e => e.textContent)),
+      [...w.node.querySelectorAll('.jp-OutputArea .katex-error')].map(e => e.textContent)),
     text: rendered.map(m => (m ? text(m) : '')),
     // Markdown a cell displays (the errata tables with their dropdowns): rendered by the same renderer
-    outputs: [...window.__labNotebook.node.querySelectorAll('.jp-OutputArea-output[data-mime-type="text/markdown"]')]
+    outputs: [...w.node.querySelectorAll('.jp-OutputArea-output[data-mime-type="text/markdown"]')]
       .map(o => ({text: text(o), open: o.querySelectorAll('details[open]').length})),
   };
 }"""
@@ -89,6 +96,20 @@ def _shows_live_widgets(path: str) -> bool:
     return any(LIVE_CALL.search("".join(c["source"])) for c in cells if c["cell_type"] == "code")
 
 
+def executed_copy(path: str) -> str | None:
+    """The book build's executed copy of notebook ``path`` (relative to the Lab root), if there is one with
+    the same cells' sources as the notebook (so the markdown checked is the notebook's), else None."""
+    copy = EXECUTED / Path(path).relative_to("notebooks")
+    try:
+        theirs = json.loads(copy.read_text(encoding="utf-8"))["cells"]
+    except (OSError, ValueError):
+        return None
+    ours = json.loads((LAB_ROOT / path).read_text(encoding="utf-8"))["cells"]
+    same = [(c["cell_type"], "".join(c["source"])) for c in ours] == \
+        [(c["cell_type"], "".join(c["source"])) for c in theirs]
+    return copy.relative_to(LAB_ROOT).as_posix() if same else None
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS)
 def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
     """Every hint and solution a folded <details>, every admonition a box, every figure link a link reading
@@ -99,8 +120,12 @@ def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
     expected = [title.strip() for text in source for title in DROPDOWN.findall(text)]
     if not expected:
         pytest.skip(f"{path} has no exercises (no dropdown)")
-    lab_browser.run_once(path)  # rendered either way; running it here serves the repaint test that follows
-    r = lab_browser.page.evaluate(_JS_MYST)
+    executed = executed_copy(path)
+    if executed is not None:  # the book build's run: its markdown outputs, nothing run again
+        r = lab_browser.view(executed, _JS_MYST)
+    else:
+        lab_browser.run_once(path)  # runs it for its markdown outputs; the repaint test that follows uses the run
+        r = lab_browser.page.evaluate(f"() => ({_JS_MYST})(window.__labNotebook)")
     assert r["cells"] == len(source), f"{r['cells']} markdown cells shown, {len(source)} in the notebook"
     assert not r["unrendered"], f"markdown cells {r['unrendered']} show their source, not MyST"
     failures = []
@@ -144,12 +169,12 @@ def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
 
 @pytest.mark.parametrize("path", NOTEBOOKS)
 def test_live_widgets_repaint(lab_browser: LabBrowser, path: str):
+    if not _shows_live_widgets(path):
+        pytest.skip(f"{path} has no live widget")
     lab_browser.run_once(path)  # raises on a cell error or when the cells do not finish
     try:
         widgets = lab_browser.live_widgets()
-        if not widgets:
-            assert not _shows_live_widgets(path), f"{path} calls a *_live function, but no live widget is shown"
-            pytest.skip(f"{path} has no live widget")
+        assert widgets, f"{path} calls a *_live function, but no live widget is shown"
         legacy = [w["cell"] for w in widgets if w["kind"] != "contract"]
         assert not legacy, f"{path}: live widgets in cells {legacy} are not `scara-live` containers"
         lab_browser.wait_for_figures()  # raises when a live figure stays empty
