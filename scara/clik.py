@@ -301,11 +301,51 @@ class Stability:
         Largest modulus of the linearised error map's eigenvalues (< 1: the error decays).
     message : str
         A sentence for the reader, with the bound.
+    marginal : bool
+        The spectral radius equals 1 within the round-off of its computation: the error neither
+        decays nor grows at this precision (``stable`` is then false).
     """
 
     stable: bool
     spectral_radius: float
     message: str
+    marginal: bool = False
+
+
+_NEAR_ONE = 1e-3
+"""Below this distance from 1 a spectral radius is printed with ``1 - rho`` and the digits that show it."""
+
+
+def _radius_verdict(rho, tol):
+    """The second order's verdict on its spectral radius, in words whose numbers show it.
+
+    Parameters
+    ----------
+    rho : float
+        Spectral radius of the Euler error map.
+    tol : float
+        Round-off of ``rho`` as computed: within it of 1 the verdict is "marginal".
+
+    Returns
+    -------
+    stable : bool
+    marginal : bool
+    text : str
+        The radius printed with enough digits to differ visibly from 1 (and ``1 - rho`` when it is
+        near 1), then the verdict.
+    """
+    gap = 1.0 - rho
+    if abs(gap) <= tol:
+        return False, True, (f"{rho:.6f}, equal to 1 within its round-off ({tol:.1e}): marginal at this "
+                             f"precision, the error does not decay; reduce dt or the gains")
+    if abs(gap) >= _NEAR_ONE:
+        shown = f"{rho:.6f}"
+    else:
+        digits = int(np.ceil(-np.log10(abs(gap)))) + 2
+        shown = f"{rho:.{digits}f} ({'1 - rho' if gap > 0 else 'rho - 1'} = {abs(gap):.2e})"
+    if gap > 0:
+        return True, False, f"{shown} < 1, stable"
+    return False, False, f"{shown} > 1: unstable, reduce dt or the gains"
 
 
 def error_dynamics(method, dt, K=None, K_P=None, K_D=None, JJt=None):
@@ -400,11 +440,12 @@ def stability(method, dt, K=None, K_P=None, K_D=None, jjt_max=None, jjt_min=0.0)
                 f"K_P and K_D must be numbers or 1-D arrays of one length, got shapes {K_P.shape}, {K_D.shape}"
             )
         K_P, K_D = np.broadcast_arrays(K_P, K_D)
-        rho = max(max(abs(np.linalg.eigvals(error_dynamics(method, dt, K_P=kp, K_D=kd)))) for kp, kd in zip(K_P, K_D))
-        ok = rho < 1.0
-        msg = f"second order: spectral radius of the Euler error map {rho:.6f}"
-        verdict = " < 1, stable" if ok else " >= 1: unstable, reduce dt or the gains"
-        return Stability(bool(ok), float(rho), msg + verdict)
+        maps = [error_dynamics(method, dt, K_P=kp, K_D=kd) for kp, kd in zip(K_P, K_D)]
+        rho = float(max(max(abs(np.linalg.eigvals(A))) for A in maps))
+        # eigenvalues of a 2x2 map are exact to a few units of round-off times its norm
+        tol = 16.0 * np.finfo(float).eps * max(1.0, max(np.abs(A).sum(axis=0).max() for A in maps))
+        ok, marginal, verdict = _radius_verdict(rho, tol)
+        return Stability(ok, rho, "second order: spectral radius of the Euler error map " + verdict, marginal)
     if K is None:
         raise ScaraValueError(f"method {method!r} needs the gain K")
     Kdt = K * dt

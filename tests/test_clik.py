@@ -1,5 +1,8 @@
 """CLIK algorithms against their error dynamics, stability bounds and singular poses."""
 
+import math
+import re
+
 import numpy as np
 import pytest
 
@@ -211,3 +214,44 @@ def test_gains_left_none_are_the_books_table(robot, method):
     assert book_gains(method, K=7.0)["K"] == 7.0
     with pytest.raises(ScaraValueError, match="Kp"):
         book_gains(method, Kp=1.0)
+
+
+def _printed_radius(message):
+    """The spectral radius as the message prints it, and its stated relation to 1."""
+    m = re.search(r"error map (\d+\.\d+)(?: \((1 - rho|rho - 1) = ([\d.e+-]+)\))?", message)
+    return float(m.group(1)), m.group(2), None if m.group(3) is None else float(m.group(3))
+
+
+@pytest.mark.parametrize("zeta, omega_n, rho", [
+    (1.0, 50.0, 0.95),                      # critically damped: double eigenvalue 1 - omega_n dt
+    (0.05, 50.0, math.sqrt(0.9975)),        # complex pair, |z|^2 = det A = 1 - dt K_D + dt^2 K_P
+    (0.05, 99.9, math.sqrt(1 - 1e-3 * 9.99 + 1e-6 * 99.9**2)),  # 1 - rho = 5e-6: printed with its digits
+])
+def test_second_order_message_shows_a_stable_radius_below_one(zeta, omega_n, rho):
+    s = stability("second_order", DT, K_P=[omega_n**2] * 4, K_D=[2 * zeta * omega_n] * 4)
+    assert s.stable and not s.marginal
+    assert s.spectral_radius == pytest.approx(rho, abs=1e-12)
+    printed, relation, gap = _printed_radius(s.message)
+    assert printed < 1.0 and s.message.endswith("< 1, stable")
+    if relation is not None:
+        assert relation == "1 - rho" and gap == pytest.approx(1 - rho, rel=0.01)
+
+
+def test_second_order_message_is_marginal_on_the_unit_circle():
+    # zeta = 0.05, omega_n = 100 rad/s, dt = 1 ms: det A = 1 - 0.01 + 0.01 = 1, the pair on |z| = 1
+    s = stability("second_order", DT, K_P=[1e4] * 4, K_D=[10.0] * 4)
+    assert not s.stable and s.marginal
+    assert s.spectral_radius == pytest.approx(1.0, abs=1e-13)
+    assert "marginal at this precision" in s.message and "< 1" not in s.message and "stable" not in s.message
+
+
+def test_second_order_message_shows_an_unstable_radius_above_one():
+    # zeta = 0.05, omega_n = 105 rad/s: |z|^2 = 1 - 0.0105 + 0.011025 = 1.000525
+    s = stability("second_order", DT, K_P=[105.0**2] * 4, K_D=[10.5] * 4)
+    assert not s.stable and not s.marginal
+    assert s.spectral_radius == pytest.approx(math.sqrt(1.000525), abs=1e-12)
+    printed, relation, gap = _printed_radius(s.message)
+    assert printed > 1.0 and relation == "rho - 1" and gap == pytest.approx(math.sqrt(1.000525) - 1, rel=0.01)
+    assert "> 1: unstable" in s.message
+    far = stability("second_order", DT, K_P=[300.0**2] * 4, K_D=[30.0] * 4)
+    assert _printed_radius(far.message)[0] > 1.0 and "> 1: unstable" in far.message

@@ -177,3 +177,14 @@ def test_line_past_axis_bounds_the_joint_speed():
     fig = vc.plot_joint_speed([inv, dls])
     np.testing.assert_array_equal(fig.axes[0].get_lines()[1].get_ydata(), np.maximum(np.abs(dls.qd[:, 0]), 1e-3))
     plt.close(fig)
+
+
+def test_live_message_says_stable_marginal_or_unstable():
+    from scara.viz.clik import verdict_text
+
+    def text(omega_n):  # zeta = 0.05, dt = 1 ms: on the unit circle at omega_n = 100 rad/s
+        return verdict_text(clik.stability("second_order", 1e-3, K_P=[omega_n**2] * 4, K_D=[0.1 * omega_n] * 4))
+
+    assert text(50.0).startswith("stable: ")
+    assert text(100.0).startswith("WARNING, marginal: ") and "marginal at this precision" in text(100.0)
+    assert text(105.0).startswith("WARNING, unstable: ")

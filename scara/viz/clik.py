@@ -31,7 +31,7 @@ style.apply()
 
 __all__ = [
     "plot_error_prediction", "plot_second_order_errors", "plot_model_responses", "plot_joint_speed", "clik_figure",
-    "clik_live", "transpose_gain_slider", "damping_slider",
+    "clik_live", "verdict_text", "transpose_gain_slider", "damping_slider",
 ]
 
 _AXES = ("x", "y", "z", "phi")
@@ -278,6 +278,23 @@ def _second_order_gains(zeta, omega_n):
     return omega_n**2, 2.0 * zeta * omega_n
 
 
+def verdict_text(verdict):
+    """The live figure's message line for a stability verdict: "stable", "marginal" or "unstable", then why.
+
+    Parameters
+    ----------
+    verdict : scara.clik.Stability
+        From :func:`scara.experiments.clik_verdict`.
+
+    Returns
+    -------
+    str
+    """
+    if verdict.stable:
+        return "stable: " + verdict.message
+    return ("WARNING, marginal: " if verdict.marginal else "WARNING, unstable: ") + verdict.message
+
+
 def clik_live(duration=PATH_DURATION):
     """Live CLIK tuning (needs a kernel): method, gains and step.
 
@@ -320,7 +337,7 @@ def clik_live(duration=PATH_DURATION):
         K_P, K_D = _second_order_gains(zeta, omega_n)
         gains = {"K_P": K_P, "K_D": K_D} if method == "second_order" else {"K": K}
         verdict = experiments.clik_verdict(method, dt=dt, duration=duration, **gains)
-        text = ("stable: " if verdict.stable else "WARNING, unstable: ") + verdict.message
+        text = verdict_text(verdict)
         result, note = experiments.run_or_partial(experiments.clik, method, dt=dt, duration=duration, check=False,
                                                   **gains)
         if result is None:
