@@ -48,6 +48,16 @@ def test_path_overlay_draws_desired_then_actual(runs):
     plt.close(fig)
 
 
+def test_path_error_panel_draws_the_distance_in_mm(runs):
+    fig = vts.plot_path(list(runs), error_panel=True)
+    top, height, err = fig.axes
+    assert err.get_yscale() == "log" and "[mm]" in err.get_ylabel()
+    for line, r in zip(err.get_lines(), runs):
+        np.testing.assert_allclose(line.get_ydata(), 1e3 * np.linalg.norm((r.x_d - r.x)[:, :3], axis=1))
+    assert [ln.get_color() for ln in err.get_lines()] == [ln.get_color() for ln in height.get_lines()[1:]]
+    plt.close(fig)
+
+
 def test_pole_plot_points_are_the_systems_poles():
     cont = clik.error_system("second_order", K_P=2500.0, K_D=20.0)
     disc = clik.error_system("second_order", K_P=2500.0, K_D=20.0, dt=1e-3)

@@ -82,6 +82,7 @@ FIGURES = {
     "robot_schematic": lambda: schematic.robot_schematic(Scara()),
     # chapter 4, closed-loop inverse kinematics (the sizes the notebook and its static sliders use)
     "plot_path": lambda: vts.plot_path(_runs()["transpose"], labels=["transpose, K = 500 1/s"]),
+    "plot_path_error_panel": lambda: vts.plot_path(_runs()["transpose"], labels=["transpose"], error_panel=True),
     "plot_errors": lambda: vts.plot_errors([_runs()["inverse"], _runs()["transpose"]]),
     "plot_errors_floor": lambda: vts.plot_errors([_runs()["inverse"], _runs()["transpose"]], kind="orientation",
                                                  floor=1e-12),

@@ -138,8 +138,11 @@ def _position_error(r):
 
 
 # ----------------------------------------------------------------------------- paths and errors
-def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colors=None):
+def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colors=None, error_panel=False):
     """Desired against actual end-effector path: top view ``x-y`` and height ``z(t)`` (report Fig. 5).
+
+    Where the paths coincide at the figure's scale, ``error_panel`` adds their distance below the
+    height, on its own (logarithmic, millimetre) scale.
 
     Parameters
     ----------
@@ -157,11 +160,16 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
         Inches (default a full-column figure).
     colors : list of matplotlib colours, optional
         One per result (default :func:`result_colors`).
+    error_panel : bool
+        Add a third axis under the height: each result's position error ``|p_d - p|`` (its own
+        ``x_d`` against its ``x``), mm, on a logarithmic scale.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Axes ``[top view, z(t)]``; the desired path is the first line of each axis.
+        Axes ``[top view, z(t)]`` (``[top view, z(t), error(t)]`` with ``error_panel``); the desired
+        path is the first line of the top view and of the height, line ``i`` of the error axis
+        belongs to ``results[i]``.
     """
     import matplotlib.pyplot as plt
 
@@ -169,8 +177,11 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
     labels = result_labels(results, labels)
     x_d = results[0].x_d if reference is None else np.asarray(reference)
     t_d = results[0].t[0] + np.arange(len(x_d)) * (results[0].t[1] - results[0].t[0])
-    figsize = figsize or style.figsize(0.42)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize, width_ratios=[1, 1.5], layout="constrained")
+    if error_panel:
+        fig, a1, a2, a3 = _path_axes_with_error(figsize or style.figsize(0.6))
+    else:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.42), width_ratios=[1, 1.5],
+                                     layout="constrained")
     a1.plot(x_d[:, 0], x_d[:, 1], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
     a2.plot(t_d, x_d[:, 2], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
     for r, lab, c in zip(results, labels, result_colors(results, colors)):
@@ -193,8 +204,32 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
     a2.set_xlabel("t [s]")
     a2.set_ylabel("z [m]")
     a2.set_title("height")
-    a2.legend(fontsize=style.SMALL_FONT, loc="lower right")
+    a2.legend(fontsize=style.SMALL_FONT, loc="upper right" if error_panel else "lower right")
+    if error_panel:
+        a2.set_xlabel("")
+        _draw_path_error(a3, results, colors)
     return fig
+
+
+def _path_axes_with_error(figsize):
+    """A figure with the top view on the left and, on the right, the height over the path error."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplot_mosaic([["top", "z"], ["top", "err"]], figsize=figsize, width_ratios=[1, 1.5],
+                                   layout="constrained")
+    axes["err"].sharex(axes["z"])
+    axes["z"].tick_params(labelbottom=False)
+    return fig, axes["top"], axes["z"], axes["err"]
+
+
+def _draw_path_error(ax, results, colors):
+    """The position error norm of each result, mm, log scale, on ``ax`` (the height's time axis)."""
+    for r, c in zip(results, result_colors(results, colors)):
+        ax.semilogy(r.t, 1e3 * _position_error(r), color=c, lw=1.0)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(r"$\|p_d - p\|$ [mm]")
+    ax.set_title("distance to the desired path")
+    ax.grid(True, which="major", alpha=0.3)
 
 
 def legend_above(fig, ax, **kw):
