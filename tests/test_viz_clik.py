@@ -11,6 +11,7 @@ import pytest  # noqa: E402
 from scara import Scara, clik, experiments  # noqa: E402
 from scara.viz import clik as vc  # noqa: E402
 from scara.viz import redundancy as vr  # noqa: E402
+from scara.viz import style  # noqa: E402
 from scara.viz import timeseries as vts  # noqa: E402
 
 
@@ -55,6 +56,24 @@ def test_path_error_panel_draws_the_distance_in_mm(runs):
     for line, r in zip(err.get_lines(), runs):
         np.testing.assert_allclose(line.get_ydata(), 1e3 * np.linalg.norm((r.x_d - r.x)[:, :3], axis=1))
     assert [ln.get_color() for ln in err.get_lines()] == [ln.get_color() for ln in height.get_lines()[1:]]
+    plt.close(fig)
+
+
+def test_pole_plot_gives_each_system_its_own_marker_and_the_colours_asked():
+    from matplotlib.colors import same_color
+
+    systems = [clik.error_system("inverse", K=100.0), clik.error_system("inverse", K=1900.0, dt=1e-3),
+               clik.error_system("inverse", K=2100.0, dt=1e-3), clik.error_system("second_order", K_P=2500.0,
+                                                                                  K_D=20.0)]
+    fig = vts.plot_poles(systems, labels=list("abcd"))
+    lines = [ln for ax in fig.axes for ln in ax.get_lines() if ln.get_label() in "abcd"]
+    assert len({ln.get_marker() for ln in lines}) == 4 and len({ln.get_color() for ln in lines}) == 4
+    plt.close(fig)
+    blue = style.METHOD_COLORS["inverse"]
+    fig = vts.plot_poles(systems, labels=list("abcd"), colors=[blue] * 4, markers=["o", "s", "D", "x"])
+    lines = {ln.get_label(): ln for ax in fig.axes for ln in ax.get_lines()}
+    assert all(same_color(lines[k].get_color(), blue) for k in "abcd")
+    assert [lines[k].get_marker() for k in "abcd"] == ["o", "s", "D", "x"]
     plt.close(fig)
 
 

@@ -372,7 +372,7 @@ def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     return _per_joint([r.t for r in results], [r.q for r in results], results, labels, joints, _JOINTS, figsize)
 
 
-def plot_poles(systems, labels=None, figsize=None):
+def plot_poles(systems, labels=None, figsize=None, colors=None, markers=None):
     """Poles of linear models: continuous ones in the s-plane, discrete ones with the unit circle.
 
     Parameters
@@ -384,6 +384,12 @@ def plot_poles(systems, labels=None, figsize=None):
     labels : list of str, optional
         Legend entries, one per system.
     figsize : (float, float), optional
+    colors : list of matplotlib colours, optional
+        One per system, e.g. one per method from :data:`scara.viz.style.METHOD_COLORS` (default: the
+        colour cycle in the order of ``systems``, so no two systems share a colour).
+    markers : list of str, optional
+        One matplotlib marker per system (default: a different one for each system, across both
+        axes).
 
     Returns
     -------
@@ -399,7 +405,9 @@ def plot_poles(systems, labels=None, figsize=None):
     planes = [k for k in (False, True) if k in kinds]
     fig, axes = plt.subplots(1, len(planes), figsize=figsize or style.figsize(0.5 if len(planes) > 1 else 0.6),
                              layout="constrained", squeeze=False)
-    markers = "ox^sdv<>p*"
+    cycle = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["k"])
+    colors = list(colors) if colors is not None else [cycle[i % len(cycle)] for i in range(len(systems))]
+    markers = list(markers) if markers is not None else ["ox^sdv<>p*"[i % 10] for i in range(len(systems))]
     for ax, discrete in zip(axes[0], planes):
         if discrete:
             th = np.linspace(0, 2 * np.pi, 400)
@@ -413,13 +421,11 @@ def plot_poles(systems, labels=None, figsize=None):
             ax.set_ylabel("Im s [1/s]")
         ax.axhline(0.0, color="0.7", lw=0.6)
         ax.axvline(0.0, color="0.7", lw=0.6)
-        j = 0
-        for s, lab, k in zip(systems, labels, kinds):
+        for s, lab, k, c, m in zip(systems, labels, kinds, colors, markers):
             if k != discrete:
                 continue
             p = np.atleast_1d(s.poles())
-            ax.plot(p.real, p.imag, ls="none", marker=markers[j % len(markers)], ms=8, mfc="none", mew=1.6, label=lab)
-            j += 1
+            ax.plot(p.real, p.imag, ls="none", marker=m, color=c, ms=8, mfc="none", mew=1.6, label=lab)
         if discrete:
             ax.set_aspect("equal", adjustable="datalim")
         # below the axis, where it covers no marker and no part of the unit circle
