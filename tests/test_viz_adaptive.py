@@ -155,3 +155,27 @@ def test_live_figure_follows_the_payload():
     live.controls["adapt_others"].value = True
     assert not live.controls["K_pi_others"].disabled
     assert_legible(live.figure)
+
+
+def _y_labels_clear(fig):
+    """Each axis's y label lies inside the figure and left of its tick labels in view (drawn once more)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        label = ax.yaxis.label.get_window_extent(renderer)
+        lo, hi = sorted(ax.get_ylim())
+        ticks = [t.get_window_extent(renderer) for t, v in zip(ax.get_yticklabels(), ax.get_yticks())
+                 if t.get_text() and lo <= v <= hi]
+        assert label.x0 >= 0.0, f"{ax.get_ylabel()!r} starts {label.x0:.1f} px outside the figure"
+        assert label.x1 <= min(b.x0 for b in ticks), f"{ax.get_ylabel()!r} runs into its tick labels"
+
+
+def test_live_figure_keeps_its_y_labels_inside_after_the_layout_is_fixed():
+    # the layout is computed for the first run only; later runs change the tick labels' width
+    box = va.adaptive_live(duration=0.6)
+    live = box.live
+    _y_labels_clear(live.figure)
+    for name, value in (("payload", 0.0), ("payload", 10.0), ("K_pi", 1e-4)):
+        live.controls[name].value = value
+        _y_labels_clear(live.figure)
+    assert "diverged" in box.message.value  # the last run's estimate reached thousands of kg

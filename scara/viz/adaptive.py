@@ -300,6 +300,10 @@ def payload_gain_slider(gains=(3e-4, 1e-3, 3e-3, 1e-2, 5e-2, 0.3, 1.0, 10.0), pa
                          initial=list(gains).index(5e-2) if 5e-2 in gains else 0)
 
 
+_LIVE_LABEL_X = -0.22
+"""Position of the live figure's y labels, axes fraction (about 60 px left of each axis)."""
+
+
 def _draw_live(fig, r):
     a, b = fig.subplots(1, 2)
     c = style.CONTROLLER_COLORS["adaptive"]
@@ -311,6 +315,12 @@ def _draw_live(fig, r):
     b.set(xlabel="t [s]", ylabel=r"$|z_d - z|$ [m]")
     for ax in (a, b):
         ax.grid(True, which="major", alpha=0.3)
+        # The live figure is laid out once (scara.viz.widgets.LiveFigure): each y label is placed where
+        # tick labels of six characters (a diverging estimate's "-20000", "10^-11") leave it room, so
+        # a later run's wider tick labels neither push it out of the figure nor run into it.
+        ax.yaxis.set_label_coords(_LIVE_LABEL_X, 0.5)
+    # plain numbers, no offset or multiplier above the axis (the fixed layout has no room for it)
+    a.ticklabel_format(axis="y", style="plain", useOffset=False)
     _update_live(arts, r)
     return arts
 
