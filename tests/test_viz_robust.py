@@ -128,6 +128,18 @@ def test_animation_colours_joints_by_torque(runs, monkeypatch):
     cmap = plt.get_cmap(vr.TORQUE_CMAP)
     for dot, v in zip(dots, level):
         assert to_rgba(dot.get_markerfacecolor()) == pytest.approx(cmap(v))
+    # a legend entry for every coloured (not grey) line of the video; the joint dots have their own entry
+    def coloured(lines):
+        rgb = {to_rgba(ln.get_color(), 1.0)[:3] for ln in lines if ln.get_linestyle() != "None"}
+        return {c for c in rgb if max(c) - min(c) > 0.05}
+
+    drawn = coloured(fig.axes[0].get_lines())
+    assert len(drawn) >= 2 and drawn <= coloured(fig.legends[0].legend_handles), "a coloured line has no entry"
+    assert any("torque" in t.get_text() for t in fig.legends[0].get_texts())
+    bars = [ln for ln in fig.axes[0].get_lines() if ln.get_linewidth() == 2.5]
+    (x, y, z), = [ln.get_data_3d() for ln in bars]
+    assert np.hypot(np.ptp(x), np.ptp(y)) == pytest.approx(0.2) and np.ptp(z) == 0.0  # the scale bar, on the floor
+    assert any(t.get_text() == "0.2 m" for t in fig.axes[0].texts)
     assert fig.dpi == style.DPI  # the video is saved at savefig.dpi = style.DPI: the size the text is checked at
     assert_legible(fig, min_texts=5)  # the title, the scale's three labels and its name
     plt.close(fig)

@@ -221,6 +221,7 @@ def animate_robust(result, robot=None, seconds=10.0, fps=12, frames=None, figsiz
     trail, bot, dots = _video_actors(ax, robot, result, arm, floor)
     _video_stage(ax, p_d, floor, arm, elev, azim)
     _torque_scale(fig, colormap)
+    _video_key(fig, ax, p_d, floor)
     title = fig.text(0.45, 0.95, "", ha="center", fontsize=style.FONT)
 
     def frame(n):
@@ -262,6 +263,26 @@ def _video_stage(ax, p_d, floor, arm, elev, azim):
     for v in np.arange(np.ceil(lo[1] * 5), np.floor(hi[1] * 5) + 1) / 5:
         ax.plot([lo[0], hi[0]], [v, v], [floor, floor], color="0.85", lw=0.6)
     ax.view_init(elev=elev, azim=azim)
+
+
+def _video_key(fig, ax, p_d, floor, bar=0.2):
+    """The video's legend (every line and the joint dots) and a ``bar`` m scale bar on the floor."""
+    from matplotlib.lines import Line2D
+
+    lo = np.minimum(p_d.min(axis=0), 0.0) - 0.05
+    x0, y0 = np.ceil(lo[0] * 5) / 5, np.ceil(lo[1] * 5) / 5  # on a grid line, at the floor's near corner
+    ax.plot([x0, x0 + bar], [y0, y0], [floor, floor], color=style.REFERENCE_COLOR, lw=2.5, solid_capstyle="butt")
+    ax.text(x0 + bar / 2, y0 - 0.04, floor, f"{bar:g} m", ha="center", va="top", fontsize=style.SMALL_FONT)
+    handles = [
+        Line2D([], [], color=style.DESIRED_COLOR, lw=1.0, alpha=0.5, label="desired path"),
+        Line2D([], [], color=style.OKABE_ITO["orange"], lw=1.8, label="travelled path"),
+        Line2D([], [], color=style.ROBOT_COLOR, lw=3.0, label="arm"),
+        Line2D([], [], color=style.ACCENT_COLOR, lw=1.5, label="end-effector x axis"),
+        Line2D([], [], ls="none", marker="o", ms=8, mfc="0.6", mec="k", label="joint, coloured by torque"),
+        Line2D([], [], color="0.85", lw=0.6, label=f"floor grid, {bar:g} m"),
+    ]
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.01, 0.99), fontsize=style.SMALL_FONT,
+               frameon=False)
 
 
 def _torque_scale(fig, colormap):
