@@ -138,8 +138,11 @@ def _position_error(r):
 
 
 # ----------------------------------------------------------------------------- paths and errors
-def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colors=None):
+def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colors=None, error_panel=False):
     """Desired against actual end-effector path: top view ``x-y`` and height ``z(t)`` (report Fig. 5).
+
+    Where the paths coincide at the figure's scale, ``error_panel`` adds their distance below the
+    height, on its own (logarithmic, millimetre) scale.
 
     Parameters
     ----------
@@ -157,11 +160,16 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
         Inches (default a full-column figure).
     colors : list of matplotlib colours, optional
         One per result (default :func:`result_colors`).
+    error_panel : bool
+        Add a third axis under the height: each result's position error ``|p_d - p|`` (its own
+        ``x_d`` against its ``x``), mm, on a logarithmic scale.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Axes ``[top view, z(t)]``; the desired path is the first line of each axis.
+        Axes ``[top view, z(t)]`` (``[top view, z(t), error(t)]`` with ``error_panel``); the desired
+        path is the first line of the top view and of the height, line ``i`` of the error axis
+        belongs to ``results[i]``.
     """
     import matplotlib.pyplot as plt
 
@@ -169,8 +177,11 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
     labels = result_labels(results, labels)
     x_d = results[0].x_d if reference is None else np.asarray(reference)
     t_d = results[0].t[0] + np.arange(len(x_d)) * (results[0].t[1] - results[0].t[0])
-    figsize = figsize or style.figsize(0.42)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize, width_ratios=[1, 1.5], layout="constrained")
+    if error_panel:
+        fig, a1, a2, a3 = _path_axes_with_error(figsize or style.figsize(0.6))
+    else:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=figsize or style.figsize(0.42), width_ratios=[1, 1.5],
+                                     layout="constrained")
     a1.plot(x_d[:, 0], x_d[:, 1], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
     a2.plot(t_d, x_d[:, 2], color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label="desired")
     for r, lab, c in zip(results, labels, result_colors(results, colors)):
@@ -193,8 +204,32 @@ def plot_path(results, labels=None, reference=None, pad=0.15, figsize=None, colo
     a2.set_xlabel("t [s]")
     a2.set_ylabel("z [m]")
     a2.set_title("height")
-    a2.legend(fontsize=style.SMALL_FONT, loc="lower right")
+    a2.legend(fontsize=style.SMALL_FONT, loc="upper right" if error_panel else "lower right")
+    if error_panel:
+        a2.set_xlabel("")
+        _draw_path_error(a3, results, colors)
     return fig
+
+
+def _path_axes_with_error(figsize):
+    """A figure with the top view on the left and, on the right, the height over the path error."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplot_mosaic([["top", "z"], ["top", "err"]], figsize=figsize, width_ratios=[1, 1.5],
+                                   layout="constrained")
+    axes["err"].sharex(axes["z"])
+    axes["z"].tick_params(labelbottom=False)
+    return fig, axes["top"], axes["z"], axes["err"]
+
+
+def _draw_path_error(ax, results, colors):
+    """The position error norm of each result, mm, log scale, on ``ax`` (the height's time axis)."""
+    for r, c in zip(results, result_colors(results, colors)):
+        ax.semilogy(r.t, 1e3 * _position_error(r), color=c, lw=1.0)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(r"$\|p_d - p\|$ [mm]")
+    ax.set_title("distance to the desired path")
+    ax.grid(True, which="major", alpha=0.3)
 
 
 def legend_above(fig, ax, **kw):
@@ -337,7 +372,7 @@ def plot_joints(results, labels=None, joints=(0, 1, 2, 3), figsize=None):
     return _per_joint([r.t for r in results], [r.q for r in results], results, labels, joints, _JOINTS, figsize)
 
 
-def plot_poles(systems, labels=None, figsize=None):
+def plot_poles(systems, labels=None, figsize=None, colors=None, markers=None):
     """Poles of linear models: continuous ones in the s-plane, discrete ones with the unit circle.
 
     Parameters
@@ -349,6 +384,12 @@ def plot_poles(systems, labels=None, figsize=None):
     labels : list of str, optional
         Legend entries, one per system.
     figsize : (float, float), optional
+    colors : list of matplotlib colours, optional
+        One per system, e.g. one per method from :data:`scara.viz.style.METHOD_COLORS` (default: the
+        colour cycle in the order of ``systems``, so no two systems share a colour).
+    markers : list of str, optional
+        One matplotlib marker per system (default: a different one for each system, across both
+        axes).
 
     Returns
     -------
@@ -364,7 +405,9 @@ def plot_poles(systems, labels=None, figsize=None):
     planes = [k for k in (False, True) if k in kinds]
     fig, axes = plt.subplots(1, len(planes), figsize=figsize or style.figsize(0.5 if len(planes) > 1 else 0.6),
                              layout="constrained", squeeze=False)
-    markers = "ox^sdv<>p*"
+    cycle = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["k"])
+    colors = list(colors) if colors is not None else [cycle[i % len(cycle)] for i in range(len(systems))]
+    markers = list(markers) if markers is not None else ["ox^sdv<>p*"[i % 10] for i in range(len(systems))]
     for ax, discrete in zip(axes[0], planes):
         if discrete:
             th = np.linspace(0, 2 * np.pi, 400)
@@ -378,13 +421,11 @@ def plot_poles(systems, labels=None, figsize=None):
             ax.set_ylabel("Im s [1/s]")
         ax.axhline(0.0, color="0.7", lw=0.6)
         ax.axvline(0.0, color="0.7", lw=0.6)
-        j = 0
-        for s, lab, k in zip(systems, labels, kinds):
+        for s, lab, k, c, m in zip(systems, labels, kinds, colors, markers):
             if k != discrete:
                 continue
             p = np.atleast_1d(s.poles())
-            ax.plot(p.real, p.imag, ls="none", marker=markers[j % len(markers)], ms=8, mfc="none", mew=1.6, label=lab)
-            j += 1
+            ax.plot(p.real, p.imag, ls="none", marker=m, color=c, ms=8, mfc="none", mew=1.6, label=lab)
         if discrete:
             ax.set_aspect("equal", adjustable="datalim")
         # below the axis, where it covers no marker and no part of the unit circle
