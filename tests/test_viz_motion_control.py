@@ -161,3 +161,17 @@ def test_gain_and_payload_moves_repaint_by_blitting():
     for ln in live.artists["z"]:
         z = ln.get_ydata()
         assert np.all(np.isfinite(z)) and z.min() >= 1e3 * vm._SAG_FLOOR and z.max() <= 1e3 * vm._ERROR_CEIL
+
+
+@pytest.mark.parametrize("rho", [0.95, 1 - 4e-5, 1 + 2e-5, 1 - 3e-9, 1.5])
+def test_radius_text_shows_the_side_of_one(rho):
+    """A radius printed in the message never reads as 1 when it is not: the digits shown, parsed back,
+    are on the same side of 1 as the radius."""
+    text = vm._radius_text(rho)
+    shown = float(text.split()[0])
+    assert shown != 1.0 and (shown < 1.0) == (rho < 1.0)
+    assert abs(shown - rho) <= 0.5 * abs(1 - rho)
+
+
+def test_radius_text_of_exactly_one_says_so():
+    assert vm._radius_text(1.0).endswith("(1 to round-off)")

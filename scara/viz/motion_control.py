@@ -382,6 +382,18 @@ def _update_live(arts, pair):
     a2.set_ylim(1e3 * _SAG_FLOOR, 1e3 * _ERROR_CEIL)
 
 
+def _radius_text(rho, digits=4):
+    """The spectral radius ``rho`` with ``digits`` decimals, or, when those would round it to 1, with the
+    decimals that show its side of 1 and ``1 - rho``."""
+    gap = 1.0 - rho
+    if abs(gap) >= 0.5 * 10.0 ** -digits:
+        return f"{rho:.{digits}f}"
+    if abs(gap) < 1e-12:
+        return f"{rho:.12f} (1 to round-off)"
+    shown = max(digits, int(np.ceil(-np.log10(abs(gap)))) + 2)
+    return f"{rho:.{shown}f} (1 - ρ = {gap:.1e})"
+
+
 def _live_compute(K_P, K_D, payload, duration):
     """Both runs of the live figure (a diverged one up to where it did) and the message line."""
     from ..control import sampled_gains as _sl
@@ -390,12 +402,13 @@ def _live_compute(K_P, K_D, payload, duration):
     omega, zeta = np.sqrt(K_P), K_D / (2 * np.sqrt(K_P))
     if rho >= 1.0:
         raise ScaraValueError(f"not run: K_P = {K_P:.3g} 1/s², K_D = {K_D:.3g} 1/s (ω_n = {omega:.3g} rad/s, "
-                              f"ζ = {zeta:.2f}) are unstable at 1 kHz, the sampled spectral radius is {rho:.3f} "
+                              f"ζ = {zeta:.2f}) are unstable at 1 kHz, the sampled spectral radius is "
+                              f"{_radius_text(rho, 3)} "
                               f"(stable when K_D Δt < 2 and K_P Δt < 2 K_D)")
     runs, offsets, notes = _tracking_pair(payload, K_P, K_D, duration=duration, partial=True)
     rms = [float(np.sqrt(np.mean(np.sum((r.x_d - r.x)[:, :3] ** 2, axis=1)))) for r in runs]
-    text = (f"ω_n = {omega:.3g} rad/s, ζ = {zeta:.2f}; sampled spectral radius {rho:.4f}; position error "
-            f"RMS: PD + gravity {1e3 * rms[0]:.3g} mm, computed torque {1e3 * rms[1]:.3g} mm")
+    text = (f"ω_n = {omega:.3g} rad/s, ζ = {zeta:.2f}; sampled spectral radius {_radius_text(rho)}; "
+            f"position error RMS: PD + gravity {1e3 * rms[0]:.3g} mm, computed torque {1e3 * rms[1]:.3g} mm")
     return (runs, offsets), "; ".join([text, *notes])
 
 
