@@ -182,12 +182,11 @@ def test_advance_static_slider_is_linked_in_the_browser():
     assert any(ln.source == (slider, "index") and ln.target == (stack, "selected_index") for ln in links)
 
 
-def test_replan_live_shows_the_message_for_invalid_values():
+def test_replan_live_never_selects_a_refused_pair():
     box = vrp.replan_live()
     sliders = {s.description: s for s in box.controls.values()}
     assert {"accel fraction", "decel fraction"} <= set(sliders)
     assert {f"advance {i} [%]" for i in vrp.VIA_POINTS} <= set(sliders)
-    # accel + decel > 1 is refused by the planner; the message shows, the figure keeps its lines
     from scara.trajectory import PlanningError
 
     with pytest.raises(PlanningError, match="must not exceed 1"):
@@ -196,13 +195,65 @@ def test_replan_live_shows_the_message_for_invalid_values():
     sliders["accel fraction"].value = 0.6  # 0.6 + 0.25: plans
     assert box.message.value == ""
     before = speed_axis.get_lines()[0].get_ydata().copy()
-    sliders["decel fraction"].value = 0.6  # 0.6 + 0.6: refused
-    assert "must not exceed 1" in box.message.value
-    np.testing.assert_array_equal(speed_axis.get_lines()[0].get_ydata(), before)
+    # the coupled ranges make 0.6 + 0.6 unselectable: the slider stops at 0.4, which plans
+    sliders["decel fraction"].value = 0.6
+    assert sliders["decel fraction"].value == pytest.approx(0.4, abs=1e-9)
+    assert box.message.value == ""
+    assert not np.array_equal(speed_axis.get_lines()[0].get_ydata(), before)
+    # a planner error (here forced through the compute function) keeps the last lines and shows the message
+    live = box.live
+    result, error = live._safe_compute({**live.values(), "accel": 0.6, "decel": 0.6})
+    assert result is None and "must not exceed 1" in error
     fig = vrp.replan_figure(0.3, 0.3, {3: 10.0})
     t, speed = fig.axes[1].get_lines()[0].get_data()
     assert np.allclose(speed, np.linalg.norm(report_trajectory(0.3, 0.3, {3: 10.0}).sample(t).v, axis=-1))
 
+
+def _fraction_grid(slider):
+    n = int(round((slider.max - slider.min) / slider.step))
+    return [round(slider.min + k * slider.step, 10) for k in range(n + 1)]
+
+
+def test_replan_live_fraction_ranges_allow_only_pairs_the_planner_accepts():
+    from scara.trajectory import PlanningError
+
+    box = vrp.replan_live()
+    accel, decel = box.controls["accel"], box.controls["decel"]
+    step = vrp.FRACTION_STEP
+    assert accel.max == pytest.approx(0.75, abs=1e-12) and decel.max == pytest.approx(0.75, abs=1e-12)
+    for a in _fraction_grid(accel.__class__(0.05, min=0.05, max=0.95, step=step)):
+        decel.value = min(decel.value, 1 - a)  # a reader's order: first make room, then move accel
+        accel.value = a
+        assert decel.max == pytest.approx(1 - a, abs=1e-9)  # the last accepted value is the top of the track
+        assert accel.value + decel.max <= 1 + 1e-12
+        report_trajectory(a, decel.max)  # the largest selectable pair plans
+        if decel.max + step <= 0.95 + 1e-9:  # one step further would be refused
+            with pytest.raises(PlanningError, match="must not exceed 1"):
+                report_trajectory(a, decel.max + step)
+        assert box.message.value == ""
+    # the tie runs both ways: moving decel narrows accel
+    accel.value, decel.value = 0.05, 0.7
+    assert accel.max == pytest.approx(0.3, abs=1e-9)
+    accel.value = 0.9  # beyond the track: the slider holds it at its end
+    assert accel.value == pytest.approx(0.3, abs=1e-9)
+    assert box.message.value == ""
+
+
+def test_couple_fractions_checks_its_input():
+    import ipywidgets as widgets
+
+    from scara.errors import ScaraValueError
+
+    a, d = widgets.FloatSlider(0.6, min=0.05, max=0.95, step=0.05), widgets.FloatSlider(0.6, min=0.05, max=0.95,
+                                                                                         step=0.05)
+    with pytest.raises(ScaraValueError, match="accel.value"):
+        vrp.couple_fractions(a, d)
+    d.value = 0.4
+    for bad in (0.0, 0.7, True, "0.05"):
+        with pytest.raises(ScaraValueError, match="step"):
+            vrp.couple_fractions(a, d, step=bad)
+    vrp.couple_fractions(a, d, step=0.1)
+    assert d.max == pytest.approx(0.4) and a.max == pytest.approx(0.6)
 
 
 def test_replan_live_updates_its_lines_in_place_with_the_planners_values():

@@ -7,20 +7,29 @@ The path and speed are drawn by :func:`scara.viz.trajectory.plot_path_top` and
 
 import numpy as np
 
+from ..errors import ScaraValueError
 from ..planning.summary import fastest_segment_speed, largest_via_miss
+from ..validate import real_scalar
 from . import style
 from .timing import speed_axis
 from .trajectory import KIND_STYLE, plot_path_top, point_label, sample_times
 
 style.apply()
 
-__all__ = ["VIA_POINTS", "LIVE_SAMPLES", "replan_figure", "replan_live", "advance_static_slider"]
+__all__ = ["VIA_POINTS", "LIVE_SAMPLES", "FRACTION_STEP", "couple_fractions", "replan_figure", "replan_live",
+           "advance_static_slider"]
 
 VIA_POINTS = (3, 4, 6, 8)
 """Indices of the via points of the report's table."""
 
 LIVE_SAMPLES = 400
 """Samples of the path and the speed in the live replanning figure (the static figures use 1500)."""
+
+FRACTION_STEP = 0.05
+"""Step of the live figure's acceleration and deceleration sliders (also their smallest value)."""
+
+_SPEED_SLACK = 0.3
+"""Largest unused fraction of the speed axis above the curve before the live view shrinks it."""
 
 
 def _replan_view(traj, n=1500):
@@ -52,7 +61,10 @@ def _update_replan(arts, view):
     arts["path"].set_data(p[:, 0], p[:, 1])
     arts["speed"].set_data(view["t"], view["speed"])
     arts["title"].set_text(view["title"])
-    a2.set_ylim(0.0, 1.08 * float(view["speed"].max()))
+    # the speed axis keeps its scale while the curve fits it well (a redraw of the frame costs a full draw)
+    top, peak = a2.get_ylim()[1], float(view["speed"].max())
+    if peak > top or peak < (1 - _SPEED_SLACK) * top:
+        a2.set_ylim(0.0, 1.08 * peak)
     (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
     lo, hi = p[:, :2].min(axis=0), p[:, :2].max(axis=0)
     if lo[0] < x0 or hi[0] > x1 or lo[1] < y0 or hi[1] > y1:
@@ -89,6 +101,52 @@ def replan_figure(accel=0.25, decel=0.25, advances=None):
     return fig
 
 
+def _fraction_limit(other, step=FRACTION_STEP):
+    """Largest fraction on the slider grid of ``step`` that leaves ``other + fraction <= 1``."""
+    return round(step * np.floor((1.0 - other) / step + 1e-9), 10)
+
+
+def couple_fractions(accel, decel, step=FRACTION_STEP):
+    """Tie the ranges of two fraction sliders so that ``accel.value + decel.value <= 1`` always holds.
+
+    Each slider's maximum becomes ``1 - `` the other's value (on the grid of ``step``), now and on every
+    change of the other, so no pair the planner refuses (:class:`scara.planning.timing.Trapezoid`: the
+    fractions sum to at most 1) can be selected.
+
+    Parameters
+    ----------
+    accel, decel : ipywidgets.FloatSlider
+        The acceleration and deceleration fraction sliders; their values must already sum to at most 1,
+        and their minimum is at least ``step``.
+    step : float
+        The sliders' step (> 0).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``step`` is not a number in (0, 0.5], or the sliders' values sum to more than 1.
+    """
+    step = real_scalar(step, "step", positive=True, high=0.5)
+    if accel.value + decel.value > 1 + 1e-9:
+        raise ScaraValueError(
+            f"accel.value + decel.value must not exceed 1, got {accel.value!r} + {decel.value!r}"
+        )
+
+    def tie(source, target):
+        def changed(change):
+            target.max = _fraction_limit(change["new"], step)
+
+        source.observe(changed, names="value")
+        target.max = _fraction_limit(source.value, step)
+
+    tie(accel, decel)
+    tie(decel, accel)
+
+
 def replan_live():
     """Live replanning of the report's trip (needs a running kernel).
 
@@ -110,10 +168,12 @@ def replan_live():
     from .widgets import live_figure
 
     kw = style.slider_layout()
+    fractions = dict(min=FRACTION_STEP, max=1.0 - FRACTION_STEP, step=FRACTION_STEP)
     controls = {
-        "accel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="accel fraction", **kw),
-        "decel": widgets.FloatSlider(0.25, min=0.05, max=0.95, step=0.05, description="decel fraction", **kw),
+        "accel": widgets.FloatSlider(0.25, description="accel fraction", **fractions, **kw),
+        "decel": widgets.FloatSlider(0.25, description="decel fraction", **fractions, **kw),
     }
+    couple_fractions(controls["accel"], controls["decel"])
     for i in VIA_POINTS:
         adv = report_points()[i].advance
         controls[f"adv{i}"] = widgets.FloatSlider(adv, min=0.0, max=95.0, step=5.0, description=f"advance {i} [%]",
