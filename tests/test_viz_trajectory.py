@@ -88,6 +88,25 @@ def test_top_view_shows_the_sampled_path(traj):
     assert "2, 6" in labels  # the two visits of the same place share one label
 
 
+@pytest.mark.parametrize("figsize", [(5.5, 6), (6, 6)])
+def test_top_view_labels_cover_no_label_and_no_marker(traj, robot, figsize):
+    fig = vt.plot_path_top(traj, robot, q=robot.ikine(traj.sample(0.0).x), figsize=figsize)
+    ax = fig.axes[0]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in ax.texts]
+    assert len(boxes) == 9  # ten points, two of them at one place
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert not a.overlaps(b), (a, b)
+    # no label over a point marker or a circle centre (marker centre inside the box)
+    marks = np.r_[traj.positions[:, :2], [c.centre[:2] for c in traj.curves if c.kind == "circle"]]
+    for x, y in ax.transData.transform(marks):
+        assert not any(b.contains(x, y) for b in boxes), (x, y)
+    frame = ax.get_window_extent(renderer)
+    assert all(frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1 for b in boxes)
+
+
 def test_3d_view_marks_points_by_kind_and_circle_centres(traj):
     fig = vt.plot_path_3d(traj, n=500)
     ax = fig.axes[0]

@@ -17,8 +17,10 @@ __all__ = ["COLORS", "SCALES", "UNITS", "outline_2d", "surface_3d"]
 COLORS = style.ELLIPSOID_COLORS
 """Colour of each kind of ellipsoid (:data:`scara.viz.style.ELLIPSOID_COLORS`; none is the robot's)."""
 
-SCALES = {"velocity": 0.1, "force": 0.02, "dynamic": 0.5}
-"""Default drawing scales, metres drawn per unit of each kind's semi-axis."""
+SCALES = {"velocity": 0.15, "force": 0.03, "dynamic": 0.75}
+"""Drawing scales, metres drawn per unit of each kind's semi-axis: one per kind for every figure of the
+manipulability chapter (the largest finite semi-axes along the report's trip, about 1.07 m/s, 7.3 N and
+0.21 m/s², are drawn 0.16 to 0.22 m long)."""
 
 UNITS = {"velocity": "m/s", "force": "N", "dynamic": "m/s²"}
 """Task-space unit of each kind's semi-axes (per unit-norm joint velocity or torque vector)."""
@@ -344,11 +346,34 @@ def equal_3d(ax, lo, hi, zoom=1.0):
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(np.asarray(hi) - np.asarray(lo), zoom=zoom)
-    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.set_zlabel("z [m]", fontsize=style.SMALL_FONT)
-    ax.zaxis.set_major_locator(MaxNLocator(4))  # a short vertical axis: few ticks, none overlapping
-    ax.tick_params(labelsize=style.TICK_FONT)
+    label_axes_3d(ax)
+    ax.zaxis.set_major_locator(MaxNLocator(3))  # a short vertical axis: few ticks, none overlapping
+
+
+def label_axes_3d(ax, fontsize=None, labelpad=7.0, ticks=None):
+    """Label a 3D axes ``x [m]``, ``y [m]``, ``z [m]``, every label read upright and set off its ticks.
+
+    mplot3d turns the z label with its axis, so from some views it reads upside down ("[m] z"); here
+    it stays at 90 degrees, read bottom to top like any vertical label. The labels sit ``labelpad``
+    points beyond the tick labels.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes.
+    fontsize : float, optional
+        Labels' size, pt (default :data:`scara.viz.style.SMALL_FONT`).
+    labelpad : float
+        Gap between tick labels and axis label, pt.
+    ticks : float, optional
+        Tick labels' size, pt (default :data:`scara.viz.style.TICK_FONT`).
+    """
+    fontsize = style.SMALL_FONT if fontsize is None else fontsize
+    ax.set_xlabel("x [m]", fontsize=fontsize, labelpad=labelpad)
+    ax.set_ylabel("y [m]", fontsize=fontsize, labelpad=labelpad)
+    ax.zaxis.set_rotate_label(False)
+    ax.set_zlabel("z [m]", fontsize=fontsize, labelpad=labelpad, rotation=90)
+    ax.tick_params(labelsize=style.TICK_FONT if ticks is None else ticks, pad=1.0)
 
 
 def pose_bounds(robot, q, pad=0.2, floor=0.3, top=0.85):

@@ -85,7 +85,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     kinds : sequence of {"velocity", "force", "dynamic"}
     scales : dict, optional
         Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES`
-        (velocity 0.1 m per m/s, force 0.02 m per N, dynamic 0.5 m per m/s², all per unit-norm
+        (velocity 0.15 m per m/s, force 0.03 m per N, dynamic 0.75 m per m/s², all per unit-norm
         joint vector).
     clip : float
         Drawn half-length of an unbounded force axis, m.
@@ -226,7 +226,8 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
         Joint 1 angle (rad) and joint 3 position (m) of both poses.
     kinds : sequence of str
     scales : dict, optional
-        Default here: velocity 0.2 m per m/s, force 0.1 m per N, dynamic 1 m per m/s².
+        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES` (the
+        chapter's one scale per kind).
     clip : float
         Drawn half-length of the unbounded force axis, m.
     figsize : (float, float)
@@ -237,7 +238,7 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
     """
     import matplotlib.pyplot as plt
 
-    scales = {"velocity": 0.2, "force": 0.1, "dynamic": 1.0, **(scales or {})}
+    scales = merged_scales(scales)
     fig = plt.figure(figsize=figsize)
     for col, (theta2, name) in enumerate(((0.0, "stretched, θ2 = 0"), (np.pi, "folded, θ2 = π"))):
         q = np.array([theta1, theta2, d3, 0.0])
@@ -255,8 +256,8 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
                             xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
         ax2.get_legend().remove()
         ax2.set_title(name + " (top view)", fontsize=style.FONT)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=style.FONT)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=style.SMALL_FONT, frameon=False)
     return fig
 
 

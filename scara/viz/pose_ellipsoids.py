@@ -11,6 +11,7 @@ import numpy as np
 from ..manipulability import KINDS, ellipsoid
 from . import style
 from .ellipses import (
+    SCALES,
     any_unbounded,
     draw_3d_ellipsoids,
     draw_top_ellipses,
@@ -42,8 +43,8 @@ def _semi_axes_text(robot, q, kinds, task="xy"):
     return "   ".join(parts)
 
 
-POSE_SCALES = {"velocity": 0.25, "force": 0.05, "dynamic": 1.2}
-"""Drawing scales of the single-pose views (the whole workspace is shown, so larger than :data:`SCALES`)."""
+POSE_SCALES = dict(SCALES)
+"""Drawing scales of the single-pose views: the chapter's one scale per kind, :data:`scara.viz.ellipses.SCALES`."""
 
 
 def _draw_pose(fig, pose):
@@ -162,8 +163,8 @@ def pose_live(robot=None, kinds=KINDS, scales=None, clip=0.25):
     return live_figure(compute, _draw_pose, _update_pose, controls, figsize=style.figsize(0.5))
 
 
-STATIC_SCALES = {"velocity": 0.2, "force": 0.03, "dynamic": 1.0}
-"""Drawing scales of :func:`pose_static_slider`, m per unit of semi-axis."""
+STATIC_SCALES = dict(SCALES)
+"""Drawing scales of :func:`pose_static_slider`, m per unit of semi-axis: :data:`scara.viz.ellipses.SCALES`."""
 
 
 def pose_static_slider(robot=None, values=tuple(np.linspace(0.0, np.pi, 9)), theta1=-0.6, d3=0.5, kinds=KINDS,

@@ -36,7 +36,7 @@ CONTROLLER_COLORS = {
 }
 """One colour per controller family of ``scara.control``."""
 
-ELLIPSOID_COLORS = {"velocity": OKABE_ITO["vermillion"], "force": OKABE_ITO["sky_blue"], "dynamic": OKABE_ITO["orange"]}
+ELLIPSOID_COLORS = {"velocity": OKABE_ITO["vermillion"], "force": OKABE_ITO["sky_blue"], "dynamic": "#CC79A7"}
 """One colour per kind of manipulability ellipsoid (none is the robot's)."""
 
 ROBOT_COLOR = "#3a3a3a"

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from . import style
+from .ellipses import label_axes_3d
 from .tables import markdown_table
 
 style.apply()
@@ -157,22 +158,64 @@ def _mark_points(ax, traj, three_d, labels=True, dims=(0, 1), fontsize=style.SMA
             ax.text(*P[idx[0]], text + "  " if left else "  " + text, fontsize=fontsize, zorder=10,
                     ha="right" if left else "left", va="bottom" if left else "center")
         return
-    # 2D: a label goes below its point when a neighbour close by on the left already sits above
-    xy = np.array([P[idx[0], list(dims)] for idx in groups])
-    span = np.ptp(P[:, list(dims)], axis=0).max()
-    below = {}
-    for g in np.argsort(xy[:, 0], kind="stable"):
-        close = [h for h in below if abs(xy[h, 0] - xy[g, 0]) < 0.15 * span and abs(xy[h, 1] - xy[g, 1]) < 0.04 * span]
-        below[g] = bool(close) and not below[close[-1]]
-    right_edge = xy[:, 0].min() + 0.8 * np.ptp(xy[:, 0])
-    for g, idx in enumerate(groups):
-        left = xy[g, 0] > right_edge  # near the right edge the label goes to the left of its point
-        off = (offset[0], -offset[1] - fontsize) if below[g] else offset
-        if left:
-            off = (-off[0], off[1])
-        ax.annotate(_group_label(traj, idx), xy[g], xytext=off, textcoords="offset points", fontsize=fontsize,
-                    zorder=10, ha="right" if left else "left",
-                    bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))
+    _label_points_2d(ax, traj, dims, fontsize, offset)
+
+
+_CANDIDATES = ((1, 1, "left", "bottom"), (1, -1, "left", "top"), (-1, 1, "right", "bottom"),
+               (-1, -1, "right", "top"), (0, 1.4, "center", "bottom"), (0, -1.4, "center", "top"),
+               (1.4, 0, "left", "center"), (-1.4, 0, "right", "center"))
+"""Places tried for a point's label: offset direction (x, y, in units of the offset) and alignment."""
+
+
+def _overlap(a, b):
+    """Area shared by two display-space boxes ``(x0, y0, x1, y1)``, pixels squared."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return max(w, 0.0) * max(h, 0.0)
+
+
+def _label_points_2d(ax, traj, dims, fontsize, offset):
+    """Label each group of coincident points, each label where it covers no other label and no marker.
+
+    The axes' limits and aspect must be final. For each group in turn (left to right) the places of
+    :data:`_CANDIDATES` are tried; the first one whose box (with a small margin) overlaps no label
+    placed so far, no point or circle-centre marker and stays inside the axes wins; if none is free,
+    the one with the least overlap. Returns the annotations.
+    """
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    to_px = ax.transData.transform
+    P = traj.positions
+    groups = _groups(traj, dims)
+    anchors = np.array([P[idx[0], list(dims)] for idx in groups])
+    marks = [*anchors, *(c[list(dims)] for _, c in _centres(traj))]
+    r = 4.0 * fig.dpi / 72  # half-size of a marker, px
+    blocked = [(x - r, y - r, x + r, y + r) for x, y in to_px(np.array(marks))]
+    frame = ax.get_window_extent(renderer).extents
+    placed, out = [], []
+    for g in np.argsort(anchors[:, 0], kind="stable"):
+        best = None
+        for dx, dy, ha, va in _CANDIDATES:
+            ann = ax.annotate(_group_label(traj, groups[g]), anchors[g], xytext=(dx * offset[0], dy * offset[1]),
+                              textcoords="offset points", fontsize=fontsize, zorder=10, ha=ha, va=va,
+                              bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75))
+            box = ann.get_window_extent(renderer).extents
+            m = 1.0
+            box = (box[0] - m, box[1] - m, box[2] + m, box[3] + m)
+            inside = box[0] >= frame[0] and box[1] >= frame[1] and box[2] <= frame[2] and box[3] <= frame[3]
+            cost = sum(_overlap(box, b) for b in placed + blocked) + (0.0 if inside else 1e6)
+            if best is None or cost < best[0]:
+                if best is not None:
+                    best[1].remove()
+                best = (cost, ann, box)
+            else:
+                ann.remove()
+            if cost == 0:
+                break
+        placed.append(best[2])
+        out.append(best[1])
+    return out
 
 
 def _centres(traj):
@@ -233,11 +276,8 @@ def plot_path_3d(traj, robot=None, q=None, n=1500, elev=30, azim=-40, figsize=(7
         lo, hi = p.min(axis=0), p.max(axis=0)
         span = hi - lo
         ax.set_box_aspect((span[0], span[1], max(span[2], 0.35 * max(span[:2]))), zoom=1.15)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]", labelpad=8)
+    label_axes_3d(ax, fontsize=style.FONT)
     ax.zaxis.set_major_locator(MaxNLocator(4))
-    ax.tick_params(labelsize=style.TICK_FONT)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=style.SMALL_FONT)
     return fig
@@ -278,7 +318,7 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     fig = ax.figure
     p = traj.sample(sample_times(traj, n)).p
     ax.plot(p[:, 0], p[:, 1], color=style.PATH_COLOR, lw=1.8, label="path", gid="path")
-    _mark_points(ax, traj, three_d=False, labels=labels)
+    _mark_points(ax, traj, three_d=False, labels=False)
     for k, (_, c) in enumerate(_centres(traj)):
         ax.plot(c[0], c[1], ls="none", marker="x", color=style.CENTRE_COLOR, ms=6,
                 label="circle centre" if k == 0 else None)
@@ -305,6 +345,8 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(alpha=0.3)
+    if labels:  # once the window is final: each label where it covers no other label or marker
+        _label_points_2d(ax, traj, (0, 1), style.SMALL_FONT, (4, 4))
     ax.legend(loc="best", fontsize=style.SMALL_FONT)
     return fig
 
