@@ -399,3 +399,21 @@ def pose_bounds(robot, q, pad=0.2, floor=0.3, top=0.85):
     lo = np.array([min(p[:, 0].min(), 0.0) - pad, min(p[:, 1].min(), 0.0) - pad, floor])
     hi = np.array([p[:, 0].max() + pad, p[:, 1].max() + pad, top])
     return lo, hi
+
+
+def video_font(dpi):
+    """Font size (pt) of a video's text: the book's small font, or larger so that it shows at 11 px.
+
+    A video is shown at its own pixel size, so ``f`` pt at ``dpi`` show ``f * dpi / 72`` px.
+
+    Parameters
+    ----------
+    dpi : float
+        The video's resolution, dots per inch.
+
+    Returns
+    -------
+    float
+        Points.
+    """
+    return max(style.SMALL_FONT, 11.0 * 72.0 / float(dpi))

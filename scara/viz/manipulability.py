@@ -18,10 +18,12 @@ from .ellipses import (
     draw_top_ellipses,
     ellipsoids_at,
     equal_3d,
+    label_axes_3d,
     legend_handles,
     merged_scales,
     pose_bounds,
     update_top_ellipses,
+    video_font,
 )
 
 style.apply()
@@ -315,7 +317,7 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
 
 # ----------------------------------------------------------------------------- animation
 def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds=10.0, fps=15, frames=None,
-                       clip=0.15, figsize=(5, 4), dpi=80, bitrate=400):
+                       clip=0.15, figsize=(5.2, 4.4), dpi=80, bitrate=400):
     """The ellipsoids transforming while the robot follows a trajectory: an inline HTML5 video.
 
     Joint positions come from ``robot.ikine(traj.sample(t).x)`` at ``frames`` evenly spaced times
@@ -368,9 +370,10 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     q = robot.ikine(traj.sample(t).x)
     path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
     fig = plt.figure(figsize=figsize, dpi=dpi)
-    title = fig.text(0.5, 0.965, "", ha="center", fontsize=style.SMALL_FONT)
+    font = video_font(dpi)
+    title = fig.text(0.5, 0.965, "", ha="center", va="top", fontsize=font)
     scene = _video_scene_3d if view == "3d" else _video_scene_top
-    draw_frame = scene(fig, robot, q, path, kinds, scales, clip)
+    draw_frame = scene(fig, robot, q, path, kinds, scales, clip, font)
 
     def frame(k):
         title.set_text(f"t = {t[k]:5.2f} s")
@@ -380,19 +383,31 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     return to_html(anim, fps=fps, bitrate=bitrate)
 
 
-def _video_scene_3d(fig, robot, q, path, kinds, scales, clip):
+def _video_handles(kinds, scales):
+    """Legend entries of an ellipsoid video: every kind at its scale, and the trip's path."""
+    from matplotlib.lines import Line2D
+
+    return [*legend_handles(kinds, scales), Line2D([], [], color="0.5", lw=0.8, label="path of the trip")]
+
+
+def _video_scene_3d(fig, robot, q, path, kinds, scales, clip, font):
     """The 3D scene of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+    from matplotlib.ticker import MaxNLocator
+
     from .robot import draw_robot, update_robot
 
     ells = ellipsoids_at(robot, q, kinds, "xyz")
-    ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
+    ax = fig.add_axes([0.0, 0.05, 1.0, 0.76], projection="3d")
     ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
     bot = draw_robot(ax, robot, q[0], arm_height=0.8, floor=0.3, linewidth=2.5, frame_length=0.05)
     lo, hi = pose_bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
-    equal_3d(ax, lo, hi)
+    equal_3d(ax, lo, hi, zoom=1.05)
+    label_axes_3d(ax, fontsize=font, ticks=font, labelpad=4.0)
     ax.view_init(elev=28, azim=-120)
     ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
-    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+    ax.zaxis.set_major_locator(MaxNLocator(2))
+    fig.legend(handles=_video_handles(kinds, scales), fontsize=font, loc="upper center", ncols=2, frameon=False,
+               bbox_to_anchor=(0.5, 0.93))
     state = {"arts": draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
 
     def frame(k):
@@ -404,12 +419,15 @@ def _video_scene_3d(fig, robot, q, path, kinds, scales, clip):
     return frame
 
 
-def _video_scene_top(fig, robot, q, path, kinds, scales, clip):
-    """The top view of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+def _video_scene_top(fig, robot, q, path, kinds, scales, clip, font):
+    """The top view of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes.
+
+    The legend sits under the axes, clear of the arm.
+    """
     from .robot import draw_robot_top, update_robot, workspace_circle
 
     ells = ellipsoids_at(robot, q, kinds, "xy")
-    ax = fig.add_axes([0.1, 0.08, 0.88, 0.84])
+    ax = fig.add_axes([0.14, 0.24, 0.84, 0.69])
     workspace_circle(ax, robot)
     ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
     bot = draw_robot_top(ax, robot, q[0], linewidth=2.5, frame_length=0.05)
@@ -418,12 +436,13 @@ def _video_scene_top(fig, robot, q, path, kinds, scales, clip):
     ax.set_aspect("equal")
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
-    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.tick_params(labelsize=style.TICK_FONT)
-    ax.locator_params(nbins=5)
+    ax.set_xlabel("x [m]", fontsize=font)
+    ax.set_ylabel("y [m]", fontsize=font)
+    ax.tick_params(labelsize=font)
+    ax.locator_params(nbins=4)
     ax.grid(alpha=0.3)
-    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+    fig.legend(handles=_video_handles(kinds, scales), fontsize=font, loc="lower center", ncols=2, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
 
     def frame(k):
         return [*update_robot(bot, robot, q[k]), *update_top_ellipses(arts, ells, k, scales, clip)]

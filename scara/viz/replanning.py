@@ -28,8 +28,11 @@ LIVE_SAMPLES = 400
 FRACTION_STEP = 0.05
 """Step of the live figure's acceleration and deceleration sliders (also their smallest value)."""
 
-_SPEED_SLACK = 0.3
+_SPEED_SLACK = 0.35
 """Largest unused fraction of the speed axis above the curve before the live view shrinks it."""
+
+_SPEED_ROOM = 1.25
+"""Top of the speed axis over the largest speed when it is set: room for the next moves."""
 
 
 def _replan_view(traj, n=1500):
@@ -50,6 +53,7 @@ def _draw_replan(fig, view):
     speed_axis(a2, traj, n=len(view["t"]))
     arts = {"axes": (a1, a2), "path": a1.get_lines()[0], "speed": a2.get_lines()[0],
             "title": a2.set_title(view["title"], fontsize=style.SMALL_FONT)}
+    a2.set_ylim(0.0, _SPEED_ROOM * float(view["speed"].max()))
     _update_replan(arts, view)
     return arts
 
@@ -64,7 +68,7 @@ def _update_replan(arts, view):
     # the speed axis keeps its scale while the curve fits it well (a redraw of the frame costs a full draw)
     top, peak = a2.get_ylim()[1], float(view["speed"].max())
     if peak > top or peak < (1 - _SPEED_SLACK) * top:
-        a2.set_ylim(0.0, 1.08 * peak)
+        a2.set_ylim(0.0, _SPEED_ROOM * peak)
     (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
     lo, hi = p[:, :2].min(axis=0), p[:, :2].max(axis=0)
     if lo[0] < x0 or hi[0] > x1 or lo[1] < y0 or hi[1] > y1:
@@ -202,9 +206,9 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
     """A precomputed slider over the via advance, applied to all four via points; works on a static page.
 
     For each value the report's trip is replanned and one figure drawn: a close-up of each via
-    point's corner, in the coordinate plane that shows it best, with the path as planned (blue),
-    the path without advance (grey) and the closest approach ``traj.via[i]["distance"]`` in the
-    panel's title.
+    point's corner (2 x 2 panels), in the coordinate plane that shows it best, with the path as
+    planned (blue), the path without advance (grey) and the closest approach
+    ``traj.via[i]["distance"]`` in the panel's title; the legend sits below the panels.
 
     Parameters
     ----------
@@ -234,26 +238,28 @@ def advance_static_slider(values=tuple(np.linspace(0.0, 70.0, 8)), half=0.05, dp
     def draw(value):
         traj = report_trajectory(advances={i: float(value) for i in VIA_POINTS})
         p = traj.sample(t_sharp).p
-        fig, axes = plt.subplots(1, 4, figsize=style.figsize(0.36), layout="constrained", dpi=dpi)
-        for ax, i in zip(axes, VIA_POINTS):
+        fig, axes = plt.subplots(2, 2, figsize=style.figsize(0.82), layout="constrained", dpi=dpi)
+        for ax, i in zip(axes.flat, VIA_POINTS):
             dims, centre = windows[i]
             ax.plot(p_sharp[:, dims[0]], p_sharp[:, dims[1]], color="0.6", lw=1.0, label="no advance")
             ax.plot(p[:, dims[0]], p[:, dims[1]], color=style.PATH_COLOR, lw=2.0, label="planned")
-            ax.plot(centre[dims[0]], centre[dims[1]], ls="none", **KIND_STYLE["via"])
+            ax.plot(centre[dims[0]], centre[dims[1]], ls="none", label="via point", **KIND_STYLE["via"])
             info = traj.via[i]
             near = traj.sample(info["time"]).p
             ax.plot([centre[dims[0]], near[dims[0]]], [centre[dims[1]], near[dims[1]]], color=style.ADVANCE_COLOR,
-                    lw=1.2)
+                    lw=1.2, label="closest approach")
             ax.set_xlim(centre[dims[0]] - half, centre[dims[0]] + half)
             ax.set_ylim(centre[dims[1]] - half, centre[dims[1]] + half)
             ax.set_aspect("equal")
-            ax.set_xlabel(f"{'xyz'[dims[0]]} [m]", fontsize=style.SMALL_FONT)
-            ax.set_ylabel(f"{'xyz'[dims[1]]} [m]", fontsize=style.SMALL_FONT)
-            ax.tick_params(labelsize=style.TICK_FONT)
-            ax.xaxis.set_major_locator(MaxNLocator(3))
-            ax.yaxis.set_major_locator(MaxNLocator(3))
-            ax.set_title(f"point {point_label(traj, i)}\nclosest {1e3 * info['distance']:.1f} mm", fontsize=style.FONT)
-        axes[0].legend(fontsize=style.SMALL_FONT, loc="lower left")
+            ax.set_xlabel(f"{'xyz'[dims[0]]} [m]")
+            ax.set_ylabel(f"{'xyz'[dims[1]]} [m]")
+            ax.xaxis.set_major_locator(MaxNLocator(4))
+            ax.yaxis.set_major_locator(MaxNLocator(4))
+            ax.grid(alpha=0.3)
+            ax.set_title(f"point {point_label(traj, i)}: closest {1e3 * info['distance']:.1f} mm", fontsize=style.FONT)
+        # the legend outside the panels, below them: it covers no data
+        fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="outside lower center", ncols=4,
+                   fontsize=style.SMALL_FONT, frameon=False)
         fig.suptitle(f"advance {value:g} % at points 3, 4, 6, 8", fontsize=style.FONT)
         return fig
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from . import style
-from .ellipses import label_axes_3d
+from .ellipses import label_axes_3d, video_font
 from .tables import markdown_table
 
 style.apply()
@@ -352,7 +352,21 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
 
 
 # ----------------------------------------------------------------------------- animation
-def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5, 4), dpi=80, azim=(-150, -20),
+def _mark_places_3d(ax, traj, font):
+    """The named places as orange dots with their names (of two within 0.2 m, the later name on the left)."""
+    named = [idx for idx in _groups(traj, (0, 1, 2)) if any(traj.points[i]["name"] for i in idx)]
+    where = np.array([traj.points[idx[0]]["position"] for idx in named])
+    for g, idx in enumerate(named):
+        P = where[g]
+        ax.plot(*P, ls="none", marker="o", ms=4, color=style.OKABE_ITO["orange"],
+                label="named place" if g == 0 else None)
+        left = any(np.linalg.norm(where[h] - P) < 0.2 for h in range(g))
+        text = ", ".join(traj.points[i]["name"] for i in idx if traj.points[i]["name"])
+        ax.text(*P, text + " " if left else " " + text, fontsize=font, ha="right" if left else "left",
+                va="bottom", zorder=10)
+
+
+def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5.6, 4.4), dpi=80, azim=(-150, -20),
                  elev=(40, 20, 55), bitrate=500):
     """The trip seen from a moving bird's-eye view: an inline HTML5 video (the report's video).
 
@@ -388,6 +402,7 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
+    from matplotlib.ticker import MaxNLocator
 
     from .. import Scara
     from .animation import to_html
@@ -401,24 +416,23 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     dense = traj.sample(np.linspace(traj.start, traj.duration, 1200)).p
     arm = max(0.8, float(dense[:, 2].max()) + 0.1)
     fig = plt.figure(figsize=figsize, dpi=dpi)
-    ax = fig.add_axes([0, 0, 1, 0.94], projection="3d")
-    ax.plot(*dense.T, color=style.PATH_COLOR, lw=0.8, alpha=0.3)
-    (trail,) = ax.plot(*s.p[:1].T, color=style.PATH_COLOR, lw=2.0)
-    for idx in _groups(traj, (0, 1, 2)):
-        names = [traj.points[i]["name"] for i in idx if traj.points[i]["name"]]
-        if names:
-            P = traj.points[idx[0]]["position"]
-            ax.plot(*P, ls="none", marker="o", ms=4, color=style.OKABE_ITO["orange"])
-            ax.text(P[0], P[1], P[2] + 0.03, ", ".join(names), fontsize=style.SMALL_FONT, ha="center")
+    font = video_font(dpi)
+    ax = fig.add_axes([0.0, 0.03, 1.0, 0.85], projection="3d")
+    ax.plot(*dense.T, color=style.PATH_COLOR, lw=0.8, alpha=0.3, label="path")
+    (trail,) = ax.plot(*s.p[:1].T, color=style.PATH_COLOR, lw=2.0, label="travelled")
+    _mark_places_3d(ax, traj, font)
     floor = max(0.0, dense[:, 2].min() - 0.1)
     bot = draw_robot(ax, robot, q[0], arm_height=arm, floor=floor, linewidth=3.0)
     lo, hi = np.minimum(dense.min(axis=0), 0.0) - 0.05, np.maximum(dense.max(axis=0), 0.0) + 0.05
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(floor, arm + 0.05)
-    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor))
-    ax.tick_params(labelsize=style.TICK_FONT)
-    title = fig.text(0.5, 0.96, "", ha="center", fontsize=style.FONT)
+    ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=0.95)
+    label_axes_3d(ax, fontsize=font, ticks=font, labelpad=4.0)
+    ax.locator_params(nbins=4)
+    ax.zaxis.set_major_locator(MaxNLocator(2))  # seen from low, the z ticks sit beside the y ticks
+    fig.legend(*ax.get_legend_handles_labels(), loc="upper left", fontsize=font, frameon=False, ncols=3)
+    title = fig.text(0.98, 0.9, "", ha="right", va="top", fontsize=font)
     u = np.linspace(0.0, 1.0, frames)
     az = azim[0] + (azim[1] - azim[0]) * u
     el = np.interp(u, [0.0, 0.5, 1.0], elev)
