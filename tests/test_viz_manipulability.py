@@ -164,3 +164,27 @@ def test_animation_is_an_inline_video(robot, traj, view):
 def test_bad_view(robot, traj):
     with pytest.raises(ScaraValueError, match="view must be"):
         ve.animate_ellipsoids(robot, traj, view="side", frames=2)
+
+
+@pytest.mark.parametrize("theta2", [0.0, 1.6, -2.5])
+def test_pose_views_keep_their_labels_apart_and_inside_the_figure(robot, theta2):
+    box = vp.pose_live(robot)
+    box.controls["theta2"].value = theta2
+    fig = box.figure
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    ax3, ax2 = box.live.artists["axes"]
+    labels = [ax3.xaxis.label, ax3.yaxis.label, ax3.zaxis.label, ax2.xaxis.label, ax2.yaxis.label]
+    boxes = [t.get_window_extent(r) for t in labels]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert not a.overlaps(b)
+    assert ax3.zaxis.label.get_rotation() == 90  # read upright, "z [m]"
+    frame = fig.bbox
+    texts = [*labels, ax2.get_legend(), box.live.artists["title"]]
+    for t in texts:
+        e = t.get_window_extent(r)
+        assert frame.x0 <= e.x0 and e.x1 <= frame.x1 and frame.y0 <= e.y0 and e.y1 <= frame.y1, t
+    # the 3D panel is not cut: its tight box (panes, ticks, labels) stays in the left part of the figure
+    tight = ax3.get_tightbbox(r)
+    assert frame.x0 <= tight.x0 and tight.x1 <= ax2.yaxis.get_tightbbox(r).x0

@@ -49,14 +49,19 @@ POSE_SCALES = dict(SCALES)
 
 def _draw_pose(fig, pose):
     """The robot and its ellipsoids in 3D (left) and from above (right); returns the artists to update."""
+    from matplotlib.ticker import MaxNLocator
+
     from .robot import draw_robot, draw_robot_top, workspace_circle
 
     robot, q, kinds, scales, clip = pose
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    ax2 = fig.add_subplot(1, 2, 2)
+    # fixed places (a layout engine crops a 3D view): 3D left, top view right, the legend in a row below
+    fig.set_layout_engine("none")
+    ax3 = fig.add_axes([0.0, 0.14, 0.48, 0.78], projection="3d")
+    ax2 = fig.add_axes([0.62, 0.25, 0.36, 0.64])
     lim = 1.2
-    equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0))
+    equal_3d(ax3, (-lim, -lim, 0.0), (lim, lim, 1.0), zoom=0.9)
     ax3.locator_params(nbins=4)  # fewer ticks: the 3D axes dominate a redraw
+    ax3.zaxis.set_major_locator(MaxNLocator(3))
     workspace_circle(ax2, robot)
     ax2.set(xlim=(-lim, lim), ylim=(-lim, lim), xlabel="x [m]", ylabel="y [m]")
     ax2.set_aspect("equal")
@@ -87,7 +92,10 @@ def _update_pose(arts, pose):
     ells = ellipsoids_at(robot, q[None], kinds, "xy")
     update_top_ellipses(arts["top"], ells, 0, scales, clip)
     handles = legend_handles(kinds, scales, any_unbounded(ells), clip)
-    ax2.legend(handles=handles, fontsize=style.SMALL_FONT, loc="lower left")
+    # below both views, never over the arm
+    ax2.legend(handles=handles, fontsize=style.SMALL_FONT, loc="lower center", bbox_to_anchor=(0.5, 0.0),
+               bbox_transform=ax2.figure.transFigure, ncols=len(handles) if len(handles) < 4 else 2,
+               frameon=False, borderaxespad=0.2)
     arts["title"].set_text("semi-axes, 3D (per unit-norm joint vector):  " + _semi_axes_text(robot, q, kinds, "xyz"))
 
 
