@@ -188,3 +188,13 @@ def test_pose_views_keep_their_labels_apart_and_inside_the_figure(robot, theta2)
     # the 3D panel is not cut: its tight box (panes, ticks, labels) stays in the left part of the figure
     tight = ax3.get_tightbbox(r)
     assert frame.x0 <= tight.x0 and tight.x1 <= ax2.yaxis.get_tightbbox(r).x0
+
+
+def test_trip_poses_are_labelled_with_their_point_numbers(robot, traj):
+    q = ve.report_poses(robot, traj)
+    fig = ve.plot_ellipsoids_top(robot, q, traj=traj, times=ve.REPORT_TIMES)
+    labels = [t.get_text() for t in fig.axes[0].texts]
+    # the points of the trajectory chapter at those times: 0, 1, 2, 3, 5, 7, 9
+    assert labels == ["0: 0 s", "1: 5 s", "2: 8 s", "3: 12 s", "5: 19 s", "7: 24 s", "9: 30 s"]
+    fig = ve.plot_ellipsoids_top(robot, q[:1], times=[0.0])  # no trajectory: the time alone
+    assert [t.get_text() for t in fig.axes[0].texts] == ["0 s"]

@@ -49,6 +49,15 @@ def _checked_times(times, n):
     return times
 
 
+def _pose_label(traj, t):
+    """``"3: 12 s"`` for a pose at the time of the trajectory's point 3 (its point numbers), else ``"12 s"``."""
+    if traj is not None:
+        hit = np.flatnonzero(np.isclose(traj.times, t, rtol=0.0, atol=1e-9))
+        if hit.size:
+            return f"{int(hit[0])}: {t:g} s"
+    return f"{t:g} s"
+
+
 def report_poses(robot, traj, times=REPORT_TIMES):
     """Joint positions at given times of a trajectory, from the closed-form inverse kinematics.
 
@@ -104,7 +113,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     robot_alpha : float
         Opacity of the drawn robots.
     times : sequence of float, optional
-        Time of each pose, s; each pose is then labelled ``"<t> s"`` above its end-effector.
+        Time of each pose, s; each pose is then labelled ``"<t> s"`` above its end-effector, preceded by the
+        number of the trajectory's point at that time, if one is (``"3: 12 s"``).
 
     Returns
     -------
@@ -130,8 +140,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     if times is not None:
         ee = robot.fkine(q)[:, :3, 3]
         for p, t in zip(ee, _checked_times(times, len(q))):
-            ax.text(p[0], p[1], p[2] + 0.13, f"{t:g} s", ha="center", va="bottom", fontsize=style.SMALL_FONT,
-                    zorder=20, bbox=_LABEL_BOX)
+            ax.text(p[0], p[1], p[2] + 0.13, _pose_label(traj, t), ha="center", va="bottom",
+                    fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
     lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
     equal_3d(ax, lo, hi, zoom=1.12 if own_figure else 1.0)  # a 3-D axes alone leaves wide margins
     ax.view_init(elev=elev, azim=azim)
@@ -174,7 +184,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         Opacity of the drawn robots.
     times : sequence of float, optional
         Time of each pose, s; each pose is then labelled ``"<t> s"`` beside its end-effector, on the
-        side away from the base.
+        side away from the base, preceded by the number of the trajectory's point at that time, if one is.
 
     Returns
     -------
@@ -200,8 +210,8 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         ee = robot.fkine(q)[:, :2, 3]
         for p, t in zip(ee, _checked_times(times, len(q))):
             out = p / max(np.linalg.norm(p), 1e-9)
-            ax.annotate(f"{t:g} s", p, xytext=tuple(26 * out), textcoords="offset points", ha="center", va="center",
-                        fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
+            ax.annotate(_pose_label(traj, t), p, xytext=tuple(30 * out), textcoords="offset points", ha="center",
+                        va="center", fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
     ax.set_aspect("equal")
     if xlim is None or ylim is None:
         lo, hi = pose_bounds(robot, q, pad=0.25)
