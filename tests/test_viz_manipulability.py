@@ -198,3 +198,32 @@ def test_trip_poses_are_labelled_with_their_point_numbers(robot, traj):
     assert labels == ["0: 0 s", "1: 5 s", "2: 8 s", "3: 12 s", "5: 19 s", "7: 24 s", "9: 30 s"]
     fig = ve.plot_ellipsoids_top(robot, q[:1], times=[0.0])  # no trajectory: the time alone
     assert [t.get_text() for t in fig.axes[0].texts] == ["0 s"]
+
+
+@pytest.mark.parametrize("view", ["3d", "top"])
+def test_ellipsoid_videos_keep_labels_and_legend_inside_the_frame(monkeypatch, robot, traj, view):
+    import scara.viz.animation as anm
+
+    seen = {}
+    monkeypatch.setattr(anm, "to_html", lambda anim, **kw: seen.setdefault("anim", anim))
+    ve.animate_ellipsoids(robot, traj, view=view, frames=12)
+    anim = seen["anim"]
+    fig = anim._fig
+    for k in (0, 6, 11):
+        anim._func(k)
+        fig.canvas.draw()
+        r = fig.canvas.get_renderer()
+        ax = fig.axes[0]
+        legend = fig.legends[0]
+        names = [t.get_text() for t in legend.get_texts()]
+        assert names[:3] == [f"{kind} ×{s:g} m per {u}" for kind, s, u in (
+            ("velocity", 0.15, "m/s"), ("force", 0.03, "N"), ("dynamic", 0.75, "m/s²"))]
+        assert names[3] == "path of the trip"
+        labels = [ax.xaxis.label, ax.yaxis.label] + ([ax.zaxis.label] if view == "3d" else [])
+        for t in [*legend.get_texts(), *fig.texts, *labels]:
+            e, f = t.get_window_extent(r), fig.bbox
+            assert f.x0 <= e.x0 and e.x1 <= f.x1 and f.y0 <= e.y0 and e.y1 <= f.y1, t.get_text()
+        assert min(t.get_fontsize() for t in [*legend.get_texts(), *labels]) * fig.dpi / 72 >= 11 - 1e-9
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)

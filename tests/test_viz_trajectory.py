@@ -12,6 +12,7 @@ from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  
 from scara.viz import curves as vcu  # noqa: E402
 from scara.viz import replanning as vrp  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
+from scara.viz import style  # noqa: E402
 from scara.viz import timing as vti  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
 
@@ -297,3 +298,37 @@ def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
     (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
     assert x0 <= s.p[:, 0].min() and s.p[:, 0].max() <= x1 and y0 <= s.p[:, 1].min() and s.p[:, 1].max() <= y1
     assert f"{1e3 * max(d['distance'] for d in traj.via.values()):.1f} mm" in arts["title"].get_text()
+
+
+def _video_figure(monkeypatch, make, frames):
+    """Draw the video's frames ``frames`` without encoding: the figure after each, as (fig, renderer)."""
+    import scara.viz.animation as anm
+
+    seen = {}
+    monkeypatch.setattr(anm, "to_html", lambda anim, **kw: seen.setdefault("anim", anim))
+    anim = make()
+    for k in frames:
+        anim._func(k)
+        anim._fig.canvas.draw()
+        yield anim._fig, anim._fig.canvas.get_renderer()
+    plt.close(anim._fig)
+
+
+def _inside(fig, r, artist):
+    e, f = artist.get_window_extent(r), fig.bbox
+    return f.x0 - 0.5 <= e.x0 and e.x1 <= f.x1 + 0.5 and f.y0 - 0.5 <= e.y0 and e.y1 <= f.y1 + 0.5
+
+
+def test_trip_video_has_labelled_axes_and_a_legend_of_its_lines(monkeypatch, traj):
+    from matplotlib.colors import to_hex
+
+    for fig, r in _video_figure(monkeypatch, lambda: vt.animate_trip(traj, frames=30), (0, 15, 29)):
+        ax = fig.axes[0]
+        assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("x [m]", "y [m]", "z [m]")
+        legend = fig.legends[0]
+        assert [t.get_text() for t in legend.get_texts()] == ["path", "travelled", "named place"]
+        colours = {to_hex(h.get_color()) for h in legend.legend_handles}
+        assert {to_hex(style.PATH_COLOR), to_hex(style.OKABE_ITO["orange"])} <= colours
+        for t in [*legend.get_texts(), *fig.texts, ax.xaxis.label, ax.yaxis.label, ax.zaxis.label]:
+            assert _inside(fig, r, t), t.get_text()
+        assert style.shown_px(min(t.get_fontsize() for t in legend.get_texts()), 1.0, fig.dpi) >= 11 - 1e-9
