@@ -353,17 +353,38 @@ def plot_path_top(traj, robot=None, q=None, n=1500, workspace=True, xlim=None, y
 
 # ----------------------------------------------------------------------------- animation
 def _mark_places_3d(ax, traj, font):
-    """The named places as orange dots with their names (of two within 0.2 m, the later name on the left)."""
+    """The named places as orange dots with their names; returns ``(texts, positions)`` for :func:`_turn_names`."""
     named = [idx for idx in _groups(traj, (0, 1, 2)) if any(traj.points[i]["name"] for i in idx)]
     where = np.array([traj.points[idx[0]]["position"] for idx in named])
+    texts = []
     for g, idx in enumerate(named):
-        P = where[g]
-        ax.plot(*P, ls="none", marker="o", ms=4, color=style.OKABE_ITO["orange"],
+        ax.plot(*where[g], ls="none", marker="o", ms=4, color=style.OKABE_ITO["orange"],
                 label="named place" if g == 0 else None)
-        left = any(np.linalg.norm(where[h] - P) < 0.2 for h in range(g))
         text = ", ".join(traj.points[i]["name"] for i in idx if traj.points[i]["name"])
-        ax.text(*P, text + " " if left else " " + text, fontsize=font, ha="right" if left else "left",
-                va="bottom", zorder=10)
+        texts.append(ax.text(*where[g], text, fontsize=font, va="bottom", zorder=10))
+    return texts, where
+
+
+def _turn_names(ax, texts, where):
+    """Put each name on the side of its point towards the middle of the view, as the camera sees it.
+
+    A name in the right part of the picture goes to the left of its point (clear of the tick labels at the
+    right edge); of two places closer than 0.2 m, the later name takes the side the other one leaves.
+    """
+    from mpl_toolkits.mplot3d import proj3d
+
+    x, _, _ = proj3d.proj_transform(*where.T, ax.get_proj())
+    lo, hi = x.min(), x.max()
+    sides = []
+    for g, t in enumerate(texts):
+        left = x[g] > lo + 0.6 * (hi - lo)
+        near = [h for h in range(g) if np.linalg.norm(where[h] - where[g]) < 0.2]
+        if near:
+            left = not sides[near[-1]]
+        sides.append(left)
+        name = t.get_text().strip()
+        t.set_text(name + " " if left else " " + name)
+        t.set_horizontalalignment("right" if left else "left")
 
 
 def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5.6, 4.4), dpi=80, azim=(-150, -20),
@@ -420,7 +441,7 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     ax = fig.add_axes([0.0, 0.03, 1.0, 0.85], projection="3d")
     ax.plot(*dense.T, color=style.PATH_COLOR, lw=0.8, alpha=0.3, label="path")
     (trail,) = ax.plot(*s.p[:1].T, color=style.PATH_COLOR, lw=2.0, label="travelled")
-    _mark_places_3d(ax, traj, font)
+    names = _mark_places_3d(ax, traj, font)
     floor = max(0.0, dense[:, 2].min() - 0.1)
     bot = draw_robot(ax, robot, q[0], arm_height=arm, floor=floor, linewidth=3.0)
     lo, hi = np.minimum(dense.min(axis=0), 0.0) - 0.05, np.maximum(dense.max(axis=0), 0.0) + 0.05
@@ -441,8 +462,9 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
         trail.set_data_3d(*s.p[: k + 1].T)
         moved = update_robot(bot, robot, q[k])
         ax.view_init(elev=el[k], azim=az[k])
+        _turn_names(ax, *names)
         title.set_text(f"t = {t[k]:5.2f} s")
-        return [trail, title, *moved]
+        return [trail, title, *moved, *names[0]]
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate)
