@@ -445,9 +445,7 @@ def animate_trip(traj, robot=None, seconds=13.0, fps=15, frames=None, figsize=(5
     floor = max(0.0, dense[:, 2].min() - 0.1)
     bot = draw_robot(ax, robot, q[0], arm_height=arm, floor=floor, linewidth=3.0)
     lo, hi = np.minimum(dense.min(axis=0), 0.0) - 0.05, np.maximum(dense.max(axis=0), 0.0) + 0.05
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_zlim(floor, arm + 0.05)
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(floor, arm + 0.05))
     ax.set_box_aspect((hi[0] - lo[0], hi[1] - lo[1], arm + 0.05 - floor), zoom=0.95)
     label_axes_3d(ax, fontsize=font, ticks=font, labelpad=4.0)
     ax.locator_params(nbins=4)
