@@ -12,6 +12,7 @@ from scara.trajectory import PLACES, PathPoint, PathSegment, report_trajectory  
 from scara.viz import curves as vcu  # noqa: E402
 from scara.viz import replanning as vrp  # noqa: E402
 from scara.viz import robot as vr  # noqa: E402
+from scara.viz import style  # noqa: E402
 from scara.viz import timing as vti  # noqa: E402
 from scara.viz import trajectory as vt  # noqa: E402
 
@@ -86,6 +87,25 @@ def test_top_view_shows_the_sampled_path(traj):
     for name in PLACES.values():
         assert name in labels
     assert "2, 6" in labels  # the two visits of the same place share one label
+
+
+@pytest.mark.parametrize("figsize", [(5.5, 6), (6, 6)])
+def test_top_view_labels_cover_no_label_and_no_marker(traj, robot, figsize):
+    fig = vt.plot_path_top(traj, robot, q=robot.ikine(traj.sample(0.0).x), figsize=figsize)
+    ax = fig.axes[0]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in ax.texts]
+    assert len(boxes) == 9  # ten points, two of them at one place
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert not a.overlaps(b), (a, b)
+    # no label over a point marker or a circle centre (marker centre inside the box)
+    marks = np.r_[traj.positions[:, :2], [c.centre[:2] for c in traj.curves if c.kind == "circle"]]
+    for x, y in ax.transData.transform(marks):
+        assert not any(b.contains(x, y) for b in boxes), (x, y)
+    frame = ax.get_window_extent(renderer)
+    assert all(frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1 for b in boxes)
 
 
 def test_3d_view_marks_points_by_kind_and_circle_centres(traj):
@@ -182,12 +202,11 @@ def test_advance_static_slider_is_linked_in_the_browser():
     assert any(ln.source == (slider, "index") and ln.target == (stack, "selected_index") for ln in links)
 
 
-def test_replan_live_shows_the_message_for_invalid_values():
+def test_replan_live_never_selects_a_refused_pair():
     box = vrp.replan_live()
     sliders = {s.description: s for s in box.controls.values()}
     assert {"accel fraction", "decel fraction"} <= set(sliders)
     assert {f"advance {i} [%]" for i in vrp.VIA_POINTS} <= set(sliders)
-    # accel + decel > 1 is refused by the planner; the message shows, the figure keeps its lines
     from scara.trajectory import PlanningError
 
     with pytest.raises(PlanningError, match="must not exceed 1"):
@@ -196,13 +215,65 @@ def test_replan_live_shows_the_message_for_invalid_values():
     sliders["accel fraction"].value = 0.6  # 0.6 + 0.25: plans
     assert box.message.value == ""
     before = speed_axis.get_lines()[0].get_ydata().copy()
-    sliders["decel fraction"].value = 0.6  # 0.6 + 0.6: refused
-    assert "must not exceed 1" in box.message.value
-    np.testing.assert_array_equal(speed_axis.get_lines()[0].get_ydata(), before)
+    # the coupled ranges make 0.6 + 0.6 unselectable: the slider stops at 0.4, which plans
+    sliders["decel fraction"].value = 0.6
+    assert sliders["decel fraction"].value == pytest.approx(0.4, abs=1e-9)
+    assert box.message.value == ""
+    assert not np.array_equal(speed_axis.get_lines()[0].get_ydata(), before)
+    # a planner error (here forced through the compute function) keeps the last lines and shows the message
+    live = box.live
+    result, error = live._safe_compute({**live.values(), "accel": 0.6, "decel": 0.6})
+    assert result is None and "must not exceed 1" in error
     fig = vrp.replan_figure(0.3, 0.3, {3: 10.0})
     t, speed = fig.axes[1].get_lines()[0].get_data()
     assert np.allclose(speed, np.linalg.norm(report_trajectory(0.3, 0.3, {3: 10.0}).sample(t).v, axis=-1))
 
+
+def _fraction_grid(slider):
+    n = int(round((slider.max - slider.min) / slider.step))
+    return [round(slider.min + k * slider.step, 10) for k in range(n + 1)]
+
+
+def test_replan_live_fraction_ranges_allow_only_pairs_the_planner_accepts():
+    from scara.trajectory import PlanningError
+
+    box = vrp.replan_live()
+    accel, decel = box.controls["accel"], box.controls["decel"]
+    step = vrp.FRACTION_STEP
+    assert accel.max == pytest.approx(0.75, abs=1e-12) and decel.max == pytest.approx(0.75, abs=1e-12)
+    for a in _fraction_grid(accel.__class__(0.05, min=0.05, max=0.95, step=step)):
+        decel.value = min(decel.value, 1 - a)  # a reader's order: first make room, then move accel
+        accel.value = a
+        assert decel.max == pytest.approx(1 - a, abs=1e-9)  # the last accepted value is the top of the track
+        assert accel.value + decel.max <= 1 + 1e-12
+        report_trajectory(a, decel.max)  # the largest selectable pair plans
+        if decel.max + step <= 0.95 + 1e-9:  # one step further would be refused
+            with pytest.raises(PlanningError, match="must not exceed 1"):
+                report_trajectory(a, decel.max + step)
+        assert box.message.value == ""
+    # the tie runs both ways: moving decel narrows accel
+    accel.value, decel.value = 0.05, 0.7
+    assert accel.max == pytest.approx(0.3, abs=1e-9)
+    accel.value = 0.9  # beyond the track: the slider holds it at its end
+    assert accel.value == pytest.approx(0.3, abs=1e-9)
+    assert box.message.value == ""
+
+
+def test_couple_fractions_checks_its_input():
+    import ipywidgets as widgets
+
+    from scara.errors import ScaraValueError
+
+    a, d = widgets.FloatSlider(0.6, min=0.05, max=0.95, step=0.05), widgets.FloatSlider(0.6, min=0.05, max=0.95,
+                                                                                         step=0.05)
+    with pytest.raises(ScaraValueError, match="accel.value"):
+        vrp.couple_fractions(a, d)
+    d.value = 0.4
+    for bad in (0.0, 0.7, True, "0.05"):
+        with pytest.raises(ScaraValueError, match="step"):
+            vrp.couple_fractions(a, d, step=bad)
+    vrp.couple_fractions(a, d, step=0.1)
+    assert d.max == pytest.approx(0.4) and a.max == pytest.approx(0.6)
 
 
 def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
@@ -227,3 +298,37 @@ def test_replan_live_updates_its_lines_in_place_with_the_planners_values():
     (x0, x1), (y0, y1) = a1.get_xlim(), a1.get_ylim()
     assert x0 <= s.p[:, 0].min() and s.p[:, 0].max() <= x1 and y0 <= s.p[:, 1].min() and s.p[:, 1].max() <= y1
     assert f"{1e3 * max(d['distance'] for d in traj.via.values()):.1f} mm" in arts["title"].get_text()
+
+
+def _video_figure(monkeypatch, make, frames):
+    """Draw the video's frames ``frames`` without encoding: the figure after each, as (fig, renderer)."""
+    import scara.viz.animation as anm
+
+    seen = {}
+    monkeypatch.setattr(anm, "to_html", lambda anim, **kw: seen.setdefault("anim", anim))
+    anim = make()
+    for k in frames:
+        anim._func(k)
+        anim._fig.canvas.draw()
+        yield anim._fig, anim._fig.canvas.get_renderer()
+    plt.close(anim._fig)
+
+
+def _inside(fig, r, artist):
+    e, f = artist.get_window_extent(r), fig.bbox
+    return f.x0 - 0.5 <= e.x0 and e.x1 <= f.x1 + 0.5 and f.y0 - 0.5 <= e.y0 and e.y1 <= f.y1 + 0.5
+
+
+def test_trip_video_has_labelled_axes_and_a_legend_of_its_lines(monkeypatch, traj):
+    from matplotlib.colors import to_hex
+
+    for fig, r in _video_figure(monkeypatch, lambda: vt.animate_trip(traj, frames=30), (0, 15, 29)):
+        ax = fig.axes[0]
+        assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("x [m]", "y [m]", "z [m]")
+        legend = fig.legends[0]
+        assert [t.get_text() for t in legend.get_texts()] == ["path", "travelled", "named place"]
+        colours = {to_hex(h.get_color()) for h in legend.legend_handles}
+        assert {to_hex(style.PATH_COLOR), to_hex(style.OKABE_ITO["orange"])} <= colours
+        for t in [*legend.get_texts(), *fig.texts, ax.xaxis.label, ax.yaxis.label, ax.zaxis.label]:
+            assert _inside(fig, r, t), t.get_text()
+        assert style.shown_px(min(t.get_fontsize() for t in legend.get_texts()), 1.0, fig.dpi) >= 11 - 1e-9

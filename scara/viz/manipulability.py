@@ -18,10 +18,12 @@ from .ellipses import (
     draw_top_ellipses,
     ellipsoids_at,
     equal_3d,
+    label_axes_3d,
     legend_handles,
     merged_scales,
     pose_bounds,
     update_top_ellipses,
+    video_font,
 )
 
 style.apply()
@@ -45,6 +47,15 @@ def _checked_times(times, n):
     if len(times) != n:
         raise ScaraValueError(f"times: {len(times)} values for {n} poses")
     return times
+
+
+def _pose_label(traj, t):
+    """``"3: 12 s"`` for a pose at the time of the trajectory's point 3 (its point numbers), else ``"12 s"``."""
+    if traj is not None:
+        hit = np.flatnonzero(np.isclose(traj.times, t, rtol=0.0, atol=1e-9))
+        if hit.size:
+            return f"{int(hit[0])}: {t:g} s"
+    return f"{t:g} s"
 
 
 def report_poses(robot, traj, times=REPORT_TIMES):
@@ -85,7 +96,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     kinds : sequence of {"velocity", "force", "dynamic"}
     scales : dict, optional
         Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES`
-        (velocity 0.1 m per m/s, force 0.02 m per N, dynamic 0.5 m per m/s², all per unit-norm
+        (velocity 0.15 m per m/s, force 0.03 m per N, dynamic 0.75 m per m/s², all per unit-norm
         joint vector).
     clip : float
         Drawn half-length of an unbounded force axis, m.
@@ -102,7 +113,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     robot_alpha : float
         Opacity of the drawn robots.
     times : sequence of float, optional
-        Time of each pose, s; each pose is then labelled ``"<t> s"`` above its end-effector.
+        Time of each pose, s; each pose is then labelled ``"<t> s"`` above its end-effector, preceded by the
+        number of the trajectory's point at that time, if one is (``"3: 12 s"``).
 
     Returns
     -------
@@ -128,8 +140,8 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
     if times is not None:
         ee = robot.fkine(q)[:, :3, 3]
         for p, t in zip(ee, _checked_times(times, len(q))):
-            ax.text(p[0], p[1], p[2] + 0.13, f"{t:g} s", ha="center", va="bottom", fontsize=style.SMALL_FONT,
-                    zorder=20, bbox=_LABEL_BOX)
+            ax.text(p[0], p[1], p[2] + 0.13, _pose_label(traj, t), ha="center", va="bottom",
+                    fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
     lo, hi = pose_bounds(robot, q, floor=floor, top=arm_height + 0.05)
     equal_3d(ax, lo, hi, zoom=1.12 if own_figure else 1.0)  # a 3-D axes alone leaves wide margins
     ax.view_init(elev=elev, azim=azim)
@@ -172,7 +184,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         Opacity of the drawn robots.
     times : sequence of float, optional
         Time of each pose, s; each pose is then labelled ``"<t> s"`` beside its end-effector, on the
-        side away from the base.
+        side away from the base, preceded by the number of the trajectory's point at that time, if one is.
 
     Returns
     -------
@@ -198,8 +210,8 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
         ee = robot.fkine(q)[:, :2, 3]
         for p, t in zip(ee, _checked_times(times, len(q))):
             out = p / max(np.linalg.norm(p), 1e-9)
-            ax.annotate(f"{t:g} s", p, xytext=tuple(26 * out), textcoords="offset points", ha="center", va="center",
-                        fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
+            ax.annotate(_pose_label(traj, t), p, xytext=tuple(30 * out), textcoords="offset points", ha="center",
+                        va="center", fontsize=style.SMALL_FONT, zorder=20, bbox=_LABEL_BOX)
     ax.set_aspect("equal")
     if xlim is None or ylim is None:
         lo, hi = pose_bounds(robot, q, pad=0.25)
@@ -226,7 +238,8 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
         Joint 1 angle (rad) and joint 3 position (m) of both poses.
     kinds : sequence of str
     scales : dict, optional
-        Default here: velocity 0.2 m per m/s, force 0.1 m per N, dynamic 1 m per m/s².
+        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES` (the
+        chapter's one scale per kind).
     clip : float
         Drawn half-length of the unbounded force axis, m.
     figsize : (float, float)
@@ -237,7 +250,7 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
     """
     import matplotlib.pyplot as plt
 
-    scales = {"velocity": 0.2, "force": 0.1, "dynamic": 1.0, **(scales or {})}
+    scales = merged_scales(scales)
     fig = plt.figure(figsize=figsize)
     for col, (theta2, name) in enumerate(((0.0, "stretched, θ2 = 0"), (np.pi, "folded, θ2 = π"))):
         q = np.array([theta1, theta2, d3, 0.0])
@@ -255,8 +268,8 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
                             xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
         ax2.get_legend().remove()
         ax2.set_title(name + " (top view)", fontsize=style.FONT)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=style.FONT)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=style.SMALL_FONT, frameon=False)
     return fig
 
 
@@ -314,7 +327,7 @@ def plot_reciprocity(robot, q, task="xyz", figsize=(6.5, 3.8)):
 
 # ----------------------------------------------------------------------------- animation
 def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds=10.0, fps=15, frames=None,
-                       clip=0.15, figsize=(5, 4), dpi=80, bitrate=400):
+                       clip=0.15, figsize=(5.2, 4.4), dpi=80, bitrate=400):
     """The ellipsoids transforming while the robot follows a trajectory: an inline HTML5 video.
 
     Joint positions come from ``robot.ikine(traj.sample(t).x)`` at ``frames`` evenly spaced times
@@ -367,9 +380,10 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     q = robot.ikine(traj.sample(t).x)
     path = traj.sample(np.linspace(traj.start, traj.duration, 800)).p
     fig = plt.figure(figsize=figsize, dpi=dpi)
-    title = fig.text(0.5, 0.965, "", ha="center", fontsize=style.SMALL_FONT)
+    font = video_font(dpi)
+    title = fig.text(0.5, 0.965, "", ha="center", va="top", fontsize=font)
     scene = _video_scene_3d if view == "3d" else _video_scene_top
-    draw_frame = scene(fig, robot, q, path, kinds, scales, clip)
+    draw_frame = scene(fig, robot, q, path, kinds, scales, clip, font)
 
     def frame(k):
         title.set_text(f"t = {t[k]:5.2f} s")
@@ -379,19 +393,31 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     return to_html(anim, fps=fps, bitrate=bitrate)
 
 
-def _video_scene_3d(fig, robot, q, path, kinds, scales, clip):
+def _video_handles(kinds, scales):
+    """Legend entries of an ellipsoid video: every kind at its scale, and the trip's path."""
+    from matplotlib.lines import Line2D
+
+    return [*legend_handles(kinds, scales), Line2D([], [], color="0.5", lw=0.8, label="path of the trip")]
+
+
+def _video_scene_3d(fig, robot, q, path, kinds, scales, clip, font):
     """The 3D scene of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+    from matplotlib.ticker import MaxNLocator
+
     from .robot import draw_robot, update_robot
 
     ells = ellipsoids_at(robot, q, kinds, "xyz")
-    ax = fig.add_axes([0.0, 0.0, 1.0, 0.93], projection="3d")
+    ax = fig.add_axes([0.0, 0.05, 1.0, 0.76], projection="3d")
     ax.plot(*path.T, color="0.5", lw=0.8, alpha=0.6)
     bot = draw_robot(ax, robot, q[0], arm_height=0.8, floor=0.3, linewidth=2.5, frame_length=0.05)
     lo, hi = pose_bounds(robot, q, pad=0.15, floor=0.3, top=0.85)
-    equal_3d(ax, lo, hi)
+    equal_3d(ax, lo, hi, zoom=1.05)
+    label_axes_3d(ax, fontsize=font, ticks=font, labelpad=4.0)
     ax.view_init(elev=28, azim=-120)
     ax.locator_params(nbins=4)  # fewer ticks: drawing the axes dominates the time per frame
-    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+    ax.zaxis.set_major_locator(MaxNLocator(2))
+    fig.legend(handles=_video_handles(kinds, scales), fontsize=font, loc="upper center", ncols=2, frameon=False,
+               bbox_to_anchor=(0.5, 0.93))
     state = {"arts": draw_3d_ellipsoids(ax, ells, 0, scales, clip)}
 
     def frame(k):
@@ -403,12 +429,15 @@ def _video_scene_3d(fig, robot, q, path, kinds, scales, clip):
     return frame
 
 
-def _video_scene_top(fig, robot, q, path, kinds, scales, clip):
-    """The top view of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes."""
+def _video_scene_top(fig, robot, q, path, kinds, scales, clip, font):
+    """The top view of :func:`animate_ellipsoids`; returns ``frame(k)``, the artists it changes.
+
+    The legend sits under the axes, clear of the arm.
+    """
     from .robot import draw_robot_top, update_robot, workspace_circle
 
     ells = ellipsoids_at(robot, q, kinds, "xy")
-    ax = fig.add_axes([0.1, 0.08, 0.88, 0.84])
+    ax = fig.add_axes([0.14, 0.24, 0.84, 0.69])
     workspace_circle(ax, robot)
     ax.plot(*path[:, :2].T, color="0.5", lw=0.8, alpha=0.6)
     bot = draw_robot_top(ax, robot, q[0], linewidth=2.5, frame_length=0.05)
@@ -417,12 +446,13 @@ def _video_scene_top(fig, robot, q, path, kinds, scales, clip):
     ax.set_aspect("equal")
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
-    ax.set_xlabel("x [m]", fontsize=style.SMALL_FONT)
-    ax.set_ylabel("y [m]", fontsize=style.SMALL_FONT)
-    ax.tick_params(labelsize=style.TICK_FONT)
-    ax.locator_params(nbins=5)
+    ax.set_xlabel("x [m]", fontsize=font)
+    ax.set_ylabel("y [m]", fontsize=font)
+    ax.tick_params(labelsize=font)
+    ax.locator_params(nbins=4)
     ax.grid(alpha=0.3)
-    ax.legend(handles=legend_handles(kinds, scales), fontsize=style.SMALL_FONT, loc="upper left")
+    fig.legend(handles=_video_handles(kinds, scales), fontsize=font, loc="lower center", ncols=2, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
 
     def frame(k):
         return [*update_robot(bot, robot, q[k]), *update_top_ellipses(arts, ells, k, scales, clip)]
