@@ -19,6 +19,18 @@ in full (their artists are ordered by depth at draw time).
 The difference from a full draw is only the stacking order with the frame: the changing artists are
 drawn over the ticks and spines instead of under them (``tests/test_viz_widgets.py`` compares the two
 images).
+
+Every blit is sent to the browser as a whole image, never as a difference image. A webagg canvas
+(ipympl's) sends, by default, only the pixels that changed since the image it sent last, and the
+browser paints them over what it shows; but the browser decodes each image asynchronously and a new
+one replaces the one still decoding (ipympl 0.10 sets the same ``Image``'s ``src`` again), so under
+load, when a drag's timer blits every 40 ms, some difference images are never painted. The kernel's
+record of what the browser shows is then wrong for good: an arm, a hand's dot or a title painted by a
+lost image's predecessor stays on the canvas (a ghost) through every later blit, until a full image.
+A whole image that is dropped is replaced by the next one, which is complete. It costs little: the PNG
+of the whole figure is encoded either way (measured: 27 ms against 23 ms for a 480 x 422 px figure on
+the book's machine, with a loaded CPU). ``tests/browser/test_lab_force.py`` and
+``test_lab_potentials.py`` compare the canvas after a drag with a full draw.
 """
 
 import math
@@ -41,6 +53,12 @@ def _changing(fig):
     out.extend(t for t in fig.texts if t is not title)
     out.extend(fig.legends)
     return out
+
+
+def _send_whole(canvas):
+    """Make a webagg canvas (ipympl) send its next image whole, not as a difference (module docstring)."""
+    if hasattr(canvas, "_force_full"):
+        canvas._force_full = True
 
 
 def _frame(fig):
@@ -81,7 +99,7 @@ class Blitter:
         self._marked = []
         if self.enabled:
             self._mark()
-            self.canvas.mpl_connect("draw_event", self._on_draw)
+        self.canvas.mpl_connect("draw_event", self._on_draw)
 
     def _mark(self):
         self._marked = _changing(self.figure)
@@ -94,7 +112,14 @@ class Blitter:
                 (a.axes or self.figure).draw_artist(a)
 
     def _on_draw(self, event):
-        """After a full draw (which skipped the changing artists): keep the background, draw them on top."""
+        """After a full draw (which skipped the changing artists): keep the background, draw them on top.
+
+        Every full draw is sent whole too (module docstring): a draw sent as a difference would keep the
+        ghosts of a lost image.
+        """
+        _send_whole(self.canvas)
+        if not self.enabled:
+            return
         if _changing(self.figure) != self._marked:
             # an artist was added or removed since: the new ones are in this background, so complete this
             # image, save no background, and ask for one more draw that leaves them all out of it
@@ -122,6 +147,7 @@ class Blitter:
         if self.enabled and self._background is not None and _frame(self.figure) == self._frame:
             self.canvas.restore_region(self._background)
             self._draw_changing()
+            _send_whole(self.canvas)
             self.canvas.blit(self.figure.bbox)
             self.blits += 1
             return True

@@ -576,3 +576,118 @@ def notebook_paths(root_dir=ROOT) -> list[str]:
 def lab_url(server: LabServer, path: str) -> str:
     """The URL that opens ``path`` in the server's JupyterLab, token included."""
     return f"{server.url}/lab/tree/{quote(path)}?token={server.token}"
+
+
+# -- canvas pixels and full redraws (the drag tests' ghost check) ------------------------------------------------
+
+_JS_CANVAS_PNG = """(selector) => {
+  const fig = window.__labNotebook.node.querySelector(selector);
+  if (!fig) return null;
+  const all = [...fig.querySelectorAll('canvas')].filter(c => c.width > 0 && c.height > 0);
+  if (!all.length) return null;
+  const c = all.reduce((a, b) => (b.width * b.height > a.width * a.height ? b : a));
+  return c.toDataURL('image/png');
+}"""
+
+_JS_KERNEL_RUN = """async (code) => {
+  const kernel = window.__labNotebook.sessionContext.session.kernel;
+  const future = kernel.requestExecute({code, silent: false, store_history: false, allow_stdin: false});
+  let out = '', error = null;
+  future.onIOPub = msg => {
+    const kind = msg.header.msg_type;
+    if (kind === 'stream') out += msg.content.text;
+    else if (kind === 'error') error = `${msg.content.ename}: ${msg.content.evalue}`;
+  };
+  const reply = await future.done;
+  return {out, error, status: reply.content.status};
+}"""
+
+_PY_FULL_DRAW = """
+def _lab_full_draw(canvas):
+    import base64 as _b64, io as _io
+    import numpy as _np
+    from PIL import Image as _Image
+    canvas._force_full = True  # what the browser's 'refresh' message sets: the next image is whole
+    canvas.draw()
+    buff = canvas._last_buff
+    png = _io.BytesIO()
+    _Image.fromarray(buff.view(_np.uint8).reshape((*buff.shape, 4))).save(png, format='png')
+    print(_b64.b64encode(png.getvalue()).decode('ascii'))
+_lab_full_draw({select})
+del _lab_full_draw
+"""
+
+
+def _decode_png(data: bytes):
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGBA"))
+
+
+def canvas_pixels(browser: LabBrowser, selector: str):
+    """The RGBA pixels, ``(height, width, 4)`` uint8, of the figure canvas inside the element ``selector`` of the
+    open notebook (the largest canvas there: ipympl's image canvas, not its rubber-band layer)."""
+    import base64
+
+    url = browser.page.evaluate(_JS_CANVAS_PNG, selector)
+    if not url:
+        raise RuntimeError(f"no canvas with content under {selector!r}")
+    return _decode_png(base64.b64decode(url.split(",", 1)[1]))
+
+
+def kernel_run(browser: LabBrowser, code: str) -> str:
+    """Run ``code`` in the open notebook's kernel (not in a cell: nothing is added to the notebook) and return
+    what it printed; raises if it failed."""
+    reply = browser.page.evaluate(_JS_KERNEL_RUN, code)
+    if reply["error"] or reply["status"] != "ok":
+        raise RuntimeError(f"kernel code failed ({reply['status']}): {reply['error']}\n{code}")
+    return reply["out"]
+
+
+def kernel_full_draw(browser: LabBrowser, select: str):
+    """Draw the ipympl canvas that the Python expression ``select`` names in full (``draw()``, not a blit) and
+    send it to the browser whole (not as a difference image); returns the pixels the kernel drew,
+    ``(height, width, 4)`` uint8."""
+    import base64
+
+    out = kernel_run(browser, _PY_FULL_DRAW.format(select=select))
+    return _decode_png(base64.b64decode(out.strip()))
+
+
+def wait_canvas_quiet(browser: LabBrowser, selector: str, quiet_s: float = 1.5, timeout: float = 30.0):
+    """The canvas pixels under ``selector`` once they have not changed for ``quiet_s`` s (polled every 0.25 s)."""
+    import numpy as np
+
+    deadline = time.monotonic() + timeout
+    last, since = canvas_pixels(browser, selector), time.monotonic()
+    while time.monotonic() < deadline:
+        time.sleep(0.25)
+        now = canvas_pixels(browser, selector)
+        if now.shape != last.shape or not np.array_equal(now, last):
+            last, since = now, time.monotonic()
+        elif time.monotonic() - since >= quiet_s:
+            return now
+    raise TimeoutError(f"the canvas under {selector!r} kept changing for {timeout:g} s")
+
+
+def save_pixels(pixels, path) -> None:
+    """Write ``(height, width, 4)`` uint8 pixels to the PNG file ``path`` (to look at a failed comparison)."""
+    from PIL import Image
+
+    Image.fromarray(pixels).save(path)
+
+
+def ghost_pixels(shown, drawn, level: int = 2):
+    """Pixels where the browser's canvas ``shown`` differs from the kernel's full draw ``drawn`` by more than
+    ``level`` (of 255) in some channel: a count, and the bounding box ``(x0, y0, x1, y1)`` of them or None."""
+    import numpy as np
+
+    if shown.shape != drawn.shape:
+        raise AssertionError(f"canvas {shown.shape} and full draw {drawn.shape} differ in size")
+    bad = (np.abs(shown.astype(int) - drawn.astype(int)) > level).any(axis=2)
+    ys, xs = np.nonzero(bad)
+    box = None if not len(xs) else (int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max()))
+    return int(bad.sum()), box

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from lab import ROOT, LabBrowser
+from lab import ROOT, LabBrowser, ghost_pixels, kernel_full_draw, save_pixels, wait_canvas_quiet
 
 from scara.experiments.interaction import TipDrag
 
@@ -25,6 +25,17 @@ pytestmark = pytest.mark.browser
 LAB_ROOT = Path(os.environ.get("SCARA_LAB_ROOT", ROOT)).resolve()
 NOTEBOOK = "notebooks/08_impedance_force_control.ipynb"
 _NUMBER = r"(-?\d+\.\d+)"
+DRAG_CANVAS = ("[w for w in __import__('ipywidgets.widgets.widget', fromlist=['_instances'])._instances.values()"
+               " if hasattr(w, 'drag_figure')][0].drag_figure.live.figure.canvas")
+"""The drag figure's ipympl canvas, as a Python expression in the notebook's kernel."""
+GHOST_LEVEL = 2
+"""Largest difference of a channel (of 255) between the canvas and a full draw that is not a ghost. The browser
+shows the PNG the kernel sent, decoded losslessly and copied 1:1 (device pixel ratio 1: the canvas is the figure's
+size in pixels), so a canvas that shows what a full draw shows equals it exactly; 2 levels leave room for a
+canvas's colour rounding, far below the 30 or more levels between the figure's colours and its white."""
+GHOST_AREA = 16
+"""Most pixels that may differ: a quarter of the smallest artist a drag can leave behind, the hand's dot (7 pt
+at 96 dpi, 9.3 px across: 68 px); an arm, a band or a text line left behind is hundreds of pixels."""
 
 
 def _state(page, box):
@@ -84,3 +95,38 @@ def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
         if not passed:  # the repaint test of test_lab.py then runs the notebook afresh
             page.mouse.up()
             lab_browser.shutdown_kernel()
+
+
+def test_drag_leaves_no_ghost(lab_browser: LabBrowser, tmp_path):
+    """After a drag, its release and a slider move, the canvas shows what a full draw of the figure shows."""
+    lab_browser.run_once(NOTEBOOK, timeout=600.0)  # the run of the test above, when it passed
+    page = lab_browser.page
+    try:
+        box = page.locator(".scara-drag")
+        box.scroll_into_view_if_needed()
+        bb = box.locator(".scara-live-figure canvas").last.bounding_box()
+        page.mouse.move(bb["x"] + 0.45 * bb["width"], bb["y"] + 0.55 * bb["height"])
+        page.mouse.down()
+        for fx, fy in [(0.6, 0.45), (0.35, 0.3), (0.7, 0.6), (0.5, 0.4)]:  # the arm sweeps back and forth
+            page.mouse.move(bb["x"] + fx * bb["width"], bb["y"] + fy * bb["height"], steps=8)
+            time.sleep(0.3)
+        page.mouse.up()
+        _wait_settled(page, box)
+        lab_browser.live_widgets()  # marks the live figures (data-lab-live)
+        index = int(box.locator(".scara-live").get_attribute("data-lab-live"))
+        moved = lab_browser.move(index, 1, -0.3)  # K_D down: the gains' text line is repainted
+        assert moved["changes"] and not moved["timed_out"], moved
+        figure = ".scara-drag .scara-live-figure"
+        shown = wait_canvas_quiet(lab_browser, figure)
+        drawn = kernel_full_draw(lab_browser, DRAG_CANVAS)
+        ghosts, where = ghost_pixels(shown, drawn, GHOST_LEVEL)
+        if ghosts > GHOST_AREA:
+            save_pixels(shown, tmp_path / "canvas.png")
+            save_pixels(drawn, tmp_path / "full_draw.png")
+        assert ghosts <= GHOST_AREA, f"{ghosts} pixels differ from a full draw in {where} (x0, y0, x1, y1); {tmp_path}"
+        after = wait_canvas_quiet(lab_browser, figure)  # the full draw, sent whole, is what the canvas shows
+        assert ghost_pixels(after, drawn, GHOST_LEVEL)[0] == 0
+    except BaseException:
+        page.mouse.up()
+        lab_browser.shutdown_kernel()
+        raise

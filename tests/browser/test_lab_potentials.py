@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
-from lab import ROOT, LabBrowser
+from lab import ROOT, LabBrowser, ghost_pixels, kernel_full_draw, kernel_run, save_pixels, wait_canvas_quiet
 
 pytestmark = pytest.mark.browser
 
@@ -24,6 +24,15 @@ MESSAGE = re.compile(
     r"goal \((?P<gx>-?[\d.]+), (?P<gy>-?[\d.]+)\) m; end-effector \((?P<x>-?[\d.]+), (?P<y>-?[\d.]+)\) m; "
     r"(?P<d>[\d.]+) m apart; t = (?P<t>[\d.]+) s"
 )
+CHASE_BOX = ("[w for w in __import__('ipywidgets.widgets.widget', fromlist=['_instances'])._instances.values()"
+             " if hasattr(w, 'timer') and hasattr(w, 'state')][0]")
+"""The chase's widget (``scara.viz.chase.chase_live``), as a Python expression in the notebook's kernel."""
+GHOST_LEVEL = 2
+"""Largest difference of a channel (of 255) between the canvas and a full draw that is not a ghost (as in
+``test_lab_force.py``: the canvas shows the kernel's PNG 1:1 and losslessly, so it is exact)."""
+GHOST_AREA = 30
+"""Most pixels that may differ: a quarter of the smallest artist the chase can leave behind, its goal's star
+(16 pt at 96 dpi, 21 px across: about 120 px of ink); an arm or a title left behind is hundreds of pixels."""
 START_GOAL = (0.3, 0.6)
 """The chase's first goal (``scara.viz.chase.chase_live``)."""
 
@@ -57,7 +66,7 @@ def _drag(page, canvas_box, start, end, steps=12):
     page.mouse.up()
 
 
-def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser):
+def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser, tmp_path):
     browser = lab_browser
     browser.open_and_run(NOTEBOOK)  # a fresh run: the chase starts at its first goal
     try:
@@ -90,6 +99,22 @@ def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser):
         assert again["gx"] < settled["gx"] - 0.1 and again["gy"] < settled["gy"] - 0.1
         assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
         assert "Traceback" not in box.inner_text()
+
+        # no ghost: after the drags and a move of the damping (the title changes), the timer stopped, the canvas
+        # shows what a full draw shows
+        r = browser.move(index, 0, -0.5)
+        assert r["changes"] and not r["timed_out"], r
+        assert "D = 40" not in kernel_run(browser, f"print({CHASE_BOX}.live.artists['title'].get_text())")
+        kernel_run(browser, f"{CHASE_BOX}.timer.stop(); {CHASE_BOX}.state['running'] = False")
+        figure = f'[data-lab-live="{index}"] .scara-live-figure'
+        shown = wait_canvas_quiet(browser, figure)
+        drawn = kernel_full_draw(browser, f"{CHASE_BOX}.figure.canvas")
+        ghosts, where = ghost_pixels(shown, drawn, GHOST_LEVEL)
+        if ghosts > GHOST_AREA:
+            save_pixels(shown, tmp_path / "canvas.png")
+            save_pixels(drawn, tmp_path / "full_draw.png")
+        assert ghosts <= GHOST_AREA, f"{ghosts} pixels differ from a full draw in {where} (x0, y0, x1, y1); {tmp_path}"
+        assert ghost_pixels(wait_canvas_quiet(browser, figure), drawn, GHOST_LEVEL)[0] == 0
     finally:
         # always: the chase is left settled at its goal, where a move of its damping slider need not repaint,
         # so the repaint test of test_lab.py runs the notebook afresh
