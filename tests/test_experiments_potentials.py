@@ -1,6 +1,8 @@
 """The potential-field experiments as numbers: slaloms reach the goal, a trap is detected, energy is
 conserved without damping and dissipated with it, and bad input is refused."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -13,6 +15,7 @@ from scara.experiments.potentials import (
     Chase,
     LocalMinimumRule,
     energy_drift,
+    field_message,
     make_field,
     obstacle_clearance,
     potential_field,
@@ -256,3 +259,46 @@ def test_a_step_that_does_not_divide_the_chunk_still_runs_evenly(dt):
     r = potential_field(dt=dt, duration=2.0, stop=False)
     assert r.status == "ok" and len(r.t) == round(2.0 / dt) + 1
     np.testing.assert_allclose(np.diff(r.t), dt, rtol=1e-9)
+
+
+_MESSAGE = re.compile(r"goal (not )?reached: (\d+\.\d+) m (?:from it|away) at t = (\d+\.\d+) s "
+                      r"\(tolerance ([\d.]+) m\)")
+
+
+def _message_numbers(text):
+    m = _MESSAGE.match(text)
+    assert m, f"unexpected message {text!r}"
+    return m[1] is None, float(m[2]), float(m[3]), float(m[4])
+
+
+def test_field_message_says_the_goal_was_reached_with_distance_and_time(slaloms):
+    r = slaloms[0]
+    reached, d, t, tol = _message_numbers(field_message(r))
+    assert reached and tol == GOAL_TOLERANCE
+    # the numbers are the run's last sample's, to the message's rounding (1 mm, 10 ms)
+    assert d == pytest.approx(r.extras["goal_distance"][-1], abs=5e-4) and d < GOAL_TOLERANCE
+    assert t == pytest.approx(r.t[-1], abs=5e-3)
+
+
+def test_field_message_says_an_undamped_run_did_not_reach_the_goal():
+    r = potential_field(damping=0.0)  # no damping: the robot swings through the goal until the 20 s run out
+    assert r.status == "ok" and r.extras["outcome"] == "timeout"
+    text = field_message(r)
+    reached, d, t, tol = _message_numbers(text)
+    assert not reached and text.endswith("time ran out")
+    assert d == pytest.approx(r.extras["goal_distance"][-1], abs=5e-4) and d > GOAL_TOLERANCE
+    assert t == pytest.approx(20.0, abs=5e-3)
+    # the tolerance decides: one wider than the distance left counts the same run as at the goal
+    assert _message_numbers(field_message(r, tolerance=d + 0.01))[0]
+
+
+def test_field_message_says_why_a_trapped_run_stopped():
+    r = potential_field(**LOCAL_MINIMUM, duration=30.0)
+    text = field_message(r)
+    assert text.startswith("goal not reached") and "local minimum" in text
+
+
+@pytest.mark.parametrize("tolerance", [0.0, -0.01, True, "0.01", float("nan")])
+def test_field_message_refuses_a_bad_tolerance(slaloms, tolerance):
+    with pytest.raises(ScaraValueError, match="tolerance"):
+        field_message(slaloms[0], tolerance=tolerance)

@@ -36,4 +36,6 @@ def test_field_live_reruns_on_a_slider():
     assert "scara-live" in box._dom_classes and "goal reached" in box.message.value
     before = box.live.runs
     box.controls["goal_height"].value = 60.0
-    assert box.live.runs == before + 1 and "stopped at" in box.message.value
+    assert box.live.runs == before + 1 and "goal reached" in box.message.value
+    box.controls["damping"].value = 0.0  # the undamped robot swings past the goal until the time runs out
+    assert "goal not reached" in box.message.value and "time ran out" in box.message.value

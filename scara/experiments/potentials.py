@@ -51,7 +51,7 @@ from ..validate import flag, int_index, real_array, real_scalar
 __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
     "LocalMinimumRule", "DAMPING", "START", "CHUNK", "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift",
-    "obstacle_clearance", "START_Z", "CHASE_MODELS", "CHASE_MARGIN",
+    "obstacle_clearance", "START_Z", "CHASE_MODELS", "CHASE_MARGIN", "field_message",
 ]
 
 DAMPING = 30.0
@@ -411,6 +411,44 @@ def energy_drift(result):
     if not np.max(T) > 0:
         raise ScaraValueError("energy_drift needs a run that moves (its kinetic energy stayed 0)")
     return float(np.max(np.abs(E - E[0])) / np.max(T))
+
+
+def field_message(result, tolerance=GOAL_TOLERANCE):
+    """What a :func:`potential_field` run came to, in words: the goal reached or not, how far, when.
+
+    The goal counts as reached when the end-effector's last sample is within ``tolerance`` of it (the
+    test of a run's stop at the goal, without its speed: a run that was not stopped may pass through).
+    A run that stopped at a local minimum or a flat field, or that ran out of time, is not at the goal;
+    the message then gives the distance left and the reason the run gave (its ``status``).
+
+    Parameters
+    ----------
+    result : SimResult
+        From :func:`potential_field` (its ``t``, ``extras["goal_distance"]``, ``extras["outcome"]``, ``status``).
+    tolerance : float
+        Distance within which the goal counts as reached, m, > 0 (default
+        :data:`scara.potentials.GOAL_TOLERANCE`, the run's own).
+
+    Returns
+    -------
+    str
+        ``"goal reached: 0.004 m from it at t = 7.31 s (tolerance 0.01 m)"`` or ``"goal not reached: 0.930 m
+        away at t = 20.00 s (tolerance 0.01 m); time ran out"``.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``tolerance`` is not a positive number.
+    """
+    tolerance = real_scalar(tolerance, "tolerance", positive=True, unit="m")
+    d = float(result.extras["goal_distance"][-1])
+    t = float(result.t[-1])
+    if d < tolerance:
+        return f"goal reached: {d:.3f} m from it at t = {t:.2f} s (tolerance {tolerance:g} m)"
+    outcome = result.extras.get("outcome")
+    why = {"timeout": "time ran out", "goal": "stopped near the goal"}.get(outcome, result.status.partition(": ")[2])
+    text = f"goal not reached: {d:.3f} m away at t = {t:.2f} s (tolerance {tolerance:g} m)"
+    return text + (f"; {why}" if why else "")
 
 
 def obstacle_clearance(result):

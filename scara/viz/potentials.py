@@ -319,6 +319,6 @@ def field_live(config=0):
         obstacles = [(x, y, s * obstacle_spread, h * obstacle_height) for x, y, s, h in c["obstacles"]]
         r = ep.potential_field(goal=c["goal"], obstacles=obstacles, start=c["start"], goal_spread=goal_spread,
                                goal_height=goal_height, damping=damping, dt=2e-3)
-        return r, r.status
+        return r, ep.field_message(r)
 
     return live_figure(compute, _draw_live, _update_live, controls, figsize=style.figsize(0.45))
