@@ -108,3 +108,31 @@ def test_drag_figure_says_a_diverged_simulation_and_goes_back_to_rest(monkeypatc
     assert "diverged" in live.live.message.value
     assert live.drag.t == 0.0 and live._held is None
     assert live.drag.tip == pytest.approx(rest)
+
+
+def test_drag_figure_text_fits_beside_the_top_view_and_the_figure_takes_the_column():
+    """The gains' text sits in its own column, inside the figure and clear of the top view (inside the top view
+    it ran past the axes), and the figure is the column's width, the top view half of it or more."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from scara.viz import style
+
+    live = vd.TipDragFigure()
+    fig = live.live.figure
+    assert fig.get_figwidth() == pytest.approx(style.WIDTH)
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    text = live._gains.get_window_extent(fig.canvas.get_renderer())
+    view = live._ax.get_window_extent()
+    assert view.width >= 0.5 * fig.bbox.width
+    assert text.x0 >= view.x1 and text.x1 <= fig.bbox.x1 and text.y0 >= fig.bbox.y0 and text.y1 <= fig.bbox.y1
+    assert "K_P = 1000 N/m" in live._gains.get_text()
+
+
+def test_a_drag_over_the_text_column_does_not_move_the_hand(monkeypatch):
+    live = vd.TipDragFigure()
+    monkeypatch.setattr(vd, "time", _Clock(live.interval))
+    live._press(SimpleNamespace(inaxes=live._ax, xdata=0.8, ydata=0.4))
+    side = [a for a in live.live.figure.axes if a is not live._ax][0]
+    live._motion(SimpleNamespace(inaxes=side, xdata=0.1, ydata=0.9))  # the text column's own coordinates
+    assert live._held == (0.8, 0.4)

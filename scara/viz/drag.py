@@ -126,7 +126,7 @@ class TipDragFigure:
         controls = impedance_sliders(K_P_min=50.0)
         self.tip_text = widgets.HTML(value="")
         self.tip_text.add_class("scara-drag-tip")
-        self.live = live_figure(self._compute, self._draw, self._update, controls, figsize=(5.0, 4.4),
+        self.live = live_figure(self._compute, self._draw, self._update, controls, figsize=(style.WIDTH, 4.8),
                                 title="drag the tip: press, move, release")
         self.widget = widgets.VBox([self.live, self.tip_text])
         self.widget.add_class("scara-drag")
@@ -148,13 +148,16 @@ class TipDragFigure:
     def _draw(self, fig, drag):
         from .robot import draw_robot_top
 
-        ax = fig.subplots()
+        # the top view and, beside it, a column for the gains' text (inside the top view it ran past the axes)
+        ax, side = fig.subplots(1, 2, width_ratios=[1.7, 1])
         _top_axes(ax, self.robot)
         ax.plot(*drag.rest[:2], "+", color=style.REFERENCE_COLOR, ms=10)
         self._arm = draw_robot_top(ax, self.robot, drag.q)
         (self._band,) = ax.plot([], [], color=style.OKABE_ITO["vermillion"], lw=1.0, ls="--")
         (self._hand,) = ax.plot([], [], "o", color=style.OKABE_ITO["vermillion"], ms=7)
-        self._gains = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=style.SMALL_FONT)
+        side.set_axis_off()
+        self._gains = side.text(0.0, 1.0, "", transform=side.transAxes, va="top", ha="left",
+                                fontsize=style.SMALL_FONT, linespacing=1.6)
         self._ax = ax
         self._update(ax, drag)
         return ax
@@ -162,9 +165,10 @@ class TipDragFigure:
     def _update(self, artists, drag):
         g = drag.gains.as_array()
         held = tethered_response(M_d=g[0], K_D=g[4], K_P=g[8], spring=drag.spring)
-        self._gains.set_text(f"M_d = {g[0]:.3g} kg, K_D = {g[4]:.3g} N s/m, K_P = {g[8]:.3g} N/m\n"
-                             f"held: omega_n = {held['omega_n']:.1f} rad/s, zeta = {held['zeta']:.2f}, "
-                             f"tip goes {held['share']:.0%} of the way")
+        self._gains.set_text(f"M_d = {g[0]:.4g} kg\nK_D = {g[4]:.4g} N s/m\nK_P = {g[8]:.4g} N/m\n\n"
+                             f"held by the band\n(K_s = {drag.spring:.4g} N/m):\n"
+                             f"omega_n = {held['omega_n']:.1f} rad/s\nzeta = {held['zeta']:.2f}\n"
+                             f"the tip goes {held['share']:.0%}\nof the way to the hand")
         self._redraw()
 
     def _redraw(self):
@@ -212,7 +216,7 @@ class TipDragFigure:
         self._timer.start()
 
     def _motion(self, event):
-        if self._held is not None and event.xdata is not None:
+        if self._held is not None and event.inaxes is self._ax and event.xdata is not None:
             self._held = (event.xdata, event.ydata)
 
     def _release(self, event):

@@ -691,3 +691,9 @@ def ghost_pixels(shown, drawn, level: int = 2):
     ys, xs = np.nonzero(bad)
     box = None if not len(xs) else (int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max()))
     return int(bad.sum()), box
+
+
+def block_page(browser: LabBrowser, ms: float) -> None:
+    """Keep the page's main thread busy for ``ms`` milliseconds, as a page busy laying out or painting does: the
+    kernel's messages (a drag's images, every 40 ms) wait and are then handled one right after another."""
+    browser.page.evaluate("(ms) => { const end = performance.now() + ms; while (performance.now() < end) {} }", ms)

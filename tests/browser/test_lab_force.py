@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from lab import ROOT, LabBrowser, ghost_pixels, kernel_full_draw, save_pixels, wait_canvas_quiet
+from lab import ROOT, LabBrowser, block_page, ghost_pixels, kernel_full_draw, save_pixels, wait_canvas_quiet
 
 from scara.experiments.interaction import TipDrag
 
@@ -77,7 +77,7 @@ def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
         x0, y0 = bb["x"] + 0.45 * bb["width"], bb["y"] + 0.55 * bb["height"]
         page.mouse.move(x0, y0)
         page.mouse.down()
-        page.mouse.move(x0 + 0.15 * bb["width"], y0 - 0.1 * bb["height"], steps=12)
+        page.mouse.move(x0 + 0.1 * bb["width"], y0 - 0.1 * bb["height"], steps=12)  # within the top view
         held = _wait_settled(page, box)  # the mouse button is still down
         tip, hand, _ = held
         assert hand is not None, "pressing on the figure must grab the tip"
@@ -98,7 +98,13 @@ def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
 
 
 def test_drag_leaves_no_ghost(lab_browser: LabBrowser, tmp_path):
-    """After a drag, its release and a slider move, the canvas shows what a full draw of the figure shows."""
+    """After a drag, its release and a slider move, the canvas shows what a full draw of the figure shows.
+
+    While the tip is dragged the page is kept busy for 300 ms at a time (:func:`lab.block_page`), as JupyterLab
+    is while it lays out or paints: the images the kernel sends meanwhile arrive together, and the browser paints
+    only the last (ipympl's front end replaces an image still decoding). On an idle page that happens only now
+    and then; the ghosts it left were seen in 4 of 4 runs of a reader's JupyterLab.
+    """
     lab_browser.run_once(NOTEBOOK, timeout=600.0)  # the run of the test above, when it passed
     page = lab_browser.page
     try:
@@ -107,8 +113,10 @@ def test_drag_leaves_no_ghost(lab_browser: LabBrowser, tmp_path):
         bb = box.locator(".scara-live-figure canvas").last.bounding_box()
         page.mouse.move(bb["x"] + 0.45 * bb["width"], bb["y"] + 0.55 * bb["height"])
         page.mouse.down()
-        for fx, fy in [(0.6, 0.45), (0.35, 0.3), (0.7, 0.6), (0.5, 0.4)]:  # the arm sweeps back and forth
+        # the arm sweeps back and forth within the top view (the left 0.11-0.6 of the figure)
+        for fx, fy in [(0.55, 0.45), (0.3, 0.3), (0.58, 0.6), (0.4, 0.4)]:
             page.mouse.move(bb["x"] + fx * bb["width"], bb["y"] + fy * bb["height"], steps=8)
+            block_page(lab_browser, 300.0)
             time.sleep(0.3)
         page.mouse.up()
         _wait_settled(page, box)

@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
-from lab import ROOT, LabBrowser, ghost_pixels, kernel_full_draw, kernel_run, save_pixels, wait_canvas_quiet
+from lab import ROOT, LabBrowser, block_page, ghost_pixels, kernel_full_draw, kernel_run, save_pixels, wait_canvas_quiet
 
 pytestmark = pytest.mark.browser
 
@@ -100,10 +100,18 @@ def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser, tmp_
         assert again["t"] - t_move <= 1.5 * (time.monotonic() - wall) + 0.5  # no faster than real time
         assert "Traceback" not in box.inner_text()
 
-        # no ghost: after the drags and a move of the damping (the title changes), the timer stopped, the canvas
-        # shows what a full draw shows
+        # no ghost: after a move of the damping (the title changes) and a drag on a busy page (as in
+        # test_lab_force.py: the images sent meanwhile arrive together, the browser paints the last), the timer
+        # stopped, the canvas shows what a full draw shows
         r = browser.move(index, 0, -0.5)
         assert r["changes"] and not r["timed_out"], r
+        page.mouse.move(area["x"] + 0.4 * area["width"], area["y"] + 0.75 * area["height"])
+        page.mouse.down()
+        for fx, fy in [(0.6, 0.4), (0.3, 0.3), (0.65, 0.6)]:
+            page.mouse.move(area["x"] + fx * area["width"], area["y"] + fy * area["height"], steps=8)
+            block_page(browser, 300.0)
+            time.sleep(0.3)
+        page.mouse.up()
         assert "D = 40" not in kernel_run(browser, f"print({CHASE_BOX}.live.artists['title'].get_text())")
         kernel_run(browser, f"{CHASE_BOX}.timer.stop(); {CHASE_BOX}.state['running'] = False")
         figure = f'[data-lab-live="{index}"] .scara-live-figure'
