@@ -9,6 +9,7 @@ from types import SimpleNamespace  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
+from scara.errors import ScaraValueError  # noqa: E402
 from scara.experiments import interaction as fc  # noqa: E402
 from scara.viz import drag as vd  # noqa: E402
 from scara.viz import force as vf  # noqa: E402
@@ -136,3 +137,28 @@ def test_a_drag_over_the_text_column_does_not_move_the_hand(monkeypatch):
     side = [a for a in live.live.figure.axes if a is not live._ax][0]
     live._motion(SimpleNamespace(inaxes=side, xdata=0.1, ydata=0.9))  # the text column's own coordinates
     assert live._held == (0.8, 0.4)
+
+
+def test_force_tracking_difference_panel_shows_the_later_run_minus_the_first():
+    from scara.sim import SimResult
+
+    t = np.linspace(0.0, 1.0, 11)
+
+    def run(fz):
+        f = np.zeros((11, 3))
+        f[:, 2] = fz
+        z = np.zeros((11, 4))
+        return SimResult(t=t.copy(), q=z, qd=z, tau=z, x=z, x_d=z, q_d=z, h=np.zeros((11, 6)), extras={"f_e": f},
+                         controller="parallel", status="ok", dt=0.1)
+
+    a, b = run(40.0 + 0.0 * t), run(40.0 + 0.5 * t)
+    fig = vf.plot_force_tracking([a, b], labels=["a", "b"], difference=True)
+    ax, ad = fig.axes
+    assert ad.lines[0].get_ydata() == pytest.approx(0.5 * t)  # b - a, N, on its own axis
+    assert "[N]" in ad.get_ylabel() and ad.get_xlabel() == "t [s]"
+    with pytest.raises(ScaraValueError, match="two runs"):
+        vf.plot_force_tracking([a], difference=True)
+    short = run(40.0)
+    short.t[:] = t * 2
+    with pytest.raises(ScaraValueError, match="same times"):
+        vf.plot_force_tracking([a, short], difference=True)

@@ -7,6 +7,7 @@ test should check. The impedance's figures are in :mod:`scara.viz.impedance`, th
 """
 
 from ..constants import F_D
+from ..errors import ScaraValueError
 from . import style
 from .blitting import steady_limits
 from .gain_sliders import decimate, gain_slider
@@ -19,7 +20,8 @@ def _fz(result):
     return result.extras["f_e"][:, 2]
 
 
-def plot_force_tracking(results, labels=None, f_d=F_D[2], tlim=None, predictions=None, figsize=None):
+def plot_force_tracking(results, labels=None, f_d=F_D[2], tlim=None, predictions=None, figsize=None,
+                        difference=False):
     """Force along ``z0`` against its reference (report Figs. 16-18).
 
     Parameters
@@ -33,29 +35,62 @@ def plot_force_tracking(results, labels=None, f_d=F_D[2], tlim=None, predictions
     predictions : list of (t, f) or None, optional
         One linear prediction per result (dashed, black), or None.
     figsize : (float, float), optional
+    difference : bool
+        Add a panel below with each later run's force minus the first run's, N, on its own scale (where
+        the curves coincide at the force's scale). Needs two runs or more sampled at the same times.
 
     Returns
     -------
     matplotlib.figure.Figure
-        One axes: each run's force along ``z0`` and the reference.
+        One axes: each run's force along ``z0`` and the reference; with ``difference``, a second axes
+        below it, sharing the time axis.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``difference`` is asked for fewer than two runs or for runs with different times.
     """
     import matplotlib.pyplot as plt
 
     results = as_list(results)
     labels = result_labels(results, labels)
-    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.36), layout="constrained")
+    if difference:
+        _check_difference(results)
+        fig, (ax, ad) = plt.subplots(2, 1, sharex=True, height_ratios=[1.6, 1],
+                                     figsize=figsize or style.figsize(0.5), layout="constrained")
+    else:
+        fig, ax = plt.subplots(figsize=figsize or style.figsize(0.36), layout="constrained")
     ax.axhline(f_d, color=style.DESIRED_COLOR, lw=2.5, alpha=0.6, label=f"$f_d$ = {f_d:g} N")
     for i, (r, lab, c) in enumerate(zip(results, labels, result_colors(results))):
         ax.plot(r.t, _fz(r), color=c, label=lab)
         if predictions is not None and predictions[i] is not None:
             ax.plot(*predictions[i], "--", color=style.REFERENCE_COLOR, lw=0.9,
                     label="linear model step response" if i == 0 else None)
-    ax.set(xlabel="t [s]", ylabel=r"$f_{e,z}$ [N]")
+    ax.set(xlabel="" if difference else "t [s]", ylabel=r"$f_{e,z}$ [N]")
     if tlim is not None:
         ax.set_xlim(*tlim)
     ax.grid(True, alpha=0.3)
     legend_above(fig, ax)  # inside, it would cover a force that settles low (k_I = 0)
+    if difference:
+        base = _fz(results[0])
+        for r, c in zip(results[1:], result_colors(results)[1:]):
+            ad.plot(r.t, _fz(r) - base, color=c)
+        ad.axhline(0.0, color="0.5", lw=0.8)
+        ad.set(xlabel="t [s]", ylabel=r"$\Delta f_{e,z}$ [N]")
+        ad.set_title(f"minus the force of: {labels[0]}", fontsize=style.SMALL_FONT, loc="left")
+        ad.grid(True, alpha=0.3)
     return fig
+
+
+def _check_difference(results):
+    import numpy as np
+
+    if len(results) < 2:
+        raise ScaraValueError(f"difference needs two runs or more, got {len(results)}")
+    t0 = results[0].t
+    for r in results[1:]:
+        if r.t.shape != t0.shape or not np.allclose(r.t, t0):
+            raise ScaraValueError("difference needs runs sampled at the same times, got runs whose times differ")
 
 
 def plot_free_directions(results, labels=None, figsize=None):
