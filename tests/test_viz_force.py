@@ -162,3 +162,25 @@ def test_force_tracking_difference_panel_shows_the_later_run_minus_the_first():
     short.t[:] = t * 2
     with pytest.raises(ScaraValueError, match="same times"):
         vf.plot_force_tracking([a, short], difference=True)
+
+
+def test_drag_video_legend_is_beside_the_top_view_and_names_every_line(monkeypatch):
+    import scara.viz.animation as va
+
+    seen = {}
+
+    def capture(anim, fps=20, fig=None):
+        anim._draw_was_started = True  # not encoded: the figure is what is checked
+        fig.canvas.draw()
+        seen["fig"] = fig
+        return None
+
+    monkeypatch.setattr(va, "to_html", capture)
+    record = fc.recorded_drag()
+    vd.drag_animation(record, fc.TipDrag().rest)
+    ax = seen["fig"].axes[0]
+    legend = ax.get_legend()
+    box, view = legend.get_window_extent(), ax.get_window_extent()
+    assert box.x0 >= view.x1 and box.x1 <= seen["fig"].bbox.x1  # over no part of the arm's workspace
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels == ["rest pose", "tip", "band (spring)", "hand"]
