@@ -20,6 +20,7 @@ from scara.experiments.potentials import (
     obstacle_clearance,
     potential_field,
     potential_kinematic,
+    scripted_chase,
 )
 from scara.params import ScaraParameters
 from scara.potentials import GOAL_TOLERANCE, stationary_point
@@ -302,3 +303,35 @@ def test_field_message_says_why_a_trapped_run_stopped():
 def test_field_message_refuses_a_bad_tolerance(slaloms, tolerance):
     with pytest.raises(ScaraValueError, match="tolerance"):
         field_message(slaloms[0], tolerance=tolerance)
+
+
+def test_scripted_chase_moves_the_goal_around_its_circle_and_the_robot_lags_as_a_damped_mass_would():
+    from scara.experiments.potentials import CHASE_CIRCLE, CHASE_MASS
+    from scara.potentials import Goal
+
+    centre, R, T = np.array(CHASE_CIRCLE["centre"]), CHASE_CIRCLE["radius"], CHASE_CIRCLE["period"]
+    piece, D = 0.04, 20.0
+    r = scripted_chase(piece=piece, damping=D)
+    assert r["t"] == pytest.approx(piece * np.arange(1, 251))
+    assert np.hypot(*(r["goal"] - centre).T) == pytest.approx(R, abs=1e-12)  # on the stated circle...
+    angle = np.unwrap(np.arctan2(*(r["goal"] - centre).T[::-1]))
+    assert np.diff(angle) == pytest.approx(2 * np.pi * piece / T)  # ...counter-clockwise at a steady speed
+    assert not any(r["message"])
+    # once the start's transient is over (half a lap), the point mass m runs behind the goal by the lag where
+    # the goal's spring (k = height / spread^2 near its centre) pushes it along against the damping (D v) and
+    # round the circle (m v^2 / R); holding the goal over each piece takes back v piece / 2 on average
+    goal = Goal()
+    v, k = 2 * np.pi * R / T, goal.height / goal.spread**2
+    lag = np.hypot(D * v, CHASE_MASS * v**2 / R) / k - v * piece / 2
+    steady = r["distance"][r["t"] >= T / 2]
+    # 10 %: the estimate is linear (the well's stiffness at 3 cm is 0.1 % lower) and ignores the ripple of the
+    # held goal, v piece = 6 mm over each piece, about a quarter of the lag
+    assert steady.mean() == pytest.approx(lag, rel=0.1)
+    assert steady.max() < 1.5 * lag
+
+
+def test_scripted_chase_refuses_a_circle_outside_the_workspace():
+    with pytest.raises(ScaraValueError, match="annulus"):
+        scripted_chase(centre=(0.6, 0.6), radius=0.3)
+    with pytest.raises(ScaraValueError, match="radius"):
+        scripted_chase(radius=0.0)

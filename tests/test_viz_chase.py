@@ -37,3 +37,12 @@ def test_chase_live_goal_follows_the_mouse_and_the_robot_the_goal():
         assert "m apart; t = 6.00 s" in box.message.value
     finally:
         box.timer.stop()
+
+
+def test_chase_animation_is_a_small_inline_video():
+    from scara.experiments.potentials import scripted_chase
+
+    record = scripted_chase(laps=0.1)  # 1 s, 25 frames
+    html = vc.chase_animation(record, fps=25).data
+    assert html.startswith("<video") and "data:video/mp4;base64," in html
+    assert len(html) < 200_000

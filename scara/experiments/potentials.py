@@ -52,6 +52,7 @@ __all__ = [
     "Chase", "CHASE_MASS", "CHASE_SWITCH", "warm_up", "potential_field", "potential_kinematic", "make_field",
     "LocalMinimumRule", "DAMPING", "START", "CHUNK", "SPEED_TOLERANCE", "SLALOMS", "LOCAL_MINIMUM", "energy_drift",
     "obstacle_clearance", "START_Z", "CHASE_MODELS", "CHASE_MARGIN", "field_message",
+    "scripted_chase", "CHASE_CIRCLE",
 ]
 
 DAMPING = 30.0
@@ -695,3 +696,71 @@ def warm_up():
     potential_field(duration=0.01, stop=False)
     potential_kinematic(duration=0.01)
     potential_kinematic(duration=0.01, order=2, method="inverse")
+
+
+CHASE_CIRCLE = {"centre": (0.35, 0.35), "radius": 0.25, "period": 10.0}
+"""The book's scripted chase: the goal once around this circle (m, m, s), counter-clockwise from its right end."""
+
+
+def scripted_chase(centre=CHASE_CIRCLE["centre"], radius=CHASE_CIRCLE["radius"], period=CHASE_CIRCLE["period"],
+                   laps=1.0, piece=0.04, damping=20.0, model="kinematic", dls=True, robot=None):
+    """A :class:`Chase` whose goal a script moves around a circle (the live chase's stand-in on the static page).
+
+    The goal starts at the circle's right end, ``centre + (radius, 0)``, where the robot starts at rest, and
+    goes counter-clockwise at a steady ``2 pi radius / period``; as in the live chase it is held still over
+    each ``piece`` s, at the point of the circle reached at the end of that piece.
+
+    Parameters
+    ----------
+    centre : (float, float)
+        Centre of the circle, m, base frame.
+    radius : float
+        Radius of the circle, m, > 0; the whole circle must lie in the workspace's annulus.
+    period : float
+        Time of one lap, s, > 0.
+    laps : float
+        Laps to run, > 0.
+    piece : float
+        Time the goal is held still, s, > 0 (the live chase's timer period).
+    damping : float
+        ``D``, N s/m, >= 0.
+    model : {"kinematic", "dynamic"}
+        As in :class:`Chase`.
+    dls : bool
+        As in :class:`Chase`.
+    robot : Scara or ScaraParameters, optional
+
+    Returns
+    -------
+    dict
+        ``t`` (n,) s, the end of each piece; ``goal`` (n, 2) m; ``x`` (n, 4) the end-effector then, m and
+        rad; ``q`` (n, 4); ``distance`` (n,) m between the two; ``message`` (n,) strings, :attr:`Chase.message`.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If a number is out of its range, or the circle leaves the workspace.
+    """
+    centre = real_array(centre, "centre", shape=(2,))
+    radius = real_scalar(radius, "radius", positive=True, unit="m")
+    period = real_scalar(period, "period", positive=True, unit="s")
+    laps = real_scalar(laps, "laps", positive=True)
+    piece = real_scalar(piece, "piece", positive=True, unit="s")
+    c = float(np.hypot(*centre))
+    chase = Chase(centre + (radius, 0.0), model=model, damping=damping, dls=dls, start=centre + (radius, 0.0),
+                  robot=robot)
+    r_min, r_max = chase.robot.reach
+    if c + radius > r_max - CHASE_MARGIN or c - radius < r_min + CHASE_MARGIN:
+        raise ScaraValueError(f"the circle (centre {centre.tolist()} m, radius {radius:g} m) must lie within the "
+                              f"workspace's annulus {r_min:g}..{r_max:g} m")
+    n = max(1, int(round(laps * period / piece)))
+    t = piece * np.arange(1, n + 1)
+    angle = 2.0 * np.pi * t / period
+    goal = centre + radius * np.column_stack([np.cos(angle), np.sin(angle)])
+    x, q, message = np.empty((n, 4)), np.empty((n, 4)), []
+    for k in range(n):
+        x[k] = chase.step(goal[k], piece)[-1]
+        q[k] = chase.q
+        message.append(chase.message)
+    return {"t": t, "goal": goal, "x": x, "q": q, "distance": np.hypot(*(x[:, :2] - goal).T),
+            "message": np.array(message)}

@@ -2,6 +2,8 @@
 
 * :func:`chase_live`: press and drag the goal on the figure while a timer advances a
   :class:`~scara.experiments.potentials.Chase` (the report's phone-driven goal; needs a kernel and ipympl).
+* :func:`chase_animation`: a scripted chase (:func:`scara.experiments.potentials.scripted_chase`) as a video,
+  the live chase's stand-in on the static page.
 
 The field's figures are in :mod:`scara.viz.potentials`, whose colours and obstacle circles this module shares.
 """
@@ -14,7 +16,7 @@ from .potentials import _LIM, GOAL_COLOR, _circle
 
 style.apply()
 
-__all__ = ["chase_live"]
+__all__ = ["chase_live", "chase_animation"]
 
 
 def _draw_chase(fig, chase):
@@ -172,3 +174,57 @@ def _connect_mouse(box, state, timer):
     canvas.mpl_connect("button_press_event", lambda e: move(e, press=True))
     canvas.mpl_connect("motion_notify_event", move)
     canvas.mpl_connect("button_release_event", lambda e: state.update(down=False))
+
+
+def chase_animation(record, fps=20, figsize=None):
+    """A recorded chase as a video: the goal moved by a script, the robot after it (top view).
+
+    Parameters
+    ----------
+    record : dict
+        From :func:`scara.experiments.potentials.scripted_chase` (``t``, ``goal``, ``x``, ``q``,
+        ``distance``).
+    fps : int
+        Frames per second; one frame per recorded piece when the pieces are ``1 / fps`` s long.
+    figsize : (float, float), optional
+        Inches.
+
+    Returns
+    -------
+    IPython.display.HTML
+        A ``<video>`` tag with the video inline.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    from ..robot import Scara
+    from .animation import to_html
+    from .impedance import VIDEO_CONTROLS
+    from .robot import draw_robot_top, update_robot, workspace_circle
+
+    robot = Scara()
+    t, goal, x = record["t"], record["goal"], record["x"]
+    frames = np.unique(np.searchsorted(t, np.arange(t[0], t[-1] + 0.5 / fps, 1.0 / fps)).clip(0, len(t) - 1))
+    fig, ax = plt.subplots(figsize=figsize or style.figsize(0.6, 6.0), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
+    workspace_circle(ax, robot, color="0.3")
+    ax.plot(goal[:, 0], goal[:, 1], color=GOAL_COLOR, lw=0.8, ls=":", label="the goal's path")
+    (trail,) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.2, label="end-effector")
+    (star,) = ax.plot([], [], marker="*", ms=14, color=GOAL_COLOR, mec="k", ls="none", zorder=8, label="goal")
+    arm = draw_robot_top(ax, robot, record["q"][0], linewidth=3.0, frame_length=0.0)
+    ax.set_aspect("equal")
+    ax.set(xlim=(-0.3, 1.05), ylim=(-0.3, 1.05), xlabel="x [m]", ylabel="y [m]")
+    ax.legend(fontsize=style.SMALL_FONT, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    text = fig.text(0.99, VIDEO_CONTROLS + 0.02, "", ha="right", va="bottom", fontsize=style.SMALL_FONT)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
+
+    def frame(k):
+        update_robot(arm, robot, record["q"][k])
+        trail.set_data(x[: k + 1, 0], x[: k + 1, 1])
+        star.set_data([goal[k, 0]], [goal[k, 1]])
+        text.set_text(f"t = {t[k]:.1f} s\n{record['distance'][k] * 100:.1f} cm behind the goal")
+        return []
+
+    anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
+    return to_html(anim, fps=fps, bitrate=400, fig=fig)  # 10 s: about 0.5 MB on the page
