@@ -39,3 +39,29 @@ def test_field_live_reruns_on_a_slider():
     assert box.live.runs == before + 1 and "goal reached" in box.message.value
     box.controls["damping"].value = 0.0  # the undamped robot swings past the goal until the time runs out
     assert "goal not reached" in box.message.value and "time ran out" in box.message.value
+
+
+def test_animation_has_a_legend_a_colour_bar_and_a_scale_bar(run, monkeypatch):
+    import scara.viz.animation as va
+
+    seen = {}
+
+    def capture(anim, fps=20, bitrate=600, fig=None):
+        anim._draw_was_started = True  # not encoded: the figure is what is checked
+        seen["fig"] = anim._fig
+        anim._fig.canvas.draw()
+
+    monkeypatch.setattr(va, "to_html", capture)
+    vp.animate_run(run)
+    fig = seen["fig"]
+    r = fig.canvas.get_renderer()
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["end-effector", "goal", "obstacle"]
+    bar = [a for a in fig.axes if a.get_ylabel() == "U [J]"]
+    assert len(bar) == 1  # the colour of the field means U, in J
+    view = fig.axes[0]
+    assert any(t.get_text() == "0.5 m" for t in view.texts)
+    for artist in [fig.legends[0], bar[0].yaxis.label]:
+        box = artist.get_window_extent(r)
+        assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1 and not box.overlaps(view.get_window_extent(r))
+    # every text of the key at 10 pt: 11 px at the video's 80 dpi
+    assert all(t.get_fontsize() >= 10.0 for t in fig.legends[0].get_texts())

@@ -163,8 +163,11 @@ def plot_energy(result, figsize=None):
     return fig
 
 
-def animate_run(result, seconds=6.0, fps=12, figsize=(4.0, 4.0), dpi=80, bitrate=300):
+def animate_run(result, seconds=6.0, fps=12, figsize=(5.8, 4.0), dpi=80, bitrate=300):
     """The robot moving in its field with its trail: an inline HTML5 video (played faster than real time).
+
+    Beside the top view: a legend of its lines and markers, the colour bar of the potential ``U`` (J) and,
+    in the view (which has no axes), a scale bar of 0.5 m.
 
     Parameters
     ----------
@@ -192,12 +195,14 @@ def animate_run(result, seconds=6.0, fps=12, figsize=(4.0, 4.0), dpi=80, bitrate
     frames = max(2, int(round(seconds * fps)))
     k = np.linspace(0, len(result.t) - 1, frames).round().astype(int)
     fig = plt.figure(figsize=figsize, dpi=dpi)
-    ax = fig.add_axes([0.02, 0.02, 0.96, 0.9])
-    plot_field(ax, _field_of(result), robot, levels=0)
-    ax.set_axis_off()  # texts dominate the time per frame; the workspace circle (1 m) gives the scale
-    (trail,) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.4, zorder=7)
+    side = 4.0 / figsize[0]  # the top view keeps a 4 in square; the column on its right holds legend and bar
+    ax = fig.add_axes([0.02 * side, 0.02, 0.96 * side, 0.9])
+    field = plot_field(ax, _field_of(result), robot, levels=0)
+    ax.set_axis_off()  # texts dominate the time per frame; the scale bar gives the scale
+    (trail,) = ax.plot([], [], color=style.OKABE_ITO["sky_blue"], lw=1.4, zorder=7, label="end-effector")
     bot = draw_robot_top(ax, robot, result.q[0], linewidth=3.0, frame_length=0.0)
     title = ax.set_title("", fontsize=style.SMALL_FONT)
+    _video_key(fig, ax, field, side)
 
     def frame(i):
         j = k[i]
@@ -207,6 +212,26 @@ def animate_run(result, seconds=6.0, fps=12, figsize=(4.0, 4.0), dpi=80, bitrate
 
     anim = FuncAnimation(fig, frame, frames=frames, interval=1000 / fps, blit=False)
     return to_html(anim, fps=fps, bitrate=bitrate)
+
+
+def _video_key(fig, ax, field, side, font=10.0):
+    """Legend, colour bar of ``U`` and a 0.5 m scale bar for :func:`animate_run` (text of ``font`` pt: 11 px at
+    the video's 80 dpi)."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=style.OKABE_ITO["sky_blue"], lw=1.4, label="end-effector"),
+               Line2D([], [], ls="none", marker="*", ms=12, color=GOAL_COLOR, mec="k", label="goal"),
+               Line2D([], [], ls="none", marker="o", ms=12, mfc="none", mec=OBSTACLE_COLOR, mew=1.5,
+                      label="obstacle")]
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(side, 0.93), fontsize=font, frameon=False,
+               handlelength=1.5)
+    cax = fig.add_axes([side + 0.02, 0.08, 0.035, 0.45])
+    bar = fig.colorbar(field["image"], cax=cax)
+    bar.set_label("U [J]", fontsize=font)
+    cax.tick_params(labelsize=font)
+    x0, y0 = -_LIM + 0.1, -_LIM + 0.1
+    ax.plot([x0, x0 + 0.5], [y0, y0], color="k", lw=2.5, solid_capstyle="butt", zorder=9)
+    ax.text(x0 + 0.25, y0 + 0.04, "0.5 m", ha="center", va="bottom", fontsize=font, zorder=9)
 
 
 def goal_slider(goals=None, config=0, dpi=None):
