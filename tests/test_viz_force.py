@@ -184,3 +184,22 @@ def test_drag_video_legend_is_beside_the_top_view_and_names_every_line(monkeypat
     assert box.x0 >= view.x1 and box.x1 <= seen["fig"].bbox.x1  # over no part of the arm's workspace
     labels = [t.get_text() for t in legend.get_texts()]
     assert labels == ["rest pose", "tip", "band (spring)", "hand"]
+
+
+def test_impedance_video_robot_panel_is_the_larger_and_every_line_is_named(monkeypatch):
+    import scara.viz.animation as va
+
+    seen = {}
+
+    def capture(anim, fps=20, fig=None):
+        anim._draw_was_started = True  # not encoded: the figure is what is checked
+        seen["fig"] = fig
+
+    monkeypatch.setattr(va, "to_html", capture)
+    vi.impedance_animation(fc.impedance_control(duration=1.0), fc.make_plane(), every=0.5)
+    robot, force = seen["fig"].axes[:2]
+    # the 3-D panel keeps its box's aspect: height-bound, it is as wide as the force's and over half as tall
+    assert robot.name == "3d" and robot.get_position().width > force.get_position().width
+    assert robot.get_position().height > 0.55
+    assert [t.get_text() for t in robot.get_legend().get_texts()] == ["path $x_d$"]
+    assert [t.get_text() for t in force.get_legend().get_texts()] == ["the whole run", "up to now"]

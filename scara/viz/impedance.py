@@ -114,12 +114,13 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     frames = np.arange(0, len(result.t), step)
     tau = torque_levels(result)
     f = np.linalg.norm(result.extras["f_e"], axis=1)
-    fig = plt.figure(figsize=figsize or style.figsize(0.45), layout="constrained")
+    fig = plt.figure(figsize=figsize or style.figsize(0.6), layout="constrained")
     fig.get_layout_engine().set(rect=(0, VIDEO_CONTROLS, 1, 1 - VIDEO_CONTROLS))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
-    af = fig.add_subplot(1, 2, 2)
+    grid = fig.add_gridspec(1, 2, width_ratios=[1.7, 1])  # the robot's panel the larger: it is the video
+    ax = fig.add_subplot(grid[0], projection="3d")
+    af = fig.add_subplot(grid[1])
     thin = slice(None, None, max(1, len(result.t) // 600))
-    ax.plot(*result.x_d[thin, :3].T, color=style.DESIRED_COLOR, lw=1.5)
+    ax.plot(*result.x_d[thin, :3].T, color=style.DESIRED_COLOR, lw=1.5, label="path $x_d$")
     _plane_patch(ax, plane, 0.1, 0.9, -0.6, 0.7)
     arm = draw_robot(ax, robot, result.q[0], floor=0.3)
     arm["joints"].set_visible(False)  # the torque-coloured markers below take their place
@@ -131,9 +132,11 @@ def impedance_animation(result, plane, every=0.4, fps=8, figsize=None):
     ax.set(xlim=(0, 0.9), ylim=(-0.6, 0.7), zlim=(0.3, 0.9), xlabel="x [m]", ylabel="y [m]", zlabel="z [m]",
            xticks=(0, 0.4, 0.8), yticks=(-0.5, 0, 0.5), zticks=(0.4, 0.6, 0.8))  # few labels: faster frames
     ax.view_init(elev=18, azim=-60)
-    af.plot(result.t[thin], f[thin], color=style.DESIRED_COLOR, lw=1.0)
-    (line,) = af.plot([], [], color=style.CONTROLLER_COLORS["impedance"])
-    af.set(xlabel="t [s]", ylabel=r"$\|f_e\|$ [N]", xlim=(0, result.t[-1]), ylim=(0, 1.1 * max(f.max(), 1.0)))
+    ax.legend(loc="upper left", fontsize=style.SMALL_FONT, frameon=False)
+    af.plot(result.t[thin], f[thin], color="0.7", lw=1.0, label="the whole run")
+    (line,) = af.plot([], [], color=style.CONTROLLER_COLORS["impedance"], label="up to now")
+    af.set(xlabel="t [s]", ylabel=r"$\|f_e\|$ [N]", xlim=(0, result.t[-1]), ylim=(0, 1.25 * max(f.max(), 1.0)))
+    af.legend(loc="upper right", fontsize=style.SMALL_FONT, frameon=False)
     fig.canvas.draw()
     fig.set_layout_engine("none")  # laid out once; the frames keep it
 

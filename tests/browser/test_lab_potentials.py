@@ -103,6 +103,9 @@ def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser, tmp_
         # no ghost: after a move of the damping (the title changes) and a drag on a busy page (as in
         # test_lab_force.py: the images sent meanwhile arrive together, the browser paints the last), the timer
         # stopped, the canvas shows what a full draw shows
+        stop = f"{CHASE_BOX}.timer.stop(); {CHASE_BOX}.state['running'] = False"
+        kernel_run(browser, stop)  # the robot still sways about the goal: the move would never settle
+        wait_canvas_quiet(browser, f'[data-lab-live="{index}"] .scara-live-figure')
         r = browser.move(index, 0, -0.5)
         assert r["changes"] and not r["timed_out"], r
         page.mouse.move(area["x"] + 0.4 * area["width"], area["y"] + 0.75 * area["height"])
@@ -113,7 +116,7 @@ def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser, tmp_
             time.sleep(0.3)
         page.mouse.up()
         assert "D = 40" not in kernel_run(browser, f"print({CHASE_BOX}.live.artists['title'].get_text())")
-        kernel_run(browser, f"{CHASE_BOX}.timer.stop(); {CHASE_BOX}.state['running'] = False")
+        kernel_run(browser, stop)
         figure = f'[data-lab-live="{index}"] .scara-live-figure'
         shown = wait_canvas_quiet(browser, figure)
         drawn = kernel_full_draw(browser, f"{CHASE_BOX}.figure.canvas")
