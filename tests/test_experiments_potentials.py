@@ -1,6 +1,8 @@
 """The potential-field experiments as numbers: slaloms reach the goal, a trap is detected, energy is
 conserved without damping and dissipated with it, and bad input is refused."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -13,10 +15,12 @@ from scara.experiments.potentials import (
     Chase,
     LocalMinimumRule,
     energy_drift,
+    field_message,
     make_field,
     obstacle_clearance,
     potential_field,
     potential_kinematic,
+    scripted_chase,
 )
 from scara.params import ScaraParameters
 from scara.potentials import GOAL_TOLERANCE, stationary_point
@@ -256,3 +260,78 @@ def test_a_step_that_does_not_divide_the_chunk_still_runs_evenly(dt):
     r = potential_field(dt=dt, duration=2.0, stop=False)
     assert r.status == "ok" and len(r.t) == round(2.0 / dt) + 1
     np.testing.assert_allclose(np.diff(r.t), dt, rtol=1e-9)
+
+
+_MESSAGE = re.compile(r"goal (not )?reached: (\d+\.\d+) m (?:from it|away) at t = (\d+\.\d+) s "
+                      r"\(tolerance ([\d.]+) m\)")
+
+
+def _message_numbers(text):
+    m = _MESSAGE.match(text)
+    assert m, f"unexpected message {text!r}"
+    return m[1] is None, float(m[2]), float(m[3]), float(m[4])
+
+
+def test_field_message_says_the_goal_was_reached_with_distance_and_time(slaloms):
+    r = slaloms[0]
+    reached, d, t, tol = _message_numbers(field_message(r))
+    assert reached and tol == GOAL_TOLERANCE
+    # the numbers are the run's last sample's, to the message's rounding (1 mm, 10 ms)
+    assert d == pytest.approx(r.extras["goal_distance"][-1], abs=5e-4) and d < GOAL_TOLERANCE
+    assert t == pytest.approx(r.t[-1], abs=5e-3)
+
+
+def test_field_message_says_an_undamped_run_did_not_reach_the_goal():
+    r = potential_field(damping=0.0)  # no damping: the robot swings through the goal until the 20 s run out
+    assert r.status == "ok" and r.extras["outcome"] == "timeout"
+    text = field_message(r)
+    reached, d, t, tol = _message_numbers(text)
+    assert not reached and text.endswith("time ran out")
+    assert d == pytest.approx(r.extras["goal_distance"][-1], abs=5e-4) and d > GOAL_TOLERANCE
+    assert t == pytest.approx(20.0, abs=5e-3)
+    # the tolerance decides: one wider than the distance left counts the same run as at the goal
+    assert _message_numbers(field_message(r, tolerance=d + 0.01))[0]
+
+
+def test_field_message_says_why_a_trapped_run_stopped():
+    r = potential_field(**LOCAL_MINIMUM, duration=30.0)
+    text = field_message(r)
+    assert text.startswith("goal not reached") and "local minimum" in text
+
+
+@pytest.mark.parametrize("tolerance", [0.0, -0.01, True, "0.01", float("nan")])
+def test_field_message_refuses_a_bad_tolerance(slaloms, tolerance):
+    with pytest.raises(ScaraValueError, match="tolerance"):
+        field_message(slaloms[0], tolerance=tolerance)
+
+
+def test_scripted_chase_moves_the_goal_around_its_circle_and_the_robot_lags_as_a_damped_mass_would():
+    from scara.experiments.potentials import CHASE_CIRCLE, CHASE_MASS
+    from scara.potentials import Goal
+
+    centre, R, T = np.array(CHASE_CIRCLE["centre"]), CHASE_CIRCLE["radius"], CHASE_CIRCLE["period"]
+    piece, D = 0.04, 20.0
+    r = scripted_chase(piece=piece, damping=D)
+    assert r["t"] == pytest.approx(piece * np.arange(1, 251))
+    assert np.hypot(*(r["goal"] - centre).T) == pytest.approx(R, abs=1e-12)  # on the stated circle...
+    angle = np.unwrap(np.arctan2(*(r["goal"] - centre).T[::-1]))
+    assert np.diff(angle) == pytest.approx(2 * np.pi * piece / T)  # ...counter-clockwise at a steady speed
+    assert not any(r["message"])
+    # once the start's transient is over (half a lap), the point mass m runs behind the goal by the lag where
+    # the goal's spring (k = height / spread^2 near its centre) pushes it along against the damping (D v) and
+    # round the circle (m v^2 / R); holding the goal over each piece takes back v piece / 2 on average
+    goal = Goal()
+    v, k = 2 * np.pi * R / T, goal.height / goal.spread**2
+    lag = np.hypot(D * v, CHASE_MASS * v**2 / R) / k - v * piece / 2
+    steady = r["distance"][r["t"] >= T / 2]
+    # 10 %: the estimate is linear (the well's stiffness at 3 cm is 0.1 % lower) and ignores the ripple of the
+    # held goal, v piece = 6 mm over each piece, about a quarter of the lag
+    assert steady.mean() == pytest.approx(lag, rel=0.1)
+    assert steady.max() < 1.5 * lag
+
+
+def test_scripted_chase_refuses_a_circle_outside_the_workspace():
+    with pytest.raises(ScaraValueError, match="annulus"):
+        scripted_chase(centre=(0.6, 0.6), radius=0.3)
+    with pytest.raises(ScaraValueError, match="radius"):
+        scripted_chase(radius=0.0)
