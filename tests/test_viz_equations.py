@@ -15,7 +15,7 @@ def _lines(tex):
 
 
 def test_visible_length_counts_drawn_characters():
-    assert visible_length(r"\vartheta_{1}") == 2
+    assert visible_length(r"\theta_{1}") == 2
     assert visible_length(r"\cos{\left(x \right)}") == 6  # "cos(x)"
     assert visible_length("m_{l_2}") == 3
 

@@ -30,7 +30,7 @@ def base():
 
 
 def test_latex_uses_book_notation():
-    assert tables.latex(qd[0]) == r"\dot{\vartheta}_{1}"
+    assert tables.latex(qd[0]) == r"\dot{\theta}_{1}"
     assert tables.latex(q[2]) == "d_{3}"
     assert tables.latex(m_m[2] * a1**2) == "a_{1}^{2} m_{m_3}"
 
@@ -64,7 +64,7 @@ def test_errata_table_inertia(model):
     md = _rows(tables.errata_table(rows))
     assert [r[0] for r in md] == ["$b_{11}$", "$b_{12}$", "$b_{21}$", "$b_{22}$"]
     assert md[0][3] == "$" + tables.latex(rows[0]["difference"]) + "$"
-    assert r"\cos{\left(\vartheta_{2} \right)}" in md[0][3] and "m_{m_3}" in md[0][3]
+    assert r"\cos{\left(\theta_{2} \right)}" in md[0][3] and "m_{m_3}" in md[0][3]
 
 
 def test_errata_table_gravity_and_coriolis(model):

@@ -3,7 +3,7 @@
 A sympy sum printed on one line can be thousands of pixels wide (the SCARA's kinetic energy is about
 6000 px). The functions here break a sum into its terms and pack the terms greedily into the lines of
 an ``aligned`` environment, so that no line is wider than ``width`` *visible characters* (a rough
-measure: a LaTeX command such as ``\\vartheta`` counts as one character, braces, ``^`` and ``_`` as
+measure: a LaTeX command such as ``\\theta`` counts as one character, braces, ``^`` and ``_`` as
 none). A term that is a product with a long sum inside (``\\dot d_3^2 (a + b + ...)``) is opened up,
 its inner sum broken over lines between ``\\Big(`` and ``\\Big)``. A matrix too wide for the column is
 shown with its long entries named (``c_{11}``, ...) and each named entry written out below.
@@ -38,7 +38,7 @@ def visible_length(tex):
     Returns
     -------
     int
-        Number of drawn characters: each command (``\\vartheta``, ``\\cos``...) counts as one, except
+        Number of drawn characters: each command (``\\theta``, ``\\cos``...) counts as one, except
         spacing and sizing commands (none) and operator names (their letters); braces, ``^``, ``_``
         and spaces count as none. Sub- and superscripts count fully, which overestimates slightly.
     """

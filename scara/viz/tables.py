@@ -53,7 +53,7 @@ PI_REASONS = {
     "m_l4": "same as $m_{l_3}$: only the total mass of the vertical stage shows",
     "m_l1*l1": "link 1 moves in a horizontal plane about a fixed axis: its first moment multiplies no "
     "velocity, acceleration or gravity term",
-    "m_l2*l2": "the only term coupling joints 1 and 2 through $\\cos\\vartheta_2$ besides the stage mass, "
+    "m_l2*l2": "the only term coupling joints 1 and 2 through $\\cos\\theta_2$ besides the stage mass, "
     "which is fixed by joint 3",
     "m_l3*l3": "the quill's centre of mass lies on the vertical joint axis: its depth only adds a "
     "constant to the potential energy",
@@ -69,7 +69,7 @@ PI_REASONS = {
     "m_m2": "motor 2 sits on the elbow axis: like $m_{l_2}$, it only adds $m_{m_2} a_1^2$ to $b_{11}$",
     "m_m3": "same as $m_{l_3}$: only the total mass of the vertical stage shows",
     "m_m4": "same as $m_{l_3}$: only the total mass of the vertical stage shows",
-    "I_m1": "rotor 1 turns at $k_{r_1}\\dot\\vartheta_1$ about the fixed axis: it adds "
+    "I_m1": "rotor 1 turns at $k_{r_1}\\dot\\theta_1$ about the fixed axis: it adds "
     "$I_{m_1} k_{r_1}^2$ to the constant part of $b_{11}$ only",
     "I_m2": "rotor 2 enters $b_{11}$, $b_{12}$, $b_{22}$ with weights $1$, $k_{r_2}$, $k_{r_2}^2$, unlike "
     "any link inertia",
@@ -90,7 +90,7 @@ def _latex_names():
     from ..symbolic import symbols as s
 
     names = {}
-    joint = [r"\vartheta_{1}", r"\vartheta_{2}", "d_{3}", r"\vartheta_{4}"]
+    joint = [r"\theta_{1}", r"\theta_{2}", "d_{3}", r"\theta_{4}"]
     for i, base in enumerate(joint):
         letter, sub = base.rsplit("_", 1)
         names[s.q[i]] = base
@@ -115,7 +115,7 @@ def latex(expr):
     ----------
     expr : sympy expression or matrix
         Anything :func:`sympy.latex` accepts; symbols of :mod:`scara.symbolic.symbols` are renamed
-        (``thetad1`` becomes ``\\dot{\\vartheta}_{1}``, ``m_l2`` becomes ``m_{l_2}``, ...).
+        (``thetad1`` becomes ``\\dot{\\theta}_{1}``, ``m_l2`` becomes ``m_{l_2}``, ...).
 
     Returns
     -------
@@ -126,7 +126,7 @@ def latex(expr):
     --------
     >>> from scara.symbolic.symbols import qd, m_l
     >>> latex(m_l[1] * qd[0])
-    'm_{l_2} \\\\dot{\\\\vartheta}_{1}'
+    'm_{l_2} \\\\dot{\\\\theta}_{1}'
     """
     import sympy as sp
 
