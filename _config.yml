@@ -141,3 +141,10 @@ sphinx:
     # would otherwise be followed by a second, undocumented list of the same names)
     autodoc_typehints_description_target: documented
     autosummary_generate: false
+    # Cross-references of the API pages (book/api/*.md) that may stay unlinked: Python's
+    # own classes named by autodoc's "Bases:" line (intersphinx is off, so nothing
+    # outside this site can be linked). Every other reference must resolve;
+    # tests/browser/test_site.py::test_api_cross_references_resolve checks the built
+    # pages against this list (each entry: role, regular expression of the target).
+    nitpick_ignore_regex:
+      - [py:class, ValueError]

@@ -15,11 +15,13 @@
 #   notebooks/07_adaptive_control          adaptive control
 #   notebooks/08_impedance_force_control   impedance and force control
 #   notebooks/09_potentials                artificial potentials
-# then the conclusion and the back matter: book/references, book/api.
+# then the conclusion, the back matter (book/errata, book/references) and the API
+# reference: book/api (its index) and one page per subpackage in book/api/.
 #
 # The chapters are numbered across parts (html.use_multitoc_numbering in
 # _config.yml): the parts with `numbered: true` count on from one another; the
-# intro (the root), "Getting started" and "Reference" are not numbered.
+# intro (the root), "Getting started", "Reference" and "API reference" are not
+# numbered.
 format: jb-book
 root: book/intro
 parts:
@@ -57,4 +59,14 @@ parts:
     chapters:
       - file: book/errata
       - file: book/references
+  - caption: API reference
+    chapters:
       - file: book/api
+        sections:
+          - file: book/api/core
+          - file: book/api/symbolic
+          - file: book/api/sim
+          - file: book/api/control
+          - file: book/api/planning
+          - file: book/api/experiments
+          - file: book/api/viz

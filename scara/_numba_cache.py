@@ -12,7 +12,7 @@ to ``njit``. The choice, made once per process:
    cache files of the package's ``__pycache__`` folders that are missing there or newer than
    its copies, so a warm cache still loads instead of recompiling. Numba then also caches other
    code of the same process there.
-4. Nothing writable: caching is switched off, with one :class:`RuntimeWarning`; the kernels
+4. Nothing writable: caching is switched off, with one ``RuntimeWarning``; the kernels
    compile in every new process (seconds).
 
 The outcome is in :data:`MODE` (``"user"``, ``"package"``, ``"per-user"``, ``"off"``) and
@@ -23,7 +23,8 @@ imported: the control laws have explicit signatures and compile when their modul
 minute does not pass without a word, this module listens to numba's ``"numba:compile"`` event, which
 numba broadcasts only when it really compiles (not when it loads a function from the cache): at the
 first compilation of a function of the package it prints :data:`NOTICE` once, and
-:func:`end_compile_notice` (called at the end of :func:`scara.experiments.warm_up`) prints the time it
+:func:`end_compile_notice` (called at the end of
+:func:`scara.experiments.warm_up() <scara.experiments.warmup.warm_up>`) prints the time it
 took and stops listening. With a warm cache nothing is printed. In a Jupyter kernel the lines go to
 stdout (a plain line under the cell; the book's pages drop it with the first cell's tag
 ``remove-stdout``); elsewhere to stderr, so that they never mix with what a program prints.
@@ -135,6 +136,8 @@ def _configure():
 
 
 MODE, CACHE_DIR = _configure()
+"""The choice made at import: ``MODE`` is ``"user"``, ``"package"``, ``"per-user"`` or ``"off"`` (in the
+order above), ``CACHE_DIR`` the folder numba caches in (``None`` when the cache is off)."""
 ENABLED = MODE != "off"
 
 

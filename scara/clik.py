@@ -45,6 +45,8 @@ __all__ = [
 ]
 
 METHODS = ("inverse", "transpose", "pseudoinverse", "dls", "second_order")
+"""The methods :func:`run_clik` accepts: Jacobian inverse, transpose, pseudo-inverse, damped least squares,
+second order."""
 TASK_SIZE = {"xyz": 3, "xyzphi": 4}
 BOOK_GAINS = {
     "inverse": {"K": 100.0},
@@ -522,7 +524,7 @@ def run_clik(robot, t, x_ref, xd_ref, xdd_ref=None, method="inverse", q0=None, q
     q_pref : (4,) array
         Preferred joint positions for ``k_c``.
     check : bool
-        Check the discrete stability bound first and raise :class:`ScaraValueError` if it fails.
+        Check the discrete stability bound first and raise :class:`~scara.errors.ScaraValueError` if it fails.
 
     Returns
     -------
@@ -642,7 +644,7 @@ def damping_ratio(K_P, K_D):
     """``zeta = K_D / (2 sqrt(K_P))`` of the second-order error dynamics ``ed' + K_D ed + K_P e = 0``.
 
     ``K_P`` (1/s^2) and ``K_D`` (1/s) are positive numbers or arrays; zero or negative gains are
-    refused (:class:`ScaraValueError`).
+    refused (:class:`~scara.errors.ScaraValueError`).
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """Errors raised by the :mod:`scara` package.
 
-Every error that is caused by bad input derives from :class:`ScaraValueError`, itself a
-:class:`ValueError`, and its message names the offending field and value.
+Every error that is caused by bad input derives from :class:`~scara.errors.ScaraValueError`, itself a
+``ValueError``, and its message names the offending field and value.
 """
 
 __all__ = ["ScaraValueError", "UnreachableError", "SingularJacobianError", "SimulationDiverged"]

@@ -25,7 +25,7 @@ argument   shape      meaning
 ``ref``    (24,)      reference at this sample, laid out by the ``REF_*`` offsets below
 ``h``      (6,)       measured wrench on the end-effector, base frame ``[f, mu]``, N and N m
 ``gains``  (G,)       the controller's flat gains (layout defined by its module)
-``model``  (27,)      the parameters the controller believes (:meth:`ScaraParameters.as_array`)
+``model``  (27,)      the parameters the controller believes (:meth:`~scara.ScaraParameters.as_array`)
 ``state``  (S,)       the controller's internal state, updated in place (may be empty)
 ``work``   (W,)       scratch space; a law allocates nothing
 ``tau``    (4,)       output: joint torques and force, N m and N

@@ -7,7 +7,7 @@ discrete, released from an initial state (the inverse-kinematics chapter). pytho
 it, but importing any part of it runs its package ``__init__``, which imports its plotting modules and
 with them ``matplotlib.pyplot`` (python-control 0.10.2: ``ctrlplot``, ``timeplot``, ``freqplot``...
 import pyplot at module level). The layers below :mod:`scara.viz` never load matplotlib, so the models
-are scipy's: :class:`scipy.signal.TransferFunction` (coefficients in decreasing powers of ``s``;
+are scipy's: ``scipy.signal.TransferFunction`` (coefficients in decreasing powers of ``s``;
 ``.num``, ``.den``, ``.poles``, ``.zeros``) and :class:`StateModel` (python-control's names:
 ``.A``, ``.C``, ``.dt``, ``.poles()``, ``.isdtime()``), and the few operations on them are here. The
 same systems in python-control are ``control.tf(sys.num, sys.den)`` and ``control.ss(sys.A, sys.B,
@@ -37,7 +37,7 @@ __all__ = [
 
 
 def transfer_function(num, den):
-    """``num(s) / den(s)`` as a :class:`scipy.signal.TransferFunction`.
+    """``num(s) / den(s)`` as a ``scipy.signal.TransferFunction``.
 
     Parameters
     ----------

@@ -43,7 +43,8 @@ def inertia_extremes(P):
     Parameters
     ----------
     P : sequence of float
-        The parameter vector of the generated code (:meth:`ScaraParameters.as_array`).
+        The parameter vector of the generated code
+        (:meth:`ScaraParameters.as_array() <scara.ScaraParameters.as_array>`).
 
     Returns
     -------
@@ -109,7 +110,7 @@ class ScaraParameters:
 
     Notes
     -----
-    Bounds (SI): ``1e-3 <= a1, a2 <= 100`` m (:data:`LENGTH_MIN`, :data:`LENGTH_MAX`);
+    Bounds (SI): ``1e-3 <= a1, a2 <= 100`` m (:data:`~scara.params.LENGTH_MIN`, :data:`~scara.params.LENGTH_MAX`);
     ``|l1|, ..., |l4| <= 100`` m; ``0 <= g0 <= 1000`` m/s^2; masses in ``[0, 1e6]`` kg and inertias
     in ``[0, 1e6]`` kg m^2; gear ratios non-zero with ``|k_r| <= 1e6``.
 
@@ -133,7 +134,7 @@ class ScaraParameters:
     the upper-left block and ``sigma = b13^2 / b33 + b14^2 / b44``, is positive definite at
     ``c = 1`` and ``c = -1`` (``det S(c)`` is concave in ``c``, with ``-gamma^2`` as the coefficient
     of ``c^2``). The constructor refuses a set whose ``B`` at the two extremes has a smallest
-    eigenvalue below ``1e-12`` (:data:`CONDITION_MAX`) times the largest: e.g. all masses and
+    eigenvalue below ``1e-12`` (:data:`~scara.params.CONDITION_MAX`) times the largest: e.g. all masses and
     inertias zero, or a lone point mass on link 2 (singular at ``theta2 = 0`` and ``pi`` only).
 
     Examples
@@ -200,7 +201,7 @@ class ScaraParameters:
         Parameters
         ----------
         **changes
-            Field names of :class:`ScaraParameters` and their new values (validated as by the constructor).
+            Field names of :class:`~scara.ScaraParameters` and their new values (validated as by the constructor).
 
         Returns
         -------

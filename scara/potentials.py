@@ -6,7 +6,8 @@ potentials live in that plane. A field is a sum of Gaussians
 ``U(p) = sum_i a_i exp(-|p - c_i|^2 / (2 s_i^2))``,   ``grad U(p) = -sum_i a_i exp(...) (p - c_i) / s_i^2``
 
 with centre ``c_i`` (m), spread ``s_i`` (m) and signed height ``a_i`` (J): the goal is a well
-(``a = -height``, :class:`Goal`), each obstacle a hill (``a = +height``, :class:`Obstacle`). The
+(``a = -height``, :class:`~scara.potentials.Goal`), each obstacle a hill (``a = +height``,
+:class:`~scara.potentials.Obstacle`). The
 force on the end-effector is ``f = -grad U(p)`` (N), horizontal: the field exerts no vertical force
 and no moment, so it leaves the height ``z`` and the yaw ``phi`` alone (in the dynamic model they
 keep their initial values unless something else moves them; the kinematic planner below commands
@@ -113,7 +114,7 @@ class Goal(_Gaussian):
         Centre, m.
     spread : float
         Standard deviation ``s``, m (> 0). Near the goal the field is a spring of stiffness
-        ``height / spread^2`` N/m; its pull is largest (:attr:`peak_force`) at ``spread`` from it.
+        ``height / spread^2`` N/m; its pull is largest (``peak_force``) at ``spread`` from it.
     height : float
         Depth of the well, J (> 0).
     """
@@ -366,12 +367,12 @@ def field_gradient(x, y, F):
 
 
 def check_reachable(point, reach, name="goal"):
-    """Raise :class:`UnreachableError` if a point ``(x, y)`` lies outside the annulus ``reach = (r_min, r_max)``.
+    """Raise :exc:`.UnreachableError` if a point ``(x, y)`` lies outside the annulus ``reach = (r_min, r_max)``.
 
     Parameters
     ----------
     point : (2,) array_like
-        ``(x, y)``, base frame, m; must be finite (else :class:`ScaraValueError`).
+        ``(x, y)``, base frame, m; must be finite (else :class:`~scara.errors.ScaraValueError`).
     reach : (2,) sequence of float
         ``(r_min, r_max)``, m, the horizontal reach of the arm (:attr:`scara.Scara.reach`,
         ``(|a1 - a2|, a1 + a2)``); the bounds are inclusive, within 1e-12 m.

@@ -5,7 +5,7 @@ Each check returns the value in a canonical form (a Python ``float``, an ``int``
 message names the argument and shows the value. The rules are the same everywhere:
 
 * numbers are real and finite: Python ``int``/``float``, numpy integer and floating scalars and
-  arrays, or any :class:`numbers.Real`; strings (also strings of digits such as ``'1234'``),
+  arrays, or any ``numbers.Real``; strings (also strings of digits such as ``'1234'``),
   bytes, complex numbers, ``None``, dicts, sets and other objects are refused, never coerced;
 * ``bool`` is not a number (``True`` is not ``1.0``) unless a check says ``allow_bool=True``;
 * a scalar is a scalar: a one-element array where a scalar is expected is refused;
@@ -105,12 +105,12 @@ def _check_bounds(a, name, value, positive, nonnegative, low, high, unit):
 
 
 def real_scalar(value, name, *, positive=False, nonnegative=False, low=None, high=None, allow_bool=False, unit=""):
-    """``value`` as a finite Python ``float``, else :class:`ScaraValueError` naming ``name``.
+    """``value`` as a finite Python ``float``, else :class:`~scara.errors.ScaraValueError` naming ``name``.
 
     Parameters
     ----------
     value : object
-        A real number (``int``, ``float``, numpy real scalar or 0-d array, :class:`numbers.Real`).
+        A real number (``int``, ``float``, numpy real scalar or 0-d array, ``numbers.Real``).
     name : str
         The argument's name, used in the message.
     positive, nonnegative : bool
@@ -177,7 +177,7 @@ def _spec_text(spec):
 
 def real_array(value, name, shape=None, *, positive=False, nonnegative=False, low=None, high=None, allow_bool=False,
                unit="", min_size=None, allow_inf=False):
-    """``value`` as a finite float ``ndarray`` of the given shape, else :class:`ScaraValueError`.
+    """``value`` as a finite float ``ndarray`` of the given shape, else :class:`~scara.errors.ScaraValueError`.
 
     Parameters
     ----------
@@ -266,7 +266,7 @@ def _holds_bool(value):
 
 
 def choice(value, name, options):
-    """``value`` if it is one of ``options`` (a closed set of names), else :class:`ScaraValueError`.
+    """``value`` if it is one of ``options`` (a closed set of names), else :class:`~scara.errors.ScaraValueError`.
 
     Only hashable values of the options' types are compared, so ``1`` never matches ``True`` and
     an array never reaches ``==``.
@@ -332,7 +332,7 @@ def int_index(value, name, low=None, high=None):
 
 
 def flag(value, name):
-    """``value`` if it is a ``bool`` (or numpy bool), else :class:`ScaraValueError`.
+    """``value`` if it is a ``bool`` (or numpy bool), else :class:`~scara.errors.ScaraValueError`.
 
     Parameters
     ----------
@@ -421,7 +421,7 @@ def stack_shapes(names_and_arrays, core=1):
     -------
     tuple
         The broadcast leading shape. Leading shapes match when numpy broadcasting accepts them
-        (equal, or a single state against a stack); otherwise :class:`ScaraValueError` lists them.
+        (equal, or a single state against a stack); otherwise :class:`~scara.errors.ScaraValueError` lists them.
 
     Raises
     ------

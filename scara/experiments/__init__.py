@@ -1,6 +1,6 @@
 """The book's experiments, one module per part of the course, one function per experiment.
 
-Every gain is a keyword whose default comes from one table (:data:`BOOK_GAINS` for the kinematic
+Every gain is a keyword whose default comes from one table (:data:`~scara.clik.BOOK_GAINS` for the kinematic
 algorithms); the functions return results and never draw.
 
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
@@ -8,7 +8,8 @@ algorithms); the functions return results and never draw.
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
 * :mod:`scara.experiments.interaction`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
-* :mod:`scara.experiments.warmup`: :func:`warm_up`, which compiles every kernel the notebooks use.
+* :mod:`scara.experiments.warmup`: :func:`~scara.experiments.warmup.warm_up`, which compiles every kernel the notebooks
+  use.
 
 >>> from scara import experiments
 >>> r = experiments.clik(method="inverse", duration=2.0)

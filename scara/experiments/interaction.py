@@ -138,7 +138,7 @@ def joint_rates(q, xd, robot=None):
 
 
 def hold_reference(x_d, dt=DT, duration=5.0, robot=None):
-    """A constant reference: ``(t, ref)`` for :func:`simulate`.
+    """A constant reference: ``(t, ref)`` for :func:`~scara.sim.simulate`.
 
     Parameters
     ----------
@@ -170,7 +170,7 @@ def hold_reference(x_d, dt=DT, duration=5.0, robot=None):
 
 
 def projected_reference(plane, dt=DT, duration=PATH_DURATION, robot=None):
-    """The report's path projected onto the plane's surface: ``(t, ref)`` for :func:`simulate`.
+    """The report's path projected onto the plane's surface: ``(t, ref)`` for :func:`~scara.sim.simulate`.
 
     Points move along the normal onto the surface, ``p - ((p - p0) . n) n``; velocity and acceleration
     lose their normal components. Along the plane the path is unchanged; along the normal the position
@@ -217,7 +217,7 @@ def contact_force(result):
 
 
 def _check_reference(reference):
-    """``(t, ref)`` as float arrays of shapes (N,) and (N, 24), else :class:`ScaraValueError`."""
+    """``(t, ref)`` as float arrays of shapes (N,) and (N, 24), else :class:`~scara.errors.ScaraValueError`."""
     if isinstance(reference, (str, bytes)) or not isinstance(reference, (tuple, list)) or len(reference) != 2:
         raise ScaraValueError(
             f"reference must be a pair (t (N,), ref (N, {REF_SIZE})) as joint_reference returns, got {show(reference)}"
@@ -521,20 +521,20 @@ class TipDrag:
         return p
 
     def step(self, target=None, duration=None):
-        """Simulate one chunk with the hand at ``target``; returns its :class:`SimResult` (times from :attr:`t`).
+        """Simulate one chunk with the hand at ``target``; returns its :class:`~scara.sim.SimResult` (times from ``t``).
 
         Parameters
         ----------
         target : 2 or 3 floats, optional
             The hand's point (m, :meth:`clip`); None releases the tip.
         duration : float, optional
-            Length of this chunk, s (default :attr:`chunk`), rounded to a whole number of samples ``dt``
+            Length of this chunk, s (default ``chunk``), rounded to a whole number of samples ``dt``
             (at least one): a live figure passes the wall-clock time since its last tick.
 
         Returns
         -------
         scara.sim.SimResult
-            The chunk's run, times continuing from :attr:`t`.
+            The chunk's run, times continuing from ``t``.
 
         Raises
         ------

@@ -82,7 +82,7 @@ def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=DT, dura
     ----------
     method : {"inverse", "transpose", "pseudoinverse", "dls", "second_order"}
     K : float or (4,) array
-        First-order gain, 1/s (default :data:`BOOK_GAINS`).
+        First-order gain, 1/s (default :data:`~scara.clik.BOOK_GAINS`).
     K_P, K_D : float or (4,) array
         Second-order gains, 1/s^2 and 1/s.
     damping : float
@@ -156,7 +156,7 @@ def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=DT, duration=PATH_D
     theta4_pref : float
         Preferred wrist angle, rad.
     K : float, optional
-        Task gain, 1/s (default the pseudoinverse's in :data:`BOOK_GAINS`).
+        Task gain, 1/s (default the pseudoinverse's in :data:`~scara.clik.BOOK_GAINS`).
     dt, duration : float
         Step and how much of the 30 s path to run, s (as for :func:`clik`).
     initial_error : (4,) array_like
@@ -201,7 +201,7 @@ def clik_verdict(method, K=None, K_P=None, K_D=None, dt=DT, duration=PATH_DURATI
         One of :data:`scara.clik.METHODS`.
     K, K_P, K_D : float, optional
         Gains (1/s; 1/s^2 and 1/s for ``"second_order"``), the same for every coordinate (default
-        :data:`BOOK_GAINS`).
+        :data:`~scara.clik.BOOK_GAINS`).
     dt, duration : float
         Step and length of the run, s.
     robot : Scara or ScaraParameters, optional
@@ -289,9 +289,9 @@ def line_past_axis(offset, method="inverse", K=None, damping=None, duration=2.0,
     method : str
         One of :data:`scara.clik.METHODS` (``"inverse"`` or ``"dls"`` in the book).
     K : float, optional
-        Gain, 1/s (default the method's in :data:`BOOK_GAINS`).
+        Gain, 1/s (default the method's in :data:`~scara.clik.BOOK_GAINS`).
     damping : float, optional
-        Damped least squares' ``lambda``, m (default :data:`BOOK_GAINS`'s).
+        Damped least squares' ``lambda``, m (default :data:`~scara.clik.BOOK_GAINS`'s).
     duration, dt : float
         Length of the line and step, s.
     height : float

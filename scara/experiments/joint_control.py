@@ -383,7 +383,8 @@ def adaptation_gain_bisection(K_pi=None, parameters="base", payload=PAYLOAD, dur
                               K_D=None, Lambda=None, robot=None):
     """Largest stable adaptation found by simulation: bisect the factor ``c`` (``K_pi -> K_pi / c``).
 
-    A run counts as stable when it finishes without :class:`SimulationDiverged`. The bracket starts from the
+    A run counts as stable when it finishes without :class:`~scara.errors.SimulationDiverged`. The bracket starts from
+    the
     frozen-regressor bound :func:`scara.control.adaptive.adaptation_gain_limit` (``c_lin``), widened by
     factors of 10 until it holds a stable and an unstable factor.
 

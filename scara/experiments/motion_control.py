@@ -125,7 +125,7 @@ def set_point(controller="pd_gravity", q_start=None, q_goal=None, gains=None, pa
     payload : float
         Mass the plant carries at the end-effector and the controller does not know, kg, >= 0.
     friction : bool
-        Add :data:`scara.experiments.FRICTION` to the plant.
+        Add :data:`scara.experiments.FRICTION <scara.experiments.joint_control.FRICTION>` to the plant.
     duration : float
         Simulated time, s, a whole number of samples ``dt``.
     dt : float
@@ -179,7 +179,7 @@ def path_tracking(controller="pd_gravity", gains=None, payload=0.0, friction=Fal
     payload : float
         Mass the plant carries at the end-effector and the controller does not know, kg, >= 0.
     friction : bool
-        Add :data:`scara.experiments.FRICTION` to the plant.
+        Add :data:`scara.experiments.FRICTION <scara.experiments.joint_control.FRICTION>` to the plant.
     duration : float
         Simulated time from the path's start, s, within its 30 s.
     dt : float

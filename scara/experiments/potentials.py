@@ -10,7 +10,7 @@ is ``T + U + m g z``.
 
 The run goes in chunks of :data:`CHUNK` s and stops (``stop=True``) at the first sample where
 
-* the goal is reached: distance below ``tolerance`` (default :data:`GOAL_TOLERANCE`) and speed
+* the goal is reached: distance below ``tolerance`` (default :data:`~scara.potentials.GOAL_TOLERANCE`) and speed
   below :data:`SPEED_TOLERANCE`; or
 * the field holds the robot away from the goal (:class:`LocalMinimumRule`): for ``hold`` s on end,
   the gradient's norm stays below ``gradient`` times the goal's peak pull, the speed below ``speed``
@@ -133,11 +133,11 @@ def make_field(goal, obstacles=(), goal_spread=None, goal_height=None):
     Parameters
     ----------
     goal : (x, y) or Goal
-        The goal, m (a :class:`Goal` keeps its own spread and height).
+        The goal, m (a :class:`~scara.potentials.Goal` keeps its own spread and height).
     obstacles : sequence
-        Each an :class:`Obstacle` or ``(x, y[, spread[, height]])`` (m, m, J).
+        Each an :class:`~scara.potentials.Obstacle` or ``(x, y[, spread[, height]])`` (m, m, J).
     goal_spread, goal_height : float, optional
-        The goal's spread (m) and depth (J); defaults :class:`Goal`'s.
+        The goal's spread (m) and depth (J); defaults :class:`~scara.potentials.Goal`'s.
 
     Returns
     -------
@@ -203,11 +203,11 @@ def potential_field(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles"], 
     goal : (x, y) or Goal
         The goal, m, inside the workspace.
     obstacles : sequence
-        :class:`Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, J); default the first slalom.
+        :class:`~scara.potentials.Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, J); default the first slalom.
     damping : float
         ``D``, N s/m (>= 0); 0 makes the robot a nonlinear mass-spring system.
     goal_spread, goal_height : float, optional
-        The goal's spread (m) and depth (J), default :class:`Goal`'s.
+        The goal's spread (m) and depth (J), default :class:`~scara.potentials.Goal`'s.
     start : (x, y)
         Start of the end-effector, m (at height :data:`START_Z`, yaw 0), ignored when ``q0`` is given.
     elbow : {1, -1}
@@ -445,13 +445,14 @@ def potential_kinematic(goal=SLALOMS[0]["goal"], obstacles=SLALOMS[0]["obstacles
     goal : (x, y) or Goal
         The goal, m, inside the workspace. Default the first slalom's, ``SLALOMS[0]["goal"]``.
     obstacles : sequence
-        :class:`Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, m, J). Default the first slalom's.
+        :class:`~scara.potentials.Obstacle` or ``(x, y[, spread[, height]])`` each (m, m, m, J). Default the first
+        slalom's.
     method : {"inverse", "dls"}
         Plain inverse of the analytic Jacobian, or damped least squares. Default ``"dls"``.
     order : {1, 2}
         Gradient flow ``qd = J^# [-k grad U, 0, 0]`` (1) or a point mass in the field (2). Default 1.
     goal_spread, goal_height : float, optional
-        The goal's spread (m) and depth (J), default :class:`Goal`'s.
+        The goal's spread (m) and depth (J), default :class:`~scara.potentials.Goal`'s.
     start : (x, y)
         Start of the end-effector, m (at height :data:`START_Z`, yaw 0), ignored when ``q0`` is given.
         Default :data:`START`.
@@ -536,7 +537,7 @@ class Chase:
     switch : float
         Manipulability threshold of the DLS switch, m^2.
     goal_spread, goal_height : float, optional
-        The goal's Gaussian, default :class:`Goal`'s.
+        The goal's Gaussian, default :class:`~scara.potentials.Goal`'s.
     start, elbow, q0 : as in :func:`potential_field`.
     dt : float
         Step, s.

@@ -1,6 +1,6 @@
 """Segment geometries parameterised by arc length: straight lines, circular arcs, spline pieces.
 
-Every curve has a length ``L`` (m) and :meth:`evaluate` returning, for arc lengths ``sigma`` in
+Every curve has a length ``L`` (m) and ``evaluate()`` returning, for arc lengths ``sigma`` in
 ``[0, L]``, the point, the unit tangent ``dp/dsigma`` and the curvature vector ``d2p/dsigma2``.
 """
 

@@ -46,10 +46,11 @@ class PathPoint:
     Parameters
     ----------
     time : float
-        When the point is reached (path) or passed (via), s; ``|time| <= 1e5`` (:data:`TIME_MAX`),
-        at least 1 ms (:data:`DURATION_MIN`) after the previous point.
+        When the point is reached (path) or passed (via), s; ``|time| <= 1e5``
+        (:data:`~scara.planning.planner.TIME_MAX`),
+        at least 1 ms (:data:`~scara.planning.planner.DURATION_MIN`) after the previous point.
     position : (3,) tuple of float
-        ``[x, y, z]`` in the base frame, m, each within 100 m of the base (:data:`COORD_MAX`).
+        ``[x, y, z]`` in the base frame, m, each within 100 m of the base (:data:`~scara.planning.planner.COORD_MAX`).
     kind : {"path", "via"}
     advance : float
         For a via point, how early the next segment starts, in percent of its nominal duration,
@@ -76,7 +77,7 @@ class PathSegment:
     ----------
     curvature : float
         ``-1`` spline, ``0`` straight line, ``1/rho > 0`` circle of radius ``rho`` (m), with
-        ``1/rho >= 1e-3`` 1/m (:data:`CURVATURE_MIN`; smaller curvatures are refused: use 0).
+        ``1/rho >= 1e-3`` 1/m (:data:`~scara.planning.planner.CURVATURE_MIN`; smaller curvatures are refused: use 0).
     plane : (3,) tuple of float or None
         For a circle: the plane vector (the plane through the chord whose normal is closest to it;
         the arc turns counter-clockwise about that normal). ``None``: the plane through the ends and

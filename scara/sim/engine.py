@@ -19,7 +19,7 @@ One sample ``k`` (time ``t_k = k dt``):
    ``B(q) qdd = tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h(t, q, qd)``
    (:class:`~scara.sim.Plant`), by ``substeps`` classical RK4 steps.
 
-:data:`SUBSTEPS` = 1: at 1 kHz one RK4 step per sample already agrees with 32 to about 1e-13 rad along
+:data:`.SUBSTEPS` = 1: at 1 kHz one RK4 step per sample already agrees with 32 to about 1e-13 rad along
 the report's path with computed torque, eight orders below the zero-order hold's tracking error
 (2e-5 rad); the benchmark prints this convergence study.
 """
@@ -289,14 +289,14 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     dt : float
         Controller sample period, s (> 0); the torque is held over it.
     substeps : int
-        RK4 steps of the plant per sample (>= 1), default :data:`SUBSTEPS`.
+        RK4 steps of the plant per sample (>= 1), default :data:`.SUBSTEPS`.
     duration : float
         Simulated time, s (> 0, within the reference); ``N = round(duration / dt) + 1`` samples.
     q0, qd0 : (4,) arrays, optional
         Initial joint positions (rad, m) and velocities (rad/s, m/s); default the reference's
         ``q_d(0)`` and ``qd_d(0)``.
     speed_limit : float or (4,) array
-        Joint speeds beyond which the run counts as diverged (rad/s, m/s); default :data:`SPEED_LIMIT`.
+        Joint speeds beyond which the run counts as diverged (rad/s, m/s); default :data:`.SPEED_LIMIT`.
 
     Returns
     -------
@@ -336,7 +336,7 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
 
 
 def _check_timing(dt, duration, substeps, speed_limit):
-    """``dt``, ``duration`` (s), ``substeps`` and the speed limit (4,) of :func:`simulate`, checked."""
+    """``dt``, ``duration`` (s), ``substeps`` and the speed limit (4,) of :func:`~scara.sim.simulate`, checked."""
     try:
         dt = float(dt)
         duration = float(duration)
@@ -358,7 +358,7 @@ def _check_timing(dt, duration, substeps, speed_limit):
 
 
 def _finish(controller, t, ref, out, status, k, dt):
-    """The :class:`SimResult` of a run, or the :mod:`scara.loop` failure (with the ``k`` samples before) raised."""
+    """The :class:`.SimResult` of a run, or the :mod:`scara.loop` failure (with the ``k`` samples before) raised."""
     m = len(t) if status == STATUS_OK else k
     time = float(t[min(k, len(t) - 1)])
     result = SimResult(
@@ -376,7 +376,7 @@ def warm_up(controllers):
     """Compile, or load from numba's cache, the engine and the laws of ``controllers`` with a tiny run each.
 
     The engine knows no controller: the list of what the book runs is kept by
-    :func:`scara.experiments.warm_up`, which calls this.
+    :func:`scara.experiments.warm_up() <scara.experiments.warmup.warm_up>`, which calls this.
 
     Parameters
     ----------

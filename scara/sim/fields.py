@@ -1,7 +1,8 @@
 """Potential fields as an environment of the plant: the force ``-grad U(p) - D pd`` on the end-effector.
 
 The field itself (goal, obstacles, their compiled gradient) lives in :mod:`scara.potentials`; this
-module is the thin adapter to the engine's environment interface (:data:`scara.sim.ENV_SIG`). Its
+module is the thin adapter to the engine's environment interface
+(:data:`scara.sim.ENV_SIG <scara.loop_interface.ENV_SIG>`). Its
 parameters are ``[D, *field.as_array()]``: the damping ``D`` (N s/m) on the horizontal velocity,
 then the flat field. The wrench is ``h = [f_x, f_y, 0, 0, 0, 0]`` with
 
@@ -65,7 +66,7 @@ def environment_params(fld, damping=0.0):
 
 
 def field_plant(fld, damping=0.0, **plant_args):
-    """A :class:`Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``.
+    """A :class:`.Plant` pushed by the field ``fld`` with damping ``D`` (N s/m); other keywords go to ``Plant``.
 
     Parameters
     ----------
@@ -74,7 +75,7 @@ def field_plant(fld, damping=0.0, **plant_args):
     damping : float
         ``D``, N s/m (>= 0), on the end-effector's horizontal velocity. Default 0.
     **plant_args
-        Keywords of :class:`Plant` (``params``, ``payload`` in kg, ``viscous``, ``coulomb``,
+        Keywords of :class:`~scara.sim.Plant` (``params``, ``payload`` in kg, ``viscous``, ``coulomb``,
         ``coulomb_speed``, ``torque_limit``), with ``Plant``'s defaults; not ``environment`` or
         ``environment_params``, which this function sets.
 

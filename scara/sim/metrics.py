@@ -24,7 +24,7 @@ __all__ = [
 ]
 
 CHATTER_CUTOFF = 50.0
-"""Default cut-off frequency of :func:`chattering_power_fraction`, Hz."""
+"""Default cut-off frequency of :func:`~scara.sim.chattering_power_fraction`, Hz."""
 
 
 def _after(result, settle):
@@ -220,7 +220,7 @@ def tracking_summary(result, settle=0.0):
     position_rms : float
         RMS of ``|p_d - p|`` over the samples kept, m.
     total_variation : float
-        :func:`torque_total_variation` summed over the four joints, N m/s (joint 3 in N/s).
+        :func:`~scara.sim.torque_total_variation` summed over the four joints, N m/s (joint 3 in N/s).
 
     Raises
     ------

@@ -10,7 +10,7 @@ with ``B, C, g`` from :attr:`Plant.params` with the payload added, ``sat`` the t
 
 Friction per joint ``i``: ``tau_f,i = b_i qd_i + f_c,i tanh(qd_i / v_eps)``. The Coulomb term is the
 smooth ``tanh`` with smoothing speed ``v_eps`` (:attr:`Plant.coulomb_speed`, default
-:data:`COULOMB_SPEED` = 0.05 rad/s or m/s): below it the friction force grows linearly with slope
+:data:`~scara.sim.plant.COULOMB_SPEED` = 0.05 rad/s or m/s): below it the friction force grows linearly with slope
 ``f_c / v_eps``, which makes the equations stiff. RK4 stays stable when the step ``h`` times the
 largest rate ``(b_i + f_c,i / v_eps) / B_ii`` stays below about 2.8 (its stability limit on the
 negative real axis); :func:`scara.sim.simulate` checks this before running.
@@ -59,7 +59,8 @@ class Plant:
     params : ScaraParameters
         True geometry, masses, inertias and gear ratios (default: the book's robot).
     payload : float
-        Mass hung at the end-effector, kg (:meth:`ScaraParameters.with_payload`); the report's
+        Mass hung at the end-effector, kg
+        (:meth:`ScaraParameters.with_payload() <scara.ScaraParameters.with_payload>`); the report's
         experiments use 4 kg. Default 0.
     viscous : float or (4,) array
         Viscous friction coefficients ``b_i`` per joint, N m s/rad (N s/m for joint 3). Default 0.
@@ -67,7 +68,7 @@ class Plant:
         Coulomb friction levels ``f_c,i`` per joint, N m (N). Default 0.
     coulomb_speed : float
         Smoothing speed ``v_eps`` of ``f_c tanh(qd / v_eps)``, rad/s (m/s), > 0. Default
-        :data:`COULOMB_SPEED`.
+        :data:`~scara.sim.plant.COULOMB_SPEED`.
     torque_limit : float or (4,) array or None
         Saturation of the commanded torques, ``|tau_i| <= limit_i``, N m (N); ``inf`` leaves a joint
         unlimited. Default ``None``: no limits.
@@ -120,7 +121,7 @@ class Plant:
 
     @property
     def true_params(self):
-        """The parameters that move: :attr:`params` with the payload, :class:`ScaraParameters`."""
+        """The parameters that move: ``params`` with the payload, :class:`~scara.ScaraParameters`."""
         return self.params.with_payload(self.payload) if self.payload else self.params
 
     @property

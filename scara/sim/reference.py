@@ -127,7 +127,7 @@ def joint_reference(dt=DT, duration=PATH_DURATION, trajectory=None, elbow=1, rob
     Raises
     ------
     scara.errors.ScaraValueError
-        If ``trajectory`` is not a :class:`scara.planning.Trajectory` or ``elbow`` is not 1 or -1.
+        If ``trajectory`` is not a :class:`scara.trajectory.Trajectory` or ``elbow`` is not 1 or -1.
 
     Examples
     --------

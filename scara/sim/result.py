@@ -36,7 +36,8 @@ class SimResult(LoopResult):
         Name of the controller.
     status : str
         ``"ok"``, or the reason a run stopped early (the partial result of a divergence:
-        :func:`scara.loop.failure_status`; :func:`scara.experiments.potential_field`'s stops).
+        :func:`scara.loop.failure_status`;
+        :func:`scara.experiments.potential_field() <scara.experiments.potentials.potential_field>`'s stops).
     dt : float
         Controller sample period, s.
     """

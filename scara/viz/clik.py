@@ -284,7 +284,8 @@ def clik_live(duration=PATH_DURATION):
     Controls: the method; ``K`` (first-order methods only); ``zeta`` and ``omega_n`` (second order
     only: ``K_P = omega_n^2``, ``K_D = 2 zeta omega_n``); the step ``dt``. Controls that do not apply
     to the method are disabled. Before each run the discrete stability bound
-    (:func:`scara.experiments.clik_verdict`) goes to the message line; the run then goes ahead with
+    (:func:`scara.experiments.clik_verdict() <scara.experiments.inverse_kinematics.clik_verdict>`) goes to the message
+    line; the run then goes ahead with
     ``check=False``, and a diverging run shows its partial result and the time it diverged.
 
     Parameters
@@ -339,7 +340,9 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
     Parameters
     ----------
     fractions : sequence of float
-        Gains as fractions of :func:`scara.experiments.transpose_gain_bound` (at most 10 keeps the page light).
+        Gains as fractions of
+        :func:`scara.experiments.transpose_gain_bound() <scara.experiments.inverse_kinematics.transpose_gain_bound>`
+        (at most 10 keeps the page light).
     dt, duration : float
         Step and length of each run, s.
     dpi : int, optional
@@ -387,7 +390,7 @@ def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=
     zetas : sequence of float
         Damping ratios, ``K_D = 2 zeta sqrt(K_P)`` (at most 10 keeps the page light).
     K_P : float, optional
-        Proportional gain, 1/s^2 (default :data:`scara.experiments.BOOK_GAINS`).
+        Proportional gain, 1/s^2 (default :data:`scara.experiments.BOOK_GAINS <scara.clik.BOOK_GAINS>`).
     dt, tmax : float
         Step and window, s.
     dpi : int, optional

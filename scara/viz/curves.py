@@ -25,7 +25,7 @@ def plot_circle_substitution(points, segments, segment=None, n=400, figsize=styl
     Parameters
     ----------
     points, segments : lists
-        A table for :func:`scara.planning.plan`.
+        A table for :func:`scara.planning.plan() <scara.trajectory.plan>`.
     segment : int, optional
         Index of the circular segment to show; default the first circle without a plane vector.
     n : int

@@ -84,7 +84,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         Joint positions (rad, rad, m, rad).
     kinds : sequence of {"velocity", "force", "dynamic"}
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES`
+        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`~scara.viz.ellipses.SCALES`
         (velocity 0.1 m per m/s, force 0.02 m per N, dynamic 0.5 m per m/s², all per unit-norm
         joint vector).
     clip : float
@@ -157,7 +157,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     kinds : sequence of {"velocity", "force", "dynamic"}
         Ellipsoids drawn.
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`~scara.viz.ellipses.SCALES`).
     clip : float
         Drawn half-length of an unbounded force axis, m.
     traj : Trajectory, optional
@@ -328,7 +328,7 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     kinds : sequence of {"velocity", "force", "dynamic"}
         Ellipsoids drawn.
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`~scara.viz.ellipses.SCALES`).
     clip : float
         Drawn half-length of an unbounded force axis, m.
     seconds : float

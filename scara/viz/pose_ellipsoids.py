@@ -43,7 +43,8 @@ def _semi_axes_text(robot, q, kinds, task="xy"):
 
 
 POSE_SCALES = {"velocity": 0.25, "force": 0.05, "dynamic": 1.2}
-"""Drawing scales of the single-pose views (the whole workspace is shown, so larger than :data:`SCALES`)."""
+"""Drawing scales of the single-pose views (the whole workspace is shown, so larger than
+:data:`~scara.viz.ellipses.SCALES`)."""
 
 
 def _draw_pose(fig, pose):

@@ -114,7 +114,8 @@ def redundancy_figure(base, run, theta4_pref=0.0, robot=None, figsize=None):
     Parameters
     ----------
     base, run : ClikResult
-        From :func:`scara.experiments.redundancy` without and with secondary objectives.
+        From :func:`scara.experiments.redundancy() <scara.experiments.inverse_kinematics.redundancy>` without and with
+        secondary objectives.
     theta4_pref : float
         Preferred wrist angle of ``run``, rad (drawn when its ``k_c`` is positive).
     robot : Scara, optional
@@ -143,7 +144,8 @@ def redundancy_live(k_0=5.0, k_c=1.0, theta4_pref=0.5, duration=PATH_DURATION):
     Parameters
     ----------
     k_0 : float
-        Manipulability-gradient gain of every run (see :func:`scara.experiments.redundancy`).
+        Manipulability-gradient gain of every run (see
+        :func:`scara.experiments.redundancy() <scara.experiments.inverse_kinematics.redundancy>`).
     k_c, theta4_pref : float
         Initial values of the controls: wrist gain, 1/s, and preferred wrist angle, rad.
     duration : float

@@ -114,7 +114,7 @@ def latex(expr):
     Parameters
     ----------
     expr : sympy expression or matrix
-        Anything :func:`sympy.latex` accepts; symbols of :mod:`scara.symbolic.symbols` are renamed
+        Anything ``sympy.latex()`` accepts; symbols of :mod:`scara.symbolic.symbols` are renamed
         (``thetad1`` becomes ``\\dot{\\theta}_{1}``, ``m_l2`` becomes ``m_{l_2}``, ...).
 
     Returns

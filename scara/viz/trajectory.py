@@ -3,7 +3,7 @@
 The timing laws' figures are in :mod:`scara.viz.timing`, the circle substitution in :mod:`scara.viz.curves`,
 the trip replanned under sliders (the chapter's widgets) in :mod:`scara.viz.replanning`.
 
-Every helper takes a planned :class:`scara.planning.Trajectory` (or builds the report's one) and
+Every helper takes a planned :class:`scara.trajectory.Trajectory` (or builds the report's one) and
 returns a matplotlib ``Figure``, a Markdown string, an HTML video or an ipywidgets container, so a
 notebook cell is one call.
 """

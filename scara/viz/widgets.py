@@ -8,7 +8,7 @@
   once, whose artists are updated in place on every change of the controls. Outer container
   ``scara-live``, canvas ``scara-live-figure``, message line ``scara-live-message``.
 
-How a live figure stays fast. The figure is a plain :class:`matplotlib.figure.Figure` given its own
+How a live figure stays fast. The figure is a plain ``matplotlib.figure.Figure`` given its own
 ipympl ``Canvas`` (no ``pyplot``, so the global backend stays inline). A change records the latest
 values; if no run is in progress, one starts: ``compute`` runs in a worker thread while the kernel's
 event loop goes on receiving widget messages, which only overwrite the recorded values. When the
@@ -338,7 +338,7 @@ def live_figure(compute, draw, update, controls, *, applies=None, figsize=None, 
         a diverged run and the time it diverged).
     draw : callable
         ``draw(fig, result) -> artists``, once, on the initial values; ``fig`` is a
-        :class:`matplotlib.figure.Figure` of ``figsize`` inches.
+        ``matplotlib.figure.Figure`` of ``figsize`` inches.
     update : callable
         ``update(artists, result) -> None``: sets line data, collections, texts and limits in place.
     controls : dict

@@ -23,9 +23,11 @@ from __future__ import annotations
 import json
 import os
 import re
+from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
+import yaml
 from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
 # the full edition unless SCARA_SITE names another build (as in tests/browser/conftest.py)
@@ -367,3 +369,90 @@ def test_markdown_tables_render_as_tables(page_reports):
         for p, r in page_reports.items()
     }
     _fail_listing(raw, "Markdown tables left as text")
+
+
+# --- the API reference: one page per subpackage, every cross-reference a link -----------------------
+
+API_PAGES = ("core", "symbolic", "sim", "control", "planning", "experiments", "viz")
+"""The API reference's pages under ``book/api/`` (``book/api.md`` is their index), one per subpackage."""
+
+
+class _UnlinkedXrefs(HTMLParser):
+    """The text of every ``<code class="xref ...">`` outside an ``<a>``: a cross-reference Sphinx could
+    not resolve (it renders the target as code and links nothing)."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.open_links = 0
+        self.code_depth = 0
+        self.text: list[str] = []
+        self.found: list[tuple[str, str]] = []
+
+    def handle_starttag(self, tag, attrs):
+        classes = (dict(attrs).get("class") or "").split()
+        if tag == "a":
+            self.open_links += 1
+        elif tag == "code" and self.code_depth:
+            self.code_depth += 1
+        elif tag == "code" and "xref" in classes and not self.open_links:
+            self.code_depth, self.text = 1, []
+            self.role = next((c[3:] for c in classes if c.startswith("py-")), "?")
+
+    def handle_endtag(self, tag):
+        if tag == "a":
+            self.open_links = max(0, self.open_links - 1)
+        elif tag == "code" and self.code_depth:
+            self.code_depth -= 1
+            if not self.code_depth:
+                self.found.append((self.role, "".join(self.text).strip()))
+
+    def handle_data(self, data):
+        if self.code_depth:
+            self.text.append(data)
+
+
+def unlinked_xrefs(html: str) -> list[tuple[str, str]]:
+    """``(role, text)`` of every unresolved cross-reference of a built page (``role`` as ``class``, ``func``)."""
+    parser = _UnlinkedXrefs()
+    parser.feed(html)
+    return parser.found
+
+
+def _api_ignores() -> list[tuple[str, re.Pattern]]:
+    """The unlinked references the book accepts: ``nitpick_ignore_regex`` of ``_config.yml``."""
+    config = yaml.safe_load((Path(__file__).resolve().parents[2] / "_config.yml").read_text(encoding="utf-8"))
+    entries = config["sphinx"]["config"].get("nitpick_ignore_regex", [])
+    return [(role, re.compile(target)) for role, target in entries]
+
+
+def test_unlinked_xref_finder():
+    html = (
+        '<p><a class="reference internal" href="#x"><code class="xref py py-func docutils literal">'
+        '<span class="pre">run()</span></code></a> and <code class="xref py py-data docutils literal">'
+        '<span class="pre">LIMIT</span></code>, <code class="docutils literal">plain</code></p>'
+    )
+    assert unlinked_xrefs(html) == [("data", "LIMIT")]
+
+
+def test_api_cross_references_resolve(site: Path):
+    """The API reference is split by subpackage, and every cross-reference on it links somewhere.
+
+    An unresolved ``:func:``/``:data:``/``:class:`` target shows as code that links nothing; the only
+    ones accepted are listed in ``_config.yml`` (``nitpick_ignore_regex``, Python's own classes).
+    """
+    pages = ["book/api.html"] + [f"book/api/{name}.html" for name in API_PAGES]
+    missing = [page for page in pages if not (site / page).is_file()]
+    assert not missing, f"API pages not built: {missing}"
+    index = (site / "book/api.html").read_text(encoding="utf-8")
+    assert all(f'href="api/{name}.html' in index for name in API_PAGES), "the API index does not link every page"
+    ignores = _api_ignores()
+    unlinked = {}
+    for page in pages:
+        found = unlinked_xrefs((site / page).read_text(encoding="utf-8"))
+        left = [f"{role}:{text}" for role, text in found
+                if not any(r == f"py:{role}" and pattern.fullmatch(text) for r, pattern in ignores)]
+        if left:
+            unlinked[page] = left
+    assert not unlinked, "unresolved cross-references (role:target) on the API pages:\n" + "\n".join(
+        f"{page}: {', '.join(items)}" for page, items in unlinked.items()
+    )
