@@ -26,7 +26,7 @@ the field in place of a reference, task ``[x, y, z, phi]`` (analytic Jacobian ``
 
 * ``order=1``, a gradient flow: ``qd = J^# v`` with ``v = [-k grad U(p), 0, 0]``;
 * ``order=2``, a unit point mass in the field: ``qdd = J^# (a - Jd qd)`` with
-  ``a = [(-grad U(p) - D pd) / m, 0, 0]``,
+  :math:`a = [(-\\nabla U(p) - D \\dot p) / m, 0, 0]`,
 
 where ``J^#`` is the plain inverse ``J^-1`` or damped least squares
 ``J^T (J J^T + lambda^2 I)^-1``. With ``switch = w0 > 0`` the damping turns on only near a

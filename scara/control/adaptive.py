@@ -1,12 +1,12 @@
 """Adaptive control of Slotine and Li (report section 7).
 
-``u = Y(q, qd, qd_r, qdd_r) pi_hat + K_D sigma`` with ``qd_r = qd_d + Lambda e``, ``qdd_r = qdd_d + Lambda ed``,
-``sigma = qd_r - qd = ed + Lambda e`` and the adaptation ``pi_hat_dot = K_pi^-1 Y^T sigma``
-(Siciliano et al., *Robotics*, section 8.5.4). ``pi_hat`` is the law's state, started from the model
-without payload and integrated at the controller's sample rate by explicit Euler: the torque at
-sample k uses ``pi_hat_k``, then ``pi_hat_{k+1} = pi_hat_k + dt K_pi^-1 Y_k^T sigma_k``. That is the
-discrete gradient algorithm a digital controller runs; it needs no future sample, and it is stable as
-long as the adaptation is slow against the sample rate (:func:`adaptation_gain_limit`).
+:math:`u = Y(q, \\dot q, \\dot q_r, \\ddot q_r)\\,\\hat\\pi + K_D \\sigma` with ``qd_r = qd_d + Lambda e``,
+``qdd_r = qdd_d + Lambda ed``, ``sigma = qd_r - qd = ed + Lambda e`` and the adaptation
+``pi_hat_dot = K_pi^-1 Y^T sigma`` (Siciliano et al., *Robotics*, section 8.5.4). ``pi_hat`` is the law's state, started
+from the model without payload and integrated at the controller's sample rate by explicit Euler: the torque at sample k
+uses ``pi_hat_k``, then ``pi_hat_{k+1} = pi_hat_k + dt K_pi^-1 Y_k^T sigma_k``. That is the discrete gradient algorithm
+a digital controller runs; it needs no future sample, and it is stable as long as the adaptation is slow against the
+sample rate (:func:`adaptation_gain_limit`).
 
 Two parameter sets: the 8 identifiable base parameters (``regressor_base``, names
 ``scara._generated.BASE_NAMES``) or the report's 20-vector of Eq. 23 (``regressor``), whose

@@ -1,10 +1,12 @@
 """Computed torque (inverse dynamics control) in joint space (Siciliano et al., *Robotics*, section 8.5.2).
 
-``tau = B(q) (qdd_d + K_D (qd_d - qd) + K_P (q_d - q)) + C(q, qd) qd + g(q)``
+.. math::
+
+   \\tau = B(q) \\bigl(\\ddot q_d + K_D (\\dot q_d - \\dot q) + K_P (q_d - q)\\bigr) + C(q, \\dot q)\\,\\dot q + g(q)
 
 with ``B, C, g`` from the model the controller believes. With an exact model, the plant's dynamics
-``B qdd + C qd + g = tau`` become ``qdd = qdd_d + K_D ed + K_P e``: the error ``e = q_d - q`` obeys
-``ed' + K_D ed + K_P e = 0`` per joint, decoupled and linear, whatever the configuration.
+:math:`B \\ddot q + C \\dot q + g = \\tau` become :math:`\\ddot q = \\ddot q_d + K_D \\dot e + K_P e`: the
+error ``e = q_d - q`` obeys ``ed' + K_D ed + K_P e = 0`` per joint, decoupled and linear, whatever the configuration.
 
 Default gains (:class:`Gains`): ``K_P = 400 1/s^2``, ``K_D = 40 1/s`` on every joint, i.e. the
 characteristic polynomial ``s^2 + 40 s + 400 = (s + 20)^2``: a double closed-loop pole at
@@ -59,7 +61,7 @@ class Gains(JointPD):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def computed_torque_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = B (qdd_d + K_D ed + K_P e) + C qd + g`` with the believed ``model`` (signature ``LAW_SIG``).
+    """:math:`\\tau = B (\\ddot q_d + K_D \\dot e + K_P e) + C \\dot q + g`, the believed ``model`` (``LAW_SIG``).
 
     Its arguments are every law's, documented once with
     :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).

@@ -1,15 +1,17 @@
 """Direct force control: an outer force loop around an inner motion loop (report sections 8.2-8.3).
 
 Both schemes use the task-space inverse dynamics of :mod:`scara.control.task_space` (report Eq. 10,
-``u = B y + n + J^T h_e``) and close the force loop through the reference ``x_F`` of the inner loop
+:math:`u = B y + n + J^T h_e`) and close the force loop through the reference ``x_F`` of the inner loop
 (Eq. 13, textbook convention: ``f_e`` the force the end-effector exerts on the environment, ``f_d`` the
 one wanted, the engine measuring ``h = -h_e``):
 
-``x_F = C_F (f_d - f_e)``.
+.. math::
+
+   x_F = C_F (f_d - f_e).
 
 **Inner position loop** (section 8.2; Siciliano et al., section 9.5.2, Eq. 9.59 ff.):
 
-``y = J_A^-1 M_d^-1 (-K_D xd_e + K_P (x_F - x_e) - M_d Jdot_A qd)``  (the report's Eq. 12 prints
+:math:`y = J_A^{-1} M_d^{-1} (-K_D \\dot x_e + K_P (x_F - x_e) - M_d \\dot J_A \\dot q)`  (the report's Eq. 12 prints
 ``+K_D xd_e`` and ``J`` for ``Jdot``: see the errata),
 
 so ``M_d xdd_e + K_D xd_e + K_P x_e = K_P x_F``: the end-effector follows ``x_F``. Against a plane of
@@ -20,7 +22,7 @@ The integrator starts at the measured initial pose (``x_F(0) = x_e(0)``), so the
 
 **Inner velocity loop** (section 8.3; Siciliano et al., Eq. 9.62 ff.):
 
-``y = J_A^-1 M_d^-1 (-K_D xd_e + K_P x_F - M_d Jdot_A qd)``  (Eq. 14, with ``Jdot`` for ``J``),
+:math:`y = J_A^{-1} M_d^{-1} (-K_D \\dot x_e + K_P x_F - M_d \\dot J_A \\dot q)`  (Eq. 14, with ``Jdot`` for ``J``),
 
 so ``M_d xdd_e + K_D xd_e = K_P x_F``: ``x_F`` commands a velocity and the loop ``L(s) = K_F K_P
 (K_e + D_e s) / (s (M_d s + K_D))`` already holds an integrator: a pure gain ``C_F = K_F`` gives zero
@@ -151,7 +153,7 @@ def position_loop_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
     """Force control with inner position loop and PI ``C_F`` (signature ``LAW_SIG``).
 
     ``gains = [M_d, K_D, K_P, k_F, k_I (4 each), f_d (3)]``; ``state = [started, x_I (4)]`` with
-    ``x_F = x_I + k_F (f_d - f_e)`` and ``x_I`` the integral part, starting at the measured pose.
+    :math:`x_F = x_I + k_F (f_d - f_e)` and ``x_I`` the integral part, starting at the measured pose.
 
     Its arguments are every law's, documented once with
     :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).
@@ -449,7 +451,7 @@ def payload_task_acceleration(q, payload, model=None):
     The payload's weight ``m_p g0`` is a force on joint 3 that the believed model does not cancel. At rest,
     with the plate holding the tip, the core's torque ``B y + n + J^T h_e`` (:mod:`scara.control.task_space`)
     makes up for it only if ``B y = m_p g0 e_3``: the law asks for the joint acceleration
-    ``y = m_p g0 B^-1 e_3``, which never happens. In the model, pushing joint 3 also turns joints 1 and 2
+    :math:`y = m_p g_0 B^{-1} e_3`, which never happens. In the model, pushing joint 3 also turns joints 1 and 2
     (``b_13 = b_23 = I_m3 k_r3``, the reaction of the screw's rotor, which turns on the forearm), so ``y``
     is not along joint 3 alone and the task acceleration ``a = J_A y`` the law believes it asks for has
     components along the plate, in ``x``, ``y`` and ``phi``. Those are the ones no force error answers:

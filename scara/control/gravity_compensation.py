@@ -1,4 +1,4 @@
-"""Gravity compensation alone: ``tau = g(q)`` from the model the controller believes.
+"""Gravity compensation alone: :math:`\\tau = g(q)` from the model the controller believes.
 
 No feedback: with an exact model the controller cancels gravity and the robot moves only under the
 other forces acting on it (a potential field, a push), as if it floated. For this SCARA gravity acts
@@ -25,7 +25,7 @@ WORK_SIZE = 0
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def gravity_compensation_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = g(q)`` with the believed ``model`` (signature ``LAW_SIG``).
+    """:math:`\\tau = g(q)` with the believed ``model`` (signature ``LAW_SIG``).
 
     Its arguments are every law's, documented once with
     :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).

@@ -3,18 +3,26 @@
 The law (textbook convention: ``h_e`` the wrench the end-effector exerts on the environment, ``h_A`` its
 task-space form ``[f_e, mu_e,z]``; the engine measures ``h = -h_e``):
 
-``u = B(q) y + n(q, qd) + J^T(q) h_e``,
-``y = J_A^-1 M_d^-1 (M_d xdd_d + K_D xt_dot + K_P xt - M_d Jdot_A qd - h_A)``,  ``xt = x_d - x``.
+.. math::
+
+   u = B(q)\\,y + n(q, \\dot q) + J^T(q)\\,h_e,
+
+   y = J_A^{-1} M_d^{-1} \\bigl(M_d \\ddot x_d + K_D \\dot{\\tilde x} + K_P \\tilde x - M_d \\dot J_A \\dot q -
+   h_A\\bigr), \\qquad \\tilde x = x_d - x.
 
 With an exact model the end-effector obeys, along each task axis,
 
-``M_d xt_ddot + K_D xt_dot + K_P xt = h_A``:
+.. math::
+
+   M_d \\ddot{\\tilde x} + K_D \\dot{\\tilde x} + K_P \\tilde x = h_A,
 
 a mass ``M_d`` tied to the path by a spring ``K_P`` and a damper ``K_D``, pushed by the contact force.
 Against a plane of stiffness ``K_e`` and damping ``D_e`` (normal along a task axis) the contact force
 follows a reference ``d`` metres inside the plane as the second-order system (:func:`normal_force_tf`)
 
-``F(s) / D(s) = K_P (K_e + D_e s) / (M_d s^2 + (K_D + D_e) s + K_P + K_e)``,
+.. math::
+
+   \\frac{F(s)}{D(s)} = \\frac{K_P (K_e + D_e s)}{M_d s^2 + (K_D + D_e) s + K_P + K_e},
 
 settling at ``K_P K_e d / (K_P + K_e)`` (the two springs in series).
 
@@ -239,8 +247,8 @@ def contact_step_info(plane, gains=None, depth=0.01):
 def closed_loop_energy(gains, x_d, x, xd, plane=None):
     """Energy stored in the impedance and the plane for a constant reference, J (N,).
 
-    ``V = xd^T M_d xd / 2 + xt^T K_P xt / 2 + K_e delta^2 / 2`` (``delta`` > 0 inside the plane); with an
-    exact model and a constant ``x_d`` it does not increase (``Vdot = -xd^T K_D xd - D_e delta_dot^2``).
+    :math:`V = \\dot x^T M_d \\dot x / 2 + \\tilde x^T K_P \\tilde x / 2 + K_e \\delta^2 / 2` (``delta`` > 0 inside the
+    plane); with an exact model and a constant ``x_d`` it does not increase (``Vdot = -xd^T K_D xd - D_e delta_dot^2``).
 
     Parameters
     ----------

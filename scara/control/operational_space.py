@@ -8,7 +8,9 @@ the inner core is the interaction chapter's, Eq. 9.26 ff.)
 with ``x``, ``xd`` from the model's kinematics at the measured state, and realises it by inverse
 dynamics through the analytic Jacobian (:func:`scara.control.task_space.task_space_torque`):
 
-``tau = B(q) J_A^-1 (a - Jdot_A qd) + C(q, qd) qd + g(q) - J^T h``.
+.. math::
+
+   \\tau = B(q) J_A^{-1} (a - \\dot J_A \\dot q) + C(q, \\dot q)\\,\\dot q + g(q) - J^T h.
 
 With an exact model the plant moves as ``xdd = a``: the task error ``xt = x_d - x`` obeys
 ``xt'' + K_D xt' + K_P xt = 0`` on each task axis, decoupled and linear, whatever the configuration

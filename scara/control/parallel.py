@@ -2,8 +2,8 @@
 
 A position loop on the path and the PI force loop act in parallel on the same inner loop:
 
-``y = J_A^-1 M_d^-1 (-K_D xd_e + K_P (xt + x_F) - M_d Jdot_A qd)``,  ``xt = x_d - x_e``,
-``x_F = C_F (f_d - f_e)``,  ``C_F = k_F + k_I / s``
+:math:`y = J_A^{-1} M_d^{-1} (-K_D \\dot x_e + K_P (\\tilde x + x_F) - M_d \\dot J_A \\dot q)`,  ``xt = x_d - x_e``,
+:math:`x_F = C_F (f_d - f_e)`,  ``C_F = k_F + k_I / s``
 
 (the report's Eq. 15 prints ``J`` for ``Jdot``). Along the plane's normal the integral of the force error
 prevails over the position error: at rest ``f_e = f_d`` whatever the reference ``x_d`` asks there (the

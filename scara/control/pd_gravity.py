@@ -1,11 +1,13 @@
 """PD control with gravity compensation in joint space (Siciliano et al., *Robotics*, section 8.5.1).
 
-``tau = K_P (q_d - q) + K_D (qd_d - qd) + g(q)``
+.. math::
+
+   \\tau = K_P (q_d - q) + K_D (\\dot q_d - \\dot q) + g(q)
 
 with ``g`` from the model the controller believes and diagonal gains in torque units. It cancels
 gravity but neither the inertia nor the Coriolis terms, so along a moving reference it lags (the
 error is driven by ``B qdd_d + C qd``); at rest with an exact gravity model the error vanishes
-(Lyapunov, ``V = qd^T B qd / 2 + e^T K_P e / 2``).
+(Lyapunov, :math:`V = \\dot q^T B \\dot q / 2 + e^T K_P e / 2`).
 
 Default gains (:class:`Gains`): ``K_P = B_ii omega^2`` and ``K_D = 2 B_ii omega`` with
 ``omega = 20 rad/s`` and ``B_ii`` the inertia diagonal at the report path's start
@@ -62,7 +64,7 @@ class Gains(JointPD):
 
 @njit(LAW_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
 def pd_gravity_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
-    """``tau = K_P e + K_D ed + g(q)`` with the believed ``model`` (signature ``LAW_SIG``).
+    """:math:`\\tau = K_P e + K_D \\dot e + g(q)` with the believed ``model`` (signature ``LAW_SIG``).
 
     Its arguments are every law's, documented once with
     :data:`scara.loop_interface.LAW_SIG` (the table in :mod:`scara.loop_interface`).
@@ -131,7 +133,7 @@ def _states(q, qd):
 
 
 def lyapunov(q, qd, q_goal, gains=None, params=None):
-    """The Lyapunov function of PD + gravity for a set point, ``V = qd^T B(q) qd / 2 + e^T K_P e / 2``, J.
+    """The Lyapunov function of PD + gravity for a set point, :math:`V = \\dot q^T B(q) \\dot q / 2 + e^T K_P e / 2`, J.
 
     ``e = q_goal - q``. Along the closed loop with an exact gravity model, no friction and a constant
     ``q_goal``, ``Vdot = -qd^T K_D qd <= 0`` in continuous time (the Coriolis term drops out since

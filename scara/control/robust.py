@@ -1,9 +1,9 @@
 """Robust control by approximate inverse dynamics and a unit-vector term (report section 6).
 
-``u = B_hat(q) y + n_hat(q, qd)`` with ``y = qdd_d + K_D ed + K_P e + w``, ``e = q_d - q``. The model is
-deliberately crude, as in the report: ``B_hat`` and ``C_hat`` keep only the diagonal entries of the
-model's ``B(q)`` and ``C(q, qd)``, ``n_hat = C_hat qd + g_hat``, and the model has no payload. The
-unit-vector term (Siciliano et al., *Robotics*, section 8.5.3)
+:math:`u = \\hat B(q)\\,y + \\hat n(q, \\dot q)` with :math:`y = \\ddot q_d + K_D \\dot e + K_P e + w`, ``e = q_d - q``.
+The model is deliberately crude, as in the report: ``B_hat`` and ``C_hat`` keep only the diagonal entries of the model's
+``B(q)`` and ``C(q, qd)``, ``n_hat = C_hat qd + g_hat``, and the model has no payload. The unit-vector term (Siciliano
+et al., *Robotics*, section 8.5.3)
 
     w = rho z / ||z||   if ||z|| >= epsilon,      w = (rho / epsilon) z   otherwise,
     z = D^T Q xi,  xi = [e; ed],  D = [0; I],  H^T Q + Q H = -P,  H = [[0, I], [-K_P, -K_D]],
@@ -171,7 +171,7 @@ def robust_law(t, dt, q, qd, ref, h, gains, model, state, work, tau):
 def error_bound(epsilon, gains=None, rho=None, eta_max=None):
     """Ultimate bound on ``||xi|| = ||[e; ed]||`` of the boundary-layer law (continuous time).
 
-    With ``V = xi^T Q xi``: ``dV/dt <= -xi^T P xi + 2 z^T (eta - w)``. Outside the layer
+    With :math:`V = \\xi^T Q \\xi`: ``dV/dt <= -xi^T P xi + 2 z^T (eta - w)``. Outside the layer
     ``z^T (eta - w) <= ||z|| (||eta|| - rho) <= 0``; inside, ``2 ||z|| eta_max - 2 rho ||z||^2 / epsilon <=
     eta_max^2 epsilon / (2 rho)``. So ``dV/dt < 0`` once ``||xi||^2 > r^2 = eta_max^2 epsilon / (2 rho
     lambda_min(P))`` and ``xi`` ends (and, starting at 0, stays) in ``||xi|| <= sqrt(cond(Q)) r``.
@@ -227,8 +227,8 @@ def _model_terms(P, q, qd, diagonal=True):
 def eta_norm(q, qd, tau, plant, model=None):
     """``||eta|| = ||y - qdd||`` along a run of the robust law (rad/s^2, m/s^2), (N,).
 
-    The law applied ``tau = B_hat y + n_hat`` (diagonal model), so ``y = B_hat^-1 (tau - n_hat)``; the
-    robot answered ``qdd = B^-1 (tau - n)``; their difference is the ``eta`` the unit-vector term must
+    The law applied :math:`\\tau = \\hat B y + \\hat n` (diagonal model), so :math:`y = \\hat B^{-1} (\\tau - \\hat n)`;
+    the robot answered :math:`\\ddot q = B^{-1} (\\tau - n)`; their difference is the ``eta`` the unit-vector term must
     dominate (``||eta|| <= rho``).
 
     Parameters
@@ -293,7 +293,7 @@ class RhoBound:
 def rho_bound(reference, plant, model=None, gains=None, xi_max=0.0, diagonal=True, n_theta2=721):
     """The textbook's sufficient ``rho`` for this robot, model and path (Siciliano et al. section 8.5.3).
 
-    From ``qdd = y - eta``, ``||eta|| <= alpha (||qdd_d|| + ||K|| ||xi|| + rho) + B_M Phi``, so ``||eta|| <=
+    From :math:`\\ddot q = y - \\eta`, ``||eta|| <= alpha (||qdd_d|| + ||K|| ||xi|| + rho) + B_M Phi``, so ``||eta|| <=
     rho`` whenever ``rho >= (alpha Q_M + alpha ||K|| xi_max + B_M Phi) / (1 - alpha)``.
 
     Parameters

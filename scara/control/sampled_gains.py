@@ -10,7 +10,9 @@ driven by the commanded correction. The engine (:func:`scara.sim.simulate`) meas
 a double integrator whose input is held. Integrating it exactly over one sample gives the discrete
 model of the state ``[e, ed]`` (:func:`sampled_error_model`)
 
-``Phi = [[1 - K_P dt^2 / 2, dt - K_D dt^2 / 2], [-K_P dt, 1 - K_D dt]]``,
+.. math::
+
+   \\Phi = \\begin{bmatrix} 1 - K_P\\,dt^2/2 & dt - K_D\\,dt^2/2 \\\\ -K_P\\,dt & 1 - K_D\\,dt \\end{bmatrix},
 
 with trace ``2 - K_P dt^2 / 2 - K_D dt`` and determinant ``1 - K_D dt + K_P dt^2 / 2``. Jury's test on
 ``z^2 - tr z + det`` (``|det| < 1``, ``1 - tr + det > 0``, ``1 + tr + det > 0``) gives the stability
@@ -81,7 +83,7 @@ def sampled_error_model(K_P, K_D, dt):
     form (its matrix exponential is a polynomial): ``x[k+1] = A_d x[k] + B_d u[k]`` with
     ``A_d = [[1, dt], [0, 1]]``, ``B_d = [dt^2 / 2, dt]``; the tests compare it with python-control's
     zero-order-hold ``c2d``. The loop is closed with the held command ``u[k] = -(K_P e[k] + K_D ed[k])``:
-    ``Phi = A_d - B_d [K_P, K_D]``. (The closed form, not ``scipy.signal.cont2discrete``: the live figure
+    :math:`\\Phi = A_d - B_d [K_P, K_D]`. (The closed form, not ``scipy.signal.cont2discrete``: the live figure
     checks the gains on every move, and the matrix exponential cost 10-25 ms a call.)
 
     Parameters

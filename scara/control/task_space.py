@@ -3,7 +3,10 @@
 Every controller of the force chapter commands a task acceleration ``a`` for ``x = [x, y, z, phi]``
 and turns it into joint torques with the model it believes (Siciliano et al., Eq. 9.26 ff.):
 
-``tau = B(q) y + C(q, qd) qd + g(q) - J(q)^T h``,   ``y = J_A(q)^-1 (a - Jdot_A(q, qd) qd)``,
+.. math::
+
+   \\tau = B(q)\\,y + C(q, \\dot q)\\,\\dot q + g(q) - J(q)^T h, \\qquad
+   y = J_A(q)^{-1} \\bigl(a - \\dot J_A(q, \\dot q)\\,\\dot q\\bigr),
 
 where ``h`` is the measured wrench the environment exerts on the end-effector (the engine's
 convention; the textbook's ``h_e = -h`` is the wrench the end-effector exerts, so ``-J^T h`` is its

@@ -16,7 +16,8 @@ One sample ``k`` (time ``t_k = k dt``):
 2. the environment's wrench ``h`` at the measured state, the law ``tau = law(t_k, q, qd, ref_k, h)``;
 3. saturate ``tau`` at the plant's torque limits and log the sample;
 4. integrate the plant over ``[t_k, t_k + dt]`` with ``tau`` held:
-   ``B(q) qdd = tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h(t, q, qd)``
+   :math:`B(q)\\,\\ddot q = \\tau - C(q, \\dot q)\\,\\dot q - g(q) - b\\,\\dot q - f_c \\tanh(\\dot q / v_\\epsilon)
+   + J(q)^T h(t, q, \\dot q)`
    (:class:`~scara.sim.Plant`), by ``substeps`` classical RK4 steps.
 
 :data:`.SUBSTEPS` = 1: at 1 kHz one RK4 step per sample already agrees with 32 to about 1e-13 rad along

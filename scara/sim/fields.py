@@ -6,7 +6,9 @@ module is the thin adapter to the engine's environment interface
 parameters are ``[D, *field.as_array()]``: the damping ``D`` (N s/m) on the horizontal velocity,
 then the flat field. The wrench is ``h = [f_x, f_y, 0, 0, 0, 0]`` with
 
-``f = -grad U(x, y) - D (xd, yd)``,
+.. math::
+
+   f = -\\nabla U(x, y) - D\\,(\\dot x, \\dot y),
 
 horizontal and without moment, so the plant receives ``J(q)^T h``: joint torques from the field
 through the transpose of the Jacobian, no inverse, which is why the dynamic robot crosses its

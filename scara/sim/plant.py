@@ -1,15 +1,18 @@
 """The plant of the dynamic chapters: the true robot, its payload, friction, torque limits, environment.
 
-The controller never sees these numbers: it holds its own model (:attr:`Controller.model`). The
-engine (:func:`scara.sim.simulate`) integrates
+The controller never sees these numbers: it holds its own model (the ``model`` of its
+:class:`~scara.loop_interface.Controller`). The engine (:func:`scara.sim.simulate`) integrates
 
-``B(q) qdd + C(q, qd) qd + g(q) = sat(tau) - tau_f(qd) + J(q)^T h(t, q, qd)``
+.. math::
 
-with ``B, C, g`` from :attr:`Plant.params` with the payload added, ``sat`` the torque limits,
+   B(q)\\,\\ddot q + C(q, \\dot q)\\,\\dot q + g(q)
+   = \\operatorname{sat}(\\tau) - \\tau_f(\\dot q) + J(q)^T h(t, q, \\dot q)
+
+with ``B, C, g`` from the plant's ``params`` with the payload added, ``sat`` the torque limits,
 ``tau_f`` the friction and ``h`` the environment's wrench.
 
 Friction per joint ``i``: ``tau_f,i = b_i qd_i + f_c,i tanh(qd_i / v_eps)``. The Coulomb term is the
-smooth ``tanh`` with smoothing speed ``v_eps`` (:attr:`Plant.coulomb_speed`, default
+smooth ``tanh`` with smoothing speed ``v_eps`` (the plant's ``coulomb_speed``, default
 :data:`~scara.sim.plant.COULOMB_SPEED` = 0.05 rad/s or m/s): below it the friction force grows linearly with slope
 ``f_c / v_eps``, which makes the equations stiff. RK4 stays stable when the step ``h`` times the
 largest rate ``(b_i + f_c,i / v_eps) / B_ii`` stays below about 2.8 (its stability limit on the

@@ -3,7 +3,10 @@
 Numba kernels that allocate nothing; their buffers come from the caller. The engine
 (:mod:`scara.sim.engine`) integrates
 
-``qdd = B(q)^-1 (tau - C(q, qd) qd - g(q) - b qd - f_c tanh(qd / v_eps) + J(q)^T h)``
+.. math::
+
+   \\ddot q = B(q)^{-1} \\bigl(\\tau - C(q, \\dot q)\\,\\dot q - g(q) - b\\,\\dot q
+   - f_c \\tanh(\\dot q / v_\\epsilon) + J(q)^T h\\bigr)
 
 with ``h = env(t, q, qd, x, xd, env_params)`` added by :func:`add_wrench` only when an environment is
 attached (free space costs nothing).
@@ -26,7 +29,7 @@ def wrench_into(env, t, q, qd, P, env_params, T, J, x, xd, h):
     Parameters
     ----------
     env : numba function
-        The environment, compiled with :data:`scara.sim.environment.ENV_SIG`.
+        The environment, compiled with :data:`scara.loop_interface.ENV_SIG`.
     t : float
         Time, s.
     q, qd : (4,) ndarray
@@ -55,7 +58,7 @@ def add_wrench(env, t, q, qd, P, env_params, T, J, x, xd, h, net):
     Parameters
     ----------
     env : numba function
-        The environment, compiled with :data:`scara.sim.environment.ENV_SIG`.
+        The environment, compiled with :data:`scara.loop_interface.ENV_SIG`.
     t : float
         Time, s.
     q, qd : (4,) ndarray

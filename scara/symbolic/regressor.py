@@ -1,8 +1,8 @@
 """The Slotine--Li regressor and the identifiable (base) parameters.
 
-``Y(q, qd, qd_r, qdd_r) pi = B(q) qdd_r + C(q, qd) qd_r + g(q)``, with the report's parameter
-vector ``pi`` (Eq. 23). The gear ratios ``k_ri``, the link lengths ``a_i`` and ``g0`` are known
-constants that stay inside ``Y``.
+:math:`Y(q, \\dot q, \\dot q_r, \\ddot q_r)\\,\\pi = B(q)\\,\\ddot q_r + C(q, \\dot q)\\,\\dot q_r + g(q)`,
+with the report's parameter vector :math:`\\pi` (Eq. 23). The gear ratios ``k_ri``, the link lengths
+``a_i`` and ``g0`` are known constants that stay inside ``Y``.
 
 The base parameters are found exactly: every entry of ``Y`` is a polynomial in a finite set of
 functions of the state (``sin theta2``, ``cos theta2``, velocities, accelerations, ``g0``), so ``Y pi``

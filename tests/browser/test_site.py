@@ -456,3 +456,15 @@ def test_api_cross_references_resolve(site: Path):
     assert not unlinked, "unresolved cross-references (role:target) on the API pages:\n" + "\n".join(
         f"{page}: {', '.join(items)}" for page, items in unlinked.items()
     )
+
+
+def test_api_formulas_are_typeset_math(site: Path):
+    """The governing equations the docstrings state (the plant, the engine, the control laws) are math on
+    the API pages, typeset by MathJax, not code: each page below shows some, and the controllers' page
+    no longer shows a law such as ``tau = ...`` or ``u = ...`` as code."""
+    for page in ("book/api/sim.html", "book/api/control.html", "book/api/symbolic.html"):
+        html = (site / page).read_text(encoding="utf-8")
+        assert 'class="math' in html, f"{page} shows no formula as math"
+    html = (site / "book/api/control.html").read_text(encoding="utf-8")
+    as_code = re.findall(r'<code[^>]*><span class="pre">(?:tau|qdd|u|y|V)</span>\s*<span class="pre">=</span>', html)
+    assert not as_code, f"book/api/control.html: {len(as_code)} control laws still shown as code"
