@@ -95,7 +95,7 @@ def plot_ellipsoids_3d(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=N
         Joint positions (rad, rad, m, rad).
     kinds : sequence of {"velocity", "force", "dynamic"}
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES`
+        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`~scara.viz.ellipses.SCALES`
         (velocity 0.15 m per m/s, force 0.03 m per N, dynamic 0.75 m per m/s², all per unit-norm
         joint vector).
     clip : float
@@ -169,7 +169,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
     kinds : sequence of {"velocity", "force", "dynamic"}
         Ellipsoids drawn.
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`~scara.viz.ellipses.SCALES`).
     clip : float
         Drawn half-length of an unbounded force axis, m.
     traj : Trajectory, optional
@@ -238,7 +238,7 @@ def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), 
         Joint 1 angle (rad) and joint 3 position (m) of both poses.
     kinds : sequence of str
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`SCALES` (the
+        Metres drawn per unit of semi-axis for each kind; missing kinds take :data:`~scara.viz.ellipses.SCALES` (the
         chapter's one scale per kind).
     clip : float
         Drawn half-length of the unbounded force axis, m.
@@ -341,7 +341,7 @@ def animate_ellipsoids(robot, traj, view="3d", kinds=KINDS, scales=None, seconds
     kinds : sequence of {"velocity", "force", "dynamic"}
         Ellipsoids drawn.
     scales : dict, optional
-        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`SCALES`).
+        Metres drawn per unit of semi-axis for each kind (missing kinds: :data:`~scara.viz.ellipses.SCALES`).
     clip : float
         Drawn half-length of an unbounded force axis, m.
     seconds : float
