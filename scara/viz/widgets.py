@@ -22,7 +22,6 @@ running event loop (a script, a test) each change runs at once. A failure of ``c
 the last good result.
 """
 
-import io
 import itertools
 import threading
 
@@ -35,27 +34,40 @@ _NUMBERS = itertools.count(10_000)  # figure numbers outside pyplot's, for ipymp
 
 
 def figure_png(fig, dpi=None):
-    """PNG bytes of a matplotlib figure, which is then closed.
+    """PNG bytes of a matplotlib figure at twice the pixel density, with its text metadata; the figure
+    is then closed.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
     dpi : int, optional
-        Resolution of the image, dots per inch (default :data:`scara.viz.style.DPI`).
+        CSS pixels per inch the image is meant to be shown at (default :data:`scara.viz.style.DPI`); the
+        PNG holds :data:`scara.viz.style.PIXEL_RATIO` times as many pixels each way
+        (:func:`scara.viz.style.save_png`).
 
     Returns
     -------
     bytes
-        The PNG image.
+        The PNG image, with the text chunks :data:`~scara.viz.style.MIN_FONT_KEY` and
+        :data:`~scara.viz.style.DPI_KEY`.
     """
     import matplotlib.pyplot as plt
 
     from . import style
 
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi or style.DPI, bbox_inches="tight")
+    data = style.save_png(fig, dpi=dpi or style.DPI)
     plt.close(fig)
-    return buf.getvalue()
+    return data
+
+
+def _frame(data):
+    """An ``Image`` widget showing a :func:`figure_png` image at its CSS size (width: pixels over the ratio)."""
+    import ipywidgets as widgets
+
+    from . import style
+
+    width, _ = style.png_size(data)
+    return widgets.Image(value=data, format="png", width=f"{width / style.PIXEL_RATIO:g}")
 
 
 def static_slider(values, draw, description="", fmt="{:.3g}", dpi=None, initial=0):
@@ -72,15 +84,16 @@ def static_slider(values, draw, description="", fmt="{:.3g}", dpi=None, initial=
     fmt : str
         Format of each value's label on the slider.
     dpi : int, optional
-        Resolution of the images (default :data:`scara.viz.style.DPI`).
+        CSS pixels per inch of the images on the page (default :data:`scara.viz.style.DPI`); each holds
+        twice the pixels each way (:func:`figure_png`) and is shown at that CSS width.
     initial : int
         Index of the value shown first.
 
     Returns
     -------
     ipywidgets.VBox
-        ``children == (slider, stack)``: a ``SelectionSlider`` and a ``Stack`` of ``Image`` widgets;
-        CSS class ``scara-static``.
+        ``children == (slider, stack)``: a ``SelectionSlider`` and a ``Stack`` of ``Image`` widgets
+        (their ``width`` the CSS width, half the PNG's); CSS class ``scara-static``.
 
     Raises
     ------
@@ -100,7 +113,7 @@ def static_slider(values, draw, description="", fmt="{:.3g}", dpi=None, initial=
     labels = [fmt.format(v) if not isinstance(v, str) else v for v in values]
     if len(set(labels)) != len(labels):
         raise ScaraValueError(f"fmt {fmt!r} gives duplicate slider labels {labels}: use more digits")
-    images = [widgets.Image(value=figure_png(draw(v), dpi=dpi), format="png") for v in values]
+    images = [_frame(figure_png(draw(v), dpi=dpi)) for v in values]
     stack = widgets.Stack(images, selected_index=initial)
     slider = widgets.SelectionSlider(
         options=labels, index=initial, description=description, continuous_update=True,
