@@ -7,7 +7,10 @@ Each page of the book is opened once (the session fixture ``page_reports``); the
 assert, page by page:
 
 * on every page: no console error and no uncaught exception, no request to a host other than
-  127.0.0.1 (the ``visit`` fixture aborts and reports them), every image loaded;
+  127.0.0.1 (the ``visit`` fixture aborts and reports them), every image loaded; every figure image
+  (inline figures, every frame of every static slider, video posters) with its smallest text at
+  least :data:`scara.viz.style.MIN_TEXT_PX` CSS px as shown, from the figure's own PNG text metadata;
+  every video with a poster that loads, is not blank and shows before play;
 * on every page not listed in :data:`PENDING_PAGES`, also: no raw ``$``, ``\\begin`` or ``\\frac``
   outside code; no visible test marker (``NBVAL_...``); no display equation, table or code block wider
   than the content column; every figure with a numbered caption; every visible widget control changes
@@ -20,13 +23,18 @@ scroll sideways to read a line, and every case met so far could be broken into l
 
 from __future__ import annotations
 
+import base64
+import io
 import json
 import os
 import re
 from pathlib import Path
 
 import pytest
+from PIL import Image
 from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
+
+from scara.viz.style import DPI_KEY, MIN_FONT_KEY, MIN_TEXT_PX
 
 # the full edition unless SCARA_SITE names another build (as in tests/browser/conftest.py)
 SITE = (Path(__file__).resolve().parents[2] / os.environ.get("SCARA_SITE", "_build/html")).resolve()
@@ -120,6 +128,101 @@ _CONTENT_JS = r"""() => {
 }"""
 
 
+# Every figure image shown: its CSS width as laid out (getBoundingClientRect), its natural width and the
+# head of its bytes (the PNG text chunks come before the image data), for the figure-text check; every
+# video: its poster loaded, its colours, whether it shows before play.
+_FIGURES_JS = r"""async () => {
+  const article = document.querySelector('article.bd-article') || document.querySelector('main');
+  const head = async url => {
+    try {
+      const bytes = new Uint8Array(await (await fetch(url)).arrayBuffer()).subarray(0, 16384);
+      let s = ''; for (const b of bytes) s += String.fromCharCode(b);
+      return btoa(s);
+    } catch (e) { return ''; }
+  };
+  const name = (el, i, kind) => {
+    const fig = el.closest('figure');
+    const number = fig && fig.querySelector('.caption-number');
+    const cell = el.closest('.cell');
+    return [kind, number ? number.textContent.trim() : '', fig && fig.id ? '#' + fig.id : '',
+            el.getAttribute('alt') || '', cell && cell.id ? 'cell ' + cell.id : '', 'index ' + i]
+      .filter(Boolean).join(' ');
+  };
+  const out = [];
+  const imgs = [...article.querySelectorAll('img')].filter(i => i.offsetParent !== null);
+  for (const [i, img] of imgs.entries()) {
+    if (!img.complete) await new Promise(done => { img.onload = done; img.onerror = done; });
+    const src = img.currentSrc || img.src;
+    out.push({kind: img.closest('.jupyter-widgets') ? 'slider frame' : 'figure', src: src.slice(0, 200),
+              label: name(img, i, img.closest('.jupyter-widgets') ? 'slider frame' : 'figure'),
+              shown: img.getBoundingClientRect().width, natural: img.naturalWidth, head: await head(src)});
+  }
+  for (const [i, video] of [...article.querySelectorAll('video')].entries()) {
+    const url = video.getAttribute('poster') || '';
+    const entry = {kind: 'video poster', src: url.slice(0, 200), label: name(video, i, 'video'),
+                   shown: video.getBoundingClientRect().width, natural: 0, head: '', colours: 0,
+                   before_play: video.paused && video.currentTime === 0 && !video.autoplay};
+    if (url) {
+      const poster = new Image();
+      await new Promise(done => { poster.onload = done; poster.onerror = done; poster.src = url; });
+      entry.natural = poster.naturalWidth;
+      if (poster.naturalWidth > 0) {
+        const canvas = document.createElement('canvas');
+        canvas.width = poster.naturalWidth; canvas.height = poster.naturalHeight;
+        const ctx = canvas.getContext('2d'); ctx.drawImage(poster, 0, 0);
+        const px = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+        const seen = new Set();
+        for (let k = 0; k < px.length && seen.size < 16; k += 4 * 97)
+          seen.add(px[k] << 16 | px[k + 1] << 8 | px[k + 2]);
+        entry.colours = seen.size;
+      }
+      entry.head = await head(url);
+    }
+    out.push(entry);
+  }
+  return out;
+}"""
+
+
+def _slider_frames(page) -> list[dict]:
+    """Step every static slider of the page through all its values; the frames shown on the way."""
+    frames = {}
+    handles = page.locator(".jupyter-widgets .widget-slider .noUi-handle")
+    for i in range(handles.count()):
+        handle = handles.nth(i)
+        handle.focus()
+        handle.press("Home")
+        for _ in range(40):
+            for entry in page.evaluate(_FIGURES_JS):
+                if entry["kind"] == "slider frame":
+                    frames.setdefault(entry["src"], entry | {"label": f"{entry['label']} (slider {i})"})
+            before = handle.get_attribute("aria-valuenow")
+            handle.press("ArrowRight")
+            try:
+                page.wait_for_function("([h, v]) => h.getAttribute('aria-valuenow') !== v",
+                                       arg=[handle.element_handle(), before], timeout=1_000)
+            except PlaywrightTimeoutError:
+                break
+            page.wait_for_timeout(100)
+    return list(frames.values())
+
+
+def _smallest_text_px(entry: dict) -> tuple[float | None, str]:
+    """CSS px of the figure's smallest text as shown: ``pt * dpi / 72 * shown / natural`` (from the PNG's
+    text chunks, read with Pillow); None and why when it cannot be known."""
+    try:
+        info = Image.open(io.BytesIO(base64.b64decode(entry["head"]))).info
+    except Exception as exc:  # not a PNG (an SVG, a JPEG) or not read: such an image escapes no check
+        return None, f"not a readable PNG ({type(exc).__name__})"
+    if MIN_FONT_KEY not in info or DPI_KEY not in info:
+        return None, f"no {MIN_FONT_KEY}/{DPI_KEY} text metadata"
+    if not entry["natural"]:
+        return None, "not loaded"
+    pt, dpi = float(info[MIN_FONT_KEY]), float(info[DPI_KEY])
+    how = f"{pt:g} pt at {dpi:g} dpi, {entry['natural']} px shown at {entry['shown']:.0f} CSS px"
+    return pt * dpi / 72.0 * entry["shown"] / entry["natural"], how
+
+
 def _dead_controls(page) -> list[str]:
     """Visible widget controls that change nothing on the static page when used."""
     dead = []
@@ -196,7 +299,10 @@ def page_reports(browser, base_url, site):
                 ".map(i => i.src), [...document.querySelectorAll('.widget-output, .widget-html-content,"
                 " .widget-label')].filter(e => e.offsetParent !== null).map(e => e.textContent)]); }"
             )
+            report["figures"] = page.evaluate(_FIGURES_JS)
             report["dead_controls"] = [] if path in PENDING_PAGES else _dead_controls(page)
+            if '"StackModel"' in (SITE / path).read_text(encoding="utf-8"):
+                report["figures"] += _slider_frames(page)
             report["errors"] = errors
             report["external"] = sorted(
                 {
@@ -248,6 +354,39 @@ def test_every_image_loads(page_reports):
     broken = {p: [i["src"] for i in r["images"] if i["width"] <= 0] for p, r in page_reports.items()}
     _fail_listing(broken, "images that did not load")
     assert sum(len(r["images"]) for r in page_reports.values()) > 0, "no page shows an image"
+
+
+def test_figure_text_is_at_least_min_text_px(page_reports):
+    """Every figure image, every static-slider frame and every video poster: its smallest text, as the
+    page shows it at 1280 px, is at least ``MIN_TEXT_PX`` CSS px. An image without the text metadata
+    fails (no figure escapes the check). The failures are listed whole, page by page."""
+    failures, checked = [], 0
+    for page, report in page_reports.items():
+        for entry in report["figures"]:
+            px, how = _smallest_text_px(entry)
+            checked += 1
+            if px is None or px < MIN_TEXT_PX - 1e-6:
+                size = "unknown" if px is None else f"{px:.1f} CSS px"
+                failures.append(f"{page}: {entry['label']}: smallest text {size} ({how})")
+    print(f"\nfigure text: {checked} images checked, {len(failures)} under {MIN_TEXT_PX:g} CSS px")
+    assert checked > 0, "no figure image found on any page"
+    if failures:
+        listing = "\n".join(failures)
+        pytest.fail(f"{len(failures)} figure images with text under {MIN_TEXT_PX:g} CSS px:\n{listing}", pytrace=False)
+
+
+def test_every_video_has_a_poster_shown_before_play(page_reports):
+    """Each <video> has a poster that loads, is not one flat colour and is what the page shows before
+    play (paused at 0, no autoplay): never a black box."""
+    videos = {p: [e for e in r["figures"] if e["kind"] == "video poster"] for p, r in page_reports.items()}
+    assert any(videos.values()), "no page shows a video"
+    bad = {
+        p: [f"{e['label']}: poster {'loads' if e['natural'] else 'missing or not loaded'}, {e['colours']} colours,"
+            f" {'shown' if e['before_play'] else 'not shown'} before play"
+            for e in v if not (e["natural"] > 0 and e["colours"] > 1 and e["before_play"])]
+        for p, v in videos.items()
+    }
+    _fail_listing(bad, "videos without a poster shown before play")
 
 
 def test_no_raw_tex_outside_code(page_reports):
