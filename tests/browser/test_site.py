@@ -131,7 +131,7 @@ _CONTENT_JS = r"""() => {
 # Every figure image shown: its CSS width as laid out (getBoundingClientRect), its natural width and the
 # head of its bytes (the PNG text chunks come before the image data), for the figure-text check; every
 # video: its poster loaded, its colours, whether it shows before play.
-_FIGURES_JS = r"""async () => {
+_FIGURES_JS = r"""async widgetsOnly => {
   const article = document.querySelector('article.bd-article') || document.querySelector('main');
   const head = async url => {
     try {
@@ -149,7 +149,8 @@ _FIGURES_JS = r"""async () => {
       .filter(Boolean).join(' ');
   };
   const out = [];
-  const imgs = [...article.querySelectorAll('img')].filter(i => i.offsetParent !== null);
+  const imgs = [...article.querySelectorAll(widgetsOnly ? '.jupyter-widgets img' : 'img')]
+    .filter(i => i.offsetParent !== null);
   for (const [i, img] of imgs.entries()) {
     if (!img.complete) await new Promise(done => { img.onload = done; img.onerror = done; });
     const src = img.currentSrc || img.src;
@@ -157,7 +158,7 @@ _FIGURES_JS = r"""async () => {
               label: name(img, i, img.closest('.jupyter-widgets') ? 'slider frame' : 'figure'),
               shown: img.getBoundingClientRect().width, natural: img.naturalWidth, head: await head(src)});
   }
-  for (const [i, video] of [...article.querySelectorAll('video')].entries()) {
+  for (const [i, video] of [...article.querySelectorAll(widgetsOnly ? 'no-video' : 'video')].entries()) {
     const url = video.getAttribute('poster') || '';
     const entry = {kind: 'video poster', src: url.slice(0, 200), label: name(video, i, 'video'),
                    shown: video.getBoundingClientRect().width, natural: 0, head: '', colours: 0,
@@ -185,7 +186,8 @@ _FIGURES_JS = r"""async () => {
 
 
 def _slider_frames(page) -> list[dict]:
-    """Step every static slider of the page through all its values; the frames shown on the way."""
+    """Step every static slider of the page through all its values; the frames shown on the way (each
+    image once, told apart by its bytes)."""
     frames = {}
     handles = page.locator(".jupyter-widgets .widget-slider .noUi-handle")
     for i in range(handles.count()):
@@ -193,9 +195,8 @@ def _slider_frames(page) -> list[dict]:
         handle.focus()
         handle.press("Home")
         for _ in range(40):
-            for entry in page.evaluate(_FIGURES_JS):
-                if entry["kind"] == "slider frame":
-                    frames.setdefault(entry["src"], entry | {"label": f"{entry['label']} (slider {i})"})
+            for entry in page.evaluate(_FIGURES_JS, True):
+                frames.setdefault(entry["head"], entry | {"label": f"{entry['label']} (slider {i})"})
             before = handle.get_attribute("aria-valuenow")
             handle.press("ArrowRight")
             try:
@@ -299,9 +300,10 @@ def page_reports(browser, base_url, site):
                 ".map(i => i.src), [...document.querySelectorAll('.widget-output, .widget-html-content,"
                 " .widget-label')].filter(e => e.offsetParent !== null).map(e => e.textContent)]); }"
             )
-            report["figures"] = page.evaluate(_FIGURES_JS)
+            report["figures"] = page.evaluate(_FIGURES_JS, False)
             report["dead_controls"] = [] if path in PENDING_PAGES else _dead_controls(page)
-            if '"StackModel"' in (SITE / path).read_text(encoding="utf-8"):
+            if '"StackModel"' in (SITE / path).read_text(encoding="utf-8"):  # every frame, not only the first
+                report["figures"] = [e for e in report["figures"] if e["kind"] != "slider frame"]
                 report["figures"] += _slider_frames(page)
             report["errors"] = errors
             report["external"] = sorted(
