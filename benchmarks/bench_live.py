@@ -188,7 +188,7 @@ def over_goal(rows: list[dict], goal_ms: float = GOAL_MS) -> list[dict]:
 # among the controls of its kind (as the locators below count them), disabled, options and value.
 _JS_CONTROLS = """(index) => {
   const box = window.__labNotebook.node.querySelector(`[data-lab-live="${index}"]`);
-  const text = el => (el ? el.textContent.trim() : '');
+  const text = el => (el ? el.textContent.replace(/\u200b/g, '').trim() : '');  // ipywidgets' empty label: U+200B
   const label = el => text(el.querySelector('.widget-label')) || text(el.querySelector('.widget-label-basic'));
   const out = [];
   [...box.querySelectorAll('.widget-slider')].forEach((el, i) => out.push({kind: 'slider', i, label: label(el),
