@@ -390,11 +390,13 @@ def report(rows: list[dict], meta: dict) -> str:
 def markdown_report(rows: list[dict], meta: dict) -> str:
     """The markdown of a run for ``benchmarks/README.md``: heading, command, load, table, goal."""
     met = sum(r["median"] < GOAL_MS for r in rows)
+    loads = [x for r in rows for x in (r["load0"], r["load1"])] or [meta["load0"]]
     return "\n".join([
         f"### Every control ({meta['date']}, 1-min load {meta['load0']:.2f} → {meta['load1']:.2f})", "",
-        f"`{meta['command']}` at {meta['commit']}, headless Chromium; {meta['moves']} moves per control; "
-        f"{met} of {len(rows)} controls under the {GOAL_MS:.0f} ms median; requests not to 127.0.0.1: "
-        f"{meta['external'] or 'none'}; total {meta['seconds']:.0f} s.", "",
+        f"`{meta['command']}` at {meta['commit'].split()[0]}, headless Chromium; {meta['moves']} moves per "
+        f"control; 1-min load {min(loads):.2f}-{max(loads):.2f} over the controls' moves; {met} of {len(rows)} "
+        f"controls under the {GOAL_MS:.0f} ms median; requests not to 127.0.0.1: {meta['external'] or 'none'}; "
+        f"total {meta['seconds']:.0f} s.", "",
         markdown_table(rows), "",
     ])
 

@@ -135,3 +135,18 @@ def test_over_goal_lists_the_slow_and_the_never_repainted_slowest_first():
             _row(control="slow", median=480.0), _row(control="none", median=float("nan"))]
     assert [r["control"] for r in bl.over_goal(rows)] == ["none", "slow", "at"]
     assert [r["control"] for r in bl.over_goal(rows, goal_ms=100.0)] == ["none", "slow", "at", "fast"]
+
+
+def test_markdown_report_states_the_date_the_command_and_the_load():
+    rows = [_row(load0=2.5, load1=3.0), _row(control="Δt [ms]", median=320.0, load0=3.0, load1=4.75)]
+    meta = {"date": "2026-12-20 02:10 UTC", "load0": 2.25, "load1": 5.0, "moves": 7, "external": [],
+            "command": "python benchmarks/bench_live.py --moves 7", "commit": "abc1234 a subject", "seconds": 812.0}
+    text = bl.markdown_report(rows, meta)
+    head, blank, para = text.splitlines()[:3]
+    assert head == "### Every control (2026-12-20 02:10 UTC, 1-min load 2.25 → 5.00)"
+    assert blank == ""
+    assert "`python benchmarks/bench_live.py --moves 7` at abc1234," in para
+    assert "1-min load 2.50-4.75 over the controls' moves" in para
+    assert "1 of 2 controls under the 300 ms median" in para
+    assert "not to 127.0.0.1: none" in para
+    assert text.count("| 03_inverse_kinematics |") == 2
