@@ -339,9 +339,10 @@ def bench_widget(browser: lab.LabBrowser, notebook: str, w: dict, moves: int, ti
     return rows
 
 
-def bench_notebook(browser: lab.LabBrowser, path: str, moves: int, timeout_ms: float) -> list[dict]:
-    """One row per control of every live widget of the notebook ``path``."""
-    run_s = browser.open_and_run(path)
+def bench_notebook(browser: lab.LabBrowser, path: str, moves: int, timeout_ms: float, run_timeout: float = 600.0
+                   ) -> list[dict]:
+    """One row per control of every live widget of the notebook ``path`` (its cells given ``run_timeout`` s)."""
+    run_s = browser.open_and_run(path, timeout=run_timeout)
     widgets = browser.live_widgets()
     browser.wait_for_figures()
     print(f"{path}: ran all cells in {run_s:.1f} s, {len(widgets)} live widget(s)", flush=True)
@@ -381,6 +382,7 @@ def report(rows: list[dict], meta: dict) -> str:
     ]
     lines += [f"  over: {r['notebook']} {r['widget']} {r['control']} ({r['kind']}) {r['median']:.0f} ms"
               for r in slow]
+    lines += [f"not measured: {p}: {why}" for p, why in (meta.get("failed") or {}).items()]
     lines.append(f"requests not to 127.0.0.1 (aborted): {meta['external'] or 'none'}")
     lines.append(f"total {meta['seconds']:.0f} s; 1-min load average {meta['load0']:.2f} at the start, "
                  f"{meta['load1']:.2f} at the end")
@@ -396,9 +398,15 @@ def markdown_report(rows: list[dict], meta: dict) -> str:
         f"`{meta['command']}` at {meta['commit'].split()[0]}, headless Chromium; {meta['moves']} moves per "
         f"control; 1-min load {min(loads):.2f}-{max(loads):.2f} over the controls' moves; {met} of {len(rows)} "
         f"controls under the {GOAL_MS:.0f} ms median; requests not to 127.0.0.1: {meta['external'] or 'none'}; "
-        f"total {meta['seconds']:.0f} s.", "",
+        f"total {meta['seconds']:.0f} s." + _failures(meta), "",
         markdown_table(rows), "",
     ])
+
+
+def _failures(meta: dict) -> str:
+    failed = meta.get("failed") or {}
+    done = " (measured so far)" if meta.get("partial") else ""
+    return done + "".join(f" Not measured: {p} ({why})." for p, why in failed.items())
 
 
 def main(argv=None) -> int:
@@ -407,7 +415,9 @@ def main(argv=None) -> int:
     parser.add_argument("--moves", type=int, default=7, help="moves per control (7-11; discrete controls: "
                         "whole rounds of their options, at least this many)")
     parser.add_argument("--timeout", type=float, default=20.0, help="seconds a move may take to settle")
-    parser.add_argument("--markdown", type=Path, help="also write the table as markdown to this file")
+    parser.add_argument("--run-timeout", type=float, default=600.0, help="seconds a notebook's cells may take")
+    parser.add_argument("--markdown", type=Path, help="also write the table as markdown to this file (rewritten "
+                        "after each notebook)")
     parser.add_argument("notebooks", nargs="*", help="notebook paths relative to --root (default: every one "
                         "with a live cell)")
     args = parser.parse_args(argv)
@@ -416,20 +426,26 @@ def main(argv=None) -> int:
     root = args.root.resolve()
     paths = args.notebooks or live_notebook_paths(root)
     t0 = time.monotonic()
-    load0 = os.getloadavg()[0]
-    date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    meta = {"moves": args.moves, "root": root, "commit": _commit(root), "load0": os.getloadavg()[0],
+            "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"), "failed": {},
+            "command": "python benchmarks/bench_live.py " + " ".join(argv if argv is not None else sys.argv[1:])}
     rows = []
     with lab.LabServer(root_dir=root) as server, lab.LabBrowser(server) as browser:
-        for path in paths:
-            rows += bench_notebook(browser, path, args.moves, 1000.0 * args.timeout)
-        external = browser.external_requests()
-    meta = {"moves": args.moves, "root": root, "commit": _commit(root), "date": date, "external": external,
-            "seconds": time.monotonic() - t0, "load0": load0, "load1": os.getloadavg()[0],
-            "command": "python benchmarks/bench_live.py " + " ".join(argv if argv is not None else sys.argv[1:])}
+        for k, path in enumerate(paths):
+            try:
+                rows += bench_notebook(browser, path, args.moves, 1000.0 * args.timeout, args.run_timeout)
+            except Exception as exc:  # the other notebooks are still measured
+                meta["failed"][path] = f"{type(exc).__name__}: {str(exc).splitlines()[0][:200]}"
+                print(f"{path}: not measured: {meta['failed'][path]}", flush=True)
+                browser.shutdown_kernel()
+            rows.sort(key=lambda r: r["notebook"])  # stable: the page order within a notebook
+            meta.update(external=browser.external_requests(), seconds=time.monotonic() - t0,
+                        load1=os.getloadavg()[0], partial=k + 1 < len(paths))
+            if args.markdown:
+                args.markdown.write_text(markdown_report(rows, meta), encoding="utf-8")
     print()
     print(report(rows, meta))
     if args.markdown:
-        args.markdown.write_text(markdown_report(rows, meta), encoding="utf-8")
         print(f"markdown: {args.markdown}")
     return 0
 
