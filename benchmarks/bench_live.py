@@ -405,7 +405,7 @@ def markdown_report(rows: list[dict], meta: dict) -> str:
 
 def _failures(meta: dict) -> str:
     failed = meta.get("failed") or {}
-    done = " (measured so far)" if meta.get("partial") else ""
+    done = " Run not finished: the notebooks measured so far." if meta.get("partial") else ""
     return done + "".join(f" Not measured: {p} ({why})." for p, why in failed.items())
 
 
