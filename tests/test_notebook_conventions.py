@@ -7,20 +7,29 @@ storing an ipympl model no page can load), nothing else may skip execution, ever
 book's 76-character column, and each notebook that runs the compiled kernels (all but the model
 chapter, which derives the model and runs no experiment) warms them in its first code cell, tagged
 ``remove-stdout``: with a cold numba cache ``warm_up`` says that it compiles and how long it took, a
-word for the reader in Jupyter that the book's page leaves out.
+word for the reader in Jupyter that the book's page leaves out. A call that renders media for the static
+page (a video or a precomputed static slider: ``animate_*``, ``*_animation``, ``*_slider``) stands alone in
+its cell, with no assignment, so that the JupyterLab tests can leave such cells out (``media_cells`` of
+``tests/browser/lab.py``) without changing what the later cells see.
 """
 
 import json
 import re
+import sys
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "browser"))
+from lab import media_cells  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 LIVE_CALL = re.compile(r"\b\w+_live\(")
 LIVE_TAGS = {"remove-output", "skip-execution"}
 COLUMN = 76
+MEDIA_CALL = re.compile(r"\b(?:animate_\w+|\w+_animation|\w+_slider)\(")
+"""A call of a function that renders media for the static page, anywhere in a cell's code."""
 
 
 def _code_cells(path):
@@ -74,3 +83,12 @@ def test_no_saved_run_state(path):
     stamped = [i for i, c in enumerate(nb["cells"]) if "execution" in c.get("metadata", {})]
     assert not extra, f"notebook metadata beyond the kernel's: {extra}"
     assert not stamped, f"cells with execution timestamps in their metadata: {stamped}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_media_calls_stand_alone(path):
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    alone = set(media_cells(cells))
+    mixed = [i for i, cell in _code_cells(path) if MEDIA_CALL.search("".join(cell["source"])) and i not in alone]
+    assert not mixed, (f"cells {mixed} call a static-page media function (video or static slider) together "
+                       "with other code: give the call a cell of its own")

@@ -391,7 +391,7 @@ def transpose_gain_slider(fractions=(0.2, 0.4, 0.6, 0.8, 0.95, 1.02, 1.1, 1.3), 
         fig.legends.clear()
         legend_above(fig, ax)
         state = "stable" if verdict.stable else "beyond the bound"
-        stop = f"; {note.split(';')[0]}" if note else ""
+        stop = f"\n{note.split(';')[0]}" if note else ""  # a second line: the title stays within the axes
         ax.set_title(f"K = {K:.0f} 1/s = {K / bound:.2f} x bound ({state}){stop}")
         return fig
 

@@ -228,7 +228,7 @@ def plot_ellipsoids_top(robot, poses, kinds=KINDS, scales=None, clip=0.15, traj=
 
 
 def plot_limiting_cases(robot, theta1=0.3, d3=0.5, kinds=("velocity", "force"), scales=None, clip=0.25,
-                        figsize=style.figsize(0.77)):
+                        figsize=style.figsize(0.84, width=6.4)):
     """The arm stretched (``theta2 = 0``) and folded (``theta2 = pi``): 3D (top row) and top views.
 
     Parameters
