@@ -36,10 +36,9 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 	--nbval-sanitize-with tests/nbval_sanitize.cfg --nbval-current-env \
 	-p no:randomly
-# The browser tests run on two pytest-xdist workers, each with its own JupyterLab server, Chromium and
-# kernel: most of their time is the JupyterLab tests running every notebook, one kernel busy at a time per
-# worker, so two workers keep both cores busy. tests/browser/conftest.py schedules them (its
-# pytest_xdist_make_scheduler, whatever --dist says): the tests of one notebook go together to one worker,
+# The browser tests that read the build run on two pytest-xdist workers, each with its own JupyterLab
+# server, Chromium and kernel (make test runs the others beside the book build, in one process).
+# tests/browser/conftest.py schedules them (its pytest_xdist_make_scheduler, whatever --dist says): the tests of one notebook go together to one worker,
 # most expensive notebooks first, the built site's tests as one more unit; a new notebook is picked up by
 # itself. They print the time of every test that took a second or more.
 BROWSER_ARGS := -n 2 -p no:randomly --durations=0 --durations-min=1
@@ -113,26 +112,32 @@ $(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
 # tests/test_notebook_outputs.py then makes nbval's comparison of the marked cells on the build's
 # executed copies (_build/jupyter_execute) instead of executing every notebook again with
 # `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
-# The book build executes one notebook at a time and keeps about one core busy, so the unit and property
-# tests (which do not read the book) run beside it; its log goes to _build/book.log and its end is printed.
-# The student edition is built after the book, in the same background job.
+# The book build executes one notebook at a time and keeps about one core busy, so the tests that do not
+# read the book run beside it: the unit and property tests, then the JupyterLab tests that run notebooks
+# (LAB_BESIDE: the drags and the live repaints, on one worker: with the book build that keeps both cores
+# busy). The book's log goes to _build/book.log and its end is printed. The student edition is built after
+# the book, in the same background job.
 # Then the checked notebook outputs, which read the build's copies, the student edition's test (solutions
 # gone, hints kept, same pages, the same widget state as the full edition's pages, whose sliders the
-# browser test drives), then the browser test on its own. (The browser test runs on the student edition
-# too with SCARA_SITE=_build/student/html; make test leaves that out for time.)
+# browser test drives), then the browser tests that read the build (the site's pages, and the notebooks'
+# MyST as JupyterLab renders the executed copies). (The site's tests run on the student edition too with
+# SCARA_SITE=_build/student/html; make test leaves that out for time.)
 BOOK_LOG := _build/book.log
+LAB_BESIDE := tests/browser/test_lab_force.py tests/browser/test_lab_potentials.py \
+	tests/browser/test_lab.py::test_live_widgets_repaint
 test: venv npm chromium
 	@mkdir -p _build
-	@echo "make test: the book and its student edition build (log: $(BOOK_LOG)) while the unit and property tests run"
+	@echo "make test: the book and its student edition build (log: $(BOOK_LOG)) while the unit and property tests, then the JupyterLab runs, go on"
 	@$(MAKE) --no-print-directory book student > $(BOOK_LOG) 2>&1 & book=$$!; \
 	status=0; \
 	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py \
 		--ignore=tests/test_student_edition.py tests || status=$$?; \
+	$(PYTHON) -m pytest $(BROWSER_ARGS) -n 0 $(LAB_BESIDE) || status=$$?; \
 	if wait $$book; then tail -n 3 $(BOOK_LOG); \
 	else tail -n 80 $(BOOK_LOG); echo "make test: the book or student edition build failed (log: $(BOOK_LOG))"; exit 1; fi; \
 	exit $$status
 	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py tests/test_student_edition.py
-	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser
+	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser $(addprefix --deselect ,$(LAB_BESIDE))
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
 # listing); the kernels import this checkout's scara. --allow-root when run as root.

@@ -284,7 +284,7 @@ def verdict_text(verdict):
     Parameters
     ----------
     verdict : scara.clik.Stability
-        From :func:`scara.experiments.clik_verdict`.
+        From :func:`scara.experiments.inverse_kinematics.clik_verdict`.
 
     Returns
     -------
