@@ -122,7 +122,7 @@ def _saturate_and_log(k, q, qd, x, h, state, tau, tau_max, q_out, qd_out, tau_ou
     return STATUS_OK
 
 
-@njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy")
+@njit(ENGINE_SIG, cache=_numba_cache.ENABLED, error_model="numpy", nogil=True)
 def _engine(law, env, with_env, ref, dt, substeps, q0, qd0, gains, model, state, work, P, viscous, coulomb, v_eps,
             tau_max, env_params, speed_limit, q_out, qd_out, tau_out, x_out, h_out, state_out):
     """The loop; returns ``(status, k)`` (:mod:`scara.loop`): ``(STATUS_OK, N)`` when done, else the code and the

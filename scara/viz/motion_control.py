@@ -40,7 +40,7 @@ LABELS = {
 }
 """Legend name of each controller of the chapter."""
 
-_LIVE_POINTS = 3000  # samples per line of a live figure: keeps each redraw short
+_LIVE_POINTS = 1000  # samples per line of a live figure (3 per pixel of a panel): keeps each redraw short
 _SAG_FLOOR = 1e-7  # m: exact zeros of a log axis are drawn here
 _ERROR_CEIL = 1.0  # m: top of the live error axis (fixed, so a gain move repaints the curves only)
 _ROUND_OFF = 1e-26  # V below this fraction of V(0) is the round-off of its terms (q to 1e-14) and not drawn
@@ -258,18 +258,33 @@ def _tracking_pair(payload, K_P=None, K_D=None, duration=PATH_DURATION, dt=DT, p
     one note per diverged run."""
     from ..experiments import motion_control as _mc
 
+    names = ("pd_gravity", "computed_torque")
+    gains = [_gains(name, K_P, K_D) for name in names]
+
+    def run(name, g):
+        return _mc.path_tracking(controller=name, gains=g, payload=payload, duration=duration, dt=dt)
+
+    # the engine releases the GIL: the two runs share the machine's cores
+    futures = [_pool().submit(run, name, g) for name, g in zip(names, gains)]
     runs, offsets, notes = [], [], []
-    for name in ("pd_gravity", "computed_torque"):
-        gains = _gains(name, K_P, K_D)
+    for name, g, future in zip(names, gains, futures):
         try:
-            runs.append(_mc.path_tracking(controller=name, gains=gains, payload=payload, duration=duration, dt=dt))
+            runs.append(future.result())
         except SimulationDiverged as exc:
             if not partial or exc.result is None or len(exc.result.t) < 2:
                 raise
             runs.append(exc.result)
             notes.append(f"{LABELS[name]} diverged at t = {exc.time:.3f} s (partial run shown)")
-        offsets.append(_mc.payload_offset(name, payload=payload, gains=gains))
+        offsets.append(_mc.payload_offset(name, payload=payload, gains=g))
     return (runs, offsets, notes) if partial else (runs, offsets)
+
+
+@functools.lru_cache(maxsize=1)
+def _pool():
+    """Two worker threads for the pair of runs (made once)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    return ThreadPoolExecutor(max_workers=2, thread_name_prefix="scara-motion")
 
 
 def _two_figures(x):
