@@ -38,9 +38,9 @@ PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 	-p no:randomly
 # The browser tests that read the build run on two pytest-xdist workers, each with its own JupyterLab
 # server, Chromium and kernel (make test runs the others beside the book build, in one process).
-# tests/browser/conftest.py schedules them (its pytest_xdist_make_scheduler, whatever --dist says): the tests of one notebook go together to one worker,
-# most expensive notebooks first, the built site's tests as one more unit; a new notebook is picked up by
-# itself. They print the time of every test that took a second or more.
+# tests/browser/conftest.py schedules them (its pytest_xdist_make_scheduler, whatever --dist says): the
+# tests of one notebook go together to one worker, most expensive notebooks first, the built site's tests
+# as one more unit; a new notebook is picked up by itself. They print the time of every test that took a second or more.
 BROWSER_ARGS := -n 2 -p no:randomly --durations=0 --durations-min=1
 
 .PHONY: all venv npm chromium book student test lab clean distclean
