@@ -372,7 +372,7 @@ def report(rows: list[dict], meta: dict) -> str:
     slow = over_goal(rows)
     lines = [
         f"Live controls in JupyterLab, input event -> repainted figure, {meta['moves']} moves per control",
-        f"checkout {meta['root']} at {meta['commit']}; {meta['date']}",
+        f"checkout {meta['root']} at {meta['commit']}; {meta['date']}; notebook windowing {meta['windowing']}",
         f"Python {platform.python_version()}, os.cpu_count() = {os.cpu_count()}, headless {lab.CHROMIUM}",
         "", format_table(rows), "",
         "median/max: input event (slider or button pointerup, dropdown input) to the frame that showed the",
@@ -395,7 +395,8 @@ def markdown_report(rows: list[dict], meta: dict) -> str:
     loads = [x for r in rows for x in (r["load0"], r["load1"])] or [meta["load0"]]
     return "\n".join([
         f"### Every control ({meta['date']}, 1-min load {meta['load0']:.2f} → {meta['load1']:.2f})", "",
-        f"`{meta['command']}` at {meta['commit'].split()[0]}, headless Chromium; {meta['moves']} moves per "
+        f"`{meta['command']}` at {meta['commit'].split()[0]}, headless Chromium, notebook windowing "
+        f"{meta['windowing']}; {meta['moves']} moves per "
         f"control; 1-min load {min(loads):.2f}-{max(loads):.2f} over the controls' moves; {met} of {len(rows)} "
         f"controls under the {GOAL_MS:.0f} ms median; requests not to 127.0.0.1: {meta['external'] or 'none'}; "
         f"total {meta['seconds']:.0f} s." + _failures(meta), "",
@@ -418,6 +419,9 @@ def main(argv=None) -> int:
     parser.add_argument("--run-timeout", type=float, default=600.0, help="seconds a notebook's cells may take")
     parser.add_argument("--markdown", type=Path, help="also write the table as markdown to this file (rewritten "
                         "after each notebook)")
+    parser.add_argument("--windowing", default="default", choices=["default", *(m for m in lab.WINDOWING_MODES if m)],
+                        help="JupyterLab's notebook windowing mode: 'default' keeps JupyterLab's own "
+                             "(contentVisibility, what a reader gets); the browser tests use 'none'")
     parser.add_argument("notebooks", nargs="*", help="notebook paths relative to --root (default: every one "
                         "with a live cell)")
     args = parser.parse_args(argv)
@@ -430,7 +434,9 @@ def main(argv=None) -> int:
             "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"), "failed": {},
             "command": "python benchmarks/bench_live.py " + " ".join(argv if argv is not None else sys.argv[1:])}
     rows = []
-    with lab.LabServer(root_dir=root) as server, lab.LabBrowser(server) as browser:
+    windowing = None if args.windowing == "default" else args.windowing
+    meta["windowing"] = "JupyterLab's default (contentVisibility)" if windowing is None else f"'{windowing}'"
+    with lab.LabServer(root_dir=root, windowing=windowing) as server, lab.LabBrowser(server) as browser:
         for k, path in enumerate(paths):
             try:
                 rows += bench_notebook(browser, path, args.moves, 1000.0 * args.timeout, args.run_timeout)

@@ -140,12 +140,14 @@ def test_over_goal_lists_the_slow_and_the_never_repainted_slowest_first():
 def test_markdown_report_states_the_date_the_command_and_the_load():
     rows = [_row(load0=2.5, load1=3.0), _row(control="Δt [ms]", median=320.0, load0=3.0, load1=4.75)]
     meta = {"date": "2026-12-20 02:10 UTC", "load0": 2.25, "load1": 5.0, "moves": 7, "external": [],
-            "command": "python benchmarks/bench_live.py --moves 7", "commit": "abc1234 a subject", "seconds": 812.0}
+            "command": "python benchmarks/bench_live.py --moves 7", "commit": "abc1234 a subject", "seconds": 812.0,
+            "windowing": "JupyterLab's default (contentVisibility)"}
     text = bl.markdown_report(rows, meta)
     head, blank, para = text.splitlines()[:3]
     assert head == "### Every control (2026-12-20 02:10 UTC, 1-min load 2.25 → 5.00)"
     assert blank == ""
     assert "`python benchmarks/bench_live.py --moves 7` at abc1234," in para
+    assert "notebook windowing JupyterLab's default (contentVisibility);" in para
     assert "1-min load 2.50-4.75 over the controls' moves" in para
     assert "1 of 2 controls under the 300 ms median" in para
     assert "not to 127.0.0.1: none" in para
@@ -154,8 +156,13 @@ def test_markdown_report_states_the_date_the_command_and_the_load():
 
 def test_markdown_report_names_the_notebooks_not_measured():
     meta = {"date": "2026-12-20 02:10 UTC", "load0": 2.0, "load1": 2.0, "moves": 7, "external": [],
-            "command": "python benchmarks/bench_live.py", "commit": "abc1234", "seconds": 10.0, "partial": True,
+            "command": "python benchmarks/bench_live.py", "commit": "abc1234", "seconds": 10.0, "partial": True, "windowing": "'none'",
             "failed": {"notebooks/02_trajectory.ipynb": "TimeoutError: cells still running after 600 s"}}
     para = bl.markdown_report([_row()], meta).splitlines()[2]
     assert para.endswith("total 10 s. Run not finished: the notebooks measured so far. Not measured: "
                          "notebooks/02_trajectory.ipynb (TimeoutError: cells still running after 600 s).")
+
+
+def test_lab_server_refuses_an_unknown_windowing_mode():
+    with pytest.raises(ValueError, match=r"windowing must be one of .* got 'virtual'"):
+        bl.lab.LabServer(windowing="virtual")

@@ -26,6 +26,14 @@ samples the figure every frame. The move is over when the kernel is idle and the
 for :data:`QUIET_MS`; its latency is the time from the release to the frame that showed the last
 change (the figure of the released value). Every frame also checks that a figure is shown (a canvas with
 more than one colour, or a decoded image): a frame without one counts as blank.
+
+The windowing mode matters to a latency. A slider's drag sets the page body's ``cursor`` style when it
+starts and clears it when it ends (noUiSlider, inside ipywidgets); ``cursor`` is inherited, so each of
+the two changes restyles every element attached to the page. With every cell attached (windowing
+``"none"``, the tests' default) that is about 10,900 elements in the motion-control notebook and about
+200 ms of the main thread per change, during which no kernel message is handled (measured with
+Chromium's timeline, 2026-12-20). JupyterLab's default, ``"contentVisibility"``, skips the off-screen
+cells' styles: the benchmark measures that, what a reader gets, and can measure the others.
 """
 
 from __future__ import annotations
@@ -62,6 +70,9 @@ CHROMIUM_ARGS = [  # also the built site's browser (tests/browser/conftest.py)
 ]
 LOCAL_HOST = "127.0.0.1"
 LOCAL_SCHEMES = {"data", "blob", "about"}
+WINDOWING_MODES = (None, "none", "defer", "full", "contentVisibility")
+"""Values of :class:`LabServer`'s ``windowing``: JupyterLab's default (``None``) or one of its modes."""
+
 QUIET_MS = 500
 """A move is over once the kernel is idle and the figure has not changed for this long, ms."""
 
@@ -112,9 +123,18 @@ class LabServer:
         that copy of ``scara``.
     start_timeout : float
         Seconds to wait for the server to answer, s.
+    windowing : str or None
+        The notebooks' windowing mode (a value of JupyterLab's ``windowingMode`` setting). The tests'
+        default, ``"none"``, attaches every cell to the page, so that widgets far down a notebook render
+        and repaint as they would once scrolled to; it is also the slowest to restyle (``lab.py``'s
+        module docstring). ``None`` keeps JupyterLab's own default (``"contentVisibility"``), what a
+        reader gets.
     """
 
-    def __init__(self, root_dir=ROOT, pythonpath=None, start_timeout: float = 90.0):
+    def __init__(self, root_dir=ROOT, pythonpath=None, start_timeout: float = 90.0, windowing: str | None = "none"):
+        if windowing not in WINDOWING_MODES:
+            raise ValueError(f"windowing must be one of {WINDOWING_MODES}, got {windowing!r}")
+        self.windowing = windowing
         self.root_dir = Path(root_dir).resolve()
         self.pythonpath = str(pythonpath or self.root_dir)
         self.start_timeout = start_timeout
@@ -145,11 +165,10 @@ class LabServer:
         shared = CONFIG_DIR / "lab" / "user-settings"
         if shared.is_dir():
             shutil.copytree(shared, settings)
-        tracker = settings / "@jupyterlab" / "notebook-extension" / "tracker.jupyterlab-settings"
-        tracker.parent.mkdir(parents=True, exist_ok=True)
-        # every cell attached to the page, so widgets far down a notebook render and repaint as they would
-        # once scrolled to
-        tracker.write_text(json.dumps({"windowingMode": "none"}))
+        if self.windowing is not None:
+            tracker = settings / "@jupyterlab" / "notebook-extension" / "tracker.jupyterlab-settings"
+            tracker.parent.mkdir(parents=True, exist_ok=True)
+            tracker.write_text(json.dumps({"windowingMode": self.windowing}))
         docmanager = settings / "@jupyterlab" / "docmanager-extension" / "plugin.jupyterlab-settings"
         docmanager.parent.mkdir(parents=True, exist_ok=True)
         docmanager.write_text(json.dumps({"autosave": False}))  # the notebooks on disk stay without outputs
