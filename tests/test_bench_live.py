@@ -156,7 +156,8 @@ def test_markdown_report_states_the_date_the_command_and_the_load():
 
 def test_markdown_report_names_the_notebooks_not_measured():
     meta = {"date": "2026-12-20 02:10 UTC", "load0": 2.0, "load1": 2.0, "moves": 7, "external": [],
-            "command": "python benchmarks/bench_live.py", "commit": "abc1234", "seconds": 10.0, "partial": True, "windowing": "'none'",
+            "command": "python benchmarks/bench_live.py", "commit": "abc1234", "seconds": 10.0, "partial": True,
+            "windowing": "'none'",
             "failed": {"notebooks/02_trajectory.ipynb": "TimeoutError: cells still running after 600 s"}}
     para = bl.markdown_report([_row()], meta).splitlines()[2]
     assert para.endswith("total 10 s. Run not finished: the notebooks measured so far. Not measured: "

@@ -277,6 +277,30 @@ def test_changed_limits_redraw_in_full_and_new_artists_are_marked(monkeypatch):
     assert box.live.refresh()
 
 
+def test_a_repaint_from_another_thread_waits_for_the_one_in_progress(monkeypatch):
+    """Widget messages and their timers run on a kernel subshell's thread, other repaints on the main
+    thread: a blit and a full draw of the canvas each hold the blitter's lock, so that one never restores
+    the background between the other's restore and draw (which painted the changing artists twice)."""
+    compute, draw, update = _two_axes_parts()
+    box = live_figure(compute, draw, update, {"a": widgets.FloatSlider(1.0, min=0.5, max=3.0)}, threaded=False)
+    _browser_draw(box, monkeypatch, [])
+    live = box.live
+    done = {}
+
+    def in_thread(name, call):
+        t = threading.Thread(target=lambda: done.setdefault(name, call()))
+        t.start()
+        return t
+
+    with live.blitter.lock:  # a repaint in progress on this thread
+        threads = [in_thread("blit", live.refresh), in_thread("draw", live.canvas.draw)]
+        time.sleep(0.3)
+        assert not done, f"{sorted(done)} ran while another repaint held the canvas"
+    for t in threads:
+        t.join(5.0)
+    assert sorted(done) == ["blit", "draw"] and done["blit"] is True
+
+
 def test_three_d_figures_are_always_drawn_in_full():
     def draw(fig, result):
         ax = fig.add_subplot(projection="3d")

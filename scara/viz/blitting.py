@@ -31,9 +31,18 @@ A whole image that is dropped is replaced by the next one, which is complete. It
 of the whole figure is encoded either way (measured: 27 ms against 23 ms for a 480 x 422 px figure on
 the book's machine, with a loaded CPU). ``tests/browser/test_lab_force.py`` and
 ``test_lab_potentials.py`` compare the canvas after a drag with a full draw.
+
+A figure is repainted from more than one thread. In JupyterLab 4.4 and later the widgets' messages are
+handled on a kernel subshell, a thread of its own, and so are the timers they start (a drag's): a
+JupyterLab trace of a drag and a slider move counted 40 repaints on the subshell's thread and one on
+the main thread. Two repaints that interleave (one restores the background, the other restores it and
+draws, the first draws) paint the changing artists twice: the text of the drag figure came out bold in
+the canvas, and stayed so (1 of 4 runs of ``test_drag_leaves_no_ghost`` under load). So every repaint,
+the canvas's full ``draw`` included, holds the :class:`Blitter`'s lock.
 """
 
 import math
+import threading
 
 from ..errors import ScaraValueError
 
@@ -86,11 +95,22 @@ class Blitter:
         False for a figure with 3-D axes (every repaint is a full draw).
     blits, full_draws : int
         How many repaints took each path (for tests and benchmarks).
+    lock : threading.RLock
+        Held by every repaint: :meth:`refresh`, the canvas's ``draw`` (wrapped on this canvas) and the
+        work after a draw (module docstring: repaints come from more than one thread).
     """
 
     def __init__(self, fig):
         self.figure = fig
         self.canvas = fig.canvas
+        self.lock = threading.RLock()
+        draw = self.canvas.draw
+
+        def locked_draw(*args, **kwargs):
+            with self.lock:
+                return draw(*args, **kwargs)
+
+        self.canvas.draw = locked_draw
         self.enabled = not any(getattr(ax, "name", "") == "3d" for ax in fig.axes)
         self.blits = 0
         self.full_draws = 0
@@ -117,6 +137,10 @@ class Blitter:
         Every full draw is sent whole too (module docstring): a draw sent as a difference would keep the
         ghosts of a lost image.
         """
+        with self.lock:
+            self._after_draw()
+
+    def _after_draw(self):
         _send_whole(self.canvas)
         if not self.enabled:
             return
@@ -140,6 +164,10 @@ class Blitter:
         bool
             True if it blitted.
         """
+        with self.lock:
+            return self._repaint()
+
+    def _repaint(self):
         if self.enabled and _changing(self.figure) != self._marked:
             # artists replaced (a contour redrawn) or added: the saved frame holds none of the changing
             # artists, old or new, so marking the new ones is enough for the blit below to be right

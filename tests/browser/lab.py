@@ -409,7 +409,9 @@ class LabBrowser:
         self._browser = None
         self.page = None
         self.path = None
-        """The notebook open now, run whole by :meth:`open_and_run` (None once its kernel is shut down)."""
+        """The notebook open now, run by :meth:`open_and_run` (None once its kernel is shut down)."""
+        self.live_only = False
+        """Whether that run ran only the cells the live widgets need (:func:`live_cells`)."""
 
     def __enter__(self) -> Self:
         try:
@@ -471,18 +473,24 @@ class LabBrowser:
     def kernel_state(self) -> dict:
         return self.page.evaluate(_JS_KERNEL_STATE)
 
-    def open_and_run(self, path: str, timeout: float = 300.0, skip_media: bool = True) -> float:
+    def open_and_run(self, path: str, timeout: float = 300.0, skip_media: bool = True,
+                     live_only: bool = False) -> float:
         """Open ``path`` (relative to the server root), run its cells, wait until every cell has run and the
         kernel is idle. Returns the seconds it took; raises if a cell failed or the time ran out.
 
         With ``skip_media`` the cells that only render media for the static page (:func:`media_cells`:
         videos and precomputed static sliders, which the book build executes and the site's tests check)
         are not run, and the others run one by one in order; without, the notebook runs whole
-        (``notebook:run-all-cells``)."""
+        (``notebook:run-all-cells``). With ``live_only`` only the cells the live widgets need run
+        (:func:`live_cells`), one by one in order."""
         page = self.page
         self.shutdown_kernel()  # the notebook opened before, if any
-        skip = media_cells(json.loads((self.server.root_dir / path).read_text(encoding="utf-8"))["cells"]) \
-            if skip_media else []
+        cells = json.loads((self.server.root_dir / path).read_text(encoding="utf-8"))["cells"]
+        if live_only:
+            keep = set(live_cells(cells))
+            skip = [i for i, c in enumerate(cells) if c["cell_type"] == "code" and i not in keep]
+        else:
+            skip = media_cells(cells) if skip_media else []
         page.evaluate(_JS_NOTEBOOK_READY, path)
         try:
             page.wait_for_function(
@@ -518,13 +526,15 @@ class LabBrowser:
                 raise TimeoutError(f"{path}: cells still running after {timeout:g} s ({state})")
             time.sleep(0.25)
         self.path = path
+        self.live_only = live_only
         return time.monotonic() - t0
 
-    def run_once(self, path: str, timeout: float = 300.0) -> None:
-        """Make ``path`` the open notebook, run whole: :meth:`open_and_run`, unless it is the notebook open now
-        (run by an earlier caller that left its kernel running), whose cells then are not run again."""
-        if self.path != path:
-            self.open_and_run(path, timeout=timeout)
+    def run_once(self, path: str, timeout: float = 300.0, live_only: bool = False) -> None:
+        """Make ``path`` the open notebook, run: :meth:`open_and_run` (all but the media cells, or with
+        ``live_only`` what the live widgets need), unless it is the notebook open now (run by an earlier
+        caller that left its kernel running) and that run covered this one's cells: they are not run again."""
+        if self.path != path or (self.live_only and not live_only):
+            self.open_and_run(path, timeout=timeout, live_only=live_only)
 
     def view(self, path: str, script: str, timeout: float = 120.0):
         """Open ``path`` beside the open notebook, wait until all its markdown cells are rendered, evaluate
@@ -677,6 +687,56 @@ def media_cells(cells: list[dict]) -> list[int]:
                 and MEDIA_CALL.search(ast.unparse(body[0].value.func)):
             out.append(i)
     return out
+
+
+LIVE_TAG = "skip-execution"
+"""The tag of a live cell: a cell that shows a live widget, which the book build does not run
+(``tests/test_notebook_conventions.py``)."""
+
+
+def _bound_and_read(source: str):
+    """Names a cell's code binds and names it reads; ``None`` when it is not plain Python (a magic)."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return None
+    bound, read = set(), set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name):
+            (bound if isinstance(node.ctx, (ast.Store, ast.Del)) else read).add(node.id)
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            bound.update((a.asname or a.name).split(".")[0] for a in node.names)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            bound.add(node.name)
+    return bound, read
+
+
+def live_cells(cells: list[dict]) -> list[int]:
+    """Indices (among all ``cells`` of a notebook's JSON) of the code cells its live widgets need, in order:
+    the first code cell (the imports and ``warm_up()``), every live cell (tag :data:`LIVE_TAG`), and, for
+    every name one of these reads, the last cell before it that binds the name, and so on for what that
+    cell reads. A cell that is not plain Python (a magic) runs whenever it comes before a needed one.
+
+    So the repaint and drag tests run a notebook's widgets without the figures, tables and sweeps of its
+    text, which the book build runs (and fails on) already.
+    """
+    code = [i for i, c in enumerate(cells) if c["cell_type"] == "code"]
+    info = {i: _bound_and_read("".join(cells[i]["source"])) for i in code}
+    need = set(code[:1]) | {i for i in code if LIVE_TAG in cells[i].get("metadata", {}).get("tags", [])}
+    todo = sorted(need)
+    while todo:
+        i = todo.pop()
+        names = info[i][1] if info[i] else set()
+        for name in names:
+            for j in reversed([j for j in code if j < i]):
+                if info[j] is not None and name in info[j][0]:
+                    if j not in need:
+                        need.add(j)
+                        todo.append(j)
+                    break
+    last = max(need) if need else -1
+    need |= {i for i in code if info[i] is None and i < last}
+    return sorted(need)
 
 
 def notebook_paths(root_dir=ROOT) -> list[str]:

@@ -171,7 +171,7 @@ def test_markdown_renders_as_myst(lab_browser: LabBrowser, path: str):
 def test_live_widgets_repaint(lab_browser: LabBrowser, path: str):
     if not _shows_live_widgets(path):
         pytest.skip(f"{path} has no live widget")
-    lab_browser.run_once(path)  # raises on a cell error or when the cells do not finish
+    lab_browser.run_once(path, live_only=True)  # the cells its widgets need; raises on a cell error or timeout
     try:
         widgets = lab_browser.live_widgets()
         assert widgets, f"{path} calls a *_live function, but no live widget is shown"

@@ -63,7 +63,7 @@ def _wait_settled(page, box, timeout=20.0):
 
 
 def test_scripted_drag_moves_the_tip(lab_browser: LabBrowser):
-    lab_browser.open_and_run(NOTEBOOK, timeout=600.0)  # a fresh run: the book's gains
+    lab_browser.open_and_run(NOTEBOOK, timeout=600.0, live_only=True)  # a fresh run: the book's gains
     page = lab_browser.page
     passed = False
     try:
@@ -105,7 +105,7 @@ def test_drag_leaves_no_ghost(lab_browser: LabBrowser, tmp_path):
     only the last (ipympl's front end replaces an image still decoding). On an idle page that happens only now
     and then; the ghosts it left were seen in 4 of 4 runs of a reader's JupyterLab.
     """
-    lab_browser.run_once(NOTEBOOK, timeout=600.0)  # the run of the test above, when it passed
+    lab_browser.run_once(NOTEBOOK, timeout=600.0, live_only=True)  # the run of the test above, when it passed
     page = lab_browser.page
     try:
         box = page.locator(".scara-drag")

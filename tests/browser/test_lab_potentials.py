@@ -68,7 +68,7 @@ def _drag(page, canvas_box, start, end, steps=12):
 
 def test_drag_moves_the_goal_and_the_robot_follows(lab_browser: LabBrowser, tmp_path):
     browser = lab_browser
-    browser.open_and_run(NOTEBOOK, timeout=600.0)  # a fresh run: the chase starts at its first goal
+    browser.open_and_run(NOTEBOOK, timeout=600.0, live_only=True)  # a fresh run: the chase starts at its first goal
     try:
         browser.wait_for_figures()
         chase = [w for w in browser.live_widgets() if [s["label"] for s in w["sliders"]] == ["damping [N s/m]"]]
