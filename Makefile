@@ -112,32 +112,45 @@ $(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
 # tests/test_notebook_outputs.py then makes nbval's comparison of the marked cells on the build's
 # executed copies (_build/jupyter_execute) instead of executing every notebook again with
 # `pytest --nbval-lax notebooks` (still the way to check one notebook while working on it).
+# First every kernel of the book is compiled once into numba's cache (scara.experiments.warm_up): on a fresh
+# machine the book's kernel and the two unit-test workers would otherwise compile the same kernels at the
+# same time, three times over.
 # The book build executes one notebook at a time and keeps about one core busy, so the tests that do not
 # read the book run beside it: the unit and property tests, then the JupyterLab tests that run notebooks
 # (LAB_BESIDE: the drags and the live repaints, on one worker: with the book build that keeps both cores
-# busy). The book's log goes to _build/book.log and its end is printed. The student edition is built after
-# the book, in the same background job.
-# Then the checked notebook outputs, which read the build's copies, the student edition's test (solutions
-# gone, hints kept, same pages, the same widget state as the full edition's pages, whose sliders the
-# browser test drives), then the browser tests that read the build (the site's pages, and the notebooks'
-# MyST as JupyterLab renders the executed copies). (The site's tests run on the student edition too with
+# busy). The book's log goes to _build/book.log and its end is printed.
+# Then the student edition builds (one process, from the full build) beside the tests that read the book:
+# the checked notebook outputs, then the browser tests that read the build (the site's pages, and the
+# notebooks' MyST as JupyterLab renders the executed copies), and last the student edition's test
+# (solutions gone, hints kept, same pages, the same widget state as the full edition's pages, whose
+# sliders the browser test drives). (The site's tests run on the student edition too with
 # SCARA_SITE=_build/student/html; make test leaves that out for time.)
 BOOK_LOG := _build/book.log
+STUDENT_LOG := _build/student.log
 LAB_BESIDE := tests/browser/test_lab_force.py tests/browser/test_lab_potentials.py \
 	tests/browser/test_lab.py::test_live_widgets_repaint
 test: venv npm chromium
 	@mkdir -p _build
-	@echo "make test: the book and its student edition build (log: $(BOOK_LOG)) while the unit and property tests, then the JupyterLab runs, go on"
-	@$(MAKE) --no-print-directory book student > $(BOOK_LOG) 2>&1 & book=$$!; \
+	@echo "make test: numba compiles (or loads from its cache) every kernel of the book once, before the parallel jobs"
+	@$(PYTHON) -c 'import scara.experiments as e; e.warm_up()'
+	@echo "make test: the book builds (log: $(BOOK_LOG)) while the unit and property tests, then the JupyterLab runs, go on"
+	@$(MAKE) --no-print-directory book > $(BOOK_LOG) 2>&1 & book=$$!; \
 	status=0; \
 	$(PYTHON) -m pytest $(PYTEST_ARGS) --ignore=tests/browser --ignore=tests/test_notebook_outputs.py \
 		--ignore=tests/test_student_edition.py tests || status=$$?; \
 	$(PYTHON) -m pytest $(BROWSER_ARGS) -n 0 $(LAB_BESIDE) || status=$$?; \
-	if wait $$book; then tail -n 3 $(BOOK_LOG); \
-	else tail -n 80 $(BOOK_LOG); echo "make test: the book or student edition build failed (log: $(BOOK_LOG))"; exit 1; fi; \
+	if wait $$book; then tail -n 2 $(BOOK_LOG); \
+	else tail -n 80 $(BOOK_LOG); echo "make test: the book build failed (log: $(BOOK_LOG))"; exit 1; fi; \
 	exit $$status
-	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py tests/test_student_edition.py
-	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser $(addprefix --deselect ,$(LAB_BESIDE))
+	@echo "make test: the student edition builds (log: $(STUDENT_LOG)) while the tests that read the book go on"
+	@$(MAKE) --no-print-directory student > $(STUDENT_LOG) 2>&1 & student=$$!; \
+	status=0; \
+	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_notebook_outputs.py || status=$$?; \
+	$(PYTHON) -m pytest $(BROWSER_ARGS) tests/browser $(addprefix --deselect ,$(LAB_BESIDE)) || status=$$?; \
+	if wait $$student; then tail -n 2 $(STUDENT_LOG); \
+	else tail -n 80 $(STUDENT_LOG); echo "make test: the student edition failed (log: $(STUDENT_LOG))"; exit 1; fi; \
+	$(PYTHON) -m pytest $(PYTEST_ARGS) tests/test_student_edition.py || status=$$?; \
+	exit $$status
 
 # JupyterLab on 127.0.0.1 with the local-only settings of .jupyter/ (no news, update check or PyPI
 # listing); the kernels import this checkout's scara. --allow-root when run as root.
