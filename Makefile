@@ -6,6 +6,8 @@
 #                nothing to do when neither the full book nor book/student_edition.py changed
 #   make test    unit, notebook (nbval) and browser tests; builds the book and its student edition first
 #                when they are out of date
+#   make native  build the C library scara/c/build/libscara.so (the generated model, the control laws and
+#                the simulation in C99, with the system compiler); book and test build it first
 #   make lab     open the notebooks in JupyterLab
 #   make clean   remove the build outputs (make distclean also removes .venv and node_modules)
 
@@ -27,7 +29,7 @@ STUDENT_STAMP := _build/student/html/.student-stamp
 # import it, the API page documents it), the book's configuration, the vendored browser assets and the
 # installed requirements. (book/student_edition.py is not read by the full build: only the student edition's.)
 BOOK_INPUTS := $(shell find notebooks book scara -name '.*' -prune -o -name __pycache__ -prune -o \
-	-name _vendor -prune -o -path book/student_edition.py -prune -o -type f -print 2>/dev/null) \
+	-name _vendor -prune -o -path scara/c/build -prune -o -path book/student_edition.py -prune -o -type f -print 2>/dev/null) \
 	_config.yml _toc.yml
 
 # tools of the virtualenv first (jupyter, the kernel, ffmpeg wrappers)
@@ -43,7 +45,7 @@ PYTEST_ARGS := -n 2 --dist loadscope --nbval-lax \
 # as one more unit; a new notebook is picked up by itself. They print the time of every test that took a second or more.
 BROWSER_ARGS := -n 2 -p no:randomly --durations=0 --durations-min=1
 
-.PHONY: all venv npm chromium book student test lab clean distclean
+.PHONY: all venv npm chromium native book student test lab clean distclean
 
 all: book
 
@@ -76,13 +78,17 @@ chromium:
 		$$sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y chromium fonts-dejavu-core; \
 	fi
 
+# The C library (scara/c/Makefile): the system compiler, no network; make rebuilds what changed.
+native:
+	$(MAKE) -C scara/c
+
 # The book is a file target: `make book` then `make test` executes every notebook once. The build runs
 # with --all (every page rebuilt, every notebook executed: execute_notebooks: force in _config.yml) whenever
 # any input changed, so a changed package module re-executes the notebooks that import it. (myst-nb's
 # `cache` mode would re-execute only notebooks whose own code changed, and miss a change in scara.)
 # The stamp is taken before the build starts and moved into place only after it succeeded: a file edited
 # during the build, or a failed build, leaves the book out of date. FORCE=1 rebuilds whatever the stamp.
-book: $(BOOK_STAMP)
+book: native $(BOOK_STAMP)
 
 ifneq ($(FORCE),)
 .PHONY: $(BOOK_STAMP) $(STUDENT_STAMP)
@@ -125,7 +131,7 @@ $(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
 BOOK_LOG := _build/book.log
 LAB_BESIDE := tests/browser/test_lab_force.py tests/browser/test_lab_potentials.py \
 	tests/browser/test_lab.py::test_live_widgets_repaint
-test: venv npm chromium
+test: venv npm chromium native
 	@mkdir -p _build
 	@echo "make test: the book and its student edition build (log: $(BOOK_LOG)) while the unit and property tests, then the JupyterLab runs, go on"
 	@$(MAKE) --no-print-directory book student > $(BOOK_LOG) 2>&1 & book=$$!; \
@@ -151,6 +157,7 @@ lab: venv
 
 clean:
 	rm -rf _build book/_vendor .jupyter_cache .pytest_cache .hypothesis
+	$(MAKE) -C scara/c clean
 
 distclean: clean
 	rm -rf $(VENV) node_modules
