@@ -32,7 +32,8 @@ LAYERS = {
 MODULES = {
     "scara.symbolic": "symbolic",
     "scara": "core", "scara.errors": "core", "scara.validate": "core", "scara._numba_cache": "core",
-    "scara.smallmat": "core", "scara._generated": "core", "scara.compiled": "core", "scara.params": "core",
+    "scara.smallmat": "core", "scara._generated": "core", "scara.compiled": "core", "scara.native": "core",
+    "scara.params": "core",
     "scara.robot": "core", "scara.task_error": "core", "scara.lti": "core", "scara.constants": "core",
     "scara.loop": "core",
     "scara.course": "core",  # reads the course's own sources (toc, notebooks): standard library only
