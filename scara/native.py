@@ -3,8 +3,9 @@
 The library holds the C99 model generated from :mod:`scara.symbolic` (``scara/c/scara_model.h``, written
 by ``python -m scara.symbolic.ccodegen``), the control laws and the simulation. Build it with ``make
 native`` (``make -C scara/c``); ``make book`` and ``make test`` build it first. This module does not run
-the compiler itself: a missing or out-of-date library raises :class:`NativeLibraryError` saying which
-command to run. The environment variable ``SCARA_NATIVE_LIB`` names another library file (then no
+the compiler by itself: a missing or out-of-date library raises :class:`NativeLibraryError` saying which
+command to run (a compiler run on first use would surprise, and fails in a read-only install); the tests
+call :func:`build` explicitly. The environment variable ``SCARA_NATIVE_LIB`` names another library file (then no
 freshness check is made).
 
 This is the one module of the package that speaks :mod:`ctypes`. It offers:
@@ -21,9 +22,11 @@ and definiteness (``scara_solve_spd4``); the status codes are :data:`STATUS` (``
 """
 
 import ctypes
+import fcntl
 import functools
 import os
 import pathlib
+import subprocess
 
 import numpy as np
 
@@ -33,8 +36,9 @@ from .robot import Scara
 from .validate import real_array, show
 
 __all__ = [
-    "LIBRARY", "STATUS", "OK", "ERR_NOT_FINITE", "ERR_INERTIA", "ERR_SINGULAR", "ERR_DIVERGED",
-    "NativeLibraryError", "library", "declare", "function", "pointer", "output", "params_array", "check_status",
+    "LIBRARY", "STATUS", "OK", "ERR_NOT_FINITE", "ERR_INERTIA", "ERR_SINGULAR", "ERR_DIVERGED", "DOUBLE_P",
+    "NativeLibraryError", "build", "library", "declare", "function", "pointer", "output", "params_array",
+    "check_status",
     "fkine", "jacobian", "analytic_jacobian", "analytic_jacobian_dot", "inertia", "coriolis", "coriolis_qd",
     "gravity", "kinetic_energy", "potential_energy", "regressor", "regressor_base", "dynamic_parameters",
     "base_parameters", "forward_dynamics", "inverse_dynamics", "task_pose", "solve_spd4",
@@ -104,6 +108,33 @@ def _stale_against_sources(path):
     built = path.stat().st_mtime
     sources = sorted(C_DIR.glob("*.[ch]")) + [C_DIR / "Makefile"]
     return [s.name for s in sources if s.exists() and s.stat().st_mtime > built]
+
+
+def build():
+    """Build the library with ``make -C scara/c`` (under a file lock, so parallel test workers wait).
+
+    A process that has already loaded the library keeps the code it loaded.
+
+    Returns
+    -------
+    pathlib.Path
+        :data:`LIBRARY`.
+
+    Raises
+    ------
+    NativeLibraryError
+        If make fails (its output in the message), e.g. no C compiler: ``.ci/run`` installs gcc.
+    """
+    (C_DIR / "build").mkdir(exist_ok=True)
+    with open(C_DIR / "build" / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            run = subprocess.run(["make", "-C", str(C_DIR)], capture_output=True, text=True)
+        except FileNotFoundError:
+            raise NativeLibraryError("make is not installed: it builds the C library (make -C scara/c)") from None
+    if run.returncode != 0:
+        raise NativeLibraryError(f"make -C scara/c failed ({run.returncode}):\n{run.stdout}{run.stderr}")
+    return LIBRARY
 
 
 @functools.cache
