@@ -1,4 +1,4 @@
-"""The C library ``scara/c/build/libscara.so`` from Python, through :mod:`ctypes`.
+"""The C library ``scara/c/build/libscara.so`` from Python, through ``ctypes``.
 
 The library holds the C99 model generated from :mod:`scara.symbolic` (``scara/c/scara_model.h``, written
 by ``python -m scara.symbolic.ccodegen``), the control laws and the simulation. Build it with ``make
@@ -8,7 +8,7 @@ command to run (a compiler run on first use would surprise, and fails in a read-
 call :func:`build` explicitly. The environment variable ``SCARA_NATIVE_LIB`` names another library file (then no
 freshness check is made).
 
-This is the one module of the package that speaks :mod:`ctypes`. It offers:
+This is the one module of the package that speaks ``ctypes``. It offers:
 
 * :func:`declare` and :func:`function`: a table of C functions with their argument and result types,
   to which any module adds its own (the laws and the simulation declare theirs), resolved when the
@@ -254,7 +254,7 @@ def params_array(params, name="params"):
     ----------
     params : ScaraParameters, Scara or array_like of shape (27,)
         The robot's parameters; an array in the order of ``scara._generated.PARAMETER_NAMES`` is taken as
-        it is (finite numbers only: its physical sense is not checked, unlike a :class:`ScaraParameters`).
+        it is (finite numbers only: its physical sense is not checked, unlike a :class:`scara.ScaraParameters`).
     name : str
         The argument's name, for the error message.
 
@@ -287,7 +287,7 @@ def check_status(status, what):
     Raises
     ------
     scara.errors.ScaraValueError
-        For any code but :data:`OK`, naming it and ``what``.
+        For any code but ``OK`` (0), naming it and ``what``.
     """
     if status != OK:
         raise ScaraValueError(f"{what}: {STATUS.get(status, f'unknown status {status}')}")

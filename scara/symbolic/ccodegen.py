@@ -9,7 +9,7 @@ The C functions come from the same expressions as :mod:`scara._generated`
 (CSE) and the same printing of integer powers as products, so each one performs the operations of its
 numba kernel in :mod:`scara.compiled`, in the same order. Each is ``void scara_<name>(const double
 q[4], ..., const scara_params *P, double *out)``, writing ``out`` row-major. A template appends the
-hand-written pieces, operation for operation as :func:`scara.smallmat.solve_spd4` and
+hand-written pieces, operation for operation as ``scara.smallmat.solve_spd4`` and
 :mod:`scara.compiled` do them: ``scara_solve_spd4``, ``scara_coriolis_qd``, ``scara_forward_dynamics``,
 ``scara_inverse_dynamics`` and ``scara_task_pose``.
 
