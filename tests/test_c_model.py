@@ -333,8 +333,8 @@ def test_wrappers_equal_the_robot(robot):
         values = [GOOD[a] for a in args]
         for params in (robot, robot.params, robot.P, list(robot.P)):
             got = getattr(native, name)(*values, params)
-            # NumPy's matrix products and LU solve sum in other orders than the generated code: a few eps
-            # of the output's size, times the condition of B(q) (about 1e2 here) for the forward dynamics
+            # NumPy's matrix products and LU solve sum in other orders than the generated code: a few eps of
+            # the output's size, for the forward dynamics times cond(B(q)) = 2.6e3 here (so up to ~1e-12)
             assert np.allclose(got, expected[name], rtol=1e-12, atol=1e-12 * np.abs(expected[name]).max()), name
 
 
