@@ -82,6 +82,47 @@ def test_header_compiles_as_cpp(header):
     assert run.returncode == 0, run.stderr
 
 
+CPP_PROGRAM = r"""
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include "scara_model.h"
+
+int main(int argc, char **argv)
+{
+    double values[SCARA_N_PARAMS], q[4] = {0.3, 0.7, 0.2, -0.4}, qd[4] = {1.0, -2.0, 0.5, 3.0};
+    double tau[4] = {5.0, 1.0, 60.0, 0.1}, qdd[4];
+    for (int i = 0; i < SCARA_N_PARAMS && i + 1 < argc; ++i) {
+        values[i] = std::strtod(argv[i + 1], nullptr);
+    }
+    scara_params P;
+    std::memcpy(&P, values, sizeof P);
+    int status = scara_forward_dynamics(q, qd, tau, &P, qdd);
+    std::printf("%d %.17g %.17g %.17g %.17g\n", status, qdd[0], qdd[1], qdd[2], qdd[3]);
+    return 0;
+}
+"""
+
+
+def test_cpp_program_links_and_calls_the_library(tmp_path):
+    """A C++ program includes scara_model.h, links libscara.so and gets the numba kernel's forward dynamics."""
+    cxx = shutil.which("g++")
+    if cxx is None:
+        pytest.skip("g++ is not installed: the C++ check of the library needs a C++ compiler")
+    source, program = tmp_path / "main.cpp", tmp_path / "main"
+    source.write_text(CPP_PROGRAM)
+    build = native.LIBRARY.parent
+    command = [cxx, "-std=c++11", "-Wall", "-Wextra", "-Werror", "-I", str(C_DIR), str(source), "-L", str(build),
+               f"-Wl,-rpath,{build}", "-lscara", "-o", str(program)]
+    run = subprocess.run(command, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    out = subprocess.run([str(program), *map(repr, BOOK_P.tolist())], capture_output=True, text=True, check=True)
+    status, *qdd = out.stdout.split()
+    q, qd, tau = np.array([0.3, 0.7, 0.2, -0.4]), np.array([1.0, -2.0, 0.5, 3.0]), np.array([5.0, 1.0, 60.0, 0.1])
+    assert int(status) == native.OK
+    assert _close(np.array([float(v) for v in qdd]), compiled.forward_dynamics(q, qd, tau, BOOK_P), 0.0)
+
+
 # -------------------------------------------------------------------------------------------------
 # the model functions against the numba kernels
 
