@@ -35,12 +35,12 @@ static int finite_params(const scara_params *P)
 {
     /* Field by field: the struct is 27 doubles, but reading it through one pointer would step
      * across members. */
-    const double v[SCARA_MODEL_SIZE] = {
+    const double v[SCARA_N_PARAMS] = {
         P->a1, P->a2, P->l1, P->l2, P->l3, P->l4, P->g0, P->m_l1, P->m_l2, P->m_l3, P->m_l4,
         P->I_l1, P->I_l2, P->I_l3, P->I_l4, P->m_m1, P->m_m2, P->m_m3, P->m_m4,
         P->I_m1, P->I_m2, P->I_m3, P->I_m4, P->k_r1, P->k_r2, P->k_r3, P->k_r4,
     };
-    return finite_array(v, SCARA_MODEL_SIZE);
+    return finite_array(v, SCARA_N_PARAMS);
 }
 
 /* 1 when t, dt, q, qd, ref, h, the n_gains gains, the model and the n_state state are all finite. */

@@ -16,7 +16,7 @@
  *   h      (6)        measured wrench the environment exerts on the end-effector, base frame
  *                     [f_x, f_y, f_z, mu_x, mu_y, mu_z], N and N m (the textbook's h_e = -h)
  *   gains  (G)        the law's flat gains, SCARA_<NAME>_N_GAINS doubles (layout per law below)
- *   model  (27)       the parameters the controller believes (scara.ScaraParameters.as_array())
+ *   model  (27)       the parameters the controller believes (scara.ScaraParameters.as_array(); SCARA_N_PARAMS)
  *   state  (S)        the law's internal state, SCARA_<NAME>_N_STATE doubles, updated in place
  *   work   (W)        scratch, SCARA_<NAME>_N_WORK doubles, overwritten (same layout as numba's)
  *   tau    (4)        output: joint torques and the force of joint 3, N m and N
@@ -62,8 +62,6 @@ extern "C" {
 #define SCARA_REF_SIZE 24
 /* Length of the measured wrench h. */
 #define SCARA_WRENCH_SIZE 6
-/* Length of the parameter array (scara_params). */
-#define SCARA_MODEL_SIZE 27
 
 /* Scratch of the task-space core (scara.control.task_space.CORE_WORK): B, C, J_A, Jdot_A, T (16
  * each), J (24), g, rhs, y (4 each), the solve's 4 x 5 and x, xd (4 each). */
