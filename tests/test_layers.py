@@ -42,6 +42,7 @@ MODULES = {
     "scara.loop_interface": "interface",
     "scara.sim": "sim",
     "scara.control": "control",
+    "scara.control.c_laws": "control",  # the C laws through scara.native (core)
     "scara.experiments": "experiments", "scara.experiments.motion_control": "experiments",
     "scara.viz": "viz", "scara.viz.motion_control": "viz",
 }
