@@ -9,7 +9,6 @@ state (integrators in m, estimates in their parameters' units) is compared entry
 relative to the entry or to its initial value, whichever is larger.
 """
 
-import ctypes
 import pathlib
 import re
 import shutil
@@ -20,7 +19,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from scara import ScaraParameters
+from scara import ScaraParameters, native
 from scara.constants import DT
 from scara.control import (
     adaptive,
@@ -76,8 +75,20 @@ CONTROLLERS = {
 TASK_SPACE = {"operational_space", "impedance", "position_loop", "velocity_loop", "parallel"}
 
 
+@pytest.fixture(scope="module", autouse=True)
+def lib():
+    """The library, built once with ``make -C scara/c`` when it is missing or older than its sources."""
+    try:
+        return native.library()
+    except native.NativeLibraryError:
+        if shutil.which("make") is None or shutil.which("cc") is None:
+            pytest.fail("the C library is not built and make or cc is missing: .ci/run installs gcc")
+        native.build()
+        return native.library()
+
+
 def _ptr(a):
-    return a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) if a.size else None
+    return a.ctypes.data_as(native.DOUBLE_P) if a.size else None
 
 
 def _call_c(name, t, dt, q, qd, ref, h, gains, model, state, work, tau):
