@@ -186,13 +186,30 @@ def test_singular_elbow_gives_nan_and_the_status(name):
     assert np.array_equal(s_c, s_n)
 
 
-def _groups(name, c):
-    """The input groups a law checks, as (label, array-or-None); t and dt are scalars (None)."""
+@pytest.mark.parametrize("name", sorted(TASK_SPACE))
+def test_near_the_singular_elbow(name):
+    """|sin(theta2)| = 5e-4: operational space refuses (below its SINGULAR_SIN), the others still solve J_A
+    (condition number near 10^4) and agree with numba to round-off."""
+    c = CONTROLLERS[name][0]
+    q, qd, ref = np.array([0.3, 5e-4, 0.2, 0.1]), np.full(4, 0.1), np.linspace(-1.0, 1.0, 24)
+    h = np.array([1.0, -2.0, 30.0, 0.1, 0.2, 0.3])
+    tau_n, tau_c = np.zeros(4), np.zeros(4)
+    s_n, s_c = c.state0.copy(), c.state0.copy()
+    c.law(0.0, DT, q, qd, ref, h, c.gains, c.model, s_n, np.zeros(c.work_size), tau_n)
+    status = _call_c(name, 0.0, DT, q, qd, ref, h, c.gains, c.model, s_c, np.zeros(c.work_size), tau_c)
+    if name == "operational_space":
+        assert status == SCARA_ERR_SINGULAR and np.all(np.isnan(tau_n)) and np.all(np.isnan(tau_c))
+    else:
+        assert status == SCARA_OK and np.all(np.isfinite(tau_n))
+        assert _torque_close(tau_c, tau_n), (tau_c, tau_n)
+    assert _state_close(s_c, s_n, c.state0)
+
+
+def _groups(c):
+    """The array inputs a law checks, by name (valid values; t and dt are scalars, set apart)."""
     rng = np.random.default_rng(7)
-    q = np.array([0.4, 1.1, 0.2, -0.3])
-    arrays = {"q": q, "qd": rng.uniform(-1, 1, 4), "ref": rng.uniform(-1, 1, 24), "h": rng.uniform(-5, 5, 6),
-              "gains": c.gains.copy(), "model": c.model.copy(), "state": c.state0.copy()}
-    return arrays
+    return {"q": np.array([0.4, 1.1, 0.2, -0.3]), "qd": rng.uniform(-1, 1, 4), "ref": rng.uniform(-1, 1, 24),
+            "h": rng.uniform(-5, 5, 6), "gains": c.gains.copy(), "model": c.model.copy(), "state": c.state0.copy()}
 
 
 @pytest.mark.parametrize("name", sorted(CONTROLLERS))
@@ -200,7 +217,7 @@ def _groups(name, c):
 def test_not_finite_input_leaves_outputs_untouched(name, bad):
     """NaN or inf anywhere in t, dt, q, qd, ref, h, gains, model or state: SCARA_ERR_NOT_FINITE, nothing written."""
     c = CONTROLLERS[name][0]
-    base = _groups(name, c)
+    base = _groups(c)
     tau0, work0 = np.full(4, 1234.5), np.full(c.work_size, -6.5)
 
     def run(t, dt, arrays):
