@@ -61,7 +61,10 @@ LAWS = {
     force.velocity_loop_law: "velocity_loop",
     parallel.parallel_law: "parallel",
 }
-"""Each numba law of :mod:`scara.control` -> the name of its C law (``scara_<name>_law``)."""
+"""Each numba law of :mod:`scara.control` -> the name of its C law (``scara_<name>_law``).
+
+:meta hide-value:
+"""
 
 _N_BASE, _N_FULL = adaptive.PARAMETERS["base"], adaptive.PARAMETERS["full"]
 SIZES = {
@@ -81,7 +84,11 @@ SIZES = {
 ``_N_STATE``, ``_N_WORK`` in ``scara_laws.h``; a test reads the header and compares)."""
 
 LAW_ARGTYPES = (ctypes.c_double, ctypes.c_double) + (native.DOUBLE_P,) * 9
-"""ctypes argument types of every C law: ``(t, dt, q, qd, ref, h, gains, model, state, work, tau)``."""
+"""The ctypes argument types of every C law, ``(t, dt, q, qd, ref, h, gains, model, state, work, tau)``, two
+``c_double`` and nine ``double *``.
+
+:meta hide-value:
+"""
 
 for _name in SIZES:
     native.declare(f"scara_{_name}_law", LAW_ARGTYPES, ctypes.c_int)
@@ -181,13 +188,13 @@ def step(controller, t, q, qd, ref, h, state, dt=DT):
     q, qd : (4,) array_like
         Measured joint positions (rad, m) and velocities (rad/s, m/s).
     ref : (24,) array_like
-        Reference row (layout :data:`scara.loop_interface.REF_Q` ...).
+        Reference row (layout of the ``REF_*`` offsets of :mod:`scara.loop_interface`).
     h : (6,) array_like
         Measured wrench on the end-effector, base frame ``[f, mu]``, N and N m.
     state : (S,) array_like
         The law's internal state before the sample (``controller.state0`` at the start); not modified.
     dt : float
-        Controller sample period, s (> 0). Default :data:`scara.constants.DT`.
+        Controller sample period, s (> 0). Default ``scara.constants.DT`` (1 ms).
 
     Returns
     -------
