@@ -97,7 +97,7 @@ endif
 $(BOOK_STAMP): $(BOOK_INPUTS) $(STAMP) $(VENDOR_STAMP)
 	@mkdir -p _build
 	@touch _build/.book-stamp.new
-	$(VENV)/bin/jupyter-book build --all .
+	$(PYTHON) book/build.py --all .
 	@mv _build/.book-stamp.new $@
 
 # The student edition: book/student_edition.py writes _build/student/src (every page the full build
@@ -121,10 +121,10 @@ $(STUDENT_STAMP): $(BOOK_STAMP) book/student_edition.py
 # First every kernel of the book is compiled once into numba's cache (scara.experiments.warm_up): on a fresh
 # machine the book's kernel and the two unit-test workers would otherwise compile the same kernels at the
 # same time, three times over.
-# The book build executes one notebook at a time and keeps about one core busy, so the tests that do not
-# read the book run beside it: the unit and property tests, then the JupyterLab tests that run notebooks
-# (LAB_BESIDE: the drags and the live repaints, on one worker: with the book build that keeps both cores
-# busy). The book's log goes to _build/book.log and its end is printed.
+# The book build reads its sources in as many processes as there are cores (book/build.py: Sphinx's -j;
+# each process executes its notebooks one at a time), and the tests that do not read the book run beside
+# it: the unit and property tests, then the JupyterLab tests that run notebooks (LAB_BESIDE: the drags and
+# the live repaints, on one worker). The book's log goes to _build/book.log and its end is printed.
 # Then the student edition builds (one process, from the full build) beside the tests that read the book:
 # the checked notebook outputs, then the browser tests that read the build (the site's pages, and the
 # notebooks' MyST as JupyterLab renders the executed copies), and last the student edition's test

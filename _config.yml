@@ -75,10 +75,11 @@ latex:
     targetname: scara-book.tex
 
 sphinx:
-  # book/ on sys.path for the local extension figure_links (also listed in
-  # config.extensions below, which replaces Jupyter Book's list)
+  # book/ on sys.path for the local extensions figure_links and parallel_read
+  # (also listed in config.extensions below, which replaces Jupyter Book's list)
   local_extensions:
     figure_links: book/
+    parallel_read: book/
   config:
     # numeric labels [1], [2], ... sorted by author: the report has no year
     # (an "alpha" label would read [Not]) and the alpha label of {\AA}str{\"o}m
@@ -111,6 +112,10 @@ sphinx:
       # the notebooks' figure links [Fig. 6.2](#fig-x) as numbered references,
       # as {numref} makes them (book/figure_links.py)
       - figure_links
+      # declares two of the extensions above safe to read in parallel: the book
+      # is read, and its notebooks executed, by several processes
+      # (book/parallel_read.py; book/build.py runs Sphinx with -j)
+      - parallel_read
     # a notebook cell that raises fails the build
     nb_execution_raise_on_error: true
     # Local copies of the browser assets (book/vendor.py fills book/_vendor;
