@@ -40,7 +40,7 @@ MODULES = {
     "scara.planning": "algorithms", "scara.trajectory": "algorithms", "scara.manipulability": "algorithms",
     "scara.clik": "algorithms", "scara.potentials": "algorithms",
     "scara.loop_interface": "interface",
-    "scara.sim": "sim",
+    "scara.sim": "sim", "scara.sim.c_engine": "sim",
     "scara.control": "control",
     "scara.experiments": "experiments", "scara.experiments.motion_control": "experiments",
     "scara.viz": "viz", "scara.viz.motion_control": "viz",

@@ -1,5 +1,6 @@
 # The SCARA C library: every scara/c/*.c into build/libscara.so.
 #   make          build/libscara.so (the generated model, the control laws, the simulation)
+#   make rt       build/rt_loop, the 1 kHz real-time example (examples/rt_loop.c, POSIX clock_nanosleep)
 #   make clean    remove build/
 # C99 with the system compiler; no FMA contraction and no fast-math, so that the results equal the
 # numba kernels' (compiled without fastmath) to round-off.
@@ -15,7 +16,7 @@ HEADERS := $(wildcard *.h)
 OBJECTS := $(patsubst %.c,$(BUILD)/%.o,$(SOURCES))
 LIB     := $(BUILD)/libscara.so
 
-.PHONY: all clean
+.PHONY: all rt clean
 .DEFAULT_GOAL := all
 
 all: $(LIB)
@@ -29,6 +30,14 @@ $(BUILD)/%.o: %.c $(HEADERS) Makefile | $(BUILD)
 
 $(LIB): $(OBJECTS)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# The example is a program, not part of the library: linked with the library's objects, no shared library to find.
+RT := $(BUILD)/rt_loop
+
+rt: $(RT)
+
+$(RT): examples/rt_loop.c $(OBJECTS) $(HEADERS) Makefile | $(BUILD)
+	$(CC) $(CFLAGS) -o $@ $< $(OBJECTS) $(LDLIBS)
 
 clean:
 	rm -rf $(BUILD)

@@ -26,6 +26,7 @@ the report's path with computed torque, eight orders below the zero-order hold's
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, types
@@ -312,6 +313,71 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     ScaraValueError
         For invalid arguments, before running.
     """
+    run = prepare(controller, plant, reference, dt, substeps, duration, q0, qd0, speed_limit)
+    gains, model, state, work = run.gains, run.model, run.state, run.work
+    plant, ref, dt, substeps, q0, qd0, P, limit, out = (run.plant, run.ref, run.dt, run.substeps, run.q0, run.qd0,
+                                                        run.P, run.speed_limit, run.out)
+    status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, substeps, q0, qd0,
+                        gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
+                        plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
+                        out["q"], out["qd"], out["tau"], out["x"], out["h"], out["state"])
+    return _finish(controller, run.t, ref, out, status, k, dt)
+
+
+class Run(NamedTuple):
+    """The checked arguments of a run and its output buffers (:func:`prepare`)."""
+
+    gains: np.ndarray
+    model: np.ndarray
+    state: np.ndarray
+    work: np.ndarray
+    plant: Plant
+    t: np.ndarray
+    ref: np.ndarray
+    dt: float
+    substeps: int
+    q0: np.ndarray
+    qd0: np.ndarray
+    P: np.ndarray
+    speed_limit: np.ndarray
+    out: dict
+
+
+def prepare(controller, plant, reference, dt, substeps, duration, q0, qd0, speed_limit):
+    """The arguments of :func:`simulate` checked, with the zeroed logs of the run, as a :class:`Run`.
+
+    Parameters
+    ----------
+    controller : scara.loop_interface.Controller
+        The controller to run.
+    plant : Plant or None
+        The plant (``None``: ``Plant()``).
+    reference : (t (N,), ref (N, 24)) or None
+        The reference (``None``: the report's path sampled at ``dt``).
+    dt : float
+        Controller sample period, s.
+    substeps : int
+        RK4 steps per sample.
+    duration : float
+        Simulated time, s.
+    q0, qd0 : (4,) arrays or None
+        Initial joint positions (rad, m) and velocities (rad/s, m/s); ``None``: the reference's start.
+    speed_limit : float or (4,) array
+        Joint speeds beyond which the run counts as diverged, rad/s and m/s.
+
+    Returns
+    -------
+    Run
+        The flat gains, model, state and work of the controller, the plant, the times ``t`` (N,) and rows
+        ``ref`` (N, 24) of the run, ``dt``, ``substeps``, ``q0``, ``qd0``, the plant's parameters ``P`` (27,),
+        the speed limit (4,) and the logs ``out`` (``q``, ``qd``, ``tau``, ``x`` (N, 4), ``h`` (N, 6), ``state``
+        (N, S)).
+
+    Raises
+    ------
+    ScaraValueError
+        For invalid arguments, as :func:`simulate`.
+    """
     sample_count(dt, duration)
     gains, model, state, work = _check_controller(controller)
     if plant is None:
@@ -329,11 +395,7 @@ def simulate(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEPS,
     _check_stiffness(plant, P, q0, dt / substeps)
     out = {"q": np.zeros((n, 4)), "qd": np.zeros((n, 4)), "tau": np.zeros((n, 4)), "x": np.zeros((n, 4)),
            "h": np.zeros((n, WRENCH_SIZE)), "state": np.zeros((n, len(state)))}
-    status, k = _engine(controller.law, plant.environment, plant.has_environment, ref, dt, substeps, q0, qd0,
-                        gains, model, state, work, P, np.array(plant.viscous), np.array(plant.coulomb),
-                        plant.coulomb_speed, np.array(plant.limits), np.array(plant.environment_params), limit,
-                        out["q"], out["qd"], out["tau"], out["x"], out["h"], out["state"])
-    return _finish(controller, t, ref, out, status, k, dt)
+    return Run(gains, model, state, work, plant, t, ref, dt, substeps, q0, qd0, P, limit, out)
 
 
 def _check_timing(dt, duration, substeps, speed_limit):
