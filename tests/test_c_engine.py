@@ -36,7 +36,7 @@ from scara.sim.fields import field_plant
 TOL = 1e-9
 """Largest difference of q (rad, m) and tau (N m, N) between a numba run and its C counterpart."""
 
-C_DIR = os.path.join(os.path.dirname(native.__file__), "c")
+C_DIR = str(native.C_DIR)
 
 
 def _leaves(value, path="result"):
