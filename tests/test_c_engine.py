@@ -31,6 +31,7 @@ from scara.experiments import potentials as ep
 from scara.loop_interface import LAW_SIG, REF_Q, REF_QD, REF_QDD, REF_X, Controller
 from scara.sim import Plant, SimResult, c_engine, joint_reference, simulate
 from scara.sim.c_engine import c_controller, simulate_c
+from scara.sim.contact import point_spring
 from scara.sim.fields import field_plant
 
 TOL = 1e-9
@@ -189,9 +190,35 @@ def test_whole_loop_in_c_reproduces_the_30_s_run(make):
 def test_whole_loop_in_c_with_friction_and_torque_limits():
     ctrl = computed_torque.controller()
     plant = Plant(payload=PAYLOAD, **joint_control.FRICTION, torque_limit=(3.0, 1.2, 200.0, 0.008))
-    a, b = simulate(ctrl, plant, duration=10.0), simulate_c(ctrl, plant, duration=10.0)
-    assert np.any(np.abs(a.tau) == plant.limits)  # the limits act (peaks of 5.7, 1.6 and 0.011 N m without)
+    for substeps in (1, 3):
+        a = simulate(ctrl, plant, duration=10.0, substeps=substeps)
+        b = simulate_c(ctrl, plant, duration=10.0, substeps=substeps)
+        assert np.any(np.abs(a.tau) == plant.limits)  # the limits act (peaks of 5.7, 1.6 and 0.011 N m without)
+        assert _max_diff(a, b) <= TOL
+
+
+def test_whole_loop_in_c_dragged_by_a_spring():
+    rest = joint_reference(duration=0.01)[1][0, REF_X : REF_X + 4]
+    ref = interaction.hold_reference(rest, duration=3.0)
+    plant = Plant(environment=point_spring, environment_params=(0.8, 0.4, 0.5, 2000.0, 150.0))
+    ctrl = impedance.controller(impedance.Gains(), ScaraParameters())
+    a = simulate(ctrl, plant, reference=ref, duration=3.0)
+    b = simulate_c(ctrl, plant, reference=ref, duration=3.0)
+    assert np.abs(a.x[-1, :2] - rest[:2]).max() > 0.01  # the spring pulled the tip away from rest
     assert _max_diff(a, b) <= TOL
+
+
+def test_free_space_is_the_c_no_environment():
+    ctrl = computed_torque.controller()
+    _, ref = joint_reference(duration=1.0)
+    runs = []
+    for env in (None, "scara_no_environment"):
+        out = _buffers(ctrl, len(ref))
+        runs.append((c_engine.run_c("computed_torque", ctrl.gains, ctrl.model, np.zeros(0), np.zeros(40), Plant(),
+                                    env, np.zeros(0), ref, 1e-3, 1, ref[0, :4].copy(), np.zeros(4),
+                                    np.full(4, 50.0), out), out))
+    assert runs[0][0] == runs[1][0] == (0, len(ref), 0)
+    assert np.array_equal(runs[0][1]["q"], runs[1][1]["q"]) and np.all(runs[1][1]["h"] == 0.0)
 
 
 @pytest.mark.parametrize("run", ["impedance", "force_position", "parallel"])
