@@ -24,7 +24,7 @@ import pytest
 
 from scara import ScaraParameters, native
 from scara.constants import PAYLOAD
-from scara.control import adaptive, computed_torque, force, gravity_compensation, impedance, parallel, robust
+from scara.control import adaptive, c_laws, computed_torque, force, gravity_compensation, impedance, parallel, robust
 from scara.errors import ScaraValueError, SimulationDiverged
 from scara.experiments import interaction, joint_control
 from scara.experiments import potentials as ep
@@ -38,6 +38,22 @@ TOL = 1e-9
 """Largest difference of q (rad, m) and tau (N m, N) between a numba run and its C counterpart."""
 
 C_DIR = str(native.C_DIR)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def lib():
+    """The library, built once with ``make -C scara/c`` when it is missing or older than its sources."""
+    try:
+        return native.library()
+    except native.NativeLibraryError:
+        native.build()
+        return native.library()
+
+
+def test_the_engine_knows_every_c_law_of_the_control_layer():
+    """``scara.sim`` cannot import ``scara.control`` (siblings): its table of C laws names them; the same table."""
+    names = {f"{law.py_func.__module__}.{law.py_func.__name__}": name for law, name in c_laws.LAWS.items()}
+    assert names == c_engine.C_LAWS
 
 
 def _leaves(value, path="result"):
