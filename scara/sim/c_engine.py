@@ -320,6 +320,15 @@ def simulate_c(controller, plant=None, reference=None, dt=1e-3, substeps=SUBSTEP
         name in the message).
     ScaraValueError
         For invalid arguments (as :func:`scara.sim.simulate`), a law or environment without a C version.
+
+    Examples
+    --------
+    >>> from scara.control import computed_torque
+    >>> from scara.sim import simulate
+    >>> c = computed_torque.controller()
+    >>> a, b = simulate(c, duration=1.0), simulate_c(c, duration=1.0)
+    >>> bool(abs(a.q - b.q).max() <= 1e-9), len(b)
+    (True, 1001)
     """
     run = prepare(controller, plant, reference, dt, substeps, duration, q0, qd0, speed_limit)
     law = c_law_name(controller)
