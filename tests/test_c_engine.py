@@ -17,6 +17,7 @@ are the same.
 import math
 import os
 import re
+import shutil
 import subprocess
 
 import numpy as np
@@ -24,7 +25,18 @@ import pytest
 
 from scara import ScaraParameters, native
 from scara.constants import PAYLOAD
-from scara.control import adaptive, c_laws, computed_torque, force, gravity_compensation, impedance, parallel, robust
+from scara.control import (
+    adaptive,
+    c_laws,
+    computed_torque,
+    force,
+    gravity_compensation,
+    impedance,
+    operational_space,
+    parallel,
+    pd_gravity,
+    robust,
+)
 from scara.errors import ScaraValueError, SimulationDiverged
 from scara.experiments import interaction, joint_control
 from scara.experiments import potentials as ep
@@ -187,8 +199,9 @@ def _max_diff(a, b):
 
 
 @pytest.mark.parametrize("make", [computed_torque.controller, robust.controller, lambda: _adaptive("base"),
-                                  lambda: _adaptive("full")], ids=["computed_torque", "robust", "adaptive_base",
-                                                                    "adaptive_full"])
+                                  lambda: _adaptive("full"), pd_gravity.controller, operational_space.controller],
+                         ids=["computed_torque", "robust", "adaptive_base", "adaptive_full", "pd_gravity",
+                              "operational_space"])
 def test_whole_loop_in_c_reproduces_the_30_s_run(make):
     ctrl, plant = make(), Plant(payload=PAYLOAD)
     a = simulate(ctrl, plant)
@@ -318,8 +331,6 @@ def test_the_numba_wrapper_turns_a_c_failure_into_a_non_finite_torque():
 
 
 def test_a_singular_c_law_stops_both_engines_as_the_numba_law():
-    from scara.control import operational_space
-
     ctrl = operational_space.controller()
     q0 = np.array([0.3, 0.0, 0.1, 0.0])  # theta2 = 0: the arm stretched, J_A singular
     runs = []
@@ -418,3 +429,10 @@ def test_rt_loop_builds_runs_and_tracks_as_the_engine():
     assert np.abs(err - np.abs(r.q_d - r.q).max(axis=0)).max() <= TOL
     assert np.abs(final - r.q[-1]).max() <= TOL
     assert err[2] > 1e-3  # the unknown 4 kg pulls the vertical joint by millimetres: a real tracking error
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="no C++ compiler on this machine (.ci/run installs gcc only)")
+def test_the_simulation_header_is_valid_cpp():
+    done = subprocess.run(["g++", "-std=c++11", "-fsyntax-only", "-Wall", "-Wextra", "-Werror", "-pedantic", "-x",
+                           "c++", os.path.join(C_DIR, "scara_sim.h")], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
