@@ -2,11 +2,12 @@
 
 Every dynamic experiment of the robust, adaptive, force/impedance and potentials chapters (notebooks 06-09)
 runs twice, once as the book runs it and once with every controller's law replaced by its C law
-(:func:`scara.sim.c_engine.c_controller`, patched into the experiment modules' ``simulate``); the two runs
-agree to 1e-9 (rad, m; N m, N) over the whole path. The C law performs the numba law's operations in the same
-order, so the runs agree to rounding: 1e-9 leaves six orders of magnitude for round-off amplified along 30 s
-of closed loop, and a wrong operation anywhere in a law shows up far above it (the smallest effect of a
-gain the book plots, a 1e-4 change of the robust law's epsilon, moves the path by about 1e-6 rad).
+(:func:`scara.sim.c_engine.c_controller`, patched into the experiment modules' ``simulate``; the engine's
+kernel is watched too, so that no run escapes the patch); the two runs agree to 1e-9 (rad, m; N m, N) over
+the whole path. The C law performs the numba law's operations in the same order, so the runs agree to
+rounding: 1e-9 leaves six orders of magnitude for round-off amplified along 30 s of closed loop, and a
+wrong operation in a law shows far above it (a change of the robust law's epsilon by 1 %, from 1e-2 to
+1.01e-2, moves its 30 s path by 6e-5 rad and its torque by 0.1 N m).
 
 The sweeps run as in the notebooks, except the two that repeat one experiment many times (the
 adaptation-gain bisection, 12 runs each, and the sampling-rate trade-off, 33 runs): they run with fewer
@@ -41,7 +42,7 @@ from scara.errors import ScaraValueError, SimulationDiverged
 from scara.experiments import interaction, joint_control
 from scara.experiments import potentials as ep
 from scara.loop_interface import LAW_SIG, REF_Q, REF_QD, REF_QDD, REF_X, Controller
-from scara.sim import Plant, SimResult, c_engine, joint_reference, simulate
+from scara.sim import Plant, SimResult, c_engine, engine, joint_reference, simulate
 from scara.sim.c_engine import c_controller, simulate_c
 from scara.sim.contact import point_spring
 from scara.sim.fields import field_plant
@@ -123,14 +124,25 @@ class _Counting:
 
 
 def _run(monkeypatch, experiment, use_c):
+    """The experiment's result and how many runs it made, every run checked to reach the engine with the law asked."""
     sim = _Counting(use_c)
+    kernel = engine._engine
+    laws = []
+
+    def counted_kernel(law, *args):
+        laws.append(law.py_func.__module__)
+        return kernel(law, *args)
+
     with monkeypatch.context() as m:
         for module in (joint_control, interaction, ep):
             m.setattr(module, "simulate", sim)
+        m.setattr(engine, "_engine", counted_kernel)
         try:
             result = experiment()
         except SimulationDiverged as err:  # a divergence must happen at the same time, after the same samples
             result = {"diverged_at": err.time, "partial": err.result}
+    assert len(laws) == sim.calls  # no run went around the patched simulate
+    assert all((module == c_engine.__name__) == use_c for module in laws)
     return result, sim.calls
 
 
