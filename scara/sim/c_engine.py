@@ -6,14 +6,15 @@ Two ways to run a controller's C law (``scara/c/scara_laws.h``) instead of its n
   by a numba function of :data:`~scara.loop_interface.LAW_SIG` that calls the C law through
   ``ctypes`` (its arrays passed as pointers), so :func:`scara.sim.simulate` runs the C law inside the
   numba engine unchanged. That function holds the address of the C function, which is only known once
-  the library is loaded: it cannot be cached by numba and compiles once per process and law (about a
-  second each), on the first :func:`c_controller` of that law.
+  the library is loaded: it cannot be cached by numba and compiles once per process and law (0.2-0.5 s
+  each on the book's machine, ``benchmarks/bench_c_loop.py``), on the first :func:`c_controller` of that law.
 * :func:`simulate_c` runs the whole loop in C (``scara/c/scara_sim.h``): the generated plant, RK4, the
   C law and the C version of the plant's environment, checked like :func:`~scara.sim.simulate`
   (the same checks, the same :class:`~scara.sim.SimResult`, the same failures).
 
 Both mirror the numba engine step for step, so their runs equal its run to rounding (the tests hold
-them to 1e-9 over the book's runs). The C side validates nothing; everything is checked here first.
+them to 1e-9 over the book's runs; on the book's machine they agree to the last bit). The C side
+validates nothing; everything is checked here first.
 
 When the C law returns a status other than ``SCARA_OK`` (an input not finite, a singular Jacobian),
 the run stops as the numba engine stops on the numba law's non-finite torque:
