@@ -15,6 +15,7 @@ steps or values (noted at each) to keep the test's time near half a minute; the 
 are the same.
 """
 
+import fcntl
 import math
 import os
 import re
@@ -426,7 +427,10 @@ def _parse(text):
 
 
 def test_rt_loop_builds_runs_and_tracks_as_the_engine():
-    subprocess.run(["make", "-s", "-C", C_DIR, "rt"], check=True, capture_output=True)
+    os.makedirs(os.path.join(C_DIR, "build"), exist_ok=True)
+    with open(os.path.join(C_DIR, "build", ".lock"), "w") as lock:  # the lock of scara.native.build
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        subprocess.run(["make", "-s", "-C", C_DIR, "rt"], check=True, capture_output=True)
     done = subprocess.run([os.path.join(C_DIR, "build", "rt_loop"), "1", "4"], check=True, capture_output=True,
                           text=True, timeout=60)
     out = _parse(done.stdout)
