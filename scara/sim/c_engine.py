@@ -26,7 +26,6 @@ import ctypes
 import re
 from dataclasses import replace
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -65,16 +64,15 @@ C_ENVIRONMENTS = {
 }
 """The numba environments with a C version in ``scara_sim.h``."""
 
-C_STATUS = {0: "SCARA_OK", 1: "SCARA_ERR_NOT_FINITE", 2: "SCARA_ERR_INERTIA", 3: "SCARA_ERR_SINGULAR",
-            4: "SCARA_ERR_DIVERGED"}
-"""The status codes of ``scara_status.h`` by value."""
+C_STATUS = native.STATUS
+"""The status codes of ``scara_status.h`` by value (:data:`scara.native.STATUS`)."""
 
 _LOOP_STATUS = {0: STATUS_OK, 1: STATUS_NOT_FINITE, 2: STATUS_TOO_FAST, 3: STATUS_BAD_TORQUE, 4: STATUS_BAD_TORQUE,
                 5: STATUS_INERTIA}
 """``SCARA_SIM_*`` (why a C run stopped, ``scara_sim.h``) to the engine's codes of :mod:`scara.loop`."""
 _SIM_LAW_FAILED = 3
 
-_HEADER = Path(__file__).resolve().parent.parent / "c" / "scara_laws.h"
+_HEADER = native.C_DIR / "scara_laws.h"
 _LAW_ARGTYPES = (ctypes.c_double, ctypes.c_double) + (native.DOUBLE_P,) * 9
 
 
