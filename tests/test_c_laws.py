@@ -9,7 +9,6 @@ state (integrators in m, estimates in their parameters' units) is compared entry
 relative to the entry or to its initial value, whichever is larger.
 """
 
-import ctypes
 import pathlib
 import re
 import shutil
@@ -20,7 +19,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from scara import ScaraParameters
+from scara import ScaraParameters, native
 from scara.constants import DT
 from scara.control import (
     adaptive,
@@ -76,8 +75,20 @@ CONTROLLERS = {
 TASK_SPACE = {"operational_space", "impedance", "position_loop", "velocity_loop", "parallel"}
 
 
+@pytest.fixture(scope="module", autouse=True)
+def lib():
+    """The library, built once with ``make -C scara/c`` when it is missing or older than its sources."""
+    try:
+        return native.library()
+    except native.NativeLibraryError:
+        if shutil.which("make") is None or shutil.which("cc") is None:
+            pytest.fail("the C library is not built and make or cc is missing: .ci/run installs gcc")
+        native.build()
+        return native.library()
+
+
 def _ptr(a):
-    return a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) if a.size else None
+    return a.ctypes.data_as(native.DOUBLE_P) if a.size else None
 
 
 def _call_c(name, t, dt, q, qd, ref, h, gains, model, state, work, tau):
@@ -175,13 +186,30 @@ def test_singular_elbow_gives_nan_and_the_status(name):
     assert np.array_equal(s_c, s_n)
 
 
-def _groups(name, c):
-    """The input groups a law checks, as (label, array-or-None); t and dt are scalars (None)."""
+@pytest.mark.parametrize("name", sorted(TASK_SPACE))
+def test_near_the_singular_elbow(name):
+    """|sin(theta2)| = 5e-4: operational space refuses (below its SINGULAR_SIN), the others still solve J_A
+    (condition number near 10^4) and agree with numba to round-off."""
+    c = CONTROLLERS[name][0]
+    q, qd, ref = np.array([0.3, 5e-4, 0.2, 0.1]), np.full(4, 0.1), np.linspace(-1.0, 1.0, 24)
+    h = np.array([1.0, -2.0, 30.0, 0.1, 0.2, 0.3])
+    tau_n, tau_c = np.zeros(4), np.zeros(4)
+    s_n, s_c = c.state0.copy(), c.state0.copy()
+    c.law(0.0, DT, q, qd, ref, h, c.gains, c.model, s_n, np.zeros(c.work_size), tau_n)
+    status = _call_c(name, 0.0, DT, q, qd, ref, h, c.gains, c.model, s_c, np.zeros(c.work_size), tau_c)
+    if name == "operational_space":
+        assert status == SCARA_ERR_SINGULAR and np.all(np.isnan(tau_n)) and np.all(np.isnan(tau_c))
+    else:
+        assert status == SCARA_OK and np.all(np.isfinite(tau_n))
+        assert _torque_close(tau_c, tau_n), (tau_c, tau_n)
+    assert _state_close(s_c, s_n, c.state0)
+
+
+def _groups(c):
+    """The array inputs a law checks, by name (valid values; t and dt are scalars, set apart)."""
     rng = np.random.default_rng(7)
-    q = np.array([0.4, 1.1, 0.2, -0.3])
-    arrays = {"q": q, "qd": rng.uniform(-1, 1, 4), "ref": rng.uniform(-1, 1, 24), "h": rng.uniform(-5, 5, 6),
-              "gains": c.gains.copy(), "model": c.model.copy(), "state": c.state0.copy()}
-    return arrays
+    return {"q": np.array([0.4, 1.1, 0.2, -0.3]), "qd": rng.uniform(-1, 1, 4), "ref": rng.uniform(-1, 1, 24),
+            "h": rng.uniform(-5, 5, 6), "gains": c.gains.copy(), "model": c.model.copy(), "state": c.state0.copy()}
 
 
 @pytest.mark.parametrize("name", sorted(CONTROLLERS))
@@ -189,7 +217,7 @@ def _groups(name, c):
 def test_not_finite_input_leaves_outputs_untouched(name, bad):
     """NaN or inf anywhere in t, dt, q, qd, ref, h, gains, model or state: SCARA_ERR_NOT_FINITE, nothing written."""
     c = CONTROLLERS[name][0]
-    base = _groups(name, c)
+    base = _groups(c)
     tau0, work0 = np.full(4, 1234.5), np.full(c.work_size, -6.5)
 
     def run(t, dt, arrays):
