@@ -15,6 +15,8 @@
 #   notebooks/07_adaptive_control          adaptive control
 #   notebooks/08_impedance_force_control   impedance and force control
 #   notebooks/09_potentials                artificial potentials
+#   notebooks/10_controller_in_c           the model and the laws as C: generated, verified, timed
+#                                          (part "Implementation": the report's next step)
 # then the conclusion, the back matter (book/errata, book/references) and the API
 # reference: book/api (its index) and one page per subpackage in book/api/.
 #
@@ -51,6 +53,10 @@ parts:
     chapters:
       - file: notebooks/08_impedance_force_control
       - file: notebooks/09_potentials
+  - caption: Implementation
+    numbered: true
+    chapters:
+      - file: notebooks/10_controller_in_c
   - caption: Conclusion
     numbered: true
     chapters:

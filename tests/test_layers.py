@@ -44,7 +44,8 @@ MODULES = {
     "scara.control": "control",
     "scara.control.c_laws": "control",  # the C laws through scara.native (core)
     "scara.experiments": "experiments", "scara.experiments.motion_control": "experiments",
-    "scara.viz": "viz", "scara.viz.motion_control": "viz",
+    "scara.experiments.c_controller": "experiments",  # the C chapter's runs, through scara.native and the C laws
+    "scara.viz": "viz", "scara.viz.motion_control": "viz", "scara.viz.c_controller": "viz",
 }
 """Where each module belongs: a module, or a package standing for every module in it."""
 

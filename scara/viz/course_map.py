@@ -19,6 +19,7 @@ __all__ = ["PART_COLORS", "course_map", "drawn_edges"]
 PART_COLORS = {
     "Model": style.OKABE_ITO["sky_blue"], "Kinematics": style.OKABE_ITO["bluish_green"],
     "Dynamics": style.OKABE_ITO["orange"], "Interaction and planning": style.OKABE_ITO["reddish_purple"],
+    "Implementation": style.OKABE_ITO["yellow"],
 }
 """The fill of a chapter's box by its part of the book (other parts are light grey)."""
 
