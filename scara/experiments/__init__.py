@@ -8,6 +8,8 @@ algorithms); the functions return results and never draw.
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
 * :mod:`scara.experiments.interaction`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
+* :mod:`scara.experiments.c_controller`: the C library against the numba package, its timing, and what a real
+  controller adds (quantised encoders, the sample rate);
 * :mod:`scara.experiments.warmup`: :func:`~scara.experiments.warmup.warm_up`, which compiles every kernel the notebooks
   use.
 
