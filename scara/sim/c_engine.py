@@ -6,14 +6,15 @@ Two ways to run a controller's C law (``scara/c/scara_laws.h``) instead of its n
   by a numba function of :data:`~scara.loop_interface.LAW_SIG` that calls the C law through
   ``ctypes`` (its arrays passed as pointers), so :func:`scara.sim.simulate` runs the C law inside the
   numba engine unchanged. That function holds the address of the C function, which is only known once
-  the library is loaded: it cannot be cached by numba and compiles once per process and law (about a
-  second each), on the first :func:`c_controller` of that law.
+  the library is loaded: it cannot be cached by numba and compiles once per process and law (0.2-0.5 s
+  each on the book's machine, ``benchmarks/bench_c_loop.py``), on the first :func:`c_controller` of that law.
 * :func:`simulate_c` runs the whole loop in C (``scara/c/scara_sim.h``): the generated plant, RK4, the
   C law and the C version of the plant's environment, checked like :func:`~scara.sim.simulate`
   (the same checks, the same :class:`~scara.sim.SimResult`, the same failures).
 
 Both mirror the numba engine step for step, so their runs equal its run to rounding (the tests hold
-them to 1e-9 over the book's runs). The C side validates nothing; everything is checked here first.
+them to 1e-9 over the book's runs; on the book's machine they agree to the last bit). The C side
+validates nothing; everything is checked here first.
 
 When the C law returns a status other than ``SCARA_OK`` (an input not finite, a singular Jacobian),
 the run stops as the numba engine stops on the numba law's non-finite torque:
@@ -25,7 +26,6 @@ import ctypes
 import re
 from dataclasses import replace
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -64,16 +64,15 @@ C_ENVIRONMENTS = {
 }
 """The numba environments with a C version in ``scara_sim.h``."""
 
-C_STATUS = {0: "SCARA_OK", 1: "SCARA_ERR_NOT_FINITE", 2: "SCARA_ERR_INERTIA", 3: "SCARA_ERR_SINGULAR",
-            4: "SCARA_ERR_DIVERGED"}
-"""The status codes of ``scara_status.h`` by value."""
+C_STATUS = native.STATUS
+"""The status codes of ``scara_status.h`` by value (:data:`scara.native.STATUS`)."""
 
 _LOOP_STATUS = {0: STATUS_OK, 1: STATUS_NOT_FINITE, 2: STATUS_TOO_FAST, 3: STATUS_BAD_TORQUE, 4: STATUS_BAD_TORQUE,
                 5: STATUS_INERTIA}
 """``SCARA_SIM_*`` (why a C run stopped, ``scara_sim.h``) to the engine's codes of :mod:`scara.loop`."""
 _SIM_LAW_FAILED = 3
 
-_HEADER = Path(__file__).resolve().parent.parent / "c" / "scara_laws.h"
+_HEADER = native.C_DIR / "scara_laws.h"
 _LAW_ARGTYPES = (ctypes.c_double, ctypes.c_double) + (native.DOUBLE_P,) * 9
 
 
