@@ -159,3 +159,18 @@ def test_step_times_are_per_call_and_positive():
         ecc.c_step_times(ctrl, numba_run, ref, steps=0)
     with pytest.raises(ScaraValueError, match="name"):
         ecc.equality_setup("pd")
+
+
+def test_saturated_run_holds_the_torques_at_the_share_of_their_peaks():
+    full, s_full = ecc.saturated_run(1.0, duration=2.0)
+    cut, s_cut = ecc.saturated_run(0.3, duration=2.0)
+    # the limits at 100 % clip nothing: the run is the unlimited one, whose peaks set the limits
+    np.testing.assert_array_equal(np.abs(full.tau).max(axis=0)[[0, 1, 3]], s_full["limits"][[0, 1, 3]])
+    np.testing.assert_allclose(s_cut["limits"][[0, 1, 3]], 0.3 * s_full["limits"][[0, 1, 3]], rtol=1e-15)
+    assert s_cut["limits"][2] == s_full["limits"][2]  # joint 3: twice its peak in both
+    assert np.all(np.abs(cut.tau) <= s_cut["limits"])
+    assert np.all(s_cut["saturated"][[0, 1, 3]] > 0) and s_cut["saturated"][2] == 0
+    assert s_cut["position_max"] > s_full["position_max"]
+    for bad in (0.0, 1.5, True):
+        with pytest.raises(ScaraValueError, match="fraction"):
+            ecc.saturated_run(bad, duration=0.1)

@@ -8,6 +8,7 @@
   parsed;
 * :func:`quantised_controller`: a controller whose C law sees the joint positions rounded to an
   encoder's resolution and velocities differenced from them, as a real controller does;
+* :func:`saturated_run`: a run with drives limited to a share of the torques the path asks for;
 * :func:`largest_sample_period`: the longest sample period at which the robust law's boundary layer
   stays smooth (:func:`scara.control.robust.epsilon_min`), and :func:`robust_at_rate`.
 
@@ -36,7 +37,7 @@ from . import interaction, joint_control
 __all__ = [
     "EQUALITY_LAWS", "equality_setup", "equality_runs", "torque_difference", "c_step_times", "numba_step_times",
     "rt_loop", "quantised_controller", "quantised_run", "encoder_resolution", "largest_sample_period", "robust_at_rate",
-    "c_function_source",
+    "c_function_source", "saturated_run",
 ]
 
 EQUALITY_LAWS = ("computed_torque", "robust", "adaptive_base", "parallel")
@@ -507,3 +508,50 @@ def c_function_source(name, file="scara_model.c"):
     first = starts[0] - 1 if starts[0] > 0 and lines[starts[0] - 1].startswith("/*") else starts[0]
     last = next(i for i in range(starts[0], len(lines)) if lines[i] == "}")
     return "\n".join(lines[first : last + 1])
+
+
+def saturated_run(fraction, law="robust", payload=PAYLOAD, duration=PATH_DURATION, settle=1.0):
+    """The book's run of ``law`` with the drives of joints 1, 2 and 4 limited to a share of its peak torques.
+
+    The peaks are those of the unlimited run (the C law in the engine, 4 kg payload); joint 3 keeps
+    twice its peak, as a drive sized for the weight it carries would (below the weight the arm falls).
+
+    Parameters
+    ----------
+    fraction : float
+        Limit of joints 1, 2 and 4 as a share of their peak torque in the unlimited run, in (0, 1].
+    law : {"computed_torque", "robust"}
+        The controller, book gains, its model without the payload.
+    payload : float
+        kg (>= 0).
+    duration : float
+        s (> 0).
+    settle : float
+        Start of the summary's window, s.
+
+    Returns
+    -------
+    run : SimResult
+    summary : dict
+        As :func:`quantised_run`, plus ``limits`` (4,), N m and N, and ``saturated`` (4,): the share of
+        samples at which each joint's torque sits at its limit.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        For an unknown law or an invalid argument.
+    """
+    makers = {"computed_torque": computed_torque.controller, "robust": robust.controller}
+    if law not in makers:
+        raise ScaraValueError(f"law must be one of {tuple(makers)}, got {law!r}")
+    fraction = real_scalar(fraction, "fraction", positive=True, high=1.0)
+    payload = real_scalar(payload, "payload", nonnegative=True, unit="kg")
+    ctrl = c_controller(makers[law]())
+    free = simulate(ctrl, Plant(payload=payload), duration=duration)
+    limits = fraction * np.abs(free.tau).max(axis=0)
+    limits[2] = 2.0 * np.abs(free.tau[:, 2]).max()
+    run = simulate(ctrl, Plant(payload=payload, torque_limit=tuple(limits)), duration=duration)
+    summary = _summary(run, settle)
+    summary["limits"] = limits
+    summary["saturated"] = np.mean(np.abs(run.tau) >= limits * (1.0 - 1e-12), axis=0)
+    return run, summary
