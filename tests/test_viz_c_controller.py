@@ -103,6 +103,12 @@ def test_one_step_of_the_quantised_law_is_the_c_law_on_rounded_positions():
         previous = qm
 
 
+@pytest.mark.parametrize("bad", [-1e-3, np.nan, (1e-3, 1e-3), True, "1e-3"])
+def test_quantised_controller_refuses_a_bad_resolution(bad):
+    with pytest.raises(ScaraValueError, match="resolution"):
+        ecc.quantised_controller(computed_torque.controller(), bad)
+
+
 def test_the_quantised_law_stops_the_run_on_a_failing_c_law():
     qc = ecc.quantised_controller(computed_torque.controller(), 0.0)
     tau = np.zeros(4)

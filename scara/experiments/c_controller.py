@@ -362,7 +362,10 @@ def quantised_controller(controller, resolution):
         If ``controller`` has no C law or ``resolution`` is negative or not finite.
     """
     name = c_laws.c_law_name(controller)
-    res = np.broadcast_to(real_array(resolution, "resolution", nonnegative=True), (4,)).astype(float)
+    res = np.asarray(real_array(resolution, "resolution", nonnegative=True), dtype=float)
+    if res.shape not in ((), (1,), (4,)):
+        raise ScaraValueError(f"resolution must be a number or 4 numbers, got shape {res.shape}")
+    res = np.broadcast_to(res, (4,)).astype(float)
     extras = controller.extras
 
     def _extras(state):
