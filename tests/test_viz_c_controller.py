@@ -180,3 +180,17 @@ def test_saturated_run_holds_the_torques_at_the_share_of_their_peaks():
     for bad in (0.0, 1.5, True):
         with pytest.raises(ScaraValueError, match="fraction"):
             ecc.saturated_run(bad, duration=0.1)
+
+
+def test_inertia_ratio_stays_within_the_robust_chapters_workspace_bound():
+    from scara.params import ScaraParameters
+
+    _, ref = joint_reference(1e-3, 30.0)
+    q = ref[::500, :4]
+    ratio = ecc.inertia_ratio(q)
+    bound = robust.rho_bound(ref, ScaraParameters().with_payload(4.0))
+    # an eigenvalue lambda of B^-1 B_hat has |1 - lambda| <= the spectral radius of I - B^-1 B_hat
+    assert np.all(ratio <= 1.0 + bound.radius + 1e-9)
+    assert ratio.max() > 3.0 and ratio.min() < 1.1  # the path's ends against its middle (the chapter's text)
+    with pytest.raises(ScaraValueError, match="payload"):
+        ecc.inertia_ratio(q, payload=-1.0)

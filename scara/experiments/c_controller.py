@@ -28,6 +28,7 @@ from ..control import adaptive, c_laws, computed_torque, force, parallel, robust
 from ..errors import ScaraValueError
 from ..loop_interface import LAW_SIG, Controller
 from ..params import ScaraParameters
+from ..robot import Scara
 from ..sim import Plant, joint_reference, simulate
 from ..sim.c_engine import c_controller
 from ..sim.metrics import chattering_power_fraction, error_stats, torque_total_variation
@@ -37,7 +38,7 @@ from . import interaction, joint_control
 __all__ = [
     "EQUALITY_LAWS", "equality_setup", "equality_runs", "torque_difference", "c_step_times", "numba_step_times",
     "rt_loop", "quantised_controller", "quantised_run", "encoder_resolution", "largest_sample_period", "robust_at_rate",
-    "c_function_source", "saturated_run",
+    "c_function_source", "saturated_run", "inertia_ratio",
 ]
 
 EQUALITY_LAWS = ("computed_torque", "robust", "adaptive_base", "parallel")
@@ -558,3 +559,37 @@ def saturated_run(fraction, law="robust", payload=PAYLOAD, duration=PATH_DURATIO
     summary["limits"] = limits
     summary["saturated"] = np.mean(np.abs(run.tau) >= limits * (1.0 - 1e-12), axis=0)
     return run, summary
+
+
+def inertia_ratio(q, payload=PAYLOAD):
+    """How much the robust law's model overstates the inertia at each pose: the largest eigenvalue of ``B^-1 B_hat``.
+
+    ``B_hat`` is the diagonal of the book's robot's inertia without the payload (the robust chapter's
+    model), ``B`` the inertia of the robot carrying ``payload``; this is the ``gain_ratio`` of
+    :func:`scara.control.robust.epsilon_min` pose by pose (its workspace maximum is the robust chapter's 5.9).
+
+    Parameters
+    ----------
+    q : (N, 4) array_like
+        Joint positions, rad and m.
+    payload : float
+        kg (>= 0).
+
+    Returns
+    -------
+    (N,) ndarray
+        Dimensionless.
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        For an invalid argument.
+    """
+    q = real_array(q, "q", shape=(None, 4))
+    payload = real_scalar(payload, "payload", nonnegative=True, unit="kg")
+    model, truth = Scara(), Scara(ScaraParameters().with_payload(payload))
+    out = np.empty(len(q))
+    for k, qk in enumerate(q):
+        B_hat = np.diag(np.diag(model.inertia(qk)))
+        out[k] = np.max(np.linalg.eigvals(np.linalg.solve(truth.inertia(qk), B_hat)).real)
+    return out
