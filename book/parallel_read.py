@@ -11,6 +11,15 @@ each notebook executed in turn. Both are safe to read in parallel, and this exte
   sections and toctrees, for the LaTeX builder) and node classes; what it keeps in the environment it
   sets in the main process, and only for a LaTeX build (its ``builder-inited`` handler).
 
+One difference a parallel read makes is undone here. ``sphinx.ext.viewcode`` records, for every module
+it analyses, which documented objects link to its source, and forgets a module none links to each
+time a document is purged before it is read (``env-purge-doc``): one after another, so an unlinked
+module never survives. Read in parallel, the workers' records are merged after their documents were
+purged, and the unlinked modules stay: the book got source pages of ``pathlib`` and of a numba module
+that nothing links to (a module-level ``Path`` of the package, a numba object), pages the serial
+student edition did not have. :func:`drop_unlinked_sources` forgets them once the environment is
+merged (``env-updated``), as a serial read would have.
+
 Writing stays serial (``sphinx_jupyterbook_latex``'s post-transforms are not declared for it, and
 writing is not what takes the time). Jupyter Book loads ``sphinx_jupyterbook_latex`` after the listed
 extensions, so the declaration is made once every extension is loaded (``builder-inited``), before
@@ -39,8 +48,30 @@ def declare(app):
     return marked
 
 
+def drop_unlinked_sources(app, env):
+    """Forget the modules ``sphinx.ext.viewcode`` analysed but no documented object links to
+    (``env-updated``; module docstring).
+
+    Parameters
+    ----------
+    app : sphinx.application.Sphinx
+    env : sphinx.environment.BuildEnvironment
+
+    Returns
+    -------
+    list
+        No document to write again (empty).
+    """
+    modules = getattr(env, "_viewcode_modules", {})
+    for name, entry in list(modules.items()):
+        if entry is not False and not entry[2]:
+            del modules[name]
+    return []
+
+
 def setup(app):
-    """Connect :func:`declare` to ``builder-inited`` (Sphinx entry point).
+    """Connect :func:`declare` to ``builder-inited`` and :func:`drop_unlinked_sources` to ``env-updated``
+    (Sphinx entry point).
 
     Parameters
     ----------
@@ -52,4 +83,5 @@ def setup(app):
         This extension's own parallel safety.
     """
     app.connect("builder-inited", declare)
+    app.connect("env-updated", drop_unlinked_sources)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,4 +1,5 @@
-"""The book's parallel build: ``book/parallel_read.py`` marks exactly the extensions it vouches for, and
+"""The book's parallel build: ``book/parallel_read.py`` marks exactly the extensions it vouches for and
+forgets the source modules nothing links to, and
 ``book/build.py`` refuses a number of processes that is not at least one."""
 
 import sys
@@ -22,6 +23,14 @@ def test_declare_marks_the_vouched_extensions_that_are_loaded_and_no_other():
     assert parallel_read.declare(app) == ["sphinx_multitoc_numbering"]
     assert app.extensions["sphinx_multitoc_numbering"].parallel_read_safe is True
     assert app.extensions["some_other_extension"].parallel_read_safe is None
+
+
+def test_unlinked_source_modules_are_forgotten_as_a_serial_read_forgets_them():
+    linked = ("code", {}, {"scara.f": "book/api/core"}, "scara")
+    env = SimpleNamespace(_viewcode_modules={"scara": linked, "pathlib": ("code", {}, {}, "pathlib"),
+                                             "broken": False})
+    assert parallel_read.drop_unlinked_sources(None, env) == []
+    assert env._viewcode_modules == {"scara": linked, "broken": False}
 
 
 def test_the_book_lists_parallel_read_after_the_extensions_it_vouches_for():
