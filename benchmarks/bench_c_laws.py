@@ -56,10 +56,6 @@ from scara.loop_interface import REF_Q, REF_QD, REF_QDD, REF_X, REF_XD, REF_XDD 
 
 RUN_SECONDS = 2.0
 P = native.DOUBLE_P
-LAW_POINTER = ctypes.CFUNCTYPE(ctypes.c_int, *c_laws.LAW_ARGTYPES)
-native.declare("scara_bench_law", (LAW_POINTER, ctypes.c_int64, ctypes.c_int64, ctypes.c_double) + (P,) * 11,
-               ctypes.c_int)
-native.declare("scara_bench_clock_ns", (), ctypes.c_int64)
 _CLOCK = native.function("scara_bench_clock_ns")
 
 
@@ -101,7 +97,7 @@ def chapter_run(name):
 def c_times(name, ctrl, rows, steps):
     """Per-step ns of the C law over ``steps`` calls (``name=None``: the empty timer interval)."""
     t, q, qd, ref, h = (np.array(a, dtype=float) for a in rows)  # writable C-contiguous copies
-    law = LAW_POINTER() if name is None else ctypes.cast(c_laws.c_function(name), LAW_POINTER)
+    law = c_laws.LAW_POINTER() if name is None else ctypes.cast(c_laws.c_function(name), c_laws.LAW_POINTER)
     state, work, tau, times = ctrl.state0.copy(), np.zeros(ctrl.work_size), np.zeros(4), np.empty(steps)
     gains, model = np.ascontiguousarray(ctrl.gains), np.ascontiguousarray(ctrl.model)
     ptr = [a.ctypes.data_as(P) if a.size else None for a in (t, q, qd, ref, h, gains, model, state, work, tau, times)]

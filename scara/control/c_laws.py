@@ -94,6 +94,16 @@ for _name in SIZES:
     native.declare(f"scara_{_name}_law", LAW_ARGTYPES, ctypes.c_int)
 del _name
 
+LAW_POINTER = ctypes.CFUNCTYPE(ctypes.c_int, *LAW_ARGTYPES)
+"""The ctypes type of a pointer to a C law (``scara_bench_law``'s first argument).
+
+:meta hide-value:
+"""
+
+native.declare("scara_bench_law", (LAW_POINTER, ctypes.c_int64, ctypes.c_int64, ctypes.c_double)
+               + (native.DOUBLE_P,) * 11, ctypes.c_int)
+native.declare("scara_bench_clock_ns", (), ctypes.c_int64)
+
 
 def c_law_name(controller):
     """The name of the C law of ``controller`` (its numba law's name without ``_law``).

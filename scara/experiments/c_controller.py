@@ -45,10 +45,6 @@ EQUALITY_LAWS = ("computed_torque", "robust", "adaptive_base", "parallel")
 """The runs of :func:`equality_runs`: one law of each dynamic chapter (parallel: against the plate)."""
 
 _P = native.DOUBLE_P
-_LAW_POINTER = ctypes.CFUNCTYPE(ctypes.c_int, *c_laws.LAW_ARGTYPES)
-native.declare("scara_bench_law", (_LAW_POINTER, ctypes.c_int64, ctypes.c_int64, ctypes.c_double) + (_P,) * 11,
-               ctypes.c_int)
-native.declare("scara_bench_clock_ns", (), ctypes.c_int64)
 
 
 def equality_setup(name, duration=PATH_DURATION):
@@ -176,7 +172,7 @@ def c_step_times(controller, run, ref, steps=100_000):
     steps = int_index(steps, "steps", low=1)
     ref = real_array(ref, "ref", shape=(None, 24))
     rows = _rows(run, ref, steps)
-    law = ctypes.cast(c_laws.c_function(name), _LAW_POINTER)
+    law = ctypes.cast(c_laws.c_function(name), c_laws.LAW_POINTER)
     state, work, tau, times = controller.state0.copy(), np.zeros(controller.work_size), np.zeros(4), np.empty(steps)
     gains, model = np.ascontiguousarray(controller.gains), np.ascontiguousarray(controller.model)
     ptr = [a.ctypes.data_as(_P) if a.size else None for a in (*rows, gains, model, state, work, tau, times)]
