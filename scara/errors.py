@@ -4,7 +4,7 @@ Every error that is caused by bad input derives from :class:`~scara.errors.Scara
 ``ValueError``, and its message names the offending field and value.
 """
 
-__all__ = ["ScaraValueError", "UnreachableError", "SingularJacobianError", "SimulationDiverged"]
+__all__ = ["ScaraValueError", "UnreachableError", "SingularJacobianError", "SimulationDiverged", "StudyError"]
 
 
 class ScaraValueError(ValueError):
@@ -98,3 +98,37 @@ class SimulationDiverged(ScaraValueError):
         super().__init__(message)
         self.time = time
         self.result = result
+
+
+class StudyError(RuntimeError):
+    """A run of a study (:func:`scara.study.run_study`) raised an error other than a divergence.
+
+    The study stops; the rows finished before are saved (when the study has a ``path``), so a rerun
+    after the fix resumes from them.
+
+    Parameters
+    ----------
+    message : str
+        Which run failed, with which parameters, and the error it raised.
+    run : int, optional
+        The run's number (its row in the study's table, from 0).
+    parameters : dict, optional
+        The run's parameters, ``{name: value}``.
+    traceback : str, optional
+        The traceback of the error where it happened (on a worker), as text.
+
+    Attributes
+    ----------
+    run : int or None
+        The run's number.
+    parameters : dict or None
+        The run's parameters.
+    traceback : str
+        The error's traceback on the worker, or ``""``.
+    """
+
+    def __init__(self, message, run=None, parameters=None, traceback=""):
+        super().__init__(message)
+        self.run = run
+        self.parameters = parameters
+        self.traceback = traceback

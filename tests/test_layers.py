@@ -24,8 +24,9 @@ LAYERS = {
     "interface": 3,   # what the engine and the controllers share
     "sim": 4,         # the plant and the engine ...
     "control": 4,     # ... and the controllers: siblings, neither imports the other
-    "experiments": 5,
-    "viz": 6,
+    "study": 5,       # studies: many runs of an experiment on a Dask cluster
+    "experiments": 6,
+    "viz": 7,
 }
 """Layer ranks, lowest first; a module imports only from its own rank or below."""
 
@@ -43,6 +44,7 @@ MODULES = {
     "scara.sim": "sim", "scara.sim.c_engine": "sim",
     "scara.control": "control",
     "scara.control.c_laws": "control",  # the C laws through scara.native (core)
+    "scara.study": "study",
     "scara.experiments": "experiments", "scara.experiments.motion_control": "experiments",
     "scara.experiments.c_controller": "experiments",  # the C chapter's runs, through scara.native and the C laws
     "scara.viz": "viz", "scara.viz.motion_control": "viz", "scara.viz.c_controller": "viz",

@@ -1,0 +1,234 @@
+"""Running a study on a Dask cluster: :func:`run_study` (a table of metrics) and :func:`run_many` (the runs).
+
+Both take an experiment (a function marked by :func:`~scara.study.experiment`) and a table of parameter
+sets, cut the runs into batches (:mod:`scara.study.batching`), submit one task per batch with
+:meth:`distributed.Client.submit` and collect the results with :func:`distributed.as_completed` as
+they come. A task lost with its worker is run again by the scheduler on another one; each
+batch's rows are kept once, when its task's result arrives, so every run counts exactly once.
+
+>>> from scara import study
+>>> from scara.study.demo import damped_oscillator
+>>> result = study.run_study(damped_oscillator, {"zeta": [0.1, 0.7]}, ["peak"])  # doctest: +SKIP
+"""
+
+import math
+
+from .. import __version__
+from ..errors import ScaraValueError, StudyError
+from ..validate import show
+from .batching import batch_size, batches, check_batch
+from .cluster import check_client, connect, register_warm_up, worker_count
+from .marker import experiment_info
+from .metrics import METRICS
+from .progress import check_progress, progress_bar
+from .store import StudyStore
+from .table import check_table, rows, table_hash
+from .tasks import measure_batch, run_batch
+
+__all__ = ["run_study", "run_many"]
+
+RESULT_COLUMNS = ("outcome", "seconds")
+"""The columns after the metrics in a study's result."""
+
+
+def _check_metrics(metrics, info):
+    known = list(info.returns) if info.returns is not None else list(METRICS)
+    if isinstance(metrics, str) or not isinstance(metrics, (list, tuple)) or not metrics:
+        raise ScaraValueError(f"metrics must be a non-empty list of metric names (of {known}), got {show(metrics)}")
+    for name in metrics:
+        if not isinstance(name, str) or name not in known:
+            raise ScaraValueError(f"metrics names the unknown metric {name!r}; the known ones are {known}")
+    if len(set(metrics)) != len(metrics):
+        raise ScaraValueError(f"metrics names a metric twice: {list(metrics)}")
+    return tuple(metrics)
+
+
+def _raise_failure(failure, params):
+    run = failure["run"]
+    raise StudyError(f"run {run} with parameters {params[run]} raised {failure['error']} (the runs finished "
+                     f"before are kept; the traceback on the worker:\n{failure['traceback']})",
+                     run=run, parameters=params[run], traceback=failure["traceback"])
+
+
+def _schedule(client, submit, pending, batch, collect):
+    """Submit ``pending`` in batches (after a pilot when ``batch`` is None); ``collect`` each result in turn.
+
+    ``submit(runs)`` returns a future; ``collect(runs, payload)`` handles a task's result (and raises to
+    stop). Every future left is cancelled when this returns or raises.
+    """
+    from distributed import as_completed
+
+    futures = []
+    try:
+        if batch is None:
+            first = submit(pending[:1])
+            futures.append(first)
+            payload = _result(first, pending[:1])
+            collect(pending[:1], payload)
+            pending = pending[1:]
+            seconds = payload["seconds"][0] if payload["seconds"] else 0.0
+            batch = batch_size(seconds, len(pending), worker_count(client))
+        submitted = {}
+        for runs in batches(pending, batch):
+            future = submit(runs)
+            submitted[future.key] = runs
+            futures.append(future)
+        for future in as_completed(futures[len(futures) - len(submitted):], loop=client.loop):
+            runs = submitted[future.key]
+            collect(runs, _result(future, runs))
+    finally:
+        for future in futures:
+            future.cancel()
+
+
+def _result(future, runs):
+    try:
+        return future.result()
+    except Exception as e:  # the task itself failed (e.g. its workers were lost too often)
+        raise StudyError(f"the task of runs {runs[0]}..{runs[-1]} failed: {type(e).__name__}: {e}") from e
+
+
+def _collect_study(frame, metrics, store, found, bar, params):
+    """``collect`` of :func:`run_study`: rows kept (and saved), the bar moved, a failure raised."""
+    import pandas as pd
+
+    def collect(runs, payload):
+        if payload["runs"]:
+            part = pd.DataFrame(payload["values"], index=pd.Index(payload["runs"], name="run"))
+            part = part.astype({m: float for m in metrics} | {"outcome": "str", "seconds": float})
+            part = frame.loc[payload["runs"]].join(part)
+            if store is not None:
+                store.write(part)
+            found.append(part)
+            bar.update(len(payload["runs"]))
+        if payload["failure"] is not None:
+            _raise_failure(payload["failure"], params)
+
+    return collect
+
+
+def run_study(experiment, table, metrics, *, path=None, client=None, batch=None, progress="auto"):
+    """Run an experiment once per row of a table, on a Dask cluster, and tabulate metrics of each run.
+
+    Parameters
+    ----------
+    experiment : function
+        A function marked by :func:`~scara.study.experiment`: it returns a :class:`~scara.sim.SimResult`
+        (measured by :data:`~scara.study.METRICS`) or, marked with ``returns=``, a dict of numbers.
+    table : pandas.DataFrame, list of dict or dict of sequences
+        One parameter set per run, at least one: each column a keyword parameter of ``experiment``,
+        each value a number, a bool or a string (not NaN).
+    metrics : sequence of str
+        The metrics to keep: names of :data:`~scara.study.METRICS` (a SimResult experiment), or of the
+        experiment's ``returns``.
+    path : str or os.PathLike, optional
+        A directory (``*.parquet`` by convention) the rows are saved into as they finish, one Parquet
+        file per task; a rerun with the same path, experiment, table and metrics runs only the rows not
+        saved yet. ``None``: nothing saved.
+    client : distributed.Client or str, optional
+        The cluster: a client (used, left open) or a scheduler's address (connected, closed after).
+        ``None``: the address in ``SCARA_DASK_SCHEDULER`` if set, else a local cluster of one worker
+        process per core, started and closed by the call.
+    batch : int, optional
+        Runs per task; ``None``: a pilot task of one run times a run, then tasks of about
+        :data:`~scara.study.TASK_SECONDS` each (:mod:`scara.study.batching`).
+    progress : {"auto", True, False}
+        A progress bar on stderr (or in a notebook): ``"auto"`` when someone can see it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per table row, in table order, index ``run`` (0 .. n-1): the table's columns, the
+        metrics (float; NaN for a run that diverged, but ``duration``), ``outcome`` (``"ok"`` or
+        ``"diverged"``) and ``seconds`` (the run's compute time on its worker, s).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If an argument is invalid (the message names it), or ``path`` holds a different study.
+    scara.errors.StudyError
+        If a run raised an error other than a divergence (after the rows finished before are saved).
+    """
+    import pandas as pd
+
+    info = experiment_info(experiment)
+    metrics = _check_metrics(metrics, info)
+    frame = check_table(table, info.parameters)
+    batch, progress = check_batch(batch), check_progress(progress)
+    check_client(client)
+    store = None if path is None else StudyStore(path, {
+        "experiment": info.name, "metrics": list(metrics), "columns": list(frame.columns), "rows": len(frame),
+        "table_hash": table_hash(frame), "version": __version__})
+    found = [] if store is None or store.saved is None else [store.saved]
+    pending = sorted(set(range(len(frame))) - (store.saved_runs() if store else set()))
+    if pending:
+        params = rows(frame)
+        with connect(client) as c:
+            tasks = 2 if batch is None and len(pending) > 1 else math.ceil(len(pending) / (batch or 1))
+            bar = progress_bar(progress, len(frame), len(frame) - len(pending), tasks, info.name)
+            try:
+                register_warm_up(c, info.warm)
+
+                def submit(runs):
+                    return c.submit(measure_batch, experiment, info.returns, metrics, runs, [params[i] for i in runs],
+                                    pure=False)
+
+                _schedule(c, submit, pending, batch, _collect_study(frame, metrics, store, found, bar, params))
+            finally:
+                bar.close()
+    result = pd.concat(found).sort_index()
+    if len(result) != len(frame) or result.index.has_duplicates:  # every run exactly once
+        raise StudyError(f"the study's rows {result.index.tolist()} are not its runs 0..{len(frame) - 1}")
+    return result[[*frame.columns, *metrics, *RESULT_COLUMNS]]
+
+
+def run_many(experiment, table, *, client=None, batch=None):
+    """Run an experiment once per row of a table, on a Dask cluster, and return every run.
+
+    The same scheduling as :func:`run_study`, for what needs whole runs (a sweep's figures, a slider's
+    frames): no metrics, nothing saved, no progress bar.
+
+    Parameters
+    ----------
+    experiment : function
+        A function marked by :func:`~scara.study.experiment`.
+    table : pandas.DataFrame, list of dict or dict of sequences
+        One parameter set per run (as :func:`run_study`'s).
+    client : distributed.Client or str, optional
+        The cluster (as :func:`run_study`'s).
+    batch : int, optional
+        Runs per task; ``None``: automatic (as :func:`run_study`'s).
+
+    Returns
+    -------
+    list
+        What the experiment returned for each row, in table order (for a run that raised
+        :class:`~scara.errors.SimulationDiverged`, its partial run, whose ``status`` says what happened).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If an argument is invalid (the message names it).
+    scara.errors.StudyError
+        If a run raised another error.
+    """
+    info = experiment_info(experiment)
+    frame = check_table(table, info.parameters)
+    batch = check_batch(batch)
+    check_client(client)
+    params = rows(frame)
+    values = {}
+
+    def collect(runs, payload):
+        values.update(zip(payload["runs"], payload["values"]))
+        if payload["failure"] is not None:
+            _raise_failure(payload["failure"], params)
+
+    with connect(client) as c:
+        register_warm_up(c, info.warm)
+
+        def submit(runs):
+            return c.submit(run_batch, experiment, runs, [params[i] for i in runs], pure=False)
+
+        _schedule(c, submit, list(range(len(frame))), batch, collect)
+    return [values[i] for i in range(len(frame))]
