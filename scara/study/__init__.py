@@ -11,9 +11,14 @@ Parquet directory as it goes, an interrupted study resumes from the rows it save
 >>> from scara import study
 >>> from scara.study.demo import damped_oscillator
 >>> table = {"zeta": [0.05, 0.2, 0.7]}
->>> result = study.run_study(damped_oscillator, table, ["overshoot"])  # doctest: +SKIP
->>> result["overshoot"].round(3).tolist()  # doctest: +SKIP
+>>> metrics = ["overshoot"]
+>>> r = study.run_study(damped_oscillator, table, metrics)  # doctest: +SKIP
+>>> r["overshoot"].round(3).tolist()  # doctest: +SKIP
 [0.854, 0.527, 0.046]
+
+In a script, start the study under ``if __name__ == "__main__":``: the local cluster's worker
+processes import the script's main module again (Python's ``spawn`` start method), and must not
+start a study of their own.
 """
 
 from ..errors import StudyError

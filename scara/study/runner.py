@@ -5,10 +5,6 @@ sets, cut the runs into batches (:mod:`scara.study.batching`), submit one task p
 :meth:`distributed.Client.submit` and collect the results with :func:`distributed.as_completed` as
 they come. A task lost with its worker is run again by the scheduler on another one; each
 batch's rows are kept once, when its task's result arrives, so every run counts exactly once.
-
->>> from scara import study
->>> from scara.study.demo import damped_oscillator
->>> result = study.run_study(damped_oscillator, {"zeta": [0.1, 0.7]}, ["peak"])  # doctest: +SKIP
 """
 
 import math
