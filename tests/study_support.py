@@ -10,6 +10,8 @@ leaves a file per call (so a test counts calls across processes) and raises on o
 file exists.
 """
 
+import contextlib
+import logging
 import math
 import os
 import time
@@ -94,3 +96,31 @@ def warm_marker():
 def warmed(x=1.0):
     """``x`` itself; its workers run :func:`warm_marker` once each."""
     return {"value": float(x)}
+
+
+@contextlib.contextmanager
+def local_client(workers=2):
+    """A client of a local cluster as a study starts one (processes, one thread each, 127.0.0.1, no dashboard)."""
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
+            Client(cluster, set_as_default=False) as client:
+        yield client
+
+
+def wait_idle(client, timeout=30.0):
+    """Wait until no worker holds a task (the runs of a stopped study still running finish)."""
+    end = time.monotonic() + timeout
+    while any(client.processing().values()) and time.monotonic() < end:
+        time.sleep(0.05)
+
+
+def serial_metrics(experiment, table, metrics):
+    """The metrics of each row run here, one after the other: ``[{metric: value}, ...]``."""
+    out = []
+    for row in table:
+        value = experiment(**row)
+        out.append({m: float(value[m]) if isinstance(value, dict) else study.METRICS[m].function(value)
+                    for m in metrics})
+    return out

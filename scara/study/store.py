@@ -121,7 +121,7 @@ class StudyStore:
         import io
 
         buffer = io.BytesIO()
-        frame.to_parquet(buffer)
+        frame.to_parquet(buffer, index=True)  # the index a column, also when it is a range
         self._write_atomic(f"part-{int(frame.index[0]):07d}.parquet", buffer.getvalue())
 
     def _write_atomic(self, name, data):
