@@ -11,7 +11,6 @@ file exists.
 """
 
 import contextlib
-import logging
 import math
 import os
 import time
@@ -101,11 +100,11 @@ def warmed(x=1.0):
 @contextlib.contextmanager
 def local_client(workers=2):
     """A client of a local cluster as a study starts one (processes, one thread each, 127.0.0.1, no dashboard)."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster, set_as_default=False) as client:
+    from scara.study.cluster import local_cluster
+
+    with local_cluster(workers) as cluster, Client(cluster, set_as_default=False) as client:
         yield client
 
 

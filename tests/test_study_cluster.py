@@ -42,21 +42,23 @@ def scheduler(tmp_path_factory):
     log = open(where / "log.txt", "w")
     procs = []
     try:
-        procs.append(subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                       "--scheduler-file", str(file)], env=env, stdout=log, stderr=log, cwd=where))
+        scheduler = [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                     "--dashboard-address", "127.0.0.1:0", "--scheduler-file", str(file)]
+        procs.append(subprocess.Popen(scheduler, env=env, stdout=log, stderr=log, cwd=where))
         end = time.monotonic() + 120
         while not (file.exists() and file.stat().st_size) and time.monotonic() < end:
             time.sleep(0.1)
         for _ in range(2):
             procs.append(subprocess.Popen([str(DASK), "worker", "--scheduler-file", str(file), "--nworkers", "1",
-                                           "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1"],
+                                           "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1",
+                                           "--dashboard-address", "127.0.0.1:0"],
                                           env=env, stdout=log, stderr=log, cwd=where))
         address = json.loads(file.read_text())["address"]
         from distributed import Client
 
         with Client(address, set_as_default=False) as c:
             c.wait_for_workers(2, timeout=120)
-        yield address
+        yield address, [p.pid for p in procs]
     finally:
         for p in reversed(procs):
             p.terminate()
@@ -69,17 +71,30 @@ def scheduler(tmp_path_factory):
         log.close()
 
 
+def listening(pids):
+    """The addresses the processes ``pids`` and their children listen on (TCP)."""
+    import psutil
+
+    procs = [psutil.Process(p) for p in pids]
+    procs += [c for p in list(procs) for c in p.children(recursive=True)]
+    return [c.laddr for p in procs for c in p.net_connections(kind="tcp") if c.status == psutil.CONN_LISTEN]
+
+
 def test_a_separately_started_scheduler_by_its_address(scheduler):
-    assert scheduler.startswith("tcp://127.0.0.1:")
-    _check(study.run_study(ramp, TABLE, METRICS, client=scheduler), TABLE)
+    address, pids = scheduler
+    assert address.startswith("tcp://127.0.0.1:")
+    _check(study.run_study(ramp, TABLE, METRICS, client=address), TABLE)
+    addresses = listening(pids)
+    assert len(addresses) >= 5 and {a.ip for a in addresses} == {"127.0.0.1"}  # scheduler, nannies, workers
 
 
 def test_a_separately_started_scheduler_from_the_environment(scheduler, monkeypatch):
-    monkeypatch.setenv(study.ENV_SCHEDULER, scheduler)
+    address, _ = scheduler
+    monkeypatch.setenv(study.ENV_SCHEDULER, address)
     table = TABLE[:20]
     _check(study.run_study(ramp, table, METRICS, batch=3), table)
     from distributed import Client
 
-    with Client(scheduler, set_as_default=False) as c:  # the study ran there, on both workers
+    with Client(address, set_as_default=False) as c:  # the study ran there, on both workers
         assert len(c.scheduler_info(n_workers=-1)["workers"]) == 2
         assert c.run(lambda: "study_support" in sys.modules) == dict.fromkeys(c.run(lambda: 0), True)

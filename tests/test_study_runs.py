@@ -37,6 +37,15 @@ def _parts(path):
     return sorted(f for f in os.listdir(path) if f.startswith("part-"))
 
 
+def test_the_local_cluster_listens_on_127_0_0_1_only(client):
+    import psutil
+
+    pids = [os.getpid(), *client.run(os.getpid).values()]  # the scheduler and nannies run in this process
+    found = [c.laddr for p in pids for c in psutil.Process(p).net_connections(kind="tcp")
+             if c.status == psutil.CONN_LISTEN]
+    assert len(found) >= 5 and {a.ip for a in found} == {"127.0.0.1"}
+
+
 def test_diverged_runs_get_nan_metrics_and_the_others_ok(client):
     table = [{"a": 0.001 * (i + 1), "diverge": i % 3 == 1, "stop": i == 5} for i in range(9)]
     result = study.run_study(ramp, table, METRICS, client=client, batch=2)

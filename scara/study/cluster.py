@@ -23,9 +23,11 @@ import logging
 import os
 
 from ..errors import ScaraValueError
-from ..validate import show
+from ..validate import int_index, show
 
-__all__ = ["ENV_SCHEDULER", "CONNECT_TIMEOUT", "check_client", "connect", "worker_count", "register_warm_up"]
+__all__ = [
+    "ENV_SCHEDULER", "CONNECT_TIMEOUT", "check_client", "connect", "local_cluster", "worker_count", "register_warm_up",
+]
 
 ENV_SCHEDULER = "SCARA_DASK_SCHEDULER"
 """The environment variable holding the address of the scheduler a study runs on by default."""
@@ -83,7 +85,7 @@ def connect(client):
     scara.errors.ScaraValueError
         If ``client`` is of another type, or no scheduler answers at the address.
     """
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     check_client(client)
     if isinstance(client, Client):
@@ -98,10 +100,37 @@ def connect(client):
         finally:
             own.close()
         return
-    with LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster, set_as_default=False) as own:
+    with local_cluster() as cluster, Client(cluster, set_as_default=False) as own:
         yield own
+
+
+def local_cluster(workers=None):
+    """A local Dask cluster as a study starts one: a worker process per core, one thread each, 127.0.0.1 only.
+
+    Every server of it (the scheduler, the workers, their nannies, the scheduler's HTTP routes) listens on
+    127.0.0.1 at a free port; no dashboard; logs only for errors.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes, >= 1; ``None``: ``os.cpu_count()``.
+
+    Returns
+    -------
+    distributed.LocalCluster
+        The started cluster (a context manager; close it after).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``workers`` is not an integer >= 1.
+    """
+    from distributed import LocalCluster
+
+    workers = os.cpu_count() or 1 if workers is None else int_index(workers, "workers", low=1)
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                        dashboard_address=None, silence_logs=logging.ERROR,
+                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
 
 
 def worker_count(client):

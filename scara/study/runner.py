@@ -84,23 +84,48 @@ def _result(future, runs):
         raise StudyError(f"the task of runs {runs[0]}..{runs[-1]} failed: {type(e).__name__}: {e}") from e
 
 
-def _collect_study(frame, metrics, store, found, bar, params):
-    """``collect`` of :func:`run_study`: rows kept (and saved), the bar moved, a failure raised."""
+def _metric_frame(runs, values, metrics):
+    """The metrics, outcome and seconds of finished runs as a DataFrame indexed by ``run``."""
     import pandas as pd
+
+    part = pd.DataFrame(values, index=pd.Index(runs, name="run"), columns=[*metrics, *RESULT_COLUMNS])
+    return part.astype({m: float for m in metrics} | {"outcome": "str", "seconds": float})
+
+
+def _collect_study(frame, metrics, store, found, bar, params):
+    """``collect`` of :func:`run_study`: rows kept (and saved, a part file per task), the bar moved, a failure
+    raised. Without a store the rows are only kept (as ``(runs, values)``), to be tabulated once at the end."""
 
     def collect(runs, payload):
         if payload["runs"]:
-            part = pd.DataFrame(payload["values"], index=pd.Index(payload["runs"], name="run"))
-            part = part.astype({m: float for m in metrics} | {"outcome": "str", "seconds": float})
-            part = frame.loc[payload["runs"]].join(part)
             if store is not None:
+                part = frame.loc[payload["runs"]].join(_metric_frame(payload["runs"], payload["values"], metrics))
                 store.write(part)
-            found.append(part)
+            found.append((payload["runs"], payload["values"]))
             bar.update(len(payload["runs"]))
         if payload["failure"] is not None:
             _raise_failure(payload["failure"], params)
 
     return collect
+
+
+def _run_pending(experiment, info, frame, metrics, pending, store, client, batch, progress):
+    """Run the ``pending`` rows of a study on its cluster; ``[(runs, values), ...]`` of the tasks finished."""
+    params, found = rows(frame), []
+    with connect(client) as c:
+        tasks = 2 if batch is None and len(pending) > 1 else math.ceil(len(pending) / (batch or 1))
+        bar = progress_bar(progress, len(frame), len(frame) - len(pending), tasks, info.name)
+        try:
+            register_warm_up(c, info.warm)
+
+            def submit(runs):
+                return c.submit(measure_batch, experiment, info.returns, metrics, runs, [params[i] for i in runs],
+                                pure=False)
+
+            _schedule(c, submit, pending, batch, _collect_study(frame, metrics, store, found, bar, params))
+        finally:
+            bar.close()
+    return found
 
 
 def run_study(experiment, table, metrics, *, path=None, client=None, batch=None, progress="auto"):
@@ -155,24 +180,13 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
     store = None if path is None else StudyStore(path, {
         "experiment": info.name, "metrics": list(metrics), "columns": list(frame.columns), "rows": len(frame),
         "table_hash": table_hash(frame), "version": __version__})
-    found = [] if store is None or store.saved is None else [store.saved]
     pending = sorted(set(range(len(frame))) - (store.saved_runs() if store else set()))
-    if pending:
-        params = rows(frame)
-        with connect(client) as c:
-            tasks = 2 if batch is None and len(pending) > 1 else math.ceil(len(pending) / (batch or 1))
-            bar = progress_bar(progress, len(frame), len(frame) - len(pending), tasks, info.name)
-            try:
-                register_warm_up(c, info.warm)
-
-                def submit(runs):
-                    return c.submit(measure_batch, experiment, info.returns, metrics, runs, [params[i] for i in runs],
-                                    pure=False)
-
-                _schedule(c, submit, pending, batch, _collect_study(frame, metrics, store, found, bar, params))
-            finally:
-                bar.close()
-    result = pd.concat(found).sort_index()
+    found = _run_pending(experiment, info, frame, metrics, pending, store, client, batch, progress) if pending else []
+    runs = [r for rs, _ in found for r in rs]
+    parts = [] if store is None or store.saved is None else [store.saved]
+    if runs:
+        parts.append(frame.loc[runs].join(_metric_frame(runs, [v for _, vs in found for v in vs], metrics)))
+    result = pd.concat(parts).sort_index() if len(parts) > 1 else parts[0].sort_index()
     if len(result) != len(frame) or result.index.has_duplicates:  # every run exactly once
         raise StudyError(f"the study's rows {result.index.tolist()} are not its runs 0..{len(frame) - 1}")
     return result[[*frame.columns, *metrics, *RESULT_COLUMNS]]
