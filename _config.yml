@@ -153,3 +153,4 @@ sphinx:
     # pages against this list (each entry: role, regular expression of the target).
     nitpick_ignore_regex:
       - [py:class, ValueError]
+      - [py:class, RuntimeError]

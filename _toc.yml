@@ -72,6 +72,7 @@ parts:
           - file: book/api/core
           - file: book/api/symbolic
           - file: book/api/sim
+          - file: book/api/study
           - file: book/api/control
           - file: book/api/planning
           - file: book/api/experiments

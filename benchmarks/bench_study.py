@@ -4,10 +4,11 @@ The study: computed torque along the report's 30 s path at 1 kHz (`scara.sim.sim
 computed once per worker), one run per payload of a table of RUNS payloads in [0, 8] kg, keeping the
 position and torque metrics. Each cluster is started first and warmed by a small study (the workers
 import scara and load the compiled kernels from numba's cache), then the timed study runs with the
-automatic batching.
+automatic batching, three times on each cluster, alternating (the machine's load, shared, changes
+between the two otherwise).
 
-Printed, as a markdown table: the wall time of the study, the runs per second, the speed-up of 2
-workers over 1 (aim: >= 1.8 on two cores), and the scheduling overhead per task
+Printed, as a markdown table: the wall time of the study (its fastest round), the runs per second,
+the speed-up of 2 workers over 1 in each round (aim: >= 1.8 on two cores), and the scheduling overhead per task
 
     overhead = (workers * wall - sum of the runs' compute seconds) / tasks
 
@@ -27,8 +28,10 @@ import numpy as np
 from scara import study
 from scara.study import batching
 
-RUNS = 240
+RUNS = 160
 """Runs of the timed study."""
+ROUNDS = 3
+"""Rounds of the timed study on each cluster, alternated."""
 EMPTY = 400
 """Tasks of the study of empty runs."""
 
@@ -84,36 +87,50 @@ def _timed(client, experiment, table, metrics, workers, batch=None):
             "fraction": (workers * wall - compute) / compute if compute > 0 else float("nan"), "result": result}
 
 
-def _measure(workers):
-    cluster, client = _client(workers)
-    try:
-        study.run_study(tracking, {"payload": [1.0, 2.0, 3.0, 4.0]}, ["duration"], client=client, batch=1,
-                        progress=False)  # warm every worker (imports, caches, the reference)
-        table = {"payload": np.linspace(0.0, 8.0, RUNS).tolist()}
-        real = _timed(client, tracking, table, ["position_rms", "torque_peak"], workers)
-        idle = _timed(client, empty, {"i": list(range(EMPTY))}, ["zero"], workers, batch=1)
-        return real, idle
-    finally:
-        client.close()
-        cluster.close()
+def _warm(client):
+    """A small study first: every worker imports scara, loads the kernels and builds the reference."""
+    study.run_study(tracking, {"payload": [1.0, 2.0, 3.0, 4.0]}, ["duration"], client=client, batch=1, progress=False)
 
 
 def main():
-    print(f"load (uptime): {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}; "
-          f"{os.cpu_count()} cores")
-    rows = {w: _measure(w) for w in (1, 2)}
-    one, two = rows[1][0], rows[2][0]
-    assert one["result"][["position_rms", "torque_peak"]].equals(two["result"][["position_rms", "torque_peak"]])
-    print(f"\nstudy: {RUNS} runs of computed torque, 30 s at 1 kHz each "
-          f"(mean compute {one['compute'] / RUNS * 1e3:.1f} ms per run on 1 worker)\n")
+    print(f"load (uptime) before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}; {os.cpu_count()} cores")
+    clusters = {w: _client(w) for w in (1, 2)}
+    try:
+        for _, client in clusters.values():
+            _warm(client)
+        table = {"payload": np.linspace(0.0, 8.0, RUNS).tolist()}
+        metrics = ["position_rms", "torque_peak"]
+        rounds = {1: [], 2: []}
+        for _ in range(ROUNDS):  # alternated, so that a change of the machine's load hits both alike
+            for w, (_, client) in clusters.items():
+                rounds[w].append(_timed(client, tracking, table, metrics, w))
+        idle = {w: _timed(client, empty, {"i": list(range(EMPTY))}, ["zero"], w, batch=1)
+                for w, (_, client) in clusters.items()}
+    finally:
+        for cluster, client in clusters.values():
+            client.close()
+            cluster.close()
+    _report(rounds, idle)
+
+
+def _report(rounds, idle):
+    results = [m["result"][["position_rms", "torque_peak"]] for w in rounds for m in rounds[w]]
+    assert all(r.equals(results[0]) for r in results)  # the same numbers on 1 and 2 workers
+    ratios = [a["wall"] / b["wall"] for a, b in zip(rounds[1], rounds[2])]
+    per_run = np.median([m["compute"] / RUNS for m in rounds[1]])
+    print(f"\nstudy: {RUNS} runs of computed torque along the report's path, 30 s at 1 kHz each (median "
+          f"compute {per_run * 1e3:.1f} ms per run on 1 worker), {ROUNDS} rounds alternating 1 and 2 workers\n")
     print("| workers | study | wall s | runs/s | tasks | compute s | overhead per task ms | overhead / compute |")
     print("|---:|---|---:|---:|---:|---:|---:|---:|")
-    for w, (real, idle) in rows.items():
-        for name, m in (("tracking", real), (f"empty, batch=1 ({EMPTY})", idle)):
+    for w in (1, 2):
+        best = min(rounds[w], key=lambda m: m["wall"])
+        for name, m in (("tracking (fastest round)", best), (f"empty, batch=1 ({EMPTY} tasks)", idle[w])):
+            fraction = f"{100 * m['fraction']:.1f} %" if m["compute"] > 0.01 * m["wall"] else "-"
             print(f"| {w} | {name} | {m['wall']:.2f} | {m['runs/s']:.1f} | {m['tasks']} | {m['compute']:.2f} | "
-                  f"{m['overhead'] * 1e3:.2f} | {100 * m['fraction']:.1f} % |")
-    print(f"\nspeed-up of 2 workers over 1 (wall of the tracking study): {one['wall'] / two['wall']:.2f}")
-    print(f"load (uptime) after: {os.getloadavg()[0]:.2f}")
+                  f"{m['overhead'] * 1e3:.2f} | {fraction} |")
+    print(f"\nspeed-up of 2 workers over 1, per round: {', '.join(f'{r:.2f}' for r in ratios)} "
+          f"(median {np.median(ratios):.2f})")
+    print(f"load (uptime) after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,11 @@
 """Studies: one experiment run over a table of parameter sets, on every core or on a Dask cluster.
 
-A study takes an experiment (a function of the package marked with :func:`experiment`), a table of
+A study takes an experiment (a function of the package marked with :func:`~scara.study.marker.experiment`), a table of
 parameter sets and the metrics to keep, and returns a table with one row per run: its parameters,
 its metrics, its outcome (``"ok"`` or ``"diverged"``) and its compute time. The runs are batched
-into tasks of about :data:`TASK_SECONDS` each and scheduled by ``dask.distributed`` on a local
+into tasks of about :data:`~scara.study.batching.TASK_SECONDS` each and scheduled by ``dask.distributed`` on a local
 cluster of one worker process per core (started and closed by the call), or on any cluster given by
-a client or a scheduler's address (or the environment variable :data:`ENV_SCHEDULER`). Saved to a
+a client or a scheduler's address (or the environment variable :data:`~scara.study.cluster.ENV_SCHEDULER`). Saved to a
 Parquet directory as it goes, an interrupted study resumes from the rows it saved.
 
 >>> from scara import study

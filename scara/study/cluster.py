@@ -1,7 +1,7 @@
 """Where a study runs: a Dask cluster, given, found or started, and the warm-up of its workers.
 
-:func:`connect` gives a :class:`distributed.Client` for the ``client`` argument of
-:func:`~scara.study.run_study`:
+:func:`connect` gives a ``distributed.Client`` for the ``client`` argument of
+:func:`~scara.study.runner.run_study`:
 
 * a ``Client``: used as it is, and left open;
 * a scheduler's address (``"tcp://127.0.0.1:8786"``): connected, and the connection closed after;
@@ -37,7 +37,7 @@ CONNECT_TIMEOUT = 30.0
 
 
 def check_client(client):
-    """``client`` checked: None, a scheduler address or a :class:`distributed.Client`.
+    """``client`` checked: None, a scheduler address or a ``distributed.Client``.
 
     Parameters
     ----------
@@ -157,7 +157,7 @@ def register_warm_up(client, warm):
     client : distributed.Client
         The study's client.
     warm : callable or None
-        The experiment's warm-up (:attr:`ExperimentInfo.warm`).
+        The experiment's warm-up (``ExperimentInfo.warm``).
     """
     if warm is None:
         return

@@ -4,8 +4,9 @@ A study sends its experiment to worker processes, so the function must be one th
 its module and name (Dask pickles a module-level function by reference): a function defined at the
 top level of an importable module, not a lambda or a function nested in another. The mark records
 what the runner needs to know without calling it: the keyword parameters a table may set, whether
-it returns a :class:`~scara.sim.SimResult` (whose metrics come from :data:`scara.study.METRICS`) or a
-row of named numbers, and the warm-up each worker runs once before its first run.
+it returns a :class:`~scara.sim.SimResult` (whose metrics come from
+:data:`scara.study.METRICS <scara.study.metrics.METRICS>`) or a row of named numbers, and the
+warm-up each worker runs once before its first run.
 
 >>> from scara import study
 >>> @study.experiment(returns=("y",))
@@ -88,10 +89,10 @@ def experiment(fn=None, *, returns=None, warm=None):
         names in ``returns``. Omitted when the decorator is called with arguments.
     returns : tuple of str, optional
         The names of the numbers a row experiment returns (its metrics); ``None``: ``fn`` returns a
-        :class:`~scara.sim.SimResult`, measured by :data:`scara.study.METRICS`.
+        :class:`~scara.sim.SimResult`, measured by :data:`scara.study.METRICS <scara.study.metrics.METRICS>`.
     warm : callable, optional
         A function of no argument (defined at module level) each worker runs once before its first
-        run of the study, e.g. :func:`scara.experiments.warm_up`.
+        run of the study, e.g. :func:`scara.experiments.warm_up() <scara.experiments.warmup.warm_up>`.
 
     Returns
     -------

@@ -118,7 +118,7 @@ def diverged_duration(result, time=None):
     result : SimResult or None
         The partial run (its ``k`` samples before the divergence, sampled every ``result.dt`` s).
     time : float, optional
-        The time the divergence was detected (:attr:`scara.errors.SimulationDiverged.time`), s; taken
+        The time the divergence was detected (``SimulationDiverged.time``), s; taken
         when given.
 
     Returns

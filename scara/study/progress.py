@@ -1,7 +1,7 @@
 """The progress bar of a long study: tqdm's text bar in a terminal, its widget in a notebook.
 
 ``progress="auto"`` shows a bar when someone can see it: in a Jupyter kernel (the notebook bar of
-:mod:`tqdm.notebook`) or when stderr is a terminal (the text bar), and only for a study of more than
+``tqdm.notebook``) or when stderr is a terminal (the text bar), and only for a study of more than
 one task; ``True`` always shows one (the text bar outside a kernel), ``False`` never.
 The bar counts runs, from those a resumed study found saved.
 """
@@ -83,7 +83,9 @@ def progress_bar(progress, total, done, tasks, name):
         An object with ``update(n)`` and ``close()``.
     """
     kernel = _in_kernel()
-    if progress is False or progress == "auto" and (tasks <= 1 or not (kernel or sys.stderr.isatty())):
+    isatty = getattr(sys.stderr, "isatty", None)
+    terminal = bool(isatty is not None and isatty())
+    if progress is False or progress == "auto" and (tasks <= 1 or not (kernel or terminal)):
         return NoBar()
     if kernel:
         try:

@@ -1,8 +1,8 @@
 """Running a study on a Dask cluster: :func:`run_study` (a table of metrics) and :func:`run_many` (the runs).
 
-Both take an experiment (a function marked by :func:`~scara.study.experiment`) and a table of parameter
+Both take an experiment (a function marked by :func:`~scara.study.marker.experiment`) and a table of parameter
 sets, cut the runs into batches (:mod:`scara.study.batching`), submit one task per batch with
-:meth:`distributed.Client.submit` and collect the results with :func:`distributed.as_completed` as
+``distributed.Client.submit`` and collect the results with ``distributed.as_completed`` as
 they come. A task lost with its worker is run again by the scheduler on another one; each
 batch's rows are kept once, when its task's result arrives, so every run counts exactly once.
 """
@@ -134,13 +134,13 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
     Parameters
     ----------
     experiment : function
-        A function marked by :func:`~scara.study.experiment`: it returns a :class:`~scara.sim.SimResult`
-        (measured by :data:`~scara.study.METRICS`) or, marked with ``returns=``, a dict of numbers.
+        A function marked by :func:`~scara.study.marker.experiment`: it returns a :class:`~scara.sim.SimResult`
+        (measured by :data:`~scara.study.metrics.METRICS`) or, marked with ``returns=``, a dict of numbers.
     table : pandas.DataFrame, list of dict or dict of sequences
         One parameter set per run, at least one: each column a keyword parameter of ``experiment``,
         each value a number, a bool or a string (not NaN).
     metrics : sequence of str
-        The metrics to keep: names of :data:`~scara.study.METRICS` (a SimResult experiment), or of the
+        The metrics to keep: names of :data:`~scara.study.metrics.METRICS` (a SimResult experiment), or of the
         experiment's ``returns``.
     path : str or os.PathLike, optional
         A directory (``*.parquet`` by convention) the rows are saved into as they finish, one Parquet
@@ -152,7 +152,7 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
         process per core, started and closed by the call.
     batch : int, optional
         Runs per task; ``None``: a pilot task of one run times a run, then tasks of about
-        :data:`~scara.study.TASK_SECONDS` each (:mod:`scara.study.batching`).
+        :data:`~scara.study.batching.TASK_SECONDS` each (:mod:`scara.study.batching`).
     progress : {"auto", True, False}
         A progress bar on stderr (or in a notebook): ``"auto"`` when someone can see it.
 
@@ -201,7 +201,7 @@ def run_many(experiment, table, *, client=None, batch=None):
     Parameters
     ----------
     experiment : function
-        A function marked by :func:`~scara.study.experiment`.
+        A function marked by :func:`~scara.study.marker.experiment`.
     table : pandas.DataFrame, list of dict or dict of sequences
         One parameter set per run (as :func:`run_study`'s).
     client : distributed.Client or str, optional

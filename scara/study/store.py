@@ -4,10 +4,10 @@ The directory (conventionally named ``*.parquet``) holds
 
 * ``_study.json``, the manifest: the experiment's name, the metrics, the table's columns, number of
   rows and hash, and the package's version (the leading underscore keeps it out of what
-  :func:`pandas.read_parquet` reads);
+  ``pandas.read_parquet`` reads);
 * one ``part-<first run>.parquet`` per finished task: its runs' parameters, metrics, ``outcome`` and
   ``seconds``, indexed by ``run``. Each is written to a hidden temporary name first and then moved
-  into place with :func:`os.replace`, so a study killed while writing leaves no half file.
+  into place with ``os.replace``, so a study killed while writing leaves no half file.
 
 ``pandas.read_parquet(path)`` reads the whole result (rows in the order of the files; sort by the
 index for table order); :func:`read_study` does so, checks that no run is saved twice and sorts.

@@ -1,6 +1,6 @@
 """A study's table of parameter sets: checked and brought to one form.
 
-The table comes as a :class:`pandas.DataFrame`, a list of dicts (one per run) or a dict of
+The table comes as a ``pandas.DataFrame``, a list of dicts (one per run) or a dict of
 equal-length columns. Every column names a keyword parameter of the experiment; every value is a
 number, a bool or a string (one kind per column), never NaN or None. The checked table is a
 DataFrame indexed by ``run`` (0 .. n-1, the table's order); each run travels to its worker as a
@@ -98,7 +98,7 @@ def check_table(table, parameters):
     table : pandas.DataFrame, list of dict or dict of sequences
         One parameter set per row (a DataFrame's own index is dropped: runs are numbered in order).
     parameters : tuple of str
-        The experiment's keyword parameters (:attr:`ExperimentInfo.parameters`).
+        The experiment's keyword parameters (``ExperimentInfo.parameters``).
 
     Returns
     -------

@@ -1,8 +1,8 @@
 """What one task of a study does on its worker: run a batch of rows, one after the other.
 
 A task receives the experiment (by reference), the run numbers and their parameters as plain dicts,
-and returns a plain dict: for :func:`~scara.study.run_study` the metrics of each run (numbers only,
-computed here), for :func:`~scara.study.run_many` what the experiment returned. A run that diverges
+and returns a plain dict: for :func:`~scara.study.runner.run_study` the metrics of each run (numbers only,
+computed here), for :func:`~scara.study.runner.run_many` what the experiment returned. A run that diverges
 (:class:`~scara.errors.SimulationDiverged`, or a :class:`~scara.sim.SimResult` whose ``status`` is not
 ``"ok"``) is an outcome, ``"diverged"``; any other error ends the batch, and the task returns the
 runs finished before it with the error as text (its type, message and traceback), so the client can
@@ -93,7 +93,7 @@ def _failure(run, error):
 
 
 def measure_batch(experiment, returns, metrics, runs, params):
-    """Run a batch and measure each run (a task of :func:`~scara.study.run_study`).
+    """Run a batch and measure each run (a task of :func:`~scara.study.runner.run_study`).
 
     Parameters
     ----------
@@ -133,7 +133,7 @@ def measure_batch(experiment, returns, metrics, runs, params):
 
 
 def run_batch(experiment, runs, params):
-    """Run a batch and keep what each run returned (a task of :func:`~scara.study.run_many`).
+    """Run a batch and keep what each run returned (a task of :func:`~scara.study.runner.run_many`).
 
     A run that raises :class:`~scara.errors.SimulationDiverged` gives its partial run
     (``exception.result``, whose ``status`` says what happened).

@@ -1,6 +1,6 @@
 """The worker plugin that warms each worker of a study once: :class:`WarmUp`.
 
-Kept apart from :mod:`scara.study.cluster` because it imports :mod:`distributed` when imported
+Kept apart from :mod:`scara.study.cluster` because it imports ``distributed`` when imported
 (about a second), which a study only needs once it runs.
 """
 

@@ -514,7 +514,7 @@ def test_markdown_tables_render_as_tables(page_reports):
 
 # --- the API reference: one page per subpackage, every cross-reference a link -----------------------
 
-API_PAGES = ("core", "symbolic", "sim", "control", "planning", "experiments", "viz")
+API_PAGES = ("core", "symbolic", "sim", "study", "control", "planning", "experiments", "viz")
 """The API reference's pages under ``book/api/`` (``book/api.md`` is their index), one per subpackage."""
 
 
