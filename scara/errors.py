@@ -101,7 +101,8 @@ class SimulationDiverged(ScaraValueError):
 
 
 class StudyError(RuntimeError):
-    """A run of a study (:func:`scara.study.run_study`) raised an error other than a divergence.
+    """A run of a study (:func:`scara.study.run_study() <scara.study.runner.run_study>`) raised another error
+    than a divergence.
 
     The study stops; the rows finished before are saved (when the study has a ``path``), so a rerun
     after the fix resumes from them.
