@@ -182,3 +182,15 @@ def test_the_batching_rule():
     assert batching.task_count(200, 2, run_seconds=0.005) == 1 + math.ceil(199 / 24)
     assert batching.task_count(200, 2, batch=7) == 29 and batching.task_count(1, 2, run_seconds=1.0) == 1
     assert batching.batches([0, 1, 2, 3, 4], 2) == [[0, 1], [2, 3], [4]]
+
+
+def test_importing_scara_study_loads_neither_dask_nor_pandas():
+    """The heavy packages (about 2.5 s to import) load when a study runs, not when the package is imported."""
+    import subprocess
+    import sys
+
+    code = ("import sys, scara.study; print(sorted(m for m in ('distributed', 'dask', 'pandas', 'pyarrow', 'tqdm') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[]"
