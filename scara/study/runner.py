@@ -50,7 +50,7 @@ def _schedule(client, submit, pending, batch, collect):
     """Submit ``pending`` in batches (after a pilot when ``batch`` is None); ``collect`` each result in turn.
 
     ``submit(runs)`` returns a future; ``collect(runs, payload)`` handles a task's result (and raises to
-    stop). Every future left is cancelled when this returns or raises.
+    stop). When anything raises (a failed run, an interrupt), the tasks not finished are cancelled, in one call.
     """
     from distributed import as_completed
 
@@ -72,9 +72,11 @@ def _schedule(client, submit, pending, batch, collect):
         for future in as_completed(futures[len(futures) - len(submitted):], loop=client.loop):
             runs = submitted[future.key]
             collect(runs, _result(future, runs))
-    finally:
-        for future in futures:
-            future.cancel()
+    except BaseException:
+        left = [f for f in futures if not f.done()]
+        if left:
+            client.cancel(left)
+        raise
 
 
 def _result(future, runs):
