@@ -2,6 +2,7 @@
 the batching rule and bad input (every check runs before a cluster is started or reached)."""
 
 import math
+import os
 
 import numpy as np
 import pandas as pd
@@ -194,3 +195,32 @@ def test_importing_scara_study_loads_neither_dask_nor_pandas():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def _store(path, **change):
+    from scara.study.store import StudyStore
+
+    manifest = {"experiment": "m.f", "metrics": ["y"], "columns": ["x"], "rows": 2, "table_hash": "0" * 64,
+                "version": "0.1.0"}
+    return StudyStore(path, manifest | change)
+
+
+def test_the_store_refuses_another_version_and_a_run_saved_twice(tmp_path):
+    path = tmp_path / "s.parquet"
+    store = _store(path)
+    assert store.saved is None and store.saved_runs() == set()
+    with pytest.raises(ScaraValueError, match="it was saved by another version of scara"):
+        _store(path, version="0.0.9")
+    part = pd.DataFrame({"x": [1.0], "y": [2.0], "outcome": ["ok"], "seconds": [0.1]},
+                        index=pd.Index([1], name="run"))
+    store.write(part)
+    (path / ".part-0000000.parquet.abc.tmp").write_bytes(b"half a file")  # left by a study killed while writing
+    again = _store(path)
+    assert again.saved_runs() == {1} and not [f for f in os.listdir(path) if f.endswith(".tmp")]
+    pd.testing.assert_frame_equal(again.saved, part)
+    os.replace(path / "part-0000001.parquet", path / "part-0000000.parquet")
+    store.write(part)  # the same run in a second file: never done by a study, caught when reading
+    with pytest.raises(ScaraValueError, match=r"holds runs saved twice: \[1\]"):
+        study.read_study(path)
+    with pytest.raises(ScaraValueError, match="is not a study's directory"):
+        study.read_study(tmp_path)

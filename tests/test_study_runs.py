@@ -139,6 +139,11 @@ def test_an_interrupted_study_resumes_without_recomputing_or_duplicating(client,
     with pytest.raises(StudyError, match="^run 17 "):
         study.run_study(counted, table, ["square", "cube"], client=client, path=path, batch=3)
     wait_idle(client)  # runs of the cancelled tasks still running on the workers finish
+    count, stable = -1, 0
+    while stable < 5:  # and no call file appears for 0.25 s
+        time.sleep(0.05)
+        now = len(list(log.iterdir()))
+        stable, count = (stable + 1, count) if now == count else (0, now)
     saved = set(study.read_study(path).index)
     first = {f.name for f in log.iterdir()}
     assert 17 not in saved and saved and len(saved) < n
@@ -162,7 +167,7 @@ def test_a_different_study_in_the_same_path_is_refused_naming_path(client, tmp_p
         study.run_study(counted, {"x": [1, 2, 4]}, ["square"], client=client, path=path)
     with pytest.raises(ScaraValueError, match=r"^path .* its table differs \(rows 3 there, 4 here\)"):
         study.run_study(counted, {"x": [1, 2, 3, 4]}, ["square"], client=client, path=path)
-    with pytest.raises(ScaraValueError, match=r"^path .* its metrics differs \(metrics \['square'\] there, "):
+    with pytest.raises(ScaraValueError, match=r"^path .* its metrics differ \(metrics \['square'\] there, "):
         study.run_study(counted, {"x": [1, 2, 3]}, ["square", "cube"], client=client, path=path)
     with pytest.raises(ScaraValueError, match=r"^path .* its experiment differs"):
         study.run_study(warmed, {"x": [1, 2, 3]}, ["value"], client=client, path=path)

@@ -136,8 +136,9 @@ class StudyStore:
 def _check_same(path, found, wanted):
     for key in ("experiment", "metrics", "columns", "rows", "table_hash", "version"):
         if found.get(key) != wanted.get(key):
-            what = "table" if key in ("columns", "rows", "table_hash") else key
+            what = {"metrics": "its metrics differ", "experiment": "its experiment differs",
+                    "version": "it was saved by another version of scara"}.get(key, "its table differs")
             raise ScaraValueError(
-                f"path {path!r} holds a different study: its {what} differs ({key} {found.get(key)!r} there, "
+                f"path {path!r} holds a different study: {what} ({key} {found.get(key)!r} there, "
                 f"{wanted.get(key)!r} here); give another path, or delete the directory to start over"
             )
