@@ -123,3 +123,20 @@ def serial_metrics(experiment, table, metrics):
         out.append({m: float(value[m]) if isinstance(value, dict) else study.METRICS[m].function(value)
                     for m in metrics})
     return out
+
+
+def warm_tracking():
+    """Load computed torque's law and the engine from numba's cache (a worker's warm-up)."""
+    from scara.control import computed_torque
+    from scara.sim import warm_up
+
+    warm_up([computed_torque.controller()])
+
+
+@study.experiment(warm=warm_tracking)
+def tracking(payload=4.0, duration=0.2):
+    """Computed torque on the report's path for ``duration`` s with ``payload`` kg: a real simulation."""
+    from scara.control import computed_torque
+    from scara.sim import Plant, simulate
+
+    return simulate(computed_torque.controller(), Plant(payload=payload), duration=duration)

@@ -10,7 +10,16 @@ import time
 import numpy as np
 import pandas as pd
 import pytest
-from study_support import counted, local_client, ramp, ramp_metrics, serial_metrics, wait_idle, warmed
+from study_support import (
+    counted,
+    local_client,
+    ramp,
+    ramp_metrics,
+    serial_metrics,
+    tracking,
+    wait_idle,
+    warmed,
+)
 
 from scara import study
 from scara.errors import ScaraValueError, StudyError
@@ -63,6 +72,17 @@ def test_diverged_runs_get_nan_metrics_and_the_others_ok(client):
             assert [row[m] for m in METRICS] == [study.METRICS[m].function(ramp(a=table[i]["a"])) for m in METRICS]
     assert list(result.columns) == ["a", "diverge", "stop", *METRICS, "outcome", "seconds"]
     assert (result["seconds"] >= 0).all() and result["seconds"].dtype == np.float64
+
+
+def test_a_real_simulation_on_the_workers_equals_the_same_run_here(client):
+    """Computed torque with six payloads: the compiled engine on the workers, warmed by the experiment's
+    warm-up, gives the numbers of the same runs in this process to the last bit."""
+    table = [{"payload": p} for p in (0.0, 1.5, 3.0, 4.5, 6.0, 8.0)]
+    metrics = ["position_max_all", "torque_peak", "torque_peak_3", "torque_rms", "duration"]
+    result = study.run_study(tracking, table, metrics, client=client)
+    assert result[metrics].to_dict(orient="records") == serial_metrics(tracking, table, metrics)
+    assert result["outcome"].eq("ok").all() and (result["duration"] == 0.2).all()
+    assert result["torque_peak_3"].is_monotonic_increasing  # the vertical joint carries the payload's weight
 
 
 def test_auto_batching_follows_the_rule(client, tmp_path):
