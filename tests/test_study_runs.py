@@ -122,7 +122,9 @@ def test_each_worker_warms_once_and_a_second_study_does_not_again(client, warm_d
     for _ in range(2):
         result = study.run_study(warmed, {"x": [1.0, 2.0, 3.0]}, ["value"], client=client, batch=1)
         assert result["value"].tolist() == [1.0, 2.0, 3.0]
-    assert len(os.listdir(warm_dir)) == 2  # two workers, one warm-up each
+    warmed_pids = [int(f.split("-")[1]) for f in os.listdir(warm_dir)]
+    assert len(warmed_pids) == len(set(warmed_pids))  # no worker warmed twice
+    assert set(client.run(os.getpid).values()) <= set(warmed_pids)  # and each of the two did
 
 
 def test_run_many_returns_every_run_in_order(client):
