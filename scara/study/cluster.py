@@ -9,8 +9,9 @@
   local cluster started for the study and closed after it, one worker process per core
   (``os.cpu_count()``), one thread each, listening on 127.0.0.1 only, with no dashboard.
 
-The workers must import the same ``scara`` (and the module of the experiment): the local cluster's
-processes inherit this one's environment and ``sys.path``; workers started by hand need the same
+The workers, and the scheduler (it unpickles the tasks, which name the package's functions), must
+import the same ``scara`` (and the module of the experiment): the local cluster's processes inherit
+this one's environment and ``sys.path``; a scheduler and workers started by hand need the same
 installation (or ``PYTHONPATH``).
 
 Each worker runs the experiment's warm-up once through a :class:`~scara.study.warm.WarmUp` plugin, registered under a
