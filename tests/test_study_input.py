@@ -180,9 +180,14 @@ def test_the_batching_rule():
     assert batching.batch_size(0.0, 10_000, 4) == 625        # an untimeable run: the load bound
     assert batching.batch_size(2.0, 10_000, 2) == 1          # a run longer than T: one per task
     assert batching.batch_size(0.01, 7, 2) == 1              # too few runs for 4 tasks per worker
-    assert batching.task_count(200, 2, run_seconds=0.005) == 1 + math.ceil(199 / 24)
+    # the pilot, 151 runs in tasks of 24, the last 2 x 24 runs in tasks of 24 // 4 = 6
+    assert batching.task_count(200, 2, run_seconds=0.005) == 1 + math.ceil(151 / 24) + 48 // 6 == 16
     assert batching.task_count(200, 2, batch=7) == 29 and batching.task_count(1, 2, run_seconds=1.0) == 1
-    assert batching.batches([0, 1, 2, 3, 4], 2) == [[0, 1], [2, 3], [4]]
+    assert batching.batches([0, 1, 2, 3, 4], 2) == [[0, 1], [2, 3], [4]]  # a fixed batch: no taper
+    tapered = batching.batches(list(range(20)), 4, workers=2)
+    assert [len(b) for b in tapered] == [4, 4, 4] + [1] * 8 and sum(tapered, []) == list(range(20))
+    assert [len(b) for b in batching.batches(list(range(5)), 8, workers=2)] == [2, 2, 1]  # all in the tail
+    assert batching.tail_size(3) == 1 and batching.tail_size(24) == 6
 
 
 def test_importing_scara_study_loads_neither_dask_nor_pandas():

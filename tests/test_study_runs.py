@@ -94,9 +94,11 @@ def test_auto_batching_follows_the_rule(client, tmp_path):
     size = batching.batch_size(pilot, 199, 2)
     assert size > 1
     parts = _parts(path)
-    assert len(parts) == batching.task_count(200, 2, run_seconds=pilot) == 1 + math.ceil(199 / size)
+    tail = 2 * size  # the last round of the two workers, in tasks of a quarter
+    assert len(parts) == batching.task_count(200, 2, run_seconds=pilot)
+    assert len(parts) == 1 + math.ceil((199 - tail) / size) + math.ceil(tail / max(1, size // 4))
     sizes = sorted(len(pd.read_parquet(path / f)) for f in parts)
-    assert sizes == sorted([1] + [len(b) for b in batching.batches(list(range(1, 200)), size)])
+    assert sizes == sorted([1] + [len(b) for b in batching.batches(list(range(1, 200)), size, workers=2)])
     assert (result["duration"] == 1.1).all() and result["outcome"].eq("ok").all()
 
 

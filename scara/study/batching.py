@@ -9,14 +9,19 @@ first task of one run (the pilot) measures how long a run takes, ``t_run``; the 
 
 runs, with ``T`` = :data:`TASK_SECONDS`, ``n`` the runs left and ``w`` the workers: a task lasts
 about ``T``, whose scheduling cost is then well under 5 % of it, and each worker still gets at least
-four tasks while there are enough runs (so the load evens out and a lost worker costs little).
+four tasks while there are enough runs (so the load evens out and a lost worker costs little). The
+last ``w b`` runs, the cluster's last round, go in tasks of ``max(1, b // 4)`` runs
+(:func:`batches`): the worker that finishes first then waits on a quarter of a task at most, not a
+whole one. A fixed ``batch`` is taken as it is.
 """
 
 import math
 
 from ..validate import int_index
 
-__all__ = ["TASK_SECONDS", "TASKS_PER_WORKER", "check_batch", "batch_size", "batches", "task_count"]
+__all__ = [
+    "TASK_SECONDS", "TASKS_PER_WORKER", "check_batch", "batch_size", "batches", "tail_size", "task_count",
+]
 
 TASK_SECONDS = 0.5
 """Aimed-at compute time of one task, s."""
@@ -68,8 +73,12 @@ def batch_size(run_seconds, runs, workers):
     return int(max(1, min(by_time, by_load)))
 
 
-def batches(runs, size):
-    """``runs`` cut into consecutive batches of ``size`` (the last one shorter).
+def batches(runs, size, workers=None):
+    """``runs`` cut into consecutive batches of ``size``; with ``workers``, the last round tapered.
+
+    With ``workers`` (the automatic batching), the last ``workers * size`` runs, one round of the
+    cluster, go in batches of :func:`tail_size` instead: when the workers finish at different times,
+    the one left working then waits on a quarter of a task, not a whole one.
 
     Parameters
     ----------
@@ -77,13 +86,37 @@ def batches(runs, size):
         Run numbers, in table order.
     size : int
         Runs per batch, >= 1.
+    workers : int, optional
+        Workers of the cluster, >= 1; ``None``: no tapering (a fixed ``batch``).
 
     Returns
     -------
     list of list of int
-        The batches.
+        The batches (the last of each size may be shorter).
     """
-    return [runs[i:i + size] for i in range(0, len(runs), size)]
+    def cut(part, n):
+        return [part[i:i + n] for i in range(0, len(part), n)]
+
+    if workers is None:
+        return cut(runs, size)
+    main = max(0, len(runs) - workers * size)
+    return cut(runs[:main], size) + cut(runs[main:], tail_size(size))
+
+
+def tail_size(size):
+    """Runs per task in the last round of an automatic batching: ``max(1, size // 4)``.
+
+    Parameters
+    ----------
+    size : int
+        The batch of the tasks before, >= 1.
+
+    Returns
+    -------
+    int
+        The tail's batch, >= 1.
+    """
+    return max(1, size // 4)
 
 
 def task_count(runs, workers, run_seconds=None, batch=None):
@@ -98,7 +131,7 @@ def task_count(runs, workers, run_seconds=None, batch=None):
     run_seconds : float, optional
         The pilot's run time, s (needed when ``batch`` is None).
     batch : int, optional
-        A fixed batch; ``None``: the pilot and then :func:`batch_size`.
+        A fixed batch; ``None``: the pilot and then :func:`batch_size`, the last round tapered.
 
     Returns
     -------
@@ -111,4 +144,6 @@ def task_count(runs, workers, run_seconds=None, batch=None):
         return math.ceil(runs / batch)
     if runs == 1:
         return 1
-    return 1 + math.ceil((runs - 1) / batch_size(run_seconds, runs - 1, workers))
+    size = batch_size(run_seconds, runs - 1, workers)
+    tail = min(runs - 1, workers * size)
+    return 1 + math.ceil((runs - 1 - tail) / size) + math.ceil(tail / tail_size(size))

@@ -54,7 +54,7 @@ def _schedule(client, submit, pending, batch, collect):
     """
     from distributed import as_completed
 
-    futures = []
+    futures, workers = [], None
     try:
         if batch is None:
             first = submit(pending[:1])
@@ -63,9 +63,10 @@ def _schedule(client, submit, pending, batch, collect):
             collect(pending[:1], payload)
             pending = pending[1:]
             seconds = payload["seconds"][0] if payload["seconds"] else 0.0
-            batch = batch_size(seconds, len(pending), worker_count(client))
+            workers = worker_count(client)
+            batch = batch_size(seconds, len(pending), workers)
         submitted = {}
-        for runs in batches(pending, batch):
+        for runs in batches(pending, batch, workers):
             future = submit(runs)
             submitted[future.key] = runs
             futures.append(future)
