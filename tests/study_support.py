@@ -83,6 +83,14 @@ def counted(x=0, log="", fail_at=-1, stop_file=""):
     return {"square": float(x * x), "cube": float(x**3), "other": 1.0}
 
 
+@study.experiment(returns=("pid",))
+def where(x=0, sleep=0.0):
+    """The id of the process that made the run (as a float), after ``sleep`` s."""
+    if sleep:
+        time.sleep(sleep)
+    return {"pid": float(os.getpid())}
+
+
 def warm_marker():
     """A warm-up that leaves a file per call in the directory named by ``SCARA_TEST_WARM_DIR`` (if set)."""
     where = os.environ.get("SCARA_TEST_WARM_DIR")

@@ -9,7 +9,7 @@ import sys
 import time
 
 import pytest
-from study_support import ramp, serial_metrics
+from study_support import ramp, serial_metrics, where
 
 from scara import study
 
@@ -30,7 +30,21 @@ def _check(result, table):
 
 def test_the_default_local_cluster_runs_every_row_once_in_order(monkeypatch):
     monkeypatch.delenv(study.ENV_SCHEDULER, raising=False)
-    _check(study.run_study(ramp, TABLE, METRICS), TABLE)
+    sleep = 2.0 * study.IN_PROCESS_SECONDS / len(TABLE)  # the runs take twice what stays in this process
+    _check(study.run_study(ramp, TABLE, METRICS, fixed={"sleep": sleep}), TABLE)
+
+
+def test_with_no_cluster_named_a_short_study_stays_in_this_process_and_a_long_one_goes_to_workers(monkeypatch):
+    monkeypatch.delenv(study.ENV_SCHEDULER, raising=False)
+    short = study.run_study(where, {"x": list(range(5))}, ["pid"])
+    assert short["pid"].eq(os.getpid()).all()
+    n = 12
+    sleep = 1.5 * study.IN_PROCESS_SECONDS / (n - 1)  # the first run, made here, predicts more than the limit
+    long = study.run_study(where, {"x": list(range(n))}, ["pid"], fixed={"sleep": sleep})
+    assert long["pid"].iloc[0] == os.getpid()  # the pilot
+    assert not long["pid"].iloc[1:].eq(os.getpid()).any()
+    many = study.run_many(where, {"x": [1, 2]}, fixed={"sleep": 0.01})
+    assert [m["pid"] for m in many] == [os.getpid()] * 2
 
 
 @pytest.fixture(scope="module")

@@ -173,6 +173,24 @@ def test_an_address_where_no_scheduler_listens_is_refused_naming_client(monkeypa
         study.run_study(ramp, {"a": [1.0]}, ["duration"], client="tcp://127.0.0.1:9")
 
 
+@pytest.mark.parametrize("fixed, message", [
+    ([("b", 1.0)], r"^fixed must be a dict of keyword arguments, got \[\('b', 1.0\)\]"),
+    ({"c": 1.0}, r"^fixed names 'c', which is not a parameter of study_support.ramp; its parameters are \['a', "),
+    ({"a": 1.0}, r"^fixed names 'a', which is also a column of the table"),
+])
+def test_bad_fixed_arguments_are_refused_naming_fixed(fixed, message):
+    with pytest.raises(ScaraValueError, match=message):
+        study.run_study(ramp, {"a": [1.0]}, ["duration"], fixed=fixed)
+    with pytest.raises(ScaraValueError, match=message):
+        study.run_many(ramp, {"a": [1.0]}, fixed=fixed)
+
+
+def test_fixed_arguments_reach_every_run_and_stay_out_of_the_table():
+    r = study.run_study(ramp, {"a": [0.01, 0.02]}, ["duration"], fixed={"n": 501})
+    assert list(r.columns) == ["a", "duration", "outcome", "seconds"]
+    assert r["duration"].tolist() == [ramp(a=0.01, n=501).t[-1], ramp(a=0.02, n=501).t[-1]]
+
+
 def test_the_batching_rule():
     # T / t_run = 100 runs per task, but 4 tasks per worker on 2 workers bound it at 199 // 8 = 24
     assert batching.batch_size(0.005, 199, 2) == 24

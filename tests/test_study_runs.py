@@ -193,6 +193,8 @@ def test_a_different_study_in_the_same_path_is_refused_naming_path(client, tmp_p
         study.run_study(counted, {"x": [1, 2, 3, 4]}, ["square"], client=client, path=path)
     with pytest.raises(ScaraValueError, match=r"^path .* its metrics differ \(metrics \['square'\] there, "):
         study.run_study(counted, {"x": [1, 2, 3]}, ["square", "cube"], client=client, path=path)
+    with pytest.raises(ScaraValueError, match=r"^path .* its fixed arguments differ \(fixed \{\} there, "):
+        study.run_study(counted, {"x": [1, 2, 3]}, ["square"], fixed={"fail_at": 9}, client=client, path=path)
     with pytest.raises(ScaraValueError, match=r"^path .* its experiment differs"):
         study.run_study(warmed, {"x": [1, 2, 3]}, ["value"], client=client, path=path)
     (tmp_path / "other").mkdir()

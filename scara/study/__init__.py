@@ -26,10 +26,10 @@ from .batching import TASK_SECONDS
 from .cluster import ENV_SCHEDULER
 from .marker import ExperimentInfo, experiment, experiment_info, is_experiment
 from .metrics import METRICS, SETTLE, Metric
-from .runner import run_many, run_study
+from .runner import IN_PROCESS_SECONDS, run_many, run_study
 from .store import read_study
 
 __all__ = [
     "experiment", "ExperimentInfo", "is_experiment", "experiment_info", "METRICS", "Metric", "SETTLE",
-    "run_study", "run_many", "read_study", "StudyError", "TASK_SECONDS", "ENV_SCHEDULER",
+    "run_study", "run_many", "read_study", "StudyError", "TASK_SECONDS", "ENV_SCHEDULER", "IN_PROCESS_SECONDS",
 ]

@@ -7,13 +7,15 @@ they come. A task lost with its worker is run again by the scheduler on another 
 batch's rows are kept once, when its task's result arrives, so every run counts exactly once.
 """
 
+import functools
 import math
+import os
 
 from .. import __version__
 from ..errors import ScaraValueError, StudyError
 from ..validate import show
 from .batching import batch_size, batches, check_batch
-from .cluster import check_client, connect, register_warm_up, worker_count
+from .cluster import ENV_SCHEDULER, check_client, connect, register_warm_up, worker_count
 from .marker import experiment_info
 from .metrics import METRICS
 from .progress import check_progress, progress_bar
@@ -21,10 +23,18 @@ from .store import StudyStore
 from .table import check_table, rows, table_hash
 from .tasks import measure_batch, run_batch
 
-__all__ = ["run_study", "run_many"]
+__all__ = ["run_study", "run_many", "check_fixed", "IN_PROCESS_SECONDS"]
 
 RESULT_COLUMNS = ("outcome", "seconds")
 """The columns after the metrics in a study's result."""
+
+IN_PROCESS_SECONDS = 5.0
+"""With no cluster named (``client=None``, :data:`~scara.study.cluster.ENV_SCHEDULER` unset), a study whose runs
+all take at most this long in total (s, estimated from its first run, made here) runs in the calling
+process: starting a local cluster and its workers takes longer than that."""
+
+_WARMED = set()
+"""Names of the warm-ups run in this process (by :func:`_warm_here`)."""
 
 
 def _check_metrics(metrics, info):
@@ -44,6 +54,81 @@ def _raise_failure(failure, params):
     raise StudyError(f"run {run} with parameters {params[run]} raised {failure['error']} (the runs finished "
                      f"before are kept; the traceback on the worker:\n{failure['traceback']})",
                      run=run, parameters=params[run], traceback=failure["traceback"])
+
+
+def check_fixed(fixed, info, columns):
+    """``fixed`` checked: the keyword arguments every run of a study gets, besides its row of the table.
+
+    Parameters
+    ----------
+    fixed : dict or None
+        Keyword parameters of the experiment and their values (any value the workers can unpickle: a
+        :class:`~scara.ScaraParameters`, a tuple of gains), the same for every run.
+    info : ExperimentInfo
+        The experiment's mark.
+    columns : sequence of str
+        The table's columns, which ``fixed`` may not repeat.
+
+    Returns
+    -------
+    dict
+        A copy of ``fixed`` (empty for ``None``).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``fixed`` is not a dict, names a parameter the experiment does not have or a column of the table.
+    """
+    if fixed is None:
+        return {}
+    if not isinstance(fixed, dict):
+        raise ScaraValueError(f"fixed must be a dict of keyword arguments, got {show(fixed)}")
+    for name in fixed:
+        if name not in info.parameters:
+            raise ScaraValueError(f"fixed names {name!r}, which is not a parameter of {info.name}; its parameters "
+                                  f"are {list(info.parameters)}")
+        if name in columns:
+            raise ScaraValueError(f"fixed names {name!r}, which is also a column of the table")
+    return dict(fixed)
+
+
+def _warm_here(warm):
+    """Run an experiment's warm-up in this process, once."""
+    if warm is not None and warm not in _WARMED:
+        warm()
+        _WARMED.add(warm)
+
+
+def _execute(client, info, task, params, pending, batch, collect):
+    """Run the ``pending`` rows, batched, with ``task(runs, params_of_runs)``; ``collect`` each batch's result.
+
+    With no cluster named (``client`` None, :data:`~scara.study.cluster.ENV_SCHEDULER` unset) and ``batch``
+    None, the first run is made here: if the rest would take at most :data:`IN_PROCESS_SECONDS` at its
+    pace, they are made here too; else a local cluster runs them, in batches sized from that run.
+    """
+    def args(runs):
+        return runs, [params[i] for i in runs]
+
+    if client is None and not os.environ.get(ENV_SCHEDULER) and batch is None:
+        _warm_here(info.warm)
+        payload = task(*args(pending[:1]))
+        collect(pending[:1], payload)
+        pending = pending[1:]
+        seconds = payload["seconds"][0] if payload["seconds"] else 0.0
+        if seconds * len(pending) <= IN_PROCESS_SECONDS:
+            for runs in batches(pending, batch_size(seconds, len(pending), 1)):
+                collect(runs, task(*args(runs)))
+            return
+        batch = batch_size(seconds, len(pending), os.cpu_count() or 1)
+    if not pending:
+        return
+    with connect(client) as c:
+        register_warm_up(c, info.warm)
+
+        def submit(runs):
+            return c.submit(task, *args(runs), pure=False)
+
+        _schedule(c, submit, pending, batch, collect)
 
 
 def _schedule(client, submit, pending, batch, collect):
@@ -112,26 +197,21 @@ def _collect_study(frame, metrics, store, found, bar, params):
     return collect
 
 
-def _run_pending(experiment, info, frame, metrics, pending, store, client, batch, progress):
-    """Run the ``pending`` rows of a study on its cluster; ``[(runs, values), ...]`` of the tasks finished."""
-    params, found = rows(frame), []
-    with connect(client) as c:
-        tasks = 2 if batch is None and len(pending) > 1 else math.ceil(len(pending) / (batch or 1))
-        bar = progress_bar(progress, len(frame), len(frame) - len(pending), tasks, info.name)
-        try:
-            register_warm_up(c, info.warm)
-
-            def submit(runs):
-                return c.submit(measure_batch, experiment, info.returns, metrics, runs, [params[i] for i in runs],
-                                pure=False)
-
-            _schedule(c, submit, pending, batch, _collect_study(frame, metrics, store, found, bar, params))
-        finally:
-            bar.close()
+def _run_pending(experiment, info, frame, fixed, metrics, pending, store, client, batch, progress):
+    """Run the ``pending`` rows of a study; ``[(runs, values), ...]`` of the tasks finished."""
+    params, found = [{**fixed, **p} for p in rows(frame)], []
+    tasks = 2 if batch is None and len(pending) > 1 else math.ceil(len(pending) / (batch or 1))
+    bar = progress_bar(progress, len(frame), len(frame) - len(pending), tasks, info.name)
+    try:
+        task = functools.partial(measure_batch, experiment, info.returns, metrics)
+        _execute(client, info, task, params, pending, batch, _collect_study(frame, metrics, store, found, bar,
+                                                                             params))
+    finally:
+        bar.close()
     return found
 
 
-def run_study(experiment, table, metrics, *, path=None, client=None, batch=None, progress="auto"):
+def run_study(experiment, table, metrics, *, fixed=None, path=None, client=None, batch=None, progress="auto"):
     """Run an experiment once per row of a table, on a Dask cluster, and tabulate metrics of each run.
 
     Parameters
@@ -145,14 +225,18 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
     metrics : sequence of str
         The metrics to keep: names of :data:`~scara.study.metrics.METRICS` (a SimResult experiment), or of the
         experiment's ``returns``.
+    fixed : dict, optional
+        Keyword arguments every run gets besides its row (any picklable value, e.g. a model's
+        :class:`~scara.ScaraParameters`); not columns of the result. Part of what a resumed study must match.
     path : str or os.PathLike, optional
         A directory (``*.parquet`` by convention) the rows are saved into as they finish, one Parquet
         file per task; a rerun with the same path, experiment, table and metrics runs only the rows not
         saved yet. ``None``: nothing saved.
     client : distributed.Client or str, optional
         The cluster: a client (used, left open) or a scheduler's address (connected, closed after).
-        ``None``: the address in ``SCARA_DASK_SCHEDULER`` if set, else a local cluster of one worker
-        process per core, started and closed by the call.
+        ``None``: the address in ``SCARA_DASK_SCHEDULER`` if set, else the first run is made in this
+        process and, unless the rest would take at most :data:`IN_PROCESS_SECONDS` here too, a local
+        cluster of one worker process per core runs them (started and closed by the call).
     batch : int, optional
         Runs per task; ``None``: a pilot task of one run times a run, then tasks of about
         :data:`~scara.study.batching.TASK_SECONDS` each (:mod:`scara.study.batching`).
@@ -180,11 +264,14 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
     frame = check_table(table, info.parameters)
     batch, progress = check_batch(batch), check_progress(progress)
     check_client(client)
+    fixed = check_fixed(fixed, info, frame.columns)
     store = None if path is None else StudyStore(path, {
         "experiment": info.name, "metrics": list(metrics), "columns": list(frame.columns), "rows": len(frame),
-        "table_hash": table_hash(frame), "version": __version__})
+        "table_hash": table_hash(frame), "fixed": {k: repr(v) for k, v in sorted(fixed.items())},
+        "version": __version__})
     pending = sorted(set(range(len(frame))) - (store.saved_runs() if store else set()))
-    found = _run_pending(experiment, info, frame, metrics, pending, store, client, batch, progress) if pending else []
+    found = (_run_pending(experiment, info, frame, fixed, metrics, pending, store, client, batch, progress)
+             if pending else [])
     runs = [r for rs, _ in found for r in rs]
     parts = [] if store is None or store.saved is None else [store.saved]
     if runs:
@@ -195,7 +282,7 @@ def run_study(experiment, table, metrics, *, path=None, client=None, batch=None,
     return result[[*frame.columns, *metrics, *RESULT_COLUMNS]]
 
 
-def run_many(experiment, table, *, client=None, batch=None):
+def run_many(experiment, table, *, fixed=None, client=None, batch=None):
     """Run an experiment once per row of a table, on a Dask cluster, and return every run.
 
     The same scheduling as :func:`run_study`, for what needs whole runs (a sweep's figures, a slider's
@@ -207,8 +294,10 @@ def run_many(experiment, table, *, client=None, batch=None):
         A function marked by :func:`~scara.study.marker.experiment`.
     table : pandas.DataFrame, list of dict or dict of sequences
         One parameter set per run (as :func:`run_study`'s).
+    fixed : dict, optional
+        Keyword arguments every run gets besides its row (as :func:`run_study`'s).
     client : distributed.Client or str, optional
-        The cluster (as :func:`run_study`'s).
+        The cluster (as :func:`run_study`'s; a short set of runs is made in this process).
     batch : int, optional
         Runs per task; ``None``: automatic (as :func:`run_study`'s).
 
@@ -229,7 +318,8 @@ def run_many(experiment, table, *, client=None, batch=None):
     frame = check_table(table, info.parameters)
     batch = check_batch(batch)
     check_client(client)
-    params = rows(frame)
+    fixed = check_fixed(fixed, info, frame.columns)
+    params = [{**fixed, **p} for p in rows(frame)]
     values = {}
 
     def collect(runs, payload):
@@ -237,11 +327,5 @@ def run_many(experiment, table, *, client=None, batch=None):
         if payload["failure"] is not None:
             _raise_failure(payload["failure"], params)
 
-    with connect(client) as c:
-        register_warm_up(c, info.warm)
-
-        def submit(runs):
-            return c.submit(run_batch, experiment, runs, [params[i] for i in runs], pure=False)
-
-        _schedule(c, submit, list(range(len(frame))), batch, collect)
+    _execute(client, info, functools.partial(run_batch, experiment), params, list(range(len(frame))), batch, collect)
     return [values[i] for i in range(len(frame))]

@@ -134,9 +134,10 @@ class StudyStore:
 
 
 def _check_same(path, found, wanted):
-    for key in ("experiment", "metrics", "columns", "rows", "table_hash", "version"):
+    for key in ("experiment", "metrics", "columns", "rows", "table_hash", "fixed", "version"):
         if found.get(key) != wanted.get(key):
             what = {"metrics": "its metrics differ", "experiment": "its experiment differs",
+                    "fixed": "its fixed arguments differ",
                     "version": "it was saved by another version of scara"}.get(key, "its table differs")
             raise ScaraValueError(
                 f"path {path!r} holds a different study: {what} ({key} {found.get(key)!r} there, "
