@@ -25,7 +25,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from scara import ScaraParameters, native
+from scara import ScaraParameters, native, study
 from scara.constants import PAYLOAD
 from scara.control import (
     adaptive,
@@ -47,6 +47,7 @@ from scara.sim import Plant, SimResult, c_engine, engine, joint_reference, simul
 from scara.sim.c_engine import c_controller, simulate_c
 from scara.sim.contact import point_spring
 from scara.sim.fields import field_plant
+from scara.study import runner as study_runner
 
 TOL = 1e-9
 """Largest difference of q (rad, m) and tau (N m, N) between a numba run and its C counterpart."""
@@ -135,6 +136,10 @@ def _run(monkeypatch, experiment, use_c):
         return kernel(law, *args)
 
     with monkeypatch.context() as m:
+        # the sweeps go through the study runner: kept in this process, where the patches hold
+        m.setattr(study_runner, "IN_PROCESS_SECONDS", math.inf)
+        m.setattr(study_runner, "_warm_here", lambda warm: None)  # its engine runs would count as the study's
+        m.delenv(study.ENV_SCHEDULER, raising=False)
         for module in (joint_control, interaction, ep):
             m.setattr(module, "simulate", sim)
         m.setattr(engine, "_engine", counted_kernel)
@@ -142,7 +147,7 @@ def _run(monkeypatch, experiment, use_c):
             result = experiment()
         except SimulationDiverged as err:  # a divergence must happen at the same time, after the same samples
             result = {"diverged_at": err.time, "partial": err.result}
-    assert len(laws) == sim.calls  # no run went around the patched simulate
+    assert sim.calls and len(laws) == sim.calls  # no run went around the patched simulate
     assert all((module == c_engine.__name__) == use_c for module in laws)
     return result, sim.calls
 

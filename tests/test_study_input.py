@@ -12,6 +12,7 @@ from study_support import counted, ramp, ramp_metrics, synthetic_result
 from scara import study
 from scara.errors import ScaraValueError
 from scara.study import batching
+from scara.study.demo import damped_oscillator
 from scara.study.table import check_table, rows, table_hash
 from scara.study.tasks import diverged_row, metric_row
 
@@ -183,6 +184,11 @@ def test_bad_fixed_arguments_are_refused_naming_fixed(fixed, message):
         study.run_study(ramp, {"a": [1.0]}, ["duration"], fixed=fixed)
     with pytest.raises(ScaraValueError, match=message):
         study.run_many(ramp, {"a": [1.0]}, fixed=fixed)
+
+
+def test_a_run_refusing_its_parameters_is_bad_input_of_the_study():
+    with pytest.raises(ScaraValueError, match=r"^zeta must be > 0, got -0.5 \(run 1 of the study\)$"):
+        study.run_study(damped_oscillator, {"zeta": [0.5, -0.5]}, ["overshoot"])
 
 
 def test_fixed_arguments_reach_every_run_and_stay_out_of_the_table():

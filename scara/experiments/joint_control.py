@@ -7,6 +7,7 @@ Every gain is a keyword whose default (``None``) is the controller's ``Gains`` d
 
 import numpy as np
 
+from .. import study
 from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import adaptive as _adaptive
 from ..control import computed_torque as _computed_torque
@@ -25,10 +26,12 @@ from ..sim import (
     torque_total_variation,
 )
 from ..validate import flag, int_index, real_array
+from .warmup import warm_up
 
 __all__ = [
     "FRICTION", "SETTLE", "robust_control", "adaptive_control", "joint_space_comparison", "tracking_error_norm",
     "robust_epsilon_sweep", "robust_rho_sweep", "adaptive_payload_sweep", "adaptation_gain_bisection",
+    "ROBUST_ROW", "robust_sweep_row", "PAYLOAD_ROW", "PAYLOAD_ROW_OPTIONS", "adaptive_payload_row",
 ]
 
 FRICTION = {"viscous": (2.0, 1.0, 5.0, 0.01), "coulomb": (1.0, 0.5, 5.0, 0.005)}
@@ -56,6 +59,7 @@ def _changes(**values):
     return {k: v for k, v in values.items() if v is not None}
 
 
+@study.experiment(warm=warm_up)
 def robust_control(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=PAYLOAD, duration=PATH_DURATION,
                    dt=DT, friction=False, model=None, robot=None):
     """The report's robust control (Fig. 11-12): diagonal model without payload, unit-vector term.
@@ -103,6 +107,7 @@ def _adaptive_gains(K_pi, K_D, Lambda, parameters):
     return _adaptive.Gains(**_changes(K_pi=K_pi), **changes)
 
 
+@study.experiment(warm=warm_up)
 def adaptive_control(K_pi=None, K_D=None, Lambda=None, payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
                      parameters="base", friction=False, model=None, robot=None):
     """The report's adaptive control (Fig. 13-14): Slotine-Li, estimate started from the model without payload.
@@ -225,31 +230,65 @@ ROBUST_GAINS = ("epsilon", "rho", "K_P", "K_D", "P")
 """Keywords of :func:`robust_control` that are gains (the fields of :class:`scara.control.robust.Gains`)."""
 
 
+ROBUST_ROW = ("xi_rms", "xi_max", "xi_max_all", "xi_bound", "eta_max", "chattering", "total_variation",
+              "position_rms")
+"""The numbers of a row of the robust sweeps (:func:`robust_sweep_row`)."""
+
+
+@study.experiment(returns=ROBUST_ROW, warm=warm_up)
+def robust_sweep_row(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload=PAYLOAD, duration=PATH_DURATION,
+                     dt=DT, friction=False, model=None, robot=None):
+    """One run of :func:`robust_control` summed up as a row of the robust sweeps (the arguments are its).
+
+    Parameters
+    ----------
+    epsilon, rho, K_P, K_D, P : optional
+        The robust gains, as for :func:`robust_control` (units of ``z``; rad/s^2; 1/s^2; 1/s; -).
+    payload : float
+        Mass at the end-effector the controller does not know, kg.
+    duration, dt : float
+        Simulated time and controller period, s.
+    friction : bool
+        Joint friction in the plant.
+    model : ScaraParameters, optional
+        The controller's model.
+    robot : Scara or ScaraParameters, optional
+        The robot run.
+
+    Returns
+    -------
+    dict
+        The numbers :data:`ROBUST_ROW` (their meaning: :func:`robust_epsilon_sweep`).
+    """
+    robot = as_robot(robot)
+    kw = _changes(epsilon=epsilon, rho=rho, K_P=K_P, K_D=K_D, P=P)
+    r = robust_control(payload=payload, duration=duration, dt=dt, friction=friction, model=model, robot=robot, **kw)
+    xi = tracking_error_norm(r, robot)
+    late = r.t >= SETTLE
+    s = _summary(r)
+    g = _robust.Gains(**kw)
+    return {
+        "xi_rms": float(np.sqrt(np.mean(xi[late] ** 2))), "xi_max": float(xi[late].max()),
+        "xi_max_all": float(xi.max()), "xi_bound": _robust.error_bound(g.epsilon, g),
+        "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, _plant(payload, False, robot).true_params,
+                                          model=_model(model, robot)).max()),
+        "chattering": s["chattering"], "total_variation": float(np.sum(s["total_variation"])),
+        "position_rms": s["position_rms"],
+    }
+
+
 def _robust_rows(settings, payload, duration, dt, friction, model, robot, gains, swept):
+    """The sweep's rows, one run per setting, through the study runner (:func:`scara.study.run_study`)."""
     unknown = sorted(set(gains) - set(ROBUST_GAINS) | set(gains) & {swept})
     if unknown:
         allowed = [g for g in ROBUST_GAINS if g != swept]
         raise ScaraValueError(f"unknown keyword {unknown[0]!r} for a sweep over {swept}: the gains are {allowed}")
-    rows = []
-    robot = as_robot(robot)
-    plant = _plant(payload, False, robot).true_params
-    for setting in settings:
-        kw = {**_changes(**gains), **setting}
-        r = robust_control(payload=payload, duration=duration, dt=dt, friction=friction, model=model, robot=robot,
-                           **kw)
-        xi = tracking_error_norm(r, robot)
-        late = r.t >= SETTLE
-        s = _summary(r)
-        g = _robust.Gains(**kw)
-        rows.append({
-            **{k: float(v) for k, v in setting.items()},
-            "xi_rms": float(np.sqrt(np.mean(xi[late] ** 2))), "xi_max": float(xi[late].max()),
-            "xi_max_all": float(xi.max()), "xi_bound": _robust.error_bound(g.epsilon, g),
-            "eta_max": float(_robust.eta_norm(r.q, r.qd, r.tau, plant, model=_model(model, robot)).max()),
-            "chattering": s["chattering"], "total_variation": float(np.sum(s["total_variation"])),
-            "position_rms": s["position_rms"],
-        })
-    return rows
+    fixed = {**_changes(**gains), "payload": payload, "duration": duration, "dt": dt, "friction": friction,
+             "model": model, "robot": as_robot(robot)}
+    table = study.run_study(robust_sweep_row, [{swept: float(v)} for v in settings], list(ROBUST_ROW), fixed=fixed,
+                            progress=False)
+    return [{swept: float(row[swept]), **{k: float(row[k]) for k in ROBUST_ROW}}
+            for row in table.to_dict(orient="records")]
 
 
 def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
@@ -287,8 +326,7 @@ def robust_epsilon_sweep(epsilons=(1e-4, 3e-4, 1e-3, 1e-2), payload=PAYLOAD, dur
         If an ``epsilon``, gain, ``dt`` or ``duration`` is invalid, before running.
     """
     epsilons = real_array(epsilons, "epsilons", shape=(None,), positive=True)
-    return _robust_rows([{"epsilon": e} for e in epsilons], payload, duration, dt, friction, model, robot, gains,
-                        "epsilon")
+    return _robust_rows(epsilons, payload, duration, dt, friction, model, robot, gains, "epsilon")
 
 
 def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=PAYLOAD, duration=PATH_DURATION, dt=DT,
@@ -326,7 +364,7 @@ def robust_rho_sweep(rhos=(0.25, 0.5, 1.0, 2.0, 5.0, 10.0), payload=PAYLOAD, dur
         If a ``rho``, gain, ``dt`` or ``duration`` is invalid, before running.
     """
     rhos = real_array(rhos, "rhos", shape=(None,), positive=True)
-    return _robust_rows([{"rho": r} for r in rhos], payload, duration, dt, friction, model, robot, gains, "rho")
+    return _robust_rows(rhos, payload, duration, dt, friction, model, robot, gains, "rho")
 
 
 def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=PATH_DURATION, dt=DT,
@@ -364,19 +402,58 @@ def adaptive_payload_sweep(payloads=(1.0, 4.0, 7.0), K_pi="payload", duration=PA
     """
     _adaptive.initial_estimate(None, parameters)  # checks ``parameters``
     payloads = real_array(payloads, "payloads", shape=(None,), nonnegative=True, unit="kg")
-    i = _adaptive.PAYLOAD_INDEX[parameters]
+    fixed = {**gains, "K_pi": K_pi, "duration": duration, "dt": dt, "parameters": parameters, "robot": as_robot(robot)}
+    unknown = sorted(set(gains) - set(PAYLOAD_ROW_OPTIONS))
+    if unknown:
+        raise ScaraValueError(f"unknown keyword {unknown[0]!r} for the payload sweep: the others are "
+                              f"{list(PAYLOAD_ROW_OPTIONS)}")
+    table = study.run_study(adaptive_payload_row, [{"payload": float(m)} for m in payloads], list(PAYLOAD_ROW),
+                            fixed=fixed, progress=False)
+    return [{"payload": float(row["payload"]), **{k: float(row[k]) for k in PAYLOAD_ROW}}
+            for row in table.to_dict(orient="records")]
+
+
+PAYLOAD_ROW = ("estimate", "truth", "relative_error", "position_rms")
+"""The numbers of a row of :func:`adaptive_payload_sweep` (:func:`adaptive_payload_row`)."""
+PAYLOAD_ROW_OPTIONS = ("K_D", "Lambda", "friction", "model")
+"""The keywords :func:`adaptive_payload_sweep` passes on to :func:`adaptive_control` besides its own."""
+
+
+@study.experiment(returns=PAYLOAD_ROW, warm=warm_up)
+def adaptive_payload_row(payload=PAYLOAD, K_pi="payload", K_D=None, Lambda=None, duration=PATH_DURATION, dt=DT,
+                         parameters="base", friction=False, model=None, robot=None):
+    """One run of :func:`adaptive_control` summed up as a row of :func:`adaptive_payload_sweep` (its arguments).
+
+    Parameters
+    ----------
+    payload : float
+        Mass at the end-effector, kg.
+    K_pi, K_D, Lambda : optional
+        The adaptive gains, as for :func:`adaptive_control`.
+    duration, dt : float
+        Simulated time and controller period, s.
+    parameters : {"base", "full"}
+        The estimated parameter vector.
+    friction : bool
+        Joint friction in the plant.
+    model : ScaraParameters, optional
+        The model the estimate starts from.
+    robot : Scara or ScaraParameters, optional
+        The robot run.
+
+    Returns
+    -------
+    dict
+        The numbers :data:`PAYLOAD_ROW` (their meaning: :func:`adaptive_payload_sweep`).
+    """
     robot = as_robot(robot)
-    rows = []
-    for m in payloads:
-        r = adaptive_control(K_pi=K_pi, payload=m, duration=duration, dt=dt, parameters=parameters, robot=robot,
-                             **gains)
-        truth = _adaptive.initial_estimate(_plant(m, False, robot).true_params, parameters)[i]
-        est = float(r.extras["pi_hat"][-1, i])
-        rows.append({
-            "payload": float(m), "estimate": est, "truth": float(truth), "relative_error": abs(est - truth) / truth,
-            "position_rms": _summary(r)["position_rms"],
-        })
-    return rows
+    i = _adaptive.PAYLOAD_INDEX[parameters]
+    r = adaptive_control(K_pi=K_pi, K_D=K_D, Lambda=Lambda, payload=payload, duration=duration, dt=dt,
+                         parameters=parameters, friction=friction, model=model, robot=robot)
+    truth = _adaptive.initial_estimate(_plant(payload, False, robot).true_params, parameters)[i]
+    est = float(r.extras["pi_hat"][-1, i])
+    return {"estimate": est, "truth": float(truth), "relative_error": abs(est - truth) / truth,
+            "position_rms": _summary(r)["position_rms"]}
 
 
 def adaptation_gain_bisection(K_pi=None, parameters="base", payload=PAYLOAD, duration=10.0, dt=DT, steps=12,

@@ -51,6 +51,8 @@ def _check_metrics(metrics, info):
 
 def _raise_failure(failure, params):
     run = failure["run"]
+    if failure.get("bad_input") is not None:  # the experiment refused its arguments: bad input, wherever found
+        raise ScaraValueError(f"{failure['bad_input']} (run {run} of the study)")
     raise StudyError(f"run {run} with parameters {params[run]} raised {failure['error']} (the runs finished "
                      f"before are kept; the traceback on the worker:\n{failure['traceback']})",
                      run=run, parameters=params[run], traceback=failure["traceback"])
@@ -253,9 +255,10 @@ def run_study(experiment, table, metrics, *, fixed=None, path=None, client=None,
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (the message names it), or ``path`` holds a different study.
+        If an argument is invalid (the message names it), ``path`` holds a different study, or a run
+        refused its parameters with this error (its message, and the run's number).
     scara.errors.StudyError
-        If a run raised an error other than a divergence (after the rows finished before are saved).
+        If a run raised another error than a divergence (after the rows finished before are saved).
     """
     import pandas as pd
 
@@ -310,7 +313,8 @@ def run_many(experiment, table, *, fixed=None, client=None, batch=None):
     Raises
     ------
     scara.errors.ScaraValueError
-        If an argument is invalid (the message names it).
+        If an argument is invalid (the message names it), or a run refused its parameters with this
+        error (its message, and the run's number).
     scara.errors.StudyError
         If a run raised another error.
     """

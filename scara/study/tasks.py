@@ -13,7 +13,7 @@ import math
 import time
 import traceback
 
-from ..errors import SimulationDiverged
+from ..errors import ScaraValueError, SimulationDiverged
 from ..sim.result import SimResult
 from .metrics import METRICS
 
@@ -89,7 +89,8 @@ def diverged_row(metrics, returns, partial):
 
 
 def _failure(run, error):
-    return {"run": run, "error": f"{type(error).__name__}: {error}", "traceback": traceback.format_exc()}
+    return {"run": run, "error": f"{type(error).__name__}: {error}", "traceback": traceback.format_exc(),
+            "bad_input": str(error) if isinstance(error, ScaraValueError) else None}
 
 
 def measure_batch(experiment, returns, metrics, runs, params):
