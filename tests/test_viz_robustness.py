@@ -95,3 +95,13 @@ def test_bad_tables_are_refused(rows):
         vr.plot_error_cdf(rows, metric="position_rms")
     with pytest.raises(ScaraValueError, match="^influence"):
         vr.plot_influence(rows)
+
+
+def test_uncertainty_table_lists_every_parameter_with_its_range():
+    lines = vr.uncertainty_table().splitlines()
+    assert len(lines) == 2 + 17
+    payload = next(line for line in lines if line.startswith("| `payload`"))
+    assert "$U(0, 8)$" in payload and "| kg |" in payload
+    link1 = next(line for line in lines if line.startswith("| `m_scale_1`"))
+    assert "$U(0.8, 1.2)$" in link1 and "15 kg" in link1  # the factor multiplies the book's 15 kg
+    assert "$U(0, 10)$ | N |" in next(line for line in lines if line.startswith("| `coulomb_3`"))

@@ -6,6 +6,8 @@ algorithms); the functions return results and never draw.
 * :mod:`scara.experiments.inverse_kinematics`: closed-loop inverse kinematics and redundancy;
 * :mod:`scara.experiments.motion_control`: PD + gravity and computed torque (joint and operational space);
 * :mod:`scara.experiments.joint_control`: robust and adaptive control, and the joint-space comparison;
+* :mod:`scara.experiments.robustness`: the joint-space controllers over thousands of uncertain plants (a
+  study of :mod:`scara.study`; imported on its own: ``from scara.experiments import robustness``);
 * :mod:`scara.experiments.interaction`: impedance, direct force and parallel force/position control;
 * :mod:`scara.experiments.potentials`: motion through artificial potentials;
 * :mod:`scara.experiments.c_controller`: the C library against the numba package, its timing, and what a real

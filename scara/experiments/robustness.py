@@ -72,12 +72,12 @@ def _uncertainty():
         j = i + 1
         rows.append(Uncertain(f"I_scale_{j}", f"I_{{l_{j}}} / \\bar I_{{l_{j}}}", 0.8, 1.2, "1",
                               f"factor on the moment of inertia of link {j}"))
-    for kind, symbol, units, what in (("viscous", "b", ("N m s/rad", "N s/m"), "viscous friction"),
-                                      ("coulomb", "f_c", ("N m", "N"), "Coulomb friction")):
+    for kind, symbol, units, what in (("viscous", "b_{{{}}}", ("N m s/rad", "N s/m"), "viscous friction"),
+                                      ("coulomb", "f_{{c,{}}}", ("N m", "N"), "Coulomb friction")):
         for i in range(4):
             j = i + 1
             unit = units[1] if i == 2 else units[0]
-            rows.append(Uncertain(f"{kind}_{j}", f"{symbol}_{{{j}}}", 0.0, 2.0 * FRICTION[kind][i], unit,
+            rows.append(Uncertain(f"{kind}_{j}", symbol.format(j), 0.0, 2.0 * FRICTION[kind][i], unit,
                                   f"{what} of joint {j}"))
     return {u.name: u for u in rows}
 

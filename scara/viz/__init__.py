@@ -21,6 +21,7 @@ Modules:
 * :mod:`scara.viz.redundancy`: null-space objectives of the redundant task (section 5);
 * :mod:`scara.viz.robust`: robust control's runs, bounds, trade-off curve, video and widgets (section 6);
 * :mod:`scara.viz.adaptive`: adaptive control's estimates, excitation and widgets (section 7);
+* :mod:`scara.viz.robustness`: the controllers over many uncertain plants, distributions and rankings;
 * :mod:`scara.viz.impedance`: impedance control's contact force, video, live figure and slider (section 8);
 * :mod:`scara.viz.force`: direct and parallel force control, their live figure and slider (section 8);
 * :mod:`scara.viz.drag`: drag the robot's tip, live and as a recorded video (beyond section 8);

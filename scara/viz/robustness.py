@@ -6,7 +6,8 @@ module; this module only draws them:
 * :func:`plot_error_cdf`: the distribution of the tracking error over the plants, against the specification;
 * :func:`plot_torque_cdf`: the distribution of each joint's peak torque;
 * :func:`plot_influence`: the rank correlation of each uncertain parameter with a metric;
-* :func:`plot_worst`: the worst plant's run against the nominal plant's, error over time.
+* :func:`plot_worst`: the worst plant's run against the nominal plant's, error over time;
+* :func:`uncertainty_table`: the stated uncertainty as a Markdown table.
 
 A run that diverged counts as larger than any value: the curves of a distribution then end below 1.
 """
@@ -14,13 +15,19 @@ A run that diverged counts as larger than any value: the curves of a distributio
 import numpy as np
 
 from ..errors import ScaraValueError
+from ..experiments.joint_control import FRICTION
+from ..experiments.robustness import UNCERTAINTY
+from ..robot import as_robot
 from ..sim.metrics import position_error
 from . import style
 from .timeseries import legend_above
 
 style.apply()
 
-__all__ = ["COLORS", "LABELS", "LINESTYLES", "plot_error_cdf", "plot_torque_cdf", "plot_influence", "plot_worst"]
+__all__ = [
+    "COLORS", "LABELS", "LINESTYLES", "plot_error_cdf", "plot_torque_cdf", "plot_influence", "plot_worst",
+    "uncertainty_table",
+]
 
 COLORS = {
     "computed_torque": style.OKABE_ITO["bluish_green"], "robust": style.CONTROLLER_COLORS["robust"],
@@ -235,3 +242,43 @@ def plot_worst(worst, nominal, controller, labels=("worst plant", "nominal plant
     ax.grid(True, alpha=0.3)
     legend_above(fig, ax, ncol=2)
     return fig
+
+
+def _nominal(name, params):
+    kind, _, joint = name.rpartition("_")
+    if name == "payload":
+        return "0"
+    i = int(joint) - 1
+    if kind == "m_scale":
+        return f"1 (of {params.m_l[i]:g} kg)"
+    if kind == "I_scale":
+        return f"1 (of {params.I_l[i]:g} kg m²)"
+    return f"0 (the chapter's friction: {FRICTION[kind][i]:g})"
+
+
+def uncertainty_table(robot=None):
+    """The stated uncertainty (:data:`scara.experiments.robustness.UNCERTAINTY`) as a Markdown table.
+
+    Parameters
+    ----------
+    robot : Scara or ScaraParameters, optional
+        The nominal robot whose link masses and inertias the factors multiply (default the book's).
+
+    Returns
+    -------
+    str
+        One row per parameter: its keyword, the quantity it sets, its distribution, its unit and the
+        value the controllers' model holds (for the factors, 1 of the nominal mass or inertia).
+
+    Raises
+    ------
+    scara.errors.ScaraValueError
+        If ``robot`` is not a Scara, a ScaraParameters or None.
+    """
+    params = as_robot(robot).params
+    lines = ["| keyword | quantity | distribution | unit | the model's value |", "| --- | --- | --- | --- | --- |"]
+    for name, u in UNCERTAINTY.items():
+        unit = "–" if u.unit == "1" else u.unit
+        lines.append(f"| `{name}` | {u.description}, ${u.symbol}$ | $U({u.low:g}, {u.high:g})$ | {unit} | "
+                     f"{_nominal(name, params)} |")
+    return "\n".join(lines)
