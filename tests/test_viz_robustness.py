@@ -82,8 +82,9 @@ def test_worst_plant_figure_draws_both_runs():
     worst = rb.uncertain_run("robust", payload=8.0, duration=1.0)
     nominal = rb.uncertain_run("robust", duration=1.0)
     fig = vr.plot_worst(worst, nominal, "robust")
-    a, b = fig.axes[0].get_lines()
+    a, b, spec = fig.axes[0].get_lines()
     assert a.get_ydata()[-1] > b.get_ydata()[-1] > 0  # twice the payload, a larger sag
+    assert spec.get_ydata()[0] == pytest.approx(1.0)  # mm
     with pytest.raises(ScaraValueError, match="^labels"):
         vr.plot_worst(worst, nominal, "robust", labels="worst")
 

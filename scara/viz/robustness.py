@@ -42,7 +42,7 @@ LINESTYLES = {"computed_torque": "-", "robust": "--", "adaptive": "-."}
 """One line style per controller, so that no distinction rests on colour alone."""
 
 _TORQUES = (r"$|\tau_1|$ peak [N m]", r"$|\tau_2|$ peak [N m]", r"$|f_3|$ peak [N]", r"$|\tau_4|$ peak [N m]")
-_FLOOR = 1e-7  # m: position errors below this (none in the book's study) are drawn here on the log axis
+_FLOOR = 1e-7  # m: position errors below this are drawn here on the log axes
 
 
 def _controllers(rows):
@@ -202,8 +202,9 @@ def _parameter_label(name):
     return labels.get(kind, name)
 
 
-def plot_worst(worst, nominal, controller, labels=("worst plant", "nominal plant"), figsize=None):
-    """The worst plant's run against the nominal plant's: position error over time.
+def plot_worst(worst, nominal, controller, labels=("worst plant", "nominal plant"), spec=1e-3, settle=1.0,
+               figsize=None):
+    """The worst plant's run against the nominal plant's: position error over time (log y).
 
     Parameters
     ----------
@@ -215,12 +216,17 @@ def plot_worst(worst, nominal, controller, labels=("worst plant", "nominal plant
         The controller's name (its colour and legend).
     labels : (str, str)
         Legend names of the two runs.
+    spec : float
+        The specification, m, drawn as a horizontal line (default 1 mm).
+    settle : float
+        The start-up time the study's error metrics leave out, s, shaded (default 1 s).
     figsize : (float, float), optional
 
     Returns
     -------
     matplotlib.figure.Figure
-        One axis: line 0 is ``worst``'s ``|p_d - p|`` (mm), line 1 ``nominal``'s.
+        One axis: line 0 is ``worst``'s ``|p_d - p|`` (mm), line 1 ``nominal``'s, line 2 the specification;
+        the axis stops at 0.1 um.
 
     Raises
     ------
@@ -235,12 +241,16 @@ def plot_worst(worst, nominal, controller, labels=("worst plant", "nominal plant
     name = LABELS.get(controller, controller)
     for r, lab, color, lw in ((worst, labels[0], COLORS.get(controller), 1.2),
                               (nominal, labels[1], style.DESIRED_COLOR, 1.6)):
-        ax.plot(r.t, 1e3 * position_error(r), color=color, lw=lw, label=f"{name}, {lab}")
+        ax.semilogy(r.t, 1e3 * np.maximum(position_error(r), 1e-3 * _FLOOR), color=color, lw=lw,
+                    label=f"{name}, {lab}")
+    ax.axhline(1e3 * spec, color=style.REFERENCE_COLOR, lw=1.0, ls=":", label=f"specification {1e3 * spec:g} mm")
+    ax.axvspan(0.0, settle, color="0.9", zorder=0, label="not measured")
+    ax.set_xlim(0.0, max(worst.t[-1], nominal.t[-1]))
+    ax.set_ylim(bottom=1e3 * _FLOOR)  # 0.1 um: below it the error is the integration's and the sampling's
     ax.set_xlabel("t [s]")
     ax.set_ylabel(r"$|p_d - p|$ [mm]")
-    ax.set_ylim(bottom=0.0)
-    ax.grid(True, alpha=0.3)
-    legend_above(fig, ax, ncol=2)
+    ax.grid(True, which="major", alpha=0.3)
+    legend_above(fig, ax, ncol=4)
     return fig
 
 
