@@ -1,12 +1,13 @@
 """The robustness study (scara.experiments.robustness): the plants it draws, the runs, the statistics."""
 
+import logging
 import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from scara import experiments
+from scara import experiments, study
 from scara.errors import ScaraValueError
 from scara.experiments import robustness as rb
 from scara.experiments.joint_control import FRICTION
@@ -121,26 +122,50 @@ def test_parameter_influence_against_hand_ranks():
     assert rho["payload"] == pytest.approx(-0.2, abs=1e-12)
 
 
-def test_worst_plant_and_rerun_give_the_studys_numbers():
-    rows = rb.robustness_study(n_plants=3, controllers=("robust", "adaptive"), seed=5, duration=1.5)
-    assert len(rows) == 6 and list(rows["controller"]) == ["robust"] * 3 + ["adaptive"] * 3
-    assert (rows["outcome"] == "ok").all()
-    for c in ("robust", "adaptive"):
+@pytest.fixture(scope="module")
+def study_rows():
+    """A small real study: 6 plants x 3 controllers, 1.5 s each, on a local cluster of two workers."""
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster, set_as_default=False) as client:
+        yield rb.robustness_study(n_plants=6, seed=5, duration=1.5, client=client, progress=False)
+
+
+def test_the_study_runs_every_controller_on_the_same_plants(study_rows):
+    rows = study_rows
+    assert len(rows) == 18 and list(rows.index) == list(range(18))
+    assert list(rows["controller"]) == ["computed_torque"] * 6 + ["robust"] * 6 + ["adaptive"] * 6
+    assert list(rows.columns) == ["controller", *rb.PARAMETERS, "duration", *rb.STUDY_METRICS, "outcome", "seconds"]
+    assert (rows["outcome"] == "ok").all() and (rows["duration"] == 1.5).all()
+    plants = rb.draw_plants(6, seed=5).to_numpy()
+    for k in range(3):
+        assert np.array_equal(rows[list(rb.PARAMETERS)].to_numpy()[6 * k : 6 * k + 6], plants)
+
+
+def test_every_row_of_the_study_is_the_serial_run(study_rows):
+    """The workers ran the same code on the same inputs: the metrics of a serial run are equal, exactly."""
+    for _, row in study_rows.iterrows():
+        r = rb.rerun(row)
+        assert r.t[-1] == 1.5
+        assert [study.METRICS[m].function(r) for m in rb.STUDY_METRICS] == [row[m] for m in rb.STUDY_METRICS]
+
+
+def test_worst_plant_is_the_largest_error_and_a_diverged_run_is_worse(study_rows):
+    rows = study_rows.copy()
+    for c in rb.CONTROLLERS:
         worst = rb.worst_plant(rows, c)
         group = rows[rows["controller"] == c]
         assert worst["position_max"] == group["position_max"].max() and worst["controller"] == c
-        r = rb.rerun(worst)
-        assert r.t[-1] == 1.5
-        for m in rb.STUDY_METRICS:
-            assert rb._serial_metric(m, r) == worst[m], m
-    rows.loc[4, ["position_max", "outcome"]] = [np.nan, "diverged"]
-    assert rb.worst_plant(rows, "adaptive").name == 4
-
-
-def test_the_same_plants_for_every_controller():
-    rows = rb.robustness_study(n_plants=2, controllers=("computed_torque", "robust"), duration=1.0)
-    params = rows[list(rb.PARAMETERS)].to_numpy()
-    assert np.array_equal(params[:2], params[2:]) and np.array_equal(params[:2], rb.draw_plants(2).to_numpy())
+        assert rb.worst_plant(rows, c, metric="torque_peak_3")["torque_peak_3"] == group["torque_peak_3"].max()
+    # computed torque's error is the unmodelled stage weight over its stiffness: its worst plant has the
+    # heaviest stage (payload + the mass errors of links 3 and 4), 2.9 mm per kg
+    dm = rows["payload"] + 3.0 * (rows["m_scale_3"] - 1) + (rows["m_scale_4"] - 1)
+    ct = rows["controller"] == "computed_torque"
+    assert rb.worst_plant(rows, "computed_torque").name == dm[ct].idxmax()
+    assert rows.loc[ct, "position_max"].max() == pytest.approx(dm[ct].max() * 9.81 / (8.474 * 400.0), rel=0.05)
+    rows.loc[16, ["position_max", "outcome"]] = [np.nan, "diverged"]
+    assert rb.worst_plant(rows, "adaptive").name == 16
 
 
 @pytest.mark.parametrize("call, name", [

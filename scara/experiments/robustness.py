@@ -13,22 +13,22 @@ book's robot without payload or friction); the plant they drive is drawn from :d
 """
 
 import dataclasses
-import time
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 from scipy.stats import binomtest, qmc, spearmanr
 
+from .. import study
 from ..constants import DT, PAYLOAD
 from ..control import adaptive as _adaptive
 from ..control import computed_torque as _computed_torque
 from ..control import robust as _robust
-from ..errors import ScaraValueError, SimulationDiverged
+from ..errors import ScaraValueError
 from ..robot import as_robot
 from ..sim import Plant, simulate
 from ..validate import choice, int_index, real_scalar
-from .joint_control import FRICTION, SETTLE, _reference
+from .joint_control import FRICTION, _reference
 
 __all__ = [
     "Uncertain", "UNCERTAINTY", "PARAMETERS", "CONTROLLERS", "STUDY_DURATION", "STUDY_METRICS", "draw_plants",
@@ -183,6 +183,7 @@ def _perturbed_plant(robot, values):
                  coulomb=[values[f"coulomb_{i + 1}"] for i in range(4)])
 
 
+@study.experiment(warm=warm_kernels)
 def uncertain_run(controller="computed_torque", payload=PAYLOAD, m_scale_1=1.0, m_scale_2=1.0, m_scale_3=1.0,
                   m_scale_4=1.0, I_scale_1=1.0, I_scale_2=1.0, I_scale_3=1.0, I_scale_4=1.0, viscous_1=0.0,
                   viscous_2=0.0, viscous_3=0.0, viscous_4=0.0, coulomb_1=0.0, coulomb_2=0.0, coulomb_3=0.0,
@@ -248,36 +249,6 @@ def uncertain_run(controller="computed_torque", payload=PAYLOAD, m_scale_1=1.0, 
                     duration=duration)
 
 
-def _serial_metric(name, result):
-    """The metrics of :data:`STUDY_METRICS` for one run (serial path, same definitions as :mod:`scara.study`)."""
-    e = np.linalg.norm(np.asarray(result.x_d)[:, :3] - np.asarray(result.x)[:, :3], axis=1)
-    late = np.asarray(result.t) >= SETTLE - 1e-12
-    tau = np.abs(np.asarray(result.tau))
-    if name == "position_rms":
-        return float(np.sqrt(np.mean(e[late] ** 2)))
-    if name == "position_max":
-        return float(e[late].max())
-    if name == "torque_peak":
-        return float(tau.max())
-    return float(tau[:, int(name[-1]) - 1].max())
-
-
-def _serial_study(table, metrics):
-    """Every row of ``table`` through :func:`uncertain_run`, one after the other, in this process."""
-    rows = []
-    for params in table.to_dict("records"):
-        t0 = time.perf_counter()
-        try:
-            r = uncertain_run(**params)
-            values, outcome = {m: _serial_metric(m, r) for m in metrics}, "ok"
-        except SimulationDiverged:
-            values, outcome = {m: np.nan for m in metrics}, "diverged"
-        rows.append({**params, **values, "outcome": outcome, "seconds": time.perf_counter() - t0})
-    out = pd.DataFrame(rows)
-    out.index.name = "run"
-    return out
-
-
 def _study_table(n_plants, controllers, seed, duration):
     n_plants = int_index(n_plants, "n_plants", low=1)
     if isinstance(controllers, str):
@@ -298,14 +269,19 @@ def _study_table(n_plants, controllers, seed, duration):
     return table[["controller", *PARAMETERS, "duration"]]
 
 
-def robustness_study(n_plants=2000, controllers=CONTROLLERS, seed=0, duration=STUDY_DURATION, path=None,
+def robustness_study(n_plants=1500, controllers=CONTROLLERS, seed=0, duration=STUDY_DURATION, path=None,
                      client=None, progress="auto"):
     """Every controller on the same ``n_plants`` plants drawn from :data:`UNCERTAINTY`: one row per run.
+
+    The runs of :func:`uncertain_run` go through :func:`scara.study.run_study`: batched into tasks on a
+    Dask cluster, each worker warming the kernels once (:func:`warm_kernels`). A run's result does not
+    depend on where or in which order it ran.
 
     Parameters
     ----------
     n_plants : int
-        Plants drawn (:func:`draw_plants`), >= 1.
+        Plants drawn (:func:`draw_plants`), >= 1. Default 1500, the book's study (about 45 s on two
+        cores with the default ``duration``).
     controllers : sequence of str
         Names from :data:`CONTROLLERS`; each runs on every plant.
     seed : int
@@ -313,12 +289,14 @@ def robustness_study(n_plants=2000, controllers=CONTROLLERS, seed=0, duration=ST
     duration : float
         Simulated time of each run, s (default :data:`STUDY_DURATION`; 30 for the whole path).
     path : str or pathlib.Path, optional
-        Directory the rows are saved to as they come (Parquet); a rerun with the same arguments resumes.
+        Directory the rows are saved to as they come (Parquet, one file per task); the same call again
+        runs only the rows not yet saved. Default: nothing saved.
     client : distributed.Client or str, optional
-        The cluster, or its scheduler's address; default the address in ``SCARA_DASK_SCHEDULER``, else
-        a local cluster of one worker per core, started and closed by the call.
+        The cluster, or its scheduler's address (``"tcp://host:8786"``); default the address in the
+        environment variable ``SCARA_DASK_SCHEDULER``, else a local cluster of one worker process per
+        core, started and closed by the call.
     progress : {"auto", True, False}
-        A progress bar ("auto": in a terminal or a notebook).
+        A progress bar ("auto": when in a terminal or a notebook).
 
     Returns
     -------
@@ -331,11 +309,13 @@ def robustness_study(n_plants=2000, controllers=CONTROLLERS, seed=0, duration=ST
     Raises
     ------
     scara.errors.ScaraValueError
-        If ``n_plants`` is not an integer >= 1, a controller is unknown, or ``seed`` or ``duration`` is
-        invalid.
+        If ``n_plants`` is not an integer >= 1, a controller is unknown, ``seed`` or ``duration`` is
+        invalid, or ``path`` holds another study.
+    scara.errors.StudyError
+        If a run fails otherwise than by diverging (the rows finished before are saved under ``path``).
     """
     table = _study_table(n_plants, controllers, seed, duration)
-    return _serial_study(table, STUDY_METRICS)
+    return study.run_study(uncertain_run, table, list(STUDY_METRICS), path=path, client=client, progress=progress)
 
 
 def _check_rows(rows, metric):
