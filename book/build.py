@@ -3,12 +3,20 @@
 ``jupyter-book build`` runs Sphinx with one process. Its Python entry point takes a number of processes
 (Sphinx's ``-j``), which this script passes: Sphinx reads the sources in chunks, one process per chunk,
 up to ``--jobs`` at a time, so that two notebooks execute at once on a 2-core machine.
-(``book/parallel_read.py`` lets Sphinx do it.) Every other argument goes to ``jupyter-book build``::
+(``book/parallel_read.py`` lets Sphinx do it.)
+
+The book's studies and precomputed sweeps (:mod:`scara.study`) run on one Dask cluster for the whole
+build, a worker process per core started here: its address goes to the notebooks' kernels in
+``SCARA_DASK_SCHEDULER``, so a sweep spreads over every core while the other notebook waits on its own
+cells, and no notebook starts a cluster of its own. ``--no-cluster`` leaves the variable as it is (each
+study then runs in its kernel, or on a cluster of its own when it is long). Every other argument goes to
+``jupyter-book build``::
 
     python book/build.py --jobs 2 --all .
 """
 
 import argparse
+import contextlib
 import functools
 import os
 import sys
@@ -30,6 +38,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                         help="processes that read the sources (default: the number of cores)")
+    parser.add_argument("--no-cluster", dest="cluster", action="store_false",
+                        help="no Dask cluster for the build's studies (SCARA_DASK_SCHEDULER left as it is)")
     args, rest = parser.parse_known_args(argv)
     if args.jobs < 1:
         parser.error(f"--jobs must be at least 1, got {args.jobs}")
@@ -37,11 +47,32 @@ def main(argv=None):
     from jupyter_book.cli.main import main as cli
 
     sphinx_build.build_sphinx = functools.partial(sphinx_build.build_sphinx, jobs=args.jobs)
-    try:
-        cli(["build", *rest], standalone_mode=False)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    with study_cluster() if args.cluster else contextlib.nullcontext():
+        try:
+            cli(["build", *rest], standalone_mode=False)
+        except SystemExit as exc:
+            return int(exc.code or 0)
     return 0
+
+
+@contextlib.contextmanager
+def study_cluster():
+    """A local Dask cluster for the build (:func:`scara.study.cluster.local_cluster`), its address in
+    ``SCARA_DASK_SCHEDULER`` while it runs (the variable restored after)."""
+    from scara.study.cluster import ENV_SCHEDULER, local_cluster
+
+    before = os.environ.get(ENV_SCHEDULER)
+    with local_cluster() as cluster:
+        os.environ[ENV_SCHEDULER] = cluster.scheduler_address
+        print(f"book/build.py: the studies run on {cluster.scheduler_address} ({len(cluster.workers)} workers)",
+              flush=True)
+        try:
+            yield cluster
+        finally:
+            if before is None:
+                os.environ.pop(ENV_SCHEDULER, None)
+            else:
+                os.environ[ENV_SCHEDULER] = before
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 forgets the source modules nothing links to, and
 ``book/build.py`` refuses a number of processes that is not at least one."""
 
+import os
 import sys
 from pathlib import Path
 from types import SimpleNamespace
@@ -47,3 +48,20 @@ def test_build_refuses_fewer_than_one_process(jobs, capsys):
     with pytest.raises(SystemExit) as exc:
         build.main(["--jobs", jobs, "--all", "."])
     assert exc.value.code == 2 and f"--jobs must be at least 1, got {jobs}" in capsys.readouterr().err
+
+
+
+def test_the_builds_cluster_is_named_to_the_kernels_while_it_runs_and_forgotten_after(monkeypatch):
+    """The notebooks' studies find the build's cluster in SCARA_DASK_SCHEDULER, and even a short one runs there."""
+    from study_support import where
+
+    from scara import study
+
+    monkeypatch.setenv(study.ENV_SCHEDULER, "tcp://127.0.0.1:9")  # what was there before comes back after
+    with build.study_cluster() as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://127.0.0.1:") and os.environ[study.ENV_SCHEDULER] == address
+        workers = {w.process.pid for w in cluster.workers.values()}
+        r = study.run_study(where, {"x": [1, 2, 3]}, ["pid"], progress=False)
+        assert set(r["pid"].astype(int)) <= workers and len(workers) == (os.cpu_count() or 1)
+    assert os.environ[study.ENV_SCHEDULER] == "tcp://127.0.0.1:9"
