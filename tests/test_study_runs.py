@@ -22,7 +22,7 @@ from study_support import (
 )
 
 from scara import study
-from scara.errors import ScaraValueError, StudyError
+from scara.errors import ScaraValueError, SimulationDiverged, StudyError
 from scara.study import batching
 
 METRICS = ["position_rms", "position_max_all", "torque_peak_2", "torque_rms", "duration"]
@@ -131,7 +131,10 @@ def test_each_worker_warms_once_and_a_second_study_does_not_again(client, warm_d
 
 def test_run_many_returns_every_run_in_order(client):
     table = [{"a": 0.001 * i, "diverge": i == 3} for i in range(1, 8)]
-    runs = study.run_many(ramp, table, client=client, batch=2)
+    with pytest.raises(SimulationDiverged, match=r"^run 2 of the study \(.*\) stopped at t = 0.499 s: diverg") as info:
+        study.run_many(ramp, table, client=client, batch=2)
+    assert len(info.value.result.t) == 500 and info.value.time == 0.499
+    runs = study.run_many(ramp, table, client=client, batch=2, partial=True)
     assert [len(r.t) for r in runs] == [500 if i == 3 else 1501 for i in range(1, 8)]
     assert runs[2].status.startswith("diverged")
     for row, r in zip(table, runs):

@@ -15,6 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .. import study
 from ..constants import DT, F_D, PATH_DURATION
 from ..control import force as _force
 from ..control import impedance as _impedance
@@ -244,6 +245,15 @@ def _pick(cls, **given):
     return cls(**{k: v for k, v in given.items() if v is not None})
 
 
+def warm_up():
+    """The warm-up of a study's workers for these experiments: each contact law run for two samples, which
+    compiles their kernels or loads them from numba's cache."""
+    for loop in ("position", "velocity"):
+        force_control(loop=loop, duration=0.002)
+    impedance_control(duration=0.002)
+
+
+@study.experiment(warm=warm_up)
 def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_normal=None, K_e=None, D_e=None,
                       payload=0.0, dt=DT, duration=PATH_DURATION, reference=None, q0=None, qd0=None, robot=None):
     """Impedance control along the report's path against the plane (report Fig. 15 and its video).
@@ -286,6 +296,7 @@ def impedance_control(M_d=None, K_D=None, K_P=None, plane_point=None, plane_norm
     return _run(_impedance.controller(gains, robot.params), plane, payload, dt, duration, reference, q0, qd0, robot)
 
 
+@study.experiment(warm=warm_up)
 def force_control(loop="position", f_d=F_D, M_d=None, K_D=None, K_P=None, k_F=None, k_I=None,
                   K_F=None, plane_point=None, plane_normal=None, K_e=None, D_e=None, payload=0.0, dt=DT,
                   duration=PATH_DURATION, reference=None, q0=None, qd0=None, check=True, robot=None):

@@ -9,12 +9,14 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import study
 from ..clik import BOOK_GAINS, DIVERGENCE_LIMIT, book_gains, run_clik, stability, transpose_gain_eigenvalue
 from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError, SimulationDiverged, SingularJacobianError
 from ..robot import as_robot
 from ..trajectory import PathPoint, plan, report_trajectory
 from ..validate import flag, real_array, real_scalar, sample_count
+from .warmup import warm_up
 
 __all__ = [
     "BOOK_GAINS", "INITIAL_ERROR", "clik", "reference", "redundancy", "clik_verdict", "transpose_gain_bound",
@@ -74,6 +76,7 @@ def _start(robot, x0, initial_error):
     return q0
 
 
+@study.experiment(warm=warm_up)
 def clik(method="inverse", K=None, K_P=None, K_D=None, damping=None, dt=DT, duration=PATH_DURATION,
          initial_error=INITIAL_ERROR, check=True, robot=None):
     """Closed-loop inverse kinematics along the report's trajectory, task ``[x, y, z, phi]``.
@@ -139,6 +142,7 @@ def wrist_gain_bound(dt=DT):
     return 2.0 / real_scalar(dt, "dt", positive=True, unit="s")
 
 
+@study.experiment(warm=warm_up)
 def redundancy(k_0=0.0, k_c=0.0, theta4_pref=0.0, K=None, dt=DT, duration=PATH_DURATION,
                initial_error=(0.0, 0.0, 0.0, 0.0), robot=None, check=True):
     """Position-only CLIK (task ``[x, y, z]``, one redundant joint) with null-space objectives.

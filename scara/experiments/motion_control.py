@@ -13,6 +13,7 @@ Every gain is a keyword: a ``Gains`` of the controller's module, ``None`` for th
 
 import numpy as np
 
+from .. import study
 from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import computed_torque as _computed_torque
 from ..control import operational_space as _operational_space
@@ -25,6 +26,7 @@ from ..robot import as_robot
 from ..sim import Plant, simulate
 from ..validate import choice, real_array, real_scalar, sample_count
 from .joint_control import _plant, _reference
+from .warmup import warm_up
 
 __all__ = [
     "GOAL_OFFSET", "ERROR_JOINT", "ERROR_TASK", "JOINT_CONTROLLERS", "PATH_CONTROLLERS", "start_configuration",
@@ -165,6 +167,7 @@ def set_point(controller="pd_gravity", q_start=None, q_goal=None, gains=None, pa
     return simulate(ctrl, plant, reference=reference, dt=dt, duration=duration, q0=q_start, qd0=np.zeros(4))
 
 
+@study.experiment(warm=warm_up)
 def path_tracking(controller="pd_gravity", gains=None, payload=0.0, friction=False, duration=PATH_DURATION, dt=DT,
                   robot=None):
     """A law following the report's path: the joint reference for the joint laws, the task one for the third.

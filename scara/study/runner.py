@@ -12,8 +12,9 @@ import math
 import os
 
 from .. import __version__
-from ..errors import ScaraValueError, StudyError
-from ..validate import show
+from ..errors import ScaraValueError, SimulationDiverged, StudyError
+from ..sim.result import SimResult
+from ..validate import flag, show
 from .batching import batch_size, batches, check_batch
 from .cluster import ENV_SCHEDULER, check_client, connect, register_warm_up, worker_count
 from .marker import experiment_info
@@ -285,7 +286,7 @@ def run_study(experiment, table, metrics, *, fixed=None, path=None, client=None,
     return result[[*frame.columns, *metrics, *RESULT_COLUMNS]]
 
 
-def run_many(experiment, table, *, fixed=None, client=None, batch=None):
+def run_many(experiment, table, *, fixed=None, client=None, batch=None, partial=False):
     """Run an experiment once per row of a table, on a Dask cluster, and return every run.
 
     The same scheduling as :func:`run_study`, for what needs whole runs (a sweep's figures, a slider's
@@ -303,12 +304,16 @@ def run_many(experiment, table, *, fixed=None, client=None, batch=None):
         The cluster (as :func:`run_study`'s; a short set of runs is made in this process).
     batch : int, optional
         Runs per task; ``None``: automatic (as :func:`run_study`'s).
+    partial : bool
+        What a run that diverged gives: ``False`` (default), the study raises its
+        :class:`~scara.errors.SimulationDiverged` here, as the experiment called directly would; ``True``, its
+        partial run takes its place in the list.
 
     Returns
     -------
     list
-        What the experiment returned for each row, in table order (for a run that raised
-        :class:`~scara.errors.SimulationDiverged`, its partial run, whose ``status`` says what happened).
+        What the experiment returned for each row, in table order (with ``partial``, for a run that
+        diverged, its partial run, whose ``status`` says what happened).
 
     Raises
     ------
@@ -317,10 +322,13 @@ def run_many(experiment, table, *, fixed=None, client=None, batch=None):
         error (its message, and the run's number).
     scara.errors.StudyError
         If a run raised another error.
+    scara.errors.SimulationDiverged
+        If a run diverged and ``partial`` is False (the first such run in table order).
     """
     info = experiment_info(experiment)
     frame = check_table(table, info.parameters)
     batch = check_batch(batch)
+    partial = flag(partial, "partial")
     check_client(client)
     fixed = check_fixed(fixed, info, frame.columns)
     params = [{**fixed, **p} for p in rows(frame)]
@@ -332,4 +340,10 @@ def run_many(experiment, table, *, fixed=None, client=None, batch=None):
             _raise_failure(payload["failure"], params)
 
     _execute(client, info, functools.partial(run_batch, experiment), params, list(range(len(frame))), batch, collect)
-    return [values[i] for i in range(len(frame))]
+    out = [values[i] for i in range(len(frame))]
+    for i, value in enumerate(out):
+        if not partial and isinstance(value, SimResult) and value.status != "ok":
+            end = float(value.t[-1]) if len(value.t) else 0.0
+            raise SimulationDiverged(f"run {i} of the study ({params[i]}) stopped at t = {end:.6g} s: {value.status}",
+                                     time=end, result=value)
+    return out

@@ -18,7 +18,7 @@ The redundancy chapter's figures are in :mod:`scara.viz.redundancy`.
 
 import numpy as np
 
-from .. import experiments
+from .. import experiments, study
 from ..clik import METHODS, damping_ratio, error_responses
 from ..constants import DT, PATH_DURATION
 from ..errors import ScaraValueError
@@ -423,8 +423,11 @@ def damping_slider(zetas=(0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0), K_P=None, dt=
 
     K_P = experiments.BOOK_GAINS["second_order"]["K_P"] if K_P is None else K_P
 
+    table = [{"K_D": float(2.0 * zeta * np.sqrt(K_P))} for zeta in zetas]
+    runs = dict(zip(zetas, study.run_many(experiments.clik, table, fixed={"method": "second_order", "K_P": K_P,
+                                                                          "dt": dt, "duration": tmax + dt})))
+
     def draw(zeta):
-        r = experiments.clik("second_order", K_P=K_P, K_D=2.0 * zeta * np.sqrt(K_P), dt=dt, duration=tmax + dt)
-        return plot_error_prediction(r, axis=0, tmax=tmax, figsize=style.figsize(0.4))
+        return plot_error_prediction(runs[zeta], axis=0, tmax=tmax, figsize=style.figsize(0.4))
 
     return static_slider(zetas, draw, description="ζ", fmt="{:.2g}", dpi=dpi)

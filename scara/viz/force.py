@@ -6,6 +6,7 @@ test should check. The impedance's figures are in :mod:`scara.viz.impedance`, th
 :mod:`scara.viz.drag`.
 """
 
+from .. import study
 from ..constants import F_D
 from ..errors import ScaraValueError
 from . import style
@@ -200,8 +201,11 @@ def integral_gain_slider(values=(0.0, 3e-4, 1e-3, 2.4e-3, 5e-3, 1e-2), duration=
     from ..experiments import interaction as fc
     from .widgets import static_slider
 
+    runs = dict(zip(values, study.run_many(fc.force_control, [{"k_I": float(k)} for k in values],
+                                           fixed={"loop": "position", "duration": duration})))
+
     def draw(k_I):
-        r = fc.force_control("position", k_I=k_I, duration=duration)
+        r = runs[k_I]
         pred = force.predicted_force(r.t, fc.make_plane(), "position", force.PositionLoopGains(k_I=k_I))
         fig = plot_force_tracking(r, labels=["inner position loop"], predictions=[(r.t, pred)])
         fig.axes[0].set_ylim(0, 60.0)

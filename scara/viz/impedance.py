@@ -8,6 +8,7 @@ no green-to-red scale).
 
 import numpy as np
 
+from .. import study
 from ..sim.metrics import torque_levels
 from . import style
 from .blitting import steady_limits
@@ -217,8 +218,11 @@ def stiffness_slider(values=(1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 50000.0),
     from ..experiments import interaction as fc
     from .widgets import static_slider
 
+    runs = dict(zip(values, study.run_many(fc.impedance_control, [{"K_e": float(k)} for k in values],
+                                           fixed={"duration": duration})))
+
     def draw(K_e):
-        r = fc.impedance_control(K_e=K_e, duration=duration)
+        r = runs[K_e]
         pred = impedance.predicted_contact_force(r.t, plane=fc.make_plane(K_e=K_e))
         fig = plot_contact_force(r, prediction=(r.t, pred))
         fig.axes[0].set_ylim(0, 14.0)

@@ -15,6 +15,7 @@ import functools
 
 import numpy as np
 
+from .. import study
 from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..errors import ScaraValueError, SimulationDiverged
 from . import style
@@ -279,6 +280,18 @@ def _tracking_pair(payload, K_P=None, K_D=None, duration=PATH_DURATION, dt=DT, p
     return (runs, offsets, notes) if partial else (runs, offsets)
 
 
+def _tracking_pairs(payloads, duration, dt):
+    """``{payload: (runs, offsets)}`` of :func:`_tracking_pair` with the book's gains, the runs of every payload
+    through the study runner (on the book build's cluster, or in this process when short)."""
+    from ..experiments import motion_control as _mc
+
+    names = ("pd_gravity", "computed_torque")
+    table = [{"controller": name, "payload": float(m)} for m in payloads for name in names]
+    results = iter(study.run_many(_mc.path_tracking, table, fixed={"duration": duration, "dt": dt}))
+    return {m: ([next(results) for _ in names], [_mc.payload_offset(name, payload=m) for name in names])
+            for m in payloads}
+
+
 @functools.lru_cache(maxsize=1)
 def _pool():
     """Two worker threads for the pair of runs (made once)."""
@@ -335,7 +348,7 @@ def payload_slider(payloads=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0), duration=P
 
     from .widgets import static_slider
 
-    runs = {m: _tracking_pair(m, duration=duration, dt=dt) for m in payloads}
+    runs = _tracking_pairs(payloads, duration, dt)
     z = np.concatenate([1e3 * (r.x_d[:, 2] - r.x[:, 2]) for rs, _ in runs.values() for r in rs])
     span = float(np.ptp(z)) or 1.0
     zlim = (float(z.min()) - 0.05 * span, float(z.max()) + 0.1 * span)

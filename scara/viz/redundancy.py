@@ -9,7 +9,7 @@
 import numpy as np
 from matplotlib.ticker import FormatStrFormatter
 
-from .. import experiments
+from .. import experiments, study
 from ..constants import PATH_DURATION
 from ..sim.metrics import run_deviation
 from . import style
@@ -208,8 +208,11 @@ def wrist_gain_slider(gains=(0.0, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0), theta4_pref=0.
     robot = Scara()
     base = experiments.redundancy(robot=robot)
 
+    runs = dict(zip(gains, study.run_many(experiments.redundancy, [{"k_c": float(k)} for k in gains],
+                                          fixed={"theta4_pref": theta4_pref, "robot": robot})))
+
     def draw(k_c):
-        run = experiments.redundancy(k_c=k_c, theta4_pref=theta4_pref, robot=robot)
+        run = runs[k_c]
         return redundancy_figure(base, run, theta4_pref, robot, figsize=style.figsize(0.55))
 
     return static_slider(gains, draw, description="k_c [1/s]", fmt="{:g}", dpi=dpi)

@@ -12,6 +12,7 @@ the shared time plots (path, error norm against a bound) from :mod:`scara.viz.ti
 
 import numpy as np
 
+from .. import study
 from ..constants import DT, PATH_DURATION, PAYLOAD
 from ..control import robust as _robust
 from ..errors import ScaraValueError, SimulationDiverged
@@ -339,7 +340,9 @@ def epsilon_slider(epsilons=(1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 1e-2, 3e-2, 1e-1), du
 
     if joint not in (0, 1, 2, 3):
         raise ScaraValueError(f"joint must be 0, 1, 2 or 3, got {joint!r}")
-    runs = {e: _jc.robust_control(epsilon=e, duration=duration, dt=dt) for e in epsilons}
+    # the runs through the study runner (on the book build's cluster, or in this process when short)
+    runs = dict(zip(epsilons, study.run_many(_jc.robust_control, [{"epsilon": float(e)} for e in epsilons],
+                                             fixed={"duration": duration, "dt": dt})))
     tau = np.concatenate([r.tau[r.t >= r.t[0] + _settle(r), joint] for r in runs.values()])
     span = float(np.ptp(tau)) or 1.0
     tlim = (float(tau.min()) - 0.05 * span, float(tau.max()) + 0.05 * span)
