@@ -44,6 +44,31 @@ print(json.dumps({
 """
 
 
+PROBE_UNCACHED = r"""
+import json, warnings
+import numpy as np
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    import scara
+    from scara import _numba_cache as nc
+    from scara import clik
+    robot = scara.Scara()
+    q = np.array([0.3, 1.2, 0.5, 0.0])
+    t = np.arange(11) * 1e-3
+    x = np.repeat(robot.pose(q)[None, :], len(t), axis=0)
+    r = clik.run_clik(robot, t, x, np.zeros_like(x), q0=q - np.array([0.0, 0.0, 0.0, 0.1]))
+stats = clik._clik_kernel.stats
+print(json.dumps({
+    "mode": nc.MODE, "cache_dir": nc.CACHE_DIR, "e_end": float(abs(r.e[-1]).max()),
+    "warnings": [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)],
+    "paths": {"clik_kernel": stats.cache_path}, "hits": {"clik_kernel": sum(stats.cache_hits.values())},
+}))
+"""
+"""What the test without a writable home runs: the CLIK kernel alone, compiled with no cache to read or write
+(importing ``scara.experiments`` would compile every control law too, a minute of the test run for the
+same mechanism)."""
+
+
 def _runner():
     """How to run a process that cannot write to a read-only folder: a prefix list, or None."""
     if os.geteuid() != 0:
@@ -56,10 +81,10 @@ def _runner():
     return prefix if probe.returncode == 0 else None
 
 
-def _run(prefix, pkg_parent, home, cwd):
+def _run(prefix, pkg_parent, home, cwd, probe=PROBE):
     env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": str(home), "PYTHONPATH": str(pkg_parent),
            "PYTHONDONTWRITEBYTECODE": "1"}
-    out = subprocess.run(prefix + [sys.executable, "-c", PROBE], capture_output=True, text=True, env=env, cwd=cwd,
+    out = subprocess.run(prefix + [sys.executable, "-c", probe], capture_output=True, text=True, env=env, cwd=cwd,
                          timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -112,7 +137,7 @@ def test_readonly_package_without_writable_home_runs_uncached_with_one_warning(i
     home = root / "readonly-home"
     home.mkdir()
     home.chmod(0o555)
-    r = _run(prefix, site, home, root)
+    r = _run(prefix, site, home, root, probe=PROBE_UNCACHED)
     assert r["mode"] == "off" and r["cache_dir"] is None
     assert len(r["warnings"]) == 1 and "NUMBA_CACHE_DIR" in r["warnings"][0]
     assert abs(r["e_end"] - 0.9**10 * 0.1) < 1e-4
