@@ -5,12 +5,13 @@
 up to ``--jobs`` at a time, so that two notebooks execute at once on a 2-core machine.
 (``book/parallel_read.py`` lets Sphinx do it.)
 
-The book's studies and precomputed sweeps (:mod:`scara.study`) run on one Dask cluster for the whole
-build, a worker process per core started here: its address goes to the notebooks' kernels in
-``SCARA_DASK_SCHEDULER``, so a sweep spreads over every core while the other notebook waits on its own
-cells, and no notebook starts a cluster of its own. ``--no-cluster`` leaves the variable as it is (each
-study then runs in its kernel, or on a cluster of its own when it is long). Every other argument goes to
-``jupyter-book build``::
+The book's studies and precomputed sweeps go through :mod:`scara.study`. The long ones (the robustness
+study) run on one Dask cluster for the whole build, a worker process per core started here: its address
+goes to the notebooks' kernels in ``SCARA_DASK_SCHEDULER``, so no notebook starts a cluster of its own.
+The short ones (a slider's few runs, under :data:`scara.study.runner.IN_PROCESS_SECONDS`) stay in their
+kernel: sent to the cluster they made the build slower (measured: benchmarks/README.md, "Studies on
+Dask"). ``--no-cluster`` leaves the variable as it is (a long study then starts a cluster of its own).
+Every other argument goes to ``jupyter-book build``::
 
     python book/build.py --jobs 2 --all .
 """

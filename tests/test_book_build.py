@@ -52,7 +52,8 @@ def test_build_refuses_fewer_than_one_process(jobs, capsys):
 
 
 def test_the_builds_cluster_is_named_to_the_kernels_while_it_runs_and_forgotten_after(monkeypatch):
-    """The notebooks' studies find the build's cluster in SCARA_DASK_SCHEDULER, and even a short one runs there."""
+    """The notebooks' studies find the build's cluster in SCARA_DASK_SCHEDULER: a long one runs there, a short one
+    in the kernel."""
     from study_support import where
 
     from scara import study
@@ -62,6 +63,10 @@ def test_the_builds_cluster_is_named_to_the_kernels_while_it_runs_and_forgotten_
         address = cluster.scheduler_address
         assert address.startswith("tcp://127.0.0.1:") and os.environ[study.ENV_SCHEDULER] == address
         workers = {w.process.pid for w in cluster.workers.values()}
-        r = study.run_study(where, {"x": [1, 2, 3]}, ["pid"], progress=False)
-        assert set(r["pid"].astype(int)) <= workers and len(workers) == (os.cpu_count() or 1)
+        sleep = 1.5 * study.IN_PROCESS_SECONDS / 5
+        r = study.run_study(where, {"x": list(range(6))}, ["pid"], fixed={"sleep": sleep}, progress=False)
+        assert r["pid"].iloc[0] == os.getpid()  # the first run, made here, says the rest is long
+        assert set(r["pid"].iloc[1:].astype(int)) <= workers and len(workers) == (os.cpu_count() or 1)
+        short = study.run_study(where, {"x": [1, 2]}, ["pid"], progress=False)
+        assert short["pid"].eq(os.getpid()).all()
     assert os.environ[study.ENV_SCHEDULER] == "tcp://127.0.0.1:9"

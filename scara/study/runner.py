@@ -16,7 +16,7 @@ from ..errors import ScaraValueError, SimulationDiverged, StudyError
 from ..sim.result import SimResult
 from ..validate import flag, show
 from .batching import batch_size, batches, check_batch
-from .cluster import ENV_SCHEDULER, check_client, connect, register_warm_up, worker_count
+from .cluster import check_client, connect, register_warm_up, worker_count
 from .marker import experiment_info
 from .metrics import METRICS
 from .progress import check_progress, progress_bar
@@ -30,9 +30,10 @@ RESULT_COLUMNS = ("outcome", "seconds")
 """The columns after the metrics in a study's result."""
 
 IN_PROCESS_SECONDS = 5.0
-"""With no cluster named (``client=None``, :data:`~scara.study.cluster.ENV_SCHEDULER` unset), a study whose runs
-all take at most this long in total (s, estimated from its first run, made here) runs in the calling
-process: starting a local cluster and its workers takes longer than that."""
+"""With no cluster given (``client=None``), a study whose runs all take at most this long in total (s,
+estimated from its first run, made here) runs in the calling process: connecting to a cluster, or
+starting one, and sending its tasks would cost more than the cores it adds. Longer studies go to the
+cluster named by :data:`~scara.study.cluster.ENV_SCHEDULER`, or to a local cluster started for them."""
 
 _WARMED = set()
 """Names of the warm-ups run in this process (by :func:`_warm_here`)."""
@@ -105,14 +106,15 @@ def _warm_here(warm):
 def _execute(client, info, task, params, pending, batch, collect):
     """Run the ``pending`` rows, batched, with ``task(runs, params_of_runs)``; ``collect`` each batch's result.
 
-    With no cluster named (``client`` None, :data:`~scara.study.cluster.ENV_SCHEDULER` unset) and ``batch``
-    None, the first run is made here: if the rest would take at most :data:`IN_PROCESS_SECONDS` at its
-    pace, they are made here too; else a local cluster runs them, in batches sized from that run.
+    With no cluster given (``client`` None) and ``batch`` None, the first run is made here: if the rest
+    would take at most :data:`IN_PROCESS_SECONDS` at its pace, they are made here too; else the cluster of
+    :data:`~scara.study.cluster.ENV_SCHEDULER`, or a local cluster started for them, runs them, in batches
+    sized from that run.
     """
     def args(runs):
         return runs, [params[i] for i in runs]
 
-    if client is None and not os.environ.get(ENV_SCHEDULER) and batch is None:
+    if client is None and batch is None:
         _warm_here(info.warm)
         payload = task(*args(pending[:1]))
         collect(pending[:1], payload)
@@ -237,9 +239,10 @@ def run_study(experiment, table, metrics, *, fixed=None, path=None, client=None,
         saved yet. ``None``: nothing saved.
     client : distributed.Client or str, optional
         The cluster: a client (used, left open) or a scheduler's address (connected, closed after).
-        ``None``: the address in ``SCARA_DASK_SCHEDULER`` if set, else the first run is made in this
-        process and, unless the rest would take at most :data:`IN_PROCESS_SECONDS` here too, a local
-        cluster of one worker process per core runs them (started and closed by the call).
+        ``None``: the first run is made in this process and, unless the rest would take at most
+        :data:`IN_PROCESS_SECONDS` here too, the cluster at the address in ``SCARA_DASK_SCHEDULER`` runs
+        them, or if it is unset a local cluster of one worker process per core (started and closed by
+        the call).
     batch : int, optional
         Runs per task; ``None``: a pilot task of one run times a run, then tasks of about
         :data:`~scara.study.batching.TASK_SECONDS` each (:mod:`scara.study.batching`).
