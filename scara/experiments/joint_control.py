@@ -278,7 +278,8 @@ def robust_sweep_row(epsilon=None, rho=None, K_P=None, K_D=None, P=None, payload
 
 
 def _robust_rows(settings, payload, duration, dt, friction, model, robot, gains, swept):
-    """The sweep's rows, one run per setting, through the study runner (:func:`scara.study.run_study`)."""
+    """The sweep's rows, one run per setting, through the study runner
+    (:func:`scara.study.run_study() <scara.study.runner.run_study>`)."""
     unknown = sorted(set(gains) - set(ROBUST_GAINS) | set(gains) & {swept})
     if unknown:
         allowed = [g for g in ROBUST_GAINS if g != swept]

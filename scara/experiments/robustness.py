@@ -102,13 +102,13 @@ STUDY_DURATION = 8.0
 
 STUDY_METRICS = ("position_rms", "position_max", "torque_peak", "torque_peak_1", "torque_peak_2", "torque_peak_3",
                  "torque_peak_4")
-"""The metrics of :func:`robustness_study` (of :data:`scara.study.METRICS`)."""
+"""The metrics of :func:`robustness_study` (of :data:`scara.study.METRICS <scara.study.metrics.METRICS>`)."""
 
 def draw_plants(n, seed=0):
     """``n`` plants drawn from :data:`UNCERTAINTY` by Latin hypercube sampling, one row each.
 
     Each parameter's range is cut into ``n`` strata of equal probability and each stratum holds exactly
-    one of the ``n`` plants (scrambled, :class:`scipy.stats.qmc.LatinHypercube`): every parameter's
+    one of the ``n`` plants (scrambled, ``scipy.stats.qmc.LatinHypercube``): every parameter's
     marginal is covered evenly however many dimensions there are (17 here), which a plain random draw
     of a few thousand points does only up to clusters and gaps of order ``1 / sqrt(n)``.
 
@@ -273,7 +273,7 @@ def robustness_study(n_plants=1000, controllers=CONTROLLERS, seed=0, duration=ST
                      client=None, progress="auto"):
     """Every controller on the same ``n_plants`` plants drawn from :data:`UNCERTAINTY`: one row per run.
 
-    The runs of :func:`uncertain_run` go through :func:`scara.study.run_study`: batched into tasks on a
+    The runs of :func:`uncertain_run` go through :func:`~scara.study.runner.run_study`: batched into tasks on a
     Dask cluster, each worker warming the kernels once (:func:`warm_kernels`). A run's result does not
     depend on where or in which order it ran.
 
@@ -336,7 +336,7 @@ def spec_probability(rows, spec=1e-3, metric="position_max", confidence=0.95):
     """Per controller, the fraction of plants on which ``metric <= spec``, with its confidence interval.
 
     A run that diverged does not meet the specification. The interval is Wilson's score interval for a
-    binomial proportion (:meth:`scipy.stats._result_classes.BinomTestResult.proportion_ci`,
+    binomial proportion (``scipy.stats.binomtest(k, n).proportion_ci``,
     ``method="wilson"``): its coverage stays close to the nominal level for every proportion, where the
     exact (Clopper-Pearson) interval is conservative and the normal approximation fails near 0 and 1,
     which is where a robust controller's fraction lies.
